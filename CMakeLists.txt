@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.25)
+project(terramarch VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TERRAMARCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TERRAMARCH_WERROR "Treat warnings as errors" OFF)
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(glm REQUIRED)
+# Debian 12's OpenImageIO CMake config references opencv4 and PyImath paths that are not
+# installed; its pkg-config file is sound.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(nlohmann_json 3.10 REQUIRED)
+pkg_check_modules(OSMESA_HDR REQUIRED IMPORTED_TARGET osmesa)
+find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
+find_library(EGL_LIBRARY EGL REQUIRED)
+
+# --- GL loader: glad2 generated at configure time from Debian's python3-glad.
+# glad takes a caller-supplied getProcAddress, which is what lets one binary load
+# GL from OSMesa (invisible to libepoxy) and from EGL alike.
+include(cmake/glad.cmake)
+
+set(TERRAMARCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(TERRAMARCH_WERROR)
+  list(APPEND TERRAMARCH_WARNINGS -Werror)
+endif()
+
+# --- Core: no GL headers here, so it builds and tests without a context.
+add_library(terramarch_core STATIC
+  src/core/error.cpp
+  src/core/image_io.cpp
+  src/core/hash.cpp
+  src/core/progress.cpp
+  src/core/tonemap.cpp
+  src/scene/scene.cpp
+  src/scene/json_reader.cpp
+  src/terrain/heightfield.cpp
+  src/terrain/cone_map.cpp
+  src/terrain/reference.cpp
+  src/render/features.cpp
+  src/render/shader_source.cpp
+  src/render/camera.cpp
+  src/render/frame_setup.cpp
+)
+target_include_directories(terramarch_core PUBLIC src)
+target_compile_options(terramarch_core PRIVATE ${TERRAMARCH_WARNINGS})
+target_compile_definitions(terramarch_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL
+  TERRAMARCH_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")
+target_link_libraries(terramarch_core PUBLIC glm::glm PkgConfig::OIIO nlohmann_json::nlohmann_json Threads::Threads)
+
+# --- GL-facing renderer library, linked by the CLI and the viewer.
+add_library(terramarch_render STATIC
+  src/gl/context.cpp
+  src/gl/context_osmesa.cpp
+  src/gl/context_egl.cpp
+  src/gl/program.cpp
+  src/gl/debug.cpp
+  src/render/renderer.cpp
+)
+target_include_directories(terramarch_render PRIVATE ${EGL_INCLUDE_DIR})
+target_compile_options(terramarch_render PRIVATE ${TERRAMARCH_WARNINGS})
+target_link_libraries(terramarch_render PUBLIC terramarch_core glad_gl PRIVATE ${EGL_LIBRARY} ${CMAKE_DL_LIBS})
+# Only the header of OSMesa: the library itself is opened at run time, so the binary
+# still starts (and uses EGL) on a Mesa without OSMesa (removed in 25.1).
+target_include_directories(terramarch_render PRIVATE ${OSMESA_HDR_INCLUDE_DIRS})
+
+add_executable(terramarch src/cli/main.cpp src/cli/commands.cpp)
+target_compile_options(terramarch PRIVATE ${TERRAMARCH_WARNINGS})
+target_link_libraries(terramarch PRIVATE terramarch_render)
+
+add_executable(terramarch-terragen tools/terragen.cpp)
+target_compile_options(terramarch-terragen PRIVATE ${TERRAMARCH_WARNINGS})
+target_link_libraries(terramarch-terragen PRIVATE terramarch_core)
+
+if(TERRAMARCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

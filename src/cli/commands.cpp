@@ -1,0 +1,278 @@
+#include "cli/commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/progress.h"
+#include "core/tonemap.h"
+#include "gl/context.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "terrain/cone_map.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace terra::cli {
+
+namespace {
+
+constexpr const char* kUsage = R"(terramarch: heightmap terrain by cone stepping, rendered with OpenGL 4.5
+
+usage:
+  terramarch render SCENE.json -o OUT.png|OUT.exr [options]
+  terramarch bake SCENE.json|HEIGHTMAP        bake (and cache) the cone map ahead of time
+  terramarch --help | --version
+
+render options:
+  -o, --output FILE      PNG (8-bit sRGB, tone mapped) or EXR (linear float)
+  --width W --height H   image size in pixels (render.width, render.height)
+  --spp N                samples per pixel (render.spp)
+  --method M             cone | pom | linear (render.method)
+  --steps N              march iteration budget (render.steps; 0 = method default)
+  --set key.path=value   override any scene key; repeatable; same checks as the file
+  --stats FILE.json      write timings, step counts and the feature set
+  --backend B            osmesa (default) | egl
+  --half                 write EXR as half floats
+  --quiet                no progress bar, no summary line
+
+exit status: 0 ok, 1 internal failure (no GL context, shader error), 2 bad input
+)";
+
+struct UsageError : InputError {
+  using InputError::InputError;
+};
+
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;
+  std::vector<std::string> sets;
+  bool quiet = false, half = false;
+};
+
+// Options that take a value, and what --set they stand for (if any).
+const std::map<std::string, std::string> kValueOptions = {
+    {"-o", ""},           {"--output", ""},           {"--stats", ""},       {"--backend", ""},
+    {"--json", ""},       {"--image", ""},            {"--set", ""},         {"--width", "render.width"},
+    {"--height", "render.height"}, {"--spp", "render.spp"}, {"--method", "render.method"},
+    {"--steps", "render.steps"},
+};
+
+Args parseArgs(const std::vector<std::string>& args, size_t first) {
+  Args a;
+  for (size_t i = first; i < args.size(); ++i) {
+    std::string arg = args[i];
+    std::string value;
+    bool hasInline = false;
+    if (arg.rfind("--", 0) == 0) {
+      if (size_t eq = arg.find('='); eq != std::string::npos && arg.substr(0, eq) != "--set") {
+        value = arg.substr(eq + 1);
+        arg = arg.substr(0, eq);
+        hasInline = true;
+      }
+    }
+    if (arg == "--quiet" || arg == "-q") {
+      a.quiet = true;
+    } else if (arg == "--half") {
+      a.half = true;
+    } else if (auto it = kValueOptions.find(arg); it != kValueOptions.end()) {
+      if (!hasInline) {
+        if (i + 1 >= args.size()) throw UsageError(arg, "option needs a value (see terramarch --help)");
+        value = args[++i];
+      }
+      if (arg == "--set") {
+        a.sets.push_back(value);
+      } else if (!it->second.empty()) {
+        a.sets.push_back(it->second + "=" + value);
+      } else {
+        a.options[arg == "--output" ? "-o" : arg] = value;
+      }
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw UsageError(arg, "unknown option (see terramarch --help)");
+    } else {
+      a.positional.push_back(arg);
+    }
+  }
+  return a;
+}
+
+std::string opt(const Args& a, const std::string& key, const std::string& def = "") {
+  auto it = a.options.find(key);
+  return it == a.options.end() ? def : it->second;
+}
+
+GLBackend backendFrom(const Args& a) {
+  GLBackend b = GLBackend::OSMesa;
+  std::string name = opt(a, "--backend", "osmesa");
+  if (!parseBackend(name, b)) throw UsageError("--backend " + name, "unknown backend, expected osmesa or egl");
+  return b;
+}
+
+void writeJsonAtomically(const std::string& path, const json& j) {
+  fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(path, "output folder '" + parent.string() + "' does not exist");
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path, "cannot write file");
+    out << j.dump(2) << "\n";
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw InputError(path, "cannot write file");
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path, "cannot write file: " + ec.message());
+  }
+}
+
+json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const Scene& scene) {
+  return json{{"scene", scene.name},
+              {"width", s.width},
+              {"height", s.height},
+              {"spp", s.spp},
+              {"backend", s.backend},
+              {"gl_platform", s.glPlatform},
+              {"gl_renderer", s.glRenderer},
+              {"method", s.method},
+              {"steps", s.steps},
+              {"frame_ms", s.frameMs},
+              {"frame_ms_source", "glFinish-bracketed steady clock over all passes"},
+              {"gpu_query_ms", s.gpuQueryMs},
+              {"wall_ms", wallMs},
+              {"compile_ms", s.compileMs},
+              {"upload_ms", s.uploadMs},
+              {"cone_bake_ms", t.coneBakeMs},
+              {"cone_from_cache", t.coneFromCache},
+              {"steps_mean", s.stepsMean},
+              {"steps_mean_in_box", s.stepsMeanInBox},
+              {"steps_max", s.stepsMax},
+              {"budget_exhausted", s.budgetExhausted},
+              {"terrain_pixels", s.terrainPixels},
+              {"nan_pixels", s.nanPixels},
+              {"heightmap", t.heightfield.source},
+              {"heightmap_size", {t.heightfield.width, t.heightfield.height}},
+              {"defines", s.defines}};
+}
+
+ImageMetadata exrMetadata(const Scene& scene) {
+  ImageMetadata meta;
+  meta.strings.push_back({"terramarch:scene", scene.name});
+  meta.strings.push_back({"terramarch:scene_file", scene.file});
+  meta.strings.push_back({"terramarch:method", methodName(scene.render.method)});
+  const CameraDesc& c = scene.camera;
+  meta.floats.push_back({"terramarch:camera_position", {float(c.position.x), float(c.position.y), float(c.position.z)}});
+  const CameraBasis basis = makeCamera(c);
+  meta.floats.push_back({"terramarch:camera_forward",
+                         {float(basis.forward.x), float(basis.forward.y), float(basis.forward.z)}});
+  meta.floats.push_back({"terramarch:camera_fov_y_deg", {float(c.fovYDeg)}});
+  meta.hasWorldToCamera = true;
+  // OpenEXR's M44f is row-vector convention (p' = p M): the transpose of glm's column form.
+  const glm::dmat4 m = basis.cameraFromWorld();
+  for (int r = 0; r < 4; ++r)
+    for (int col = 0; col < 4; ++col) meta.worldToCamera[size_t(r * 4 + col)] = float(m[r][col]);
+  return meta;
+}
+
+int cmdRender(const Args& a) {
+  auto wall0 = std::chrono::steady_clock::now();
+  if (a.positional.size() != 1) throw UsageError("render", "expected one scene file (see terramarch --help)");
+  const std::string out = opt(a, "-o");
+  if (out.empty()) throw UsageError("render", "missing -o OUT.png|OUT.exr");
+  const std::string ext = imageExtension(out);
+  if (ext != "png" && ext != "exr") throw UsageError(out, "output must end in .png or .exr");
+  const std::string statsPath = opt(a, "--stats");
+  const GLBackend backend = backendFrom(a);
+
+  Scene scene = loadScene(a.positional[0], a.sets);
+  TerrainAsset terrain = loadTerrainAsset(scene);
+  auto context = createHeadlessContext(backend);
+  Renderer renderer(*context);
+  renderer.setTerrain(terrain);
+  std::optional<ProgressBar> bar;
+  RenderOutput result = renderer.render(scene, [&](int, int total) {
+    if (!bar) bar.emplace("rendering", total, !a.quiet);
+    bar->advance();
+  });
+  if (bar) bar->finish();
+
+  if (ext == "png") {
+    Image display = toDisplay(result.radiance, float(scene.render.exposure),
+                              scene.render.toneMap == "aces" ? ToneMap::Aces : ToneMap::Linear);
+    writePng8(out, display);
+  } else {
+    writeExr(out, result.radiance, exrMetadata(scene), a.half ? ExrPixelType::Half : ExrPixelType::Float);
+  }
+  const double wallMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+  if (!statsPath.empty()) writeJsonAtomically(statsPath, statsJson(result.stats, terrain, wallMs, scene));
+  if (!a.quiet)
+    std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n", out.c_str(),
+                result.stats.width, result.stats.height, result.stats.spp, result.stats.method.c_str(),
+                result.stats.frameMs, wallMs);
+  return kExitOk;
+}
+
+int cmdBake(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("bake", "expected one scene file or heightmap");
+  const std::string& in = a.positional[0];
+  Heightfield hf;
+  if (imageExtension(in) == "json") {
+    Scene scene = loadScene(in, a.sets);
+    if (scene.terrain.heightmap.empty()) throw InputError(in, "terrain.heightmap: the scene names no heightmap");
+    hf = loadHeightfield(scene.terrain.heightmap);
+  } else {
+    hf = loadHeightfield(in);
+  }
+  ConeMapLoad load = loadOrBakeConeMap(hf);
+  if (!a.quiet)
+    std::printf("terramarch: cone map for %s (%dx%d cells) %s %s\n", hf.source.c_str(), load.map.width,
+                load.map.height, load.fromCache ? "found in cache" : "baked in", load.fromCache ? load.cachePath.c_str() : (std::to_string(load.bakeSeconds) + " s -> " + load.cachePath).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args) {
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      std::fputs(kUsage, args.empty() ? stderr : stdout);
+      return args.empty() ? kExitInput : kExitOk;
+    }
+    if (args[0] == "--version") {
+      std::printf("terramarch 0.1.0\n");
+      return kExitOk;
+    }
+    const std::string& cmd = args[0];
+    Args a = parseArgs(args, 1);
+    if (cmd == "render") return cmdRender(a);
+    if (cmd == "bake") return cmdBake(a);
+    throw UsageError(cmd, "unknown command (see terramarch --help)");
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "terramarch: %s\n", e.what());
+    return kExitInput;
+  } catch (const InternalError& e) {
+    std::fprintf(stderr, "terramarch: %s\n", e.what());
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "terramarch: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}
+
+}  // namespace terra::cli

@@ -1,0 +1,155 @@
+#include "core/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "core/error.h"
+
+namespace fs = std::filesystem;
+OIIO_NAMESPACE_USING
+
+namespace terra {
+
+std::string imageExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+Image readImage(const std::string& path, ImageFileInfo* info) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, expected an image file");
+  auto in = ImageInput::open(path);
+  if (!in) {
+    std::string err = OIIO::geterror();
+    throw InputError(path, "cannot read image" + (err.empty() ? std::string() : ": " + err));
+  }
+  const ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw InputError(path, "image has zero size");
+  Image img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.channels = spec.nchannels;
+  img.pixels.resize(size_t(img.width) * img.height * img.channels);
+  if (!in->read_image(0, 0, 0, img.channels, TypeDesc::FLOAT, img.pixels.data())) {
+    std::string err = in->geterror();
+    throw InputError(path, "corrupt image" + (err.empty() ? std::string() : ": " + err));
+  }
+  if (info) {
+    info->width = spec.width;
+    info->height = spec.height;
+    info->channels = spec.nchannels;
+    info->isFloat = spec.format.is_floating_point();
+    info->bitsPerSample = int(spec.format.size() * 8);
+    info->formatName = in->format_name();
+  }
+  in->close();
+  return img;
+}
+
+namespace {
+
+// A temporary name beside the destination, with the same extension so that OIIO
+// picks the same encoder.
+std::string temporaryPathFor(const std::string& path) {
+  fs::path p(path);
+  std::random_device rd;
+  char tag[32];
+  std::snprintf(tag, sizeof tag, ".tmp%d-%08x", int(getpid()), unsigned(rd()));
+  fs::path tmp = p.parent_path() / ("." + p.stem().string() + tag + p.extension().string());
+  return tmp.string();
+}
+
+void checkDestination(const std::string& path) {
+  fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(path, "output folder '" + parent.string() + "' does not exist");
+  if (fs::is_directory(path, ec)) throw InputError(path, "output path is a folder");
+}
+
+template <typename WriteFn>
+void writeAtomically(const std::string& path, WriteFn&& write) {
+  checkDestination(path);
+  const std::string tmp = temporaryPathFor(path);
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path, "cannot write output: " + ec.message());
+  }
+}
+
+void writeWithSpec(const std::string& tmp, const std::string& finalPath, const ImageSpec& spec,
+                   TypeDesc srcType, const void* data) {
+  auto out = ImageOutput::create(imageExtension(finalPath));
+  if (!out) throw InternalError("no OpenImageIO writer for " + finalPath + ": " + OIIO::geterror());
+  if (!out->open(tmp, spec)) throw InputError(finalPath, "cannot write output: " + out->geterror());
+  if (!out->write_image(srcType, data)) {
+    std::string err = out->geterror();
+    out->close();
+    throw InternalError("writing " + finalPath + " failed: " + err);
+  }
+  if (!out->close()) throw InternalError("closing " + finalPath + " failed: " + out->geterror());
+}
+
+}  // namespace
+
+void writePng8(const std::string& path, const Image& display) {
+  TM_CHECK(display.width > 0 && display.height > 0 && display.channels > 0);
+  std::vector<unsigned char> bytes(display.pixels.size());
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    float v = display.pixels[i];
+    v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
+    bytes[i] = static_cast<unsigned char>(std::lround(v * 255.0f));
+  }
+  ImageSpec spec(display.width, display.height, display.channels, TypeDesc::UINT8);
+  spec.attribute("Software", "terramarch");
+  writeAtomically(path, [&](const std::string& tmp) { writeWithSpec(tmp, path, spec, TypeDesc::UINT8, bytes.data()); });
+}
+
+void writePng16(const std::string& path, const Image& values) {
+  TM_CHECK(values.width > 0 && values.height > 0 && values.channels > 0);
+  std::vector<uint16_t> words(values.pixels.size());
+  for (size_t i = 0; i < words.size(); ++i) {
+    float v = values.pixels[i];
+    v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
+    words[i] = static_cast<uint16_t>(std::lround(v * 65535.0f));
+  }
+  ImageSpec spec(values.width, values.height, values.channels, TypeDesc::UINT16);
+  spec.attribute("Software", "terramarch");
+  writeAtomically(path, [&](const std::string& tmp) { writeWithSpec(tmp, path, spec, TypeDesc::UINT16, words.data()); });
+}
+
+void writeExr(const std::string& path, const Image& linear, const ImageMetadata& meta, ExrPixelType type) {
+  TM_CHECK(linear.width > 0 && linear.height > 0 && linear.channels > 0);
+  ImageSpec spec(linear.width, linear.height, linear.channels,
+                 type == ExrPixelType::Half ? TypeDesc::HALF : TypeDesc::FLOAT);
+  spec.attribute("Software", "terramarch");
+  spec.attribute("compression", "zip");
+  for (const auto& [k, v] : meta.strings) spec.attribute(k, v);
+  for (const auto& [k, v] : meta.floats)
+    spec.attribute(k, TypeDesc(TypeDesc::FLOAT, int(v.size())), v.data());
+  if (meta.hasWorldToCamera) spec.attribute("worldToCamera", TypeDesc::TypeMatrix44, meta.worldToCamera.data());
+  writeAtomically(path, [&](const std::string& tmp) {
+    writeWithSpec(tmp, path, spec, TypeDesc::FLOAT, linear.pixels.data());
+  });
+}
+
+}  // namespace terra

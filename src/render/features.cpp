@@ -1,0 +1,35 @@
+#include "render/features.h"
+
+namespace terra {
+
+namespace {
+struct FeatureName {
+  FeatureMask bit;
+  const char* define;
+};
+constexpr FeatureName kNames[] = {
+    {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},         {kFeatureAux, "HAS_AUX_OUTPUT"},
+    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"},       {kMethodLinear, "METHOD_LINEAR"},
+};
+}  // namespace
+
+FeatureMask featuresFor(const Scene& s) {
+  FeatureMask m = kFeatureAux;
+  if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
+  if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
+  switch (s.render.method) {
+    case MarchMethod::Cone: m |= kMethodCone; break;
+    case MarchMethod::Pom: m |= kMethodPom; break;
+    case MarchMethod::Linear: m |= kMethodLinear; break;
+  }
+  return m;
+}
+
+std::vector<std::string> featureDefines(FeatureMask mask) {
+  std::vector<std::string> out;
+  for (const auto& f : kNames)
+    if (mask & f.bit) out.push_back(std::string(f.define) + " 1");
+  return out;
+}
+
+}  // namespace terra

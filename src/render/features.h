@@ -1,0 +1,29 @@
+// The shader feature set. A scene's features become "#define HAS_FOG 1"-style lines
+// at the top of the fragment shader, and the program cache is keyed by this mask, so
+// a scene compiles only what it uses.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace terra {
+
+using FeatureMask = uint32_t;
+
+enum Feature : FeatureMask {
+  kFeatureShadows = 1u << 0,  // sun shadow rays through the terrain intersector
+  kFeatureFog = 1u << 1,      // analytic height-exponential fog
+  kFeatureAux = 1u << 2,      // second output: hit distance and step count (stats, accuracy)
+  kMethodCone = 1u << 8,
+  kMethodPom = 1u << 9,
+  kMethodLinear = 1u << 10,
+};
+
+FeatureMask featuresFor(const Scene& scene);
+// "HAS_SHADOWS 1", ... in a fixed order; the bits not set are not defined at all.
+std::vector<std::string> featureDefines(FeatureMask mask);
+
+}  // namespace terra

@@ -1,0 +1,52 @@
+#include "render/frame_setup.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace terra {
+
+glm::dvec2 sampleJitter(int k) {
+  if (k == 0) return {0.5, 0.5};
+  const double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // 1/g, 1/g^2, g the plastic number
+  return {std::fmod(0.5 + a1 * k, 1.0), std::fmod(0.5 + a2 * k, 1.0)};
+}
+
+FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const Heightfield& hf,
+                                const TerrainFrame& f, int width, int height, int sampleIndex) {
+  FrameUniforms u{};
+  const double aspect = double(width) / double(height);
+  const glm::dvec3 eye = cam.position;
+  u.camRight = glm::vec4(glm::vec3(cam.right), float(cam.tanHalfFovY * aspect));
+  u.camUp = glm::vec4(glm::vec3(cam.up), float(cam.tanHalfFovY));
+  u.camForward = glm::vec4(glm::vec3(cam.forward), float(eye.y));
+  const glm::dvec2 jitter = sampleJitter(sampleIndex);
+  u.viewport = glm::vec4(float(width), float(height), float(jitter.x), float(jitter.y));
+
+  u.terrainMin = glm::vec4(glm::vec3(f.boxMin - eye), float(f.lo - eye.y));
+  u.terrainMax = glm::vec4(glm::vec3(f.boxMax - eye), float(f.heightScale));
+  u.terrainGrid = glm::vec4(float(f.minCorner.x - eye.x), float(f.minCorner.y - eye.z), float(f.cellMetres.x),
+                            float(f.cellMetres.y));
+  // Cone ratios are baked in cells per unit sample value; converting to metres per metre
+  // with the smaller cell side keeps the cone conservative on non-square cells.
+  const double minCell = std::min(f.cellMetres.x, f.cellMetres.y);
+  const double coneScale = f.heightScale > 0.0 ? minCell / f.heightScale : 1e20;
+  u.terrainCone = glm::vec4(float(std::min(coneScale, 1e20)), 1.0f, 0.0f, 0.0f);
+  u.terrainSize = glm::ivec4(hf.width, hf.height, hf.cellsX(), hf.cellsZ());
+  u.march = glm::ivec4(s.steps(), sampleIndex, s.steps(), 0);
+
+  const double cosRadius = std::cos(glm::radians(kSunAngularRadiusDeg));
+  const double solidAngle = 2.0 * std::numbers::pi * (1.0 - cosRadius);
+  u.sunDirection = glm::vec4(glm::vec3(s.sun.direction), float(cosRadius));
+  u.sunRadiance = glm::vec4(glm::vec3(s.sun.colour * s.sun.intensity), float(1.0 / solidAngle));
+  u.skyZenith = glm::vec4(glm::vec3(s.sky.zenith), float(s.sky.intensity));
+  u.skyHorizon = glm::vec4(glm::vec3(s.sky.horizon), 0.0f);
+  u.skyGround = glm::vec4(glm::vec3(s.sky.ground), 0.0f);
+  // Density at the camera's height: a * exp(-b * y) with y the eye's world height.
+  const double b = 1.0 / s.fog.heightFalloffMetres;
+  u.fogParams = glm::vec4(float(s.fog.densityPerMetre * std::exp(-b * eye.y)), float(b), 0.0f, 0.0f);
+  u.fogColour = glm::vec4(glm::vec3(s.fog.colour), 0.0f);
+  return u;
+}
+
+}  // namespace terra

@@ -1,0 +1,23 @@
+// Fills the Frame uniform block from a scene: camera-relative coordinates are formed
+// here in double, so that only small differences ever reach the shader's floats.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "render/camera.h"
+#include "render/frame_uniforms.h"
+#include "scene/scene.h"
+#include "terrain/heightfield.h"
+
+namespace terra {
+
+inline constexpr double kSunAngularRadiusDeg = 0.27;  // degrees, the sun's apparent radius
+
+// Sub-pixel offset of sample k in [0,1)^2: the pixel centre first, then the R2
+// low-discrepancy sequence (Roberts 2018), so any prefix of samples is well spread.
+glm::dvec2 sampleJitter(int k);
+
+FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera, const Heightfield& hf,
+                                const TerrainFrame& frame, int width, int height, int sampleIndex);
+
+}  // namespace terra

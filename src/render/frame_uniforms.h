@@ -1,0 +1,40 @@
+// C++ side of the Frame uniform block (shaders/common/frame.glsl). std140: each member
+// is a 16-byte vec4/ivec4, so offsets are 16 * index in both languages; the asserts
+// below pin them so that a reordering on one side fails to compile.
+#pragma once
+
+#include <cstddef>
+#include <glm/glm.hpp>
+
+namespace terra {
+
+struct alignas(16) FrameUniforms {
+  glm::vec4 camRight;      // xyz unit; w = tan(fovY/2) * aspect
+  glm::vec4 camUp;         // xyz unit; w = tan(fovY/2)
+  glm::vec4 camForward;    // xyz unit; w = camera world height, metres
+  glm::vec4 viewport;      // image size, pixels; sub-pixel jitter
+  glm::vec4 terrainMin;    // camera-relative box min, metres; w = height of sample value 0
+  glm::vec4 terrainMax;    // camera-relative box max, metres; w = metres per unit sample value
+  glm::vec4 terrainGrid;   // x,z of sample (0,0), camera-relative metres; cell size x,z, metres
+  glm::vec4 terrainCone;   // x = metres horizontal per (ratio * metre vertical); y = cone map bound
+  glm::ivec4 terrainSize;  // samples x,z; cells x,z
+  glm::ivec4 march;        // primary budget, sample index, shadow budget, unused
+  glm::vec4 sunDirection;  // xyz unit towards the sun; w = cos(angular radius)
+  glm::vec4 sunRadiance;   // rgb irradiance; w = disc radiance per unit irradiance, 1/sr
+  glm::vec4 skyZenith;     // rgb radiance; w = sky intensity
+  glm::vec4 skyHorizon;    // rgb radiance
+  glm::vec4 skyGround;     // rgb radiance
+  glm::vec4 fogParams;     // density at camera height, 1/m; height falloff, 1/m
+  glm::vec4 fogColour;     // rgb radiance
+};
+
+static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
+static_assert(offsetof(FrameUniforms, camRight) == 0);
+static_assert(offsetof(FrameUniforms, viewport) == 3 * 16);
+static_assert(offsetof(FrameUniforms, terrainSize) == 8 * 16);
+static_assert(offsetof(FrameUniforms, march) == 9 * 16);
+static_assert(offsetof(FrameUniforms, sunDirection) == 10 * 16);
+static_assert(offsetof(FrameUniforms, fogColour) == 16 * 16);
+static_assert(sizeof(FrameUniforms) == 17 * 16);
+
+}  // namespace terra

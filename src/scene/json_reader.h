@@ -1,0 +1,56 @@
+// A checked reader over a JSON scene document. Every lookup is by dotted key path
+// ("terrain.height_range"); wrong types and out-of-range values throw InputError naming
+// the file (or the --set that supplied the value) and the key path. Keys the reader was
+// never asked about are reported as unknown by finish(), so the set of valid keys is
+// exactly the set the parser reads: there is no second list to keep in sync.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace terra {
+
+class JsonReader {
+ public:
+  // origins maps key paths set from the command line to how they were set ("--set k=v").
+  JsonReader(const nlohmann::json& root, std::string file, std::map<std::string, std::string> origins = {});
+
+  bool has(const std::string& path) const;
+  double number(const std::string& path, double def, double lo = -1e300, double hi = 1e300);
+  int integer(const std::string& path, int def, int lo, int hi);
+  bool boolean(const std::string& path, bool def);
+  std::string string(const std::string& path, const std::string& def);
+  std::string choice(const std::string& path, const std::string& def, const std::vector<std::string>& allowed);
+  glm::dvec2 vec2(const std::string& path, glm::dvec2 def);
+  glm::dvec3 vec3(const std::string& path, glm::dvec3 def);
+  // Declares an object-valued key (a section) so that its presence is not "unknown".
+  void section(const std::string& path);
+
+  // Where a key's value came from: the scene file, or a --set.
+  std::string location(const std::string& path) const;
+  bool fromCommandLine(const std::string& path) const;
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const;
+
+  // Throws for the first key present in the document that nothing asked for.
+  void finish() const;
+  const std::set<std::string>& knownKeys() const { return known_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  const nlohmann::json* find(const std::string& path) const;
+  void checkUnknown(const nlohmann::json& node, const std::string& prefix) const;
+
+  const nlohmann::json& root_;
+  std::string file_;
+  std::map<std::string, std::string> origins_;
+  std::set<std::string> known_;
+};
+
+std::string jsonTypeName(const nlohmann::json& v);
+
+}  // namespace terra

@@ -1,0 +1,175 @@
+#include "scene/scene.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.h"
+#include "scene/json_reader.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace terra {
+
+const char* methodName(MarchMethod m) {
+  switch (m) {
+    case MarchMethod::Cone: return "cone";
+    case MarchMethod::Pom: return "pom";
+    case MarchMethod::Linear: return "linear";
+  }
+  return "?";
+}
+
+int defaultSteps(MarchMethod m) {
+  switch (m) {
+    case MarchMethod::Cone: return 512;
+    case MarchMethod::Pom: return 256;
+    case MarchMethod::Linear: return 1024;
+  }
+  return 256;
+}
+
+namespace {
+
+// Applies one "a.b.c=value" to the document, creating objects on the way.
+void applyOverride(json& doc, const std::string& assignment, std::map<std::string, std::string>& origins) {
+  const std::string where = "--set " + assignment;
+  size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + assignment, "expected key.path=value");
+  std::string path = assignment.substr(0, eq);
+  std::string text = assignment.substr(eq + 1);
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;  // bare words are strings: --set terrain.heightmap=foo.png
+  }
+  json* node = &doc;
+  size_t start = 0;
+  while (true) {
+    size_t dot = path.find('.', start);
+    std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw InputError(where, "empty key in '" + path + "'");
+    if (!node->is_object()) throw InputError(where, "'" + path.substr(0, start - 1) + "' is not an object");
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      break;
+    }
+    node = &(*node)[key];
+    if (node->is_null()) *node = json::object();
+    start = dot + 1;
+  }
+  origins[path] = "--set";
+}
+
+std::string resolvePath(const JsonReader& r, const std::string& key, const std::string& value,
+                        const std::string& baseDir) {
+  if (value.empty()) return value;
+  fs::path p(value);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  // A path typed on the command line is relative to where the user is; one in a
+  // scene file is relative to the scene file.
+  if (r.fromCommandLine(key)) return p.lexically_normal().string();
+  return (fs::path(baseDir) / p).lexically_normal().string();
+}
+
+glm::dvec3 normalised(JsonReader& r, const std::string& key, glm::dvec3 v) {
+  double len = glm::length(v);
+  if (!(len > 1e-12)) r.fail(key, "direction must not be zero");
+  return v / len;
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
+                 const std::vector<std::string>& sets, std::set<std::string>* knownKeys) {
+  json doc;
+  try {
+    doc = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    std::string msg = e.what();
+    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    size_t pos = msg.find("parse error");
+    throw InputError(fileLabel, "malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+  }
+  if (!doc.is_object()) throw InputError(fileLabel, "expected a JSON object at top level, got " + jsonTypeName(doc));
+  std::map<std::string, std::string> origins;
+  for (const auto& s : sets) applyOverride(doc, s, origins);
+  for (auto& [path, origin] : origins) origin = "--set " + path;
+
+  JsonReader r(doc, fileLabel, origins);
+  Scene s;
+  s.file = fileLabel;
+  s.name = r.string("name", fs::path(fileLabel).stem().string());
+
+  r.section("camera");
+  CameraDesc& c = s.camera;
+  c.position = r.vec3("camera.position", c.position);
+  c.yawDeg = r.number("camera.yaw", c.yawDeg, -3600.0, 3600.0);
+  c.pitchDeg = r.number("camera.pitch", c.pitchDeg, -90.0, 90.0);
+  c.hasLookAt = r.has("camera.look_at");
+  c.lookAt = r.vec3("camera.look_at", c.lookAt);
+  if (c.hasLookAt && glm::length(c.lookAt - c.position) < 1e-9)
+    r.fail("camera.look_at", "must differ from camera.position");
+  c.fovYDeg = r.number("camera.fov", c.fovYDeg, 1.0, 170.0);
+
+  r.section("terrain");
+  TerrainDesc& t = s.terrain;
+  t.heightmap = resolvePath(r, "terrain.heightmap", r.string("terrain.heightmap", ""), baseDir);
+  t.sizeMetres = r.vec2("terrain.size", t.sizeMetres);
+  if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0)) r.fail("terrain.size", "both extents must be positive");
+  t.centreMetres = r.vec2("terrain.centre", t.centreMetres);
+  t.heightRangeMetres = r.vec2("terrain.height_range", t.heightRangeMetres);
+  if (t.heightRangeMetres.y < t.heightRangeMetres.x)
+    r.fail("terrain.height_range", "expected [min, max] with min <= max");
+
+  r.section("sun");
+  s.sun.direction = normalised(r, "sun.direction", r.vec3("sun.direction", s.sun.direction));
+  s.sun.colour = r.vec3("sun.colour", s.sun.colour);
+  s.sun.intensity = r.number("sun.intensity", s.sun.intensity, 0.0, 1e6);
+  s.sun.shadows = r.boolean("sun.shadows", s.sun.shadows);
+
+  r.section("sky");
+  s.sky.type = r.choice("sky.type", s.sky.type, {"gradient"});
+  s.sky.zenith = r.vec3("sky.zenith", s.sky.zenith);
+  s.sky.horizon = r.vec3("sky.horizon", s.sky.horizon);
+  s.sky.ground = r.vec3("sky.ground", s.sky.ground);
+  s.sky.intensity = r.number("sky.intensity", s.sky.intensity, 0.0, 1e6);
+
+  r.section("fog");
+  s.fog.densityPerMetre = r.number("fog.density", s.fog.densityPerMetre, 0.0, 1.0);
+  s.fog.heightFalloffMetres = r.number("fog.height_falloff", s.fog.heightFalloffMetres, 1e-3, 1e7);
+  s.fog.colour = r.vec3("fog.colour", s.fog.colour);
+
+  r.section("render");
+  RenderDesc& rd = s.render;
+  rd.width = r.integer("render.width", rd.width, 1, 16384);
+  rd.height = r.integer("render.height", rd.height, 1, 16384);
+  rd.spp = r.integer("render.spp", rd.spp, 1, 4096);
+  std::string m = r.choice("render.method", methodName(rd.method), {"cone", "pom", "linear"});
+  rd.method = m == "cone" ? MarchMethod::Cone : m == "pom" ? MarchMethod::Pom : MarchMethod::Linear;
+  rd.steps = r.integer("render.steps", rd.steps, 0, 1 << 20);
+  rd.exposure = r.number("render.exposure", rd.exposure, -32.0, 32.0);
+  rd.toneMap = r.choice("render.tonemap", rd.toneMap, {"aces", "linear"});
+  rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
+
+  r.finish();
+  if (knownKeys) *knownKeys = r.knownKeys();
+  return s;
+}
+
+Scene loadScene(const std::string& path, const std::vector<std::string>& sets) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such scene file");
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, expected a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string base = fs::path(path).parent_path().string();
+  return parseScene(ss.str(), path, base.empty() ? "." : base, sets);
+}
+
+}  // namespace terra

@@ -1,0 +1,86 @@
+// The scene description: what the renderer draws, as read from a JSON scene file
+// (comments allowed) plus command-line overrides. Every key, with its unit and
+// default, is documented in docs/scene-format.md.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace terra {
+
+enum class MarchMethod { Cone, Pom, Linear };
+const char* methodName(MarchMethod m);
+int defaultSteps(MarchMethod m);
+
+struct CameraDesc {
+  glm::dvec3 position{0.0, 300.0, 0.0};  // metres, world space (y up)
+  double yawDeg = 0.0;    // degrees; 0 looks along -z ("north"), 90 along +x ("east")
+  double pitchDeg = 0.0;  // degrees; positive looks up
+  bool hasLookAt = false;
+  glm::dvec3 lookAt{0.0};  // metres; overrides yaw and pitch when given
+  double fovYDeg = 50.0;   // degrees, vertical field of view
+};
+
+struct TerrainDesc {
+  std::string heightmap;  // resolved path; empty means a flat plane at height_range.x
+  glm::dvec2 sizeMetres{4000.0, 4000.0};  // world extent along x and z
+  glm::dvec2 centreMetres{0.0, 0.0};      // world x,z of the heightmap's centre
+  glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
+};
+
+struct SunDesc {
+  glm::dvec3 direction{0.4, 0.5, -0.6};  // towards the sun, normalised on read
+  glm::dvec3 colour{1.0, 0.95, 0.85};    // linear RGB
+  double intensity = 3.0;                // irradiance scale (radiance units)
+  bool shadows = true;
+};
+
+struct SkyDesc {
+  std::string type = "gradient";
+  glm::dvec3 zenith{0.18, 0.34, 0.62};   // linear RGB radiance
+  glm::dvec3 horizon{0.62, 0.72, 0.82};  // linear RGB radiance
+  glm::dvec3 ground{0.22, 0.2, 0.18};    // linear RGB radiance below the horizon
+  double intensity = 1.0;
+};
+
+struct FogDesc {
+  double densityPerMetre = 0.0;  // 1/m, extinction at height 0
+  double heightFalloffMetres = 800.0;  // metres, e-folding height of the density
+  glm::dvec3 colour{0.62, 0.7, 0.8};  // linear RGB in-scattered radiance
+};
+
+struct RenderDesc {
+  int width = 960;
+  int height = 540;
+  int spp = 4;
+  MarchMethod method = MarchMethod::Cone;
+  int steps = 0;           // iteration budget; 0 means the method's default
+  double exposure = 0.0;   // stops
+  std::string toneMap = "aces";
+  int tileSize = 128;      // pixels
+};
+
+struct Scene {
+  std::string file;  // the scene file, as given
+  std::string name;
+  CameraDesc camera;
+  TerrainDesc terrain;
+  SunDesc sun;
+  SkyDesc sky;
+  FogDesc fog;
+  RenderDesc render;
+
+  int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
+};
+
+
+// Reads a scene file and applies overrides. Throws InputError naming the file or the
+// --set and the key path for anything wrong.
+Scene loadScene(const std::string& path, const std::vector<std::string>& sets = {});
+// The same from text already in memory (tests); relative paths resolve against baseDir.
+Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
+                 const std::vector<std::string>& sets = {}, std::set<std::string>* knownKeys = nullptr);
+
+}  // namespace terra

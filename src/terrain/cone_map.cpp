@@ -1,0 +1,221 @@
+#include "terrain/cone_map.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <unistd.h>
+
+#include "core/hash.h"
+
+namespace fs = std::filesystem;
+
+namespace terra {
+
+namespace {
+
+constexpr uint32_t kConeMagic = 0x4d434e54;  // "TNCM"
+constexpr uint32_t kConeVersion = 1;
+
+struct MaxPyramid {
+  std::vector<int> w, h;
+  std::vector<std::vector<float>> levels;
+  float at(int l, int x, int z) const { return levels[size_t(l)][size_t(z) * w[size_t(l)] + x]; }
+};
+
+MaxPyramid buildPyramid(std::vector<float> base, int w, int h) {
+  MaxPyramid p;
+  p.w.push_back(w);
+  p.h.push_back(h);
+  p.levels.push_back(std::move(base));
+  while (p.w.back() > 1 || p.h.back() > 1) {
+    const int pw = p.w.back(), ph = p.h.back();
+    const int nw = (pw + 1) / 2, nh = (ph + 1) / 2;
+    std::vector<float> next(size_t(nw) * nh);
+    const auto& prev = p.levels.back();
+    for (int z = 0; z < nh; ++z)
+      for (int x = 0; x < nw; ++x) {
+        float m = -INFINITY;
+        for (int dz = 0; dz < 2; ++dz)
+          for (int dx = 0; dx < 2; ++dx) {
+            int sx = 2 * x + dx, sz = 2 * z + dz;
+            if (sx < pw && sz < ph) m = std::max(m, prev[size_t(sz) * pw + sx]);
+          }
+        next[size_t(z) * nw + x] = m;
+      }
+    p.w.push_back(nw);
+    p.h.push_back(nh);
+    p.levels.push_back(std::move(next));
+  }
+  return p;
+}
+
+struct Node {
+  int level, x, z;
+};
+
+}  // namespace
+
+ConeMap bakeConeMap(const Heightfield& hf, int threads) {
+  const int nx = hf.cellsX(), nz = hf.cellsZ();
+  ConeMap cm;
+  cm.width = nx;
+  cm.height = nz;
+  cm.data.resize(size_t(nx) * nz * 2);
+
+  std::vector<float> cellMax(size_t(nx) * nz);
+  for (int z = 0; z < nz; ++z)
+    for (int x = 0; x < nx; ++x)
+      cellMax[size_t(z) * nx + x] =
+          std::max({hf.at(x, z), hf.at(x + 1, z), hf.at(x, z + 1), hf.at(x + 1, z + 1)});
+  std::vector<float> apex(cellMax.size());
+  for (int z = 0; z < nz; ++z)
+    for (int x = 0; x < nx; ++x) {
+      float m = -INFINITY;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int sx = x + dx, sz = z + dz;
+          if (sx >= 0 && sx < nx && sz >= 0 && sz < nz) m = std::max(m, cellMax[size_t(sz) * nx + sx]);
+        }
+      apex[size_t(z) * nx + x] = m;
+    }
+  const MaxPyramid pyr = buildPyramid(cellMax, nx, nz);
+  const int top = int(pyr.levels.size()) - 1;
+
+  auto bakeRow = [&](int cz, std::vector<Node>& stack) {
+    for (int cx = 0; cx < nx; ++cx) {
+      const float hb = apex[size_t(cz) * nx + cx];
+      double best = ConeMap::kMaxRatio;
+      stack.clear();
+      stack.push_back({top, 0, 0});
+      while (!stack.empty()) {
+        Node n = stack.back();
+        stack.pop_back();
+        const float m = pyr.at(n.level, n.x, n.z);
+        if (m <= hb) continue;
+        // Node footprint in cells: [x0, x1) x [z0, z1). Cell C is [cx, cx+1) x [cz, cz+1).
+        const int x0 = n.x << n.level, z0 = n.z << n.level;
+        const int x1 = std::min((n.x + 1) << n.level, nx), z1 = std::min((n.z + 1) << n.level, nz);
+        const double gx = std::max({0, x0 - (cx + 1), cx - x1});
+        const double gz = std::max({0, z0 - (cz + 1), cz - z1});
+        const double gap = std::sqrt(gx * gx + gz * gz);
+        const double ratio = gap / double(m - hb);
+        if (ratio >= best) continue;
+        if (n.level == 0) {
+          best = ratio;
+          continue;
+        }
+        // Children, farthest pushed first so the nearest is examined first and
+        // tightens the bound early.
+        Node kids[4];
+        double gaps[4];
+        int count = 0;
+        const int cl = n.level - 1;
+        for (int dz = 0; dz < 2; ++dz)
+          for (int dx = 0; dx < 2; ++dx) {
+            int kx = 2 * n.x + dx, kz = 2 * n.z + dz;
+            if (kx >= pyr.w[size_t(cl)] || kz >= pyr.h[size_t(cl)]) continue;
+            int kx0 = kx << cl, kz0 = kz << cl;
+            int kx1 = std::min((kx + 1) << cl, nx), kz1 = std::min((kz + 1) << cl, nz);
+            double ax = std::max({0, kx0 - (cx + 1), cx - kx1});
+            double az = std::max({0, kz0 - (cz + 1), cz - kz1});
+            kids[count] = {cl, kx, kz};
+            gaps[count] = ax * ax + az * az;
+            ++count;
+          }
+        for (int i = 0; i < count; ++i)
+          for (int j = i + 1; j < count; ++j)
+            if (gaps[j] > gaps[i]) {
+              std::swap(gaps[i], gaps[j]);
+              std::swap(kids[i], kids[j]);
+            }
+        for (int i = 0; i < count; ++i) stack.push_back(kids[i]);
+      }
+      // Round down so that the float stored is never larger than the exact bound.
+      float r = float(best);
+      if (double(r) > best) r = std::nextafter(r, 0.0f);
+      cm.data[(size_t(cz) * nx + cx) * 2] = r;
+      cm.data[(size_t(cz) * nx + cx) * 2 + 1] = hb;
+    }
+  };
+
+  int nThreads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<int> nextRow{0};
+  std::vector<std::thread> pool;
+  for (int i = 0; i < nThreads; ++i)
+    pool.emplace_back([&] {
+      std::vector<Node> stack;
+      stack.reserve(256);
+      for (int row; (row = nextRow.fetch_add(1)) < nz;) bakeRow(row, stack);
+    });
+  for (auto& th : pool) th.join();
+  return cm;
+}
+
+std::string cacheDirectory() {
+  if (const char* d = std::getenv("TERRAMARCH_CACHE_DIR"); d && *d) return d;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "terramarch").string();
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return (fs::path(home) / ".cache" / "terramarch").string();
+  return (fs::temp_directory_path() / "terramarch-cache").string();
+}
+
+static bool readCache(const std::string& path, const Heightfield& hf, ConeMap& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  uint32_t header[4];
+  uint64_t hash = 0;
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return false;
+  if (!in.read(reinterpret_cast<char*>(&hash), sizeof hash)) return false;
+  if (header[0] != kConeMagic || header[1] != kConeVersion || int(header[2]) != hf.cellsX() ||
+      int(header[3]) != hf.cellsZ() || hash != hf.contentHash)
+    return false;
+  out.width = hf.cellsX();
+  out.height = hf.cellsZ();
+  out.data.resize(size_t(out.width) * out.height * 2);
+  return bool(in.read(reinterpret_cast<char*>(out.data.data()), std::streamsize(out.data.size() * sizeof(float))));
+}
+
+static void writeCache(const std::string& path, const Heightfield& hf, const ConeMap& cm) {
+  std::error_code ec;
+  fs::create_directories(fs::path(path).parent_path(), ec);
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) return;  // a cache we cannot write is only slower, never wrong
+    uint32_t header[4] = {kConeMagic, kConeVersion, uint32_t(cm.width), uint32_t(cm.height)};
+    out.write(reinterpret_cast<const char*>(header), sizeof header);
+    out.write(reinterpret_cast<const char*>(&hf.contentHash), sizeof hf.contentHash);
+    out.write(reinterpret_cast<const char*>(cm.data.data()), std::streamsize(cm.data.size() * sizeof(float)));
+    if (!out) {
+      out.close();
+      fs::remove(tmp, ec);
+      return;
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) fs::remove(tmp, ec);
+}
+
+ConeMapLoad loadOrBakeConeMap(const Heightfield& hf) {
+  ConeMapLoad r;
+  r.cachePath = (fs::path(cacheDirectory()) / ("cones-v" + std::to_string(kConeVersion) + "-" +
+                                               hex64(hf.contentHash) + ".bin"))
+                    .string();
+  if (readCache(r.cachePath, hf, r.map)) {
+    r.fromCache = true;
+    return r;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  r.map = bakeConeMap(hf);
+  r.bakeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  writeCache(r.cachePath, hf, r.map);
+  return r;
+}
+
+}  // namespace terra

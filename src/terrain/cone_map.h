@@ -1,0 +1,58 @@
+// Cone maps for cone stepping over a bilinear heightfield.
+//
+// Relaxed cone stepping is Policarpo & Oliveira, "Relaxed Cone Stepping for Relief
+// Mapping", GPU Gems 3 ch. 18. Classic cone ratios are not safe under bilinear
+// interpolation (Bán, Valasek, Bálint & Vad, "Robust Cone Step Mapping", EGSR 2024);
+// this baker follows their fixes in spirit: cones are measured between cells as boxes
+// (a cell's box is its highest corner, an upper bound of its bilinear patch), the apex
+// height is the maximum over the 3x3 block of cells around it (so the step never needs
+// a ratio against the neighbours, which touch the cell), and the march always steps at
+// least to the next cell border, testing the patch exactly there.
+//
+// Bake: branch and bound over a max-mip pyramid of cell maxima (in the manner of
+// Valasek & Bán, "Quick Cone Map Generation on the GPU", EG 2022 short paper): a node is
+// skipped when it is no higher than the apex or when even its nearest point cannot
+// tighten the best ratio found so far. Cost is about O(N log N) per map in practice.
+//
+// Per cell (cx, cz), two floats:
+//   ratio: the largest c with gap(C, D) >= c * (max(D) - apex(C)) for every cell D,
+//          gap in cells (Euclidean distance between the two cells' squares), heights
+//          in sample units v. Capped at kMaxRatio.
+//   apex:  max over the 3x3 cells around C of each cell's highest corner, in units v.
+// Safety: a point above cell C at height y > apex can move horizontally by up to
+// ratio * (y - apex) cells without meeting the surface.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "terrain/heightfield.h"
+
+namespace terra {
+
+struct ConeMap {
+  static constexpr float kMaxRatio = 1e9f;
+  int width = 0;   // cells along x (heightfield width - 1)
+  int height = 0;  // cells along z
+  std::vector<float> data;  // interleaved (ratio, apex) per cell, row-major
+
+  float ratio(int cx, int cz) const { return data[(size_t(cz) * width + cx) * 2]; }
+  float apex(int cx, int cz) const { return data[(size_t(cz) * width + cx) * 2 + 1]; }
+};
+
+// threads <= 0 uses every hardware thread.
+ConeMap bakeConeMap(const Heightfield& hf, int threads = 0);
+
+struct ConeMapLoad {
+  ConeMap map;
+  bool fromCache = false;
+  double bakeSeconds = 0.0;  // 0 when it came from the cache
+  std::string cachePath;
+};
+
+// The cache lives in $TERRAMARCH_CACHE_DIR, else $XDG_CACHE_HOME/terramarch, else
+// ~/.cache/terramarch, keyed by the heightfield's content hash and the bake version.
+std::string cacheDirectory();
+ConeMapLoad loadOrBakeConeMap(const Heightfield& hf);
+
+}  // namespace terra

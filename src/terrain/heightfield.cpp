@@ -1,0 +1,76 @@
+#include "terrain/heightfield.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/hash.h"
+#include "core/image_io.h"
+#include "terrain/surface.h"
+
+namespace terra {
+
+void Heightfield::rehash() {
+  int dims[2] = {width, height};
+  uint64_t h = fnv1a64(dims, sizeof dims);
+  contentHash = fnv1a64(values.data(), values.size() * sizeof(float), h);
+}
+
+Heightfield loadHeightfield(const std::string& path) {
+  ImageFileInfo info;
+  Image img = readImage(path, &info);
+  if (img.width < 2 || img.height < 2)
+    throw InputError(path, "heightmap must be at least 2x2 samples, got " + std::to_string(img.width) + "x" +
+                               std::to_string(img.height));
+  Heightfield hf;
+  hf.width = img.width;
+  hf.height = img.height;
+  hf.source = path;
+  hf.values.resize(size_t(hf.width) * hf.height);
+  for (size_t i = 0; i < hf.values.size(); ++i) {
+    float v = img.pixels[i * img.channels];
+    if (!std::isfinite(v))
+      throw InputError(path, "heightmap sample " + std::to_string(i % hf.width) + "," +
+                                 std::to_string(i / hf.width) + " is not a finite number");
+    hf.values[i] = v;
+  }
+  hf.rehash();
+  return hf;
+}
+
+Heightfield makeFlatHeightfield(int width, int height, float value) {
+  TM_CHECK(width >= 2 && height >= 2);
+  Heightfield hf;
+  hf.width = width;
+  hf.height = height;
+  hf.values.assign(size_t(width) * height, value);
+  hf.source = "flat";
+  hf.rehash();
+  return hf;
+}
+
+TerrainFrame TerrainFrame::from(const TerrainDesc& desc, const Heightfield& hf) {
+  TerrainFrame f;
+  f.minCorner = desc.centreMetres - 0.5 * desc.sizeMetres;
+  f.cellMetres = desc.sizeMetres / glm::dvec2(hf.width - 1, hf.height - 1);
+  f.lo = desc.heightRangeMetres.x;
+  f.heightScale = desc.heightRangeMetres.y - desc.heightRangeMetres.x;
+  auto [mn, mx] = std::minmax_element(hf.values.begin(), hf.values.end());
+  double y0 = f.worldHeight(*mn), y1 = f.worldHeight(*mx);
+  f.boxMin = {f.minCorner.x, std::min(y0, y1), f.minCorner.y};
+  f.boxMax = {f.minCorner.x + desc.sizeMetres.x, std::max(y0, y1), f.minCorner.y + desc.sizeMetres.y};
+  return f;
+}
+
+double surfaceHeight(const Heightfield& hf, const TerrainFrame& frame, double x, double z) {
+  double gx = std::clamp((x - frame.minCorner.x) / frame.cellMetres.x, 0.0, double(hf.cellsX()));
+  double gz = std::clamp((z - frame.minCorner.y) / frame.cellMetres.y, 0.0, double(hf.cellsZ()));
+  int cx = std::min(int(gx), hf.cellsX() - 1);
+  int cz = std::min(int(gz), hf.cellsZ() - 1);
+  glm::dvec4 h(frame.worldHeight(hf.at(cx, cz)), frame.worldHeight(hf.at(cx + 1, cz)),
+               frame.worldHeight(hf.at(cx, cz + 1)), frame.worldHeight(hf.at(cx + 1, cz + 1)));
+  return surface::patchHeight(h, glm::dvec2(gx - cx, gz - cz));
+}
+
+}  // namespace terra

@@ -1,0 +1,49 @@
+// A heightmap and where it sits in the world. Samples sit on a regular grid; the
+// surface between them is the bilinear patch of shaders/terrain/surface.glsl.
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace terra {
+
+struct Heightfield {
+  int width = 0;   // samples along x
+  int height = 0;  // samples along z
+  std::vector<float> values;  // sample values v; world height = lo + v * (hi - lo)
+  std::string source;         // file it came from, or a description
+  uint64_t contentHash = 0;   // of dimensions and values; keys the cone-map cache
+
+  float at(int x, int z) const { return values[size_t(z) * width + x]; }
+  int cellsX() const { return width - 1; }
+  int cellsZ() const { return height - 1; }
+  void rehash();
+};
+
+// Reads channel 0 of any image OIIO can read. Integer formats map to [0,1]
+// (value / max of the type); float formats keep their raw values. Throws InputError
+// naming the file if it is missing, corrupt, too small (< 2x2) or not finite.
+Heightfield loadHeightfield(const std::string& path);
+Heightfield makeFlatHeightfield(int width, int height, float value);
+
+// World placement of a heightfield: sample (i, j) sits at
+// (minCorner.x + i * cell.x, lo + v * heightScale, minCorner.y + j * cell.y).
+struct TerrainFrame {
+  glm::dvec2 minCorner{0.0};  // metres, world x,z of sample (0,0)
+  glm::dvec2 cellMetres{1.0}; // metres, grid spacing along x and z
+  double lo = 0.0;            // metres, height of v = 0
+  double heightScale = 1.0;   // metres per unit of v
+  glm::dvec3 boxMin{0.0}, boxMax{0.0};  // metres, bounds of the whole surface
+
+  static TerrainFrame from(const TerrainDesc& desc, const Heightfield& hf);
+  double worldHeight(float v) const { return lo + double(v) * heightScale; }
+};
+
+// Height of the bilinear surface at world (x, z), in metres; clamps to the edge.
+double surfaceHeight(const Heightfield& hf, const TerrainFrame& frame, double x, double z);
+
+}  // namespace terra
