@@ -50,6 +50,7 @@ add_library(terramarch_core STATIC
   src/render/shader_source.cpp
   src/render/camera.cpp
   src/render/frame_setup.cpp
+  src/render/accuracy.cpp
 )
 target_include_directories(terramarch_core PUBLIC src)
 target_compile_options(terramarch_core PRIVATE ${TERRAMARCH_WARNINGS})

@@ -1,2 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+set(TEST_DEFS
+  TERRAMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TERRAMARCH_BINARY="$<TARGET_FILE:terramarch>"
+  TERRAMARCH_SHARED_ASSETS="${CMAKE_SOURCE_DIR}/../shared/assets")
+
+# CPU only: no GL context needed.
+add_executable(test_core
+  test_scene.cpp test_image_io.cpp test_reference.cpp test_cone_map.cpp test_shader_source.cpp)
+target_link_libraries(test_core PRIVATE terramarch_core GTest::gtest_main)
+target_compile_definitions(test_core PRIVATE ${TEST_DEFS})
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
+
+# Needs a headless GL context (OSMesa, and EGL where tested).
+add_executable(test_gl test_gpu_known_answers.cpp test_gpu_vs_reference.cpp test_reference_images.cpp)
+target_link_libraries(test_gl PRIVATE terramarch_render GTest::gtest_main)
+target_compile_definitions(test_gl PRIVATE ${TEST_DEFS})
+gtest_discover_tests(test_gl DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gl TIMEOUT 300)
+
+# The command line as a user drives it: exit codes, messages, no partial output.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE terramarch_core GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE ${TEST_DEFS})
+add_dependencies(test_cli terramarch)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli TIMEOUT 300)

@@ -32,8 +32,14 @@ struct Noise {
   }
   static double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
   double grad(int h, double x, double y) const {
-    static const double g[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {0.7071, 0.7071}, {-0.7071, 0.7071},
-                                   {0.7071, -0.7071}, {-0.7071, -0.7071}};
+    static const double g[8][2] = {{1, 0},
+                                   {-1, 0},
+                                   {0, 1},
+                                   {0, -1},
+                                   {0.7071, 0.7071},
+                                   {-0.7071, 0.7071},
+                                   {0.7071, -0.7071},
+                                   {-0.7071, -0.7071}};
     return g[h & 7][0] * x + g[h & 7][1] * y;
   }
   // Gradient noise in about [-1, 1].
@@ -43,7 +49,8 @@ struct Noise {
     xi &= 255;
     yi &= 255;
     int aa = perm[size_t(perm[size_t(xi)] + yi)], ab = perm[size_t(perm[size_t(xi)] + yi + 1)];
-    int ba = perm[size_t(perm[size_t(xi + 1)] + yi)], bb = perm[size_t(perm[size_t(xi + 1)] + yi + 1)];
+    int ba = perm[size_t(perm[size_t(xi + 1)] + yi)],
+        bb = perm[size_t(perm[size_t(xi + 1)] + yi + 1)];
     double u = fade(xf), v = fade(yf);
     double x1 = std::lerp(grad(aa, xf, yf), grad(ba, xf - 1, yf), u);
     double x2 = std::lerp(grad(ab, xf, yf - 1), grad(bb, xf - 1, yf - 1), u);
@@ -81,7 +88,8 @@ double ridged(const Noise& n, double x, double y, int octaves) {
   return sum / norm;
 }
 
-void thermalErosion(std::vector<double>& h, int w, int hgt, int iterations, double talus, double rate) {
+void thermalErosion(std::vector<double>& h, int w, int hgt, int iterations, double talus,
+                    double rate) {
   std::vector<double> delta(h.size());
   const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   for (int it = 0; it < iterations; ++it) {
@@ -105,11 +113,13 @@ void thermalErosion(std::vector<double>& h, int w, int hgt, int iterations, doub
 }
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: terramarch-terragen -o OUT.png [--size N] [--height M] [--seed S] [--style alpine|hills]\n"
-               "  --size N     samples along x (default 1025)\n"
-               "  --height M   samples along z (default = size)\n"
-               "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys\n");
+  std::fprintf(
+      stderr,
+      "usage: terramarch-terragen -o OUT.png [--size N] [--height M] [--seed S] [--style "
+      "alpine|hills]\n"
+      "  --size N     samples along x (default 1025)\n"
+      "  --height M   samples along z (default = size)\n"
+      "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys\n");
   return kExitInput;
 }
 
@@ -129,12 +139,18 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "-o") out = next();
-      else if (a == "--size") width = std::stoi(next());
-      else if (a == "--height") height = std::stoi(next());
-      else if (a == "--seed") seed = uint32_t(std::stoul(next()));
-      else if (a == "--style") style = next();
-      else return usage();
+      if (a == "-o")
+        out = next();
+      else if (a == "--size")
+        width = std::stoi(next());
+      else if (a == "--height")
+        height = std::stoi(next());
+      else if (a == "--seed")
+        seed = uint32_t(std::stoul(next()));
+      else if (a == "--style")
+        style = next();
+      else
+        return usage();
     } catch (const std::exception&) {
       std::fprintf(stderr, "terramarch-terragen: %s: expected a number\n", a.c_str());
       return kExitInput;
@@ -187,7 +203,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "terramarch-terragen: %s\n", e.what());
     return kExitInput;
   }
-  std::printf("terramarch-terragen: wrote %s (%dx%d, style %s, seed %u)\n", out.c_str(), width, height,
-              style.c_str(), seed);
+  std::printf("terramarch-terragen: wrote %s (%dx%d, style %s, seed %u)\n", out.c_str(), width,
+              height, style.c_str(), seed);
   return kExitOk;
 }

@@ -28,7 +28,8 @@ namespace terra::cli {
 
 namespace {
 
-constexpr const char* kUsage = R"(terramarch: heightmap terrain by cone stepping, rendered with OpenGL 4.5
+constexpr const char* kUsage =
+    R"(terramarch: heightmap terrain by cone stepping, rendered with OpenGL 4.5
 
 usage:
   terramarch render SCENE.json -o OUT.png|OUT.exr [options]
@@ -63,9 +64,17 @@ struct Args {
 
 // Options that take a value, and what --set they stand for (if any).
 const std::map<std::string, std::string> kValueOptions = {
-    {"-o", ""},           {"--output", ""},           {"--stats", ""},       {"--backend", ""},
-    {"--json", ""},       {"--image", ""},            {"--set", ""},         {"--width", "render.width"},
-    {"--height", "render.height"}, {"--spp", "render.spp"}, {"--method", "render.method"},
+    {"-o", ""},
+    {"--output", ""},
+    {"--stats", ""},
+    {"--backend", ""},
+    {"--json", ""},
+    {"--image", ""},
+    {"--set", ""},
+    {"--width", "render.width"},
+    {"--height", "render.height"},
+    {"--spp", "render.spp"},
+    {"--method", "render.method"},
     {"--steps", "render.steps"},
 };
 
@@ -88,7 +97,8 @@ Args parseArgs(const std::vector<std::string>& args, size_t first) {
       a.half = true;
     } else if (auto it = kValueOptions.find(arg); it != kValueOptions.end()) {
       if (!hasInline) {
-        if (i + 1 >= args.size()) throw UsageError(arg, "option needs a value (see terramarch --help)");
+        if (i + 1 >= args.size())
+          throw UsageError(arg, "option needs a value (see terramarch --help)");
         value = args[++i];
       }
       if (arg == "--set") {
@@ -115,7 +125,8 @@ std::string opt(const Args& a, const std::string& key, const std::string& def = 
 GLBackend backendFrom(const Args& a) {
   GLBackend b = GLBackend::OSMesa;
   std::string name = opt(a, "--backend", "osmesa");
-  if (!parseBackend(name, b)) throw UsageError("--backend " + name, "unknown backend, expected osmesa or egl");
+  if (!parseBackend(name, b))
+    throw UsageError("--backend " + name, "unknown backend, expected osmesa or egl");
   return b;
 }
 
@@ -176,7 +187,8 @@ ImageMetadata exrMetadata(const Scene& scene) {
   meta.strings.push_back({"terramarch:scene_file", scene.file});
   meta.strings.push_back({"terramarch:method", methodName(scene.render.method)});
   const CameraDesc& c = scene.camera;
-  meta.floats.push_back({"terramarch:camera_position", {float(c.position.x), float(c.position.y), float(c.position.z)}});
+  meta.floats.push_back({"terramarch:camera_position",
+                         {float(c.position.x), float(c.position.y), float(c.position.z)}});
   const CameraBasis basis = makeCamera(c);
   meta.floats.push_back({"terramarch:camera_forward",
                          {float(basis.forward.x), float(basis.forward.y), float(basis.forward.z)}});
@@ -191,7 +203,8 @@ ImageMetadata exrMetadata(const Scene& scene) {
 
 int cmdRender(const Args& a) {
   auto wall0 = std::chrono::steady_clock::now();
-  if (a.positional.size() != 1) throw UsageError("render", "expected one scene file (see terramarch --help)");
+  if (a.positional.size() != 1)
+    throw UsageError("render", "expected one scene file (see terramarch --help)");
   const std::string out = opt(a, "-o");
   if (out.empty()) throw UsageError("render", "missing -o OUT.png|OUT.exr");
   const std::string ext = imageExtension(out);
@@ -216,15 +229,17 @@ int cmdRender(const Args& a) {
                               scene.render.toneMap == "aces" ? ToneMap::Aces : ToneMap::Linear);
     writePng8(out, display);
   } else {
-    writeExr(out, result.radiance, exrMetadata(scene), a.half ? ExrPixelType::Half : ExrPixelType::Float);
+    writeExr(out, result.radiance, exrMetadata(scene),
+             a.half ? ExrPixelType::Half : ExrPixelType::Float);
   }
   const double wallMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
-  if (!statsPath.empty()) writeJsonAtomically(statsPath, statsJson(result.stats, terrain, wallMs, scene));
+  if (!statsPath.empty())
+    writeJsonAtomically(statsPath, statsJson(result.stats, terrain, wallMs, scene));
   if (!a.quiet)
-    std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n", out.c_str(),
-                result.stats.width, result.stats.height, result.stats.spp, result.stats.method.c_str(),
-                result.stats.frameMs, wallMs);
+    std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n",
+                out.c_str(), result.stats.width, result.stats.height, result.stats.spp,
+                result.stats.method.c_str(), result.stats.frameMs, wallMs);
   return kExitOk;
 }
 
@@ -234,15 +249,19 @@ int cmdBake(const Args& a) {
   Heightfield hf;
   if (imageExtension(in) == "json") {
     Scene scene = loadScene(in, a.sets);
-    if (scene.terrain.heightmap.empty()) throw InputError(in, "terrain.heightmap: the scene names no heightmap");
+    if (scene.terrain.heightmap.empty())
+      throw InputError(in, "terrain.heightmap: the scene names no heightmap");
     hf = loadHeightfield(scene.terrain.heightmap);
   } else {
     hf = loadHeightfield(in);
   }
   ConeMapLoad load = loadOrBakeConeMap(hf);
   if (!a.quiet)
-    std::printf("terramarch: cone map for %s (%dx%d cells) %s %s\n", hf.source.c_str(), load.map.width,
-                load.map.height, load.fromCache ? "found in cache" : "baked in", load.fromCache ? load.cachePath.c_str() : (std::to_string(load.bakeSeconds) + " s -> " + load.cachePath).c_str());
+    std::printf("terramarch: cone map for %s (%dx%d cells) %s %s\n", hf.source.c_str(),
+                load.map.width, load.map.height, load.fromCache ? "found in cache" : "baked in",
+                load.fromCache
+                    ? load.cachePath.c_str()
+                    : (std::to_string(load.bakeSeconds) + " s -> " + load.cachePath).c_str());
   return kExitOk;
 }
 

@@ -6,7 +6,8 @@
 namespace terra {
 
 static std::string joinLocation(std::string_view location, std::string_view what) {
-  std::string s = location.empty() ? std::string(what) : std::string(location) + ": " + std::string(what);
+  std::string s =
+      location.empty() ? std::string(what) : std::string(location) + ": " + std::string(what);
   // One line, always: the CLI promises a one-line error.
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';

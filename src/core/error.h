@@ -32,11 +32,11 @@ inline constexpr int kExitInput = 2;
 
 }  // namespace terra
 
-#define TM_CHECK(expr)                                                    \
-  do {                                                                    \
+#define TM_CHECK(expr)                                                           \
+  do {                                                                           \
     if (!(expr)) ::terra::checkFailed(#expr, __FILE__, __LINE__, std::string()); \
   } while (0)
-#define TM_CHECK_MSG(expr, msg)                                    \
-  do {                                                             \
+#define TM_CHECK_MSG(expr, msg)                                          \
+  do {                                                                   \
     if (!(expr)) ::terra::checkFailed(#expr, __FILE__, __LINE__, (msg)); \
   } while (0)

@@ -19,18 +19,68 @@ namespace terra {
 std::string imageExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return ext;
 }
+
+namespace {
+
+// Some OIIO readers (libpng's) print their complaints straight to stderr. While a file
+// is read, stderr goes to a temporary file instead, so that the user sees one error
+// line from us, which quotes what the decoder said.
+class StderrCapture {
+ public:
+  StderrCapture() {
+    std::fflush(stderr);
+    file_ = std::tmpfile();
+    saved_ = file_ ? dup(STDERR_FILENO) : -1;
+    if (saved_ >= 0) dup2(fileno(file_), STDERR_FILENO);
+  }
+  ~StderrCapture() { restore(); }
+  std::string restore() {
+    std::string text;
+    if (saved_ >= 0) {
+      std::fflush(stderr);
+      dup2(saved_, STDERR_FILENO);
+      close(saved_);
+      saved_ = -1;
+      std::rewind(file_);
+      char buf[512];
+      size_t n = std::fread(buf, 1, sizeof buf - 1, file_);
+      text.assign(buf, n);
+      while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    }
+    if (file_) {
+      std::fclose(file_);
+      file_ = nullptr;
+    }
+    return text;
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+std::string decoderMessage(std::string oiio, const std::string& captured) {
+  std::string msg = oiio.empty() ? captured : oiio;
+  if (!oiio.empty() && !captured.empty() && oiio.find(captured) == std::string::npos)
+    msg = captured + "; " + oiio;
+  return msg.empty() ? std::string() : ": " + msg;
+}
+
+}  // namespace
 
 Image readImage(const std::string& path, ImageFileInfo* info) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "no such file");
   if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, expected an image file");
+  StderrCapture capture;
   auto in = ImageInput::open(path);
   if (!in) {
     std::string err = OIIO::geterror();
-    throw InputError(path, "cannot read image" + (err.empty() ? std::string() : ": " + err));
+    throw InputError(path, "cannot read image" + decoderMessage(err, capture.restore()));
   }
   const ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
@@ -42,7 +92,7 @@ Image readImage(const std::string& path, ImageFileInfo* info) {
   img.pixels.resize(size_t(img.width) * img.height * img.channels);
   if (!in->read_image(0, 0, 0, img.channels, TypeDesc::FLOAT, img.pixels.data())) {
     std::string err = in->geterror();
-    throw InputError(path, "corrupt image" + (err.empty() ? std::string() : ": " + err));
+    throw InputError(path, "corrupt image" + decoderMessage(err, capture.restore()));
   }
   if (info) {
     info->width = spec.width;
@@ -121,7 +171,9 @@ void writePng8(const std::string& path, const Image& display) {
   }
   ImageSpec spec(display.width, display.height, display.channels, TypeDesc::UINT8);
   spec.attribute("Software", "terramarch");
-  writeAtomically(path, [&](const std::string& tmp) { writeWithSpec(tmp, path, spec, TypeDesc::UINT8, bytes.data()); });
+  writeAtomically(path, [&](const std::string& tmp) {
+    writeWithSpec(tmp, path, spec, TypeDesc::UINT8, bytes.data());
+  });
 }
 
 void writePng16(const std::string& path, const Image& values) {
@@ -134,10 +186,13 @@ void writePng16(const std::string& path, const Image& values) {
   }
   ImageSpec spec(values.width, values.height, values.channels, TypeDesc::UINT16);
   spec.attribute("Software", "terramarch");
-  writeAtomically(path, [&](const std::string& tmp) { writeWithSpec(tmp, path, spec, TypeDesc::UINT16, words.data()); });
+  writeAtomically(path, [&](const std::string& tmp) {
+    writeWithSpec(tmp, path, spec, TypeDesc::UINT16, words.data());
+  });
 }
 
-void writeExr(const std::string& path, const Image& linear, const ImageMetadata& meta, ExrPixelType type) {
+void writeExr(const std::string& path, const Image& linear, const ImageMetadata& meta,
+              ExrPixelType type) {
   TM_CHECK(linear.width > 0 && linear.height > 0 && linear.channels > 0);
   ImageSpec spec(linear.width, linear.height, linear.channels,
                  type == ExrPixelType::Half ? TypeDesc::HALF : TypeDesc::FLOAT);
@@ -146,7 +201,8 @@ void writeExr(const std::string& path, const Image& linear, const ImageMetadata&
   for (const auto& [k, v] : meta.strings) spec.attribute(k, v);
   for (const auto& [k, v] : meta.floats)
     spec.attribute(k, TypeDesc(TypeDesc::FLOAT, int(v.size())), v.data());
-  if (meta.hasWorldToCamera) spec.attribute("worldToCamera", TypeDesc::TypeMatrix44, meta.worldToCamera.data());
+  if (meta.hasWorldToCamera)
+    spec.attribute("worldToCamera", TypeDesc::TypeMatrix44, meta.worldToCamera.data());
   writeAtomically(path, [&](const std::string& tmp) {
     writeWithSpec(tmp, path, spec, TypeDesc::FLOAT, linear.pixels.data());
   });

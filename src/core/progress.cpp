@@ -6,10 +6,14 @@
 
 namespace terra {
 
-bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+bool stderrIsTerminal() {
+  return isatty(STDERR_FILENO) == 1;
+}
 
 ProgressBar::ProgressBar(std::string label, int total, bool enabled)
-    : label_(std::move(label)), total_(total > 0 ? total : 1), enabled_(enabled && stderrIsTerminal()) {
+    : label_(std::move(label)),
+      total_(total > 0 ? total : 1),
+      enabled_(enabled && stderrIsTerminal()) {
   draw();
 }
 

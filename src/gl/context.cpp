@@ -19,13 +19,16 @@ bool parseBackend(const std::string& name, GLBackend& out) {
   return false;
 }
 
-const char* backendName(GLBackend b) { return b == GLBackend::OSMesa ? "osmesa" : "egl"; }
+const char* backendName(GLBackend b) {
+  return b == GLBackend::OSMesa ? "osmesa" : "egl";
+}
 
 namespace {
 
 class HeadlessContext final : public GLContext {
  public:
-  HeadlessContext(GLBackend b, std::unique_ptr<gl_detail::BackendContext> impl) : backend_(b), impl_(std::move(impl)) {}
+  HeadlessContext(GLBackend b, std::unique_ptr<gl_detail::BackendContext> impl)
+      : backend_(b), impl_(std::move(impl)) {}
   GLBackend backend() const override { return backend_; }
   std::string platform() const override { return impl_->description(); }
 
@@ -49,7 +52,8 @@ std::string GLContext::version() const {
 std::unique_ptr<GLContext> createHeadlessContext(GLBackend backend) {
   auto impl = backend == GLBackend::OSMesa ? gl_detail::createOSMesa() : gl_detail::createEGL();
   const int version = gladLoadGL(reinterpret_cast<GLADloadfunc>(impl->loader()));
-  if (version == 0) throw InternalError(std::string(backendName(backend)) + ": could not load GL entry points");
+  if (version == 0)
+    throw InternalError(std::string(backendName(backend)) + ": could not load GL entry points");
   if (GLAD_VERSION_MAJOR(version) * 10 + GLAD_VERSION_MINOR(version) < 45)
     throw InternalError(std::string(backendName(backend)) + ": GL 4.5 core is required");
   installDebugCallback();

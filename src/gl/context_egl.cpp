@@ -14,7 +14,9 @@ namespace terra::gl_detail {
 
 namespace {
 
-GLProc loadProc(const char* name) { return reinterpret_cast<GLProc>(eglGetProcAddress(name)); }
+GLProc loadProc(const char* name) {
+  return reinterpret_cast<GLProc>(eglGetProcAddress(name));
+}
 
 bool hasExtension(const char* list, const char* ext) {
   if (!list) return false;
@@ -28,14 +30,16 @@ class EGLBackend final : public BackendContext {
  public:
   EGLBackend() {
     const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    auto getPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (getPlatformDisplay && hasExtension(clientExt, "EGL_MESA_platform_surfaceless")) {
       display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
       if (display_ && tryInit()) platform_ = "EGL surfaceless";
     }
-    if (platform_.empty() && getPlatformDisplay && hasExtension(clientExt, "EGL_EXT_platform_device")) {
-      auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    if (platform_.empty() && getPlatformDisplay &&
+        hasExtension(clientExt, "EGL_EXT_platform_device")) {
+      auto queryDevices =
+          reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
       EGLDeviceEXT devices[8];
       EGLint count = 0;
       if (queryDevices && queryDevices(8, devices, &count) && count > 0) {
@@ -43,17 +47,25 @@ class EGLBackend final : public BackendContext {
         if (display_ && tryInit()) platform_ = "EGL device";
       }
     }
-    if (platform_.empty()) throw InternalError("EGL backend unavailable: no surfaceless or device display");
+    if (platform_.empty())
+      throw InternalError("EGL backend unavailable: no surfaceless or device display");
     if (!eglBindAPI(EGL_OPENGL_API)) throw InternalError("EGL: eglBindAPI(EGL_OPENGL_API) failed");
     const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint numConfigs = 0;
     // Surfaceless contexts need no config; pass one when the driver offers one.
     eglChooseConfig(display_, configAttribs, &config, 1, &numConfigs);
-    const EGLint ctxAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                 EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    context_ = eglCreateContext(display_, numConfigs > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, ctxAttribs);
-    if (context_ == EGL_NO_CONTEXT) throw InternalError("EGL could not create a GL 4.5 core context");
+    const EGLint ctxAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                 4,
+                                 EGL_CONTEXT_MINOR_VERSION,
+                                 5,
+                                 EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                 EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                 EGL_NONE};
+    context_ = eglCreateContext(display_, numConfigs > 0 ? config : EGL_NO_CONFIG_KHR,
+                                EGL_NO_CONTEXT, ctxAttribs);
+    if (context_ == EGL_NO_CONTEXT)
+      throw InternalError("EGL could not create a GL 4.5 core context");
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
       throw InternalError("EGL: eglMakeCurrent without a surface failed");
   }
@@ -81,6 +93,8 @@ class EGLBackend final : public BackendContext {
 
 }  // namespace
 
-std::unique_ptr<BackendContext> createEGL() { return std::make_unique<EGLBackend>(); }
+std::unique_ptr<BackendContext> createEGL() {
+  return std::make_unique<EGLBackend>();
+}
 
 }  // namespace terra::gl_detail

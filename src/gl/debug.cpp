@@ -10,11 +10,12 @@ namespace terra {
 namespace {
 bool gVerbose = false;
 
-void GLAPIENTRY onDebugMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message,
-                               const void*) {
+void GLAPIENTRY onDebugMessage(GLenum, GLenum type, GLuint, GLenum severity, GLsizei,
+                               const GLchar* message, const void*) {
   const bool important = type == GL_DEBUG_TYPE_ERROR || severity == GL_DEBUG_SEVERITY_HIGH;
   if (!important && !gVerbose) return;
-  std::fprintf(stderr, "terramarch: GL %s: %s\n", type == GL_DEBUG_TYPE_ERROR ? "error" : "message", message);
+  std::fprintf(stderr, "terramarch: GL %s: %s\n", type == GL_DEBUG_TYPE_ERROR ? "error" : "message",
+               message);
 }
 }  // namespace
 

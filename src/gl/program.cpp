@@ -29,8 +29,8 @@ GLuint compileStage(GLenum stage, const ShaderSource& src) {
     std::string log(size_t(len > 0 ? len : 1), '\0');
     glGetShaderInfoLog(sh, len, nullptr, log.data());
     glDeleteShader(sh);
-    throw InternalError("shader compile failed (" + src.files.front() + ", defines: " + definesText(src) + "):\n" +
-                        mapShaderLog(log.c_str(), src));
+    throw InternalError("shader compile failed (" + src.files.front() +
+                        ", defines: " + definesText(src) + "):\n" + mapShaderLog(log.c_str(), src));
   }
   return sh;
 }
@@ -41,7 +41,8 @@ ProgramCache::~ProgramCache() {
   for (auto& [key, prog] : programs_) glDeleteProgram(prog);
 }
 
-unsigned ProgramCache::get(const std::string& vertexPath, const std::string& fragmentPath, FeatureMask mask) {
+unsigned ProgramCache::get(const std::string& vertexPath, const std::string& fragmentPath,
+                           FeatureMask mask) {
   auto key = std::make_tuple(vertexPath, fragmentPath, mask);
   if (auto it = programs_.find(key); it != programs_.end()) {
     lastCompileMs_ = 0.0;
@@ -73,10 +74,11 @@ unsigned ProgramCache::get(const std::string& vertexPath, const std::string& fra
     std::string log(size_t(len > 0 ? len : 1), '\0');
     glGetProgramInfoLog(prog, len, nullptr, log.data());
     glDeleteProgram(prog);
-    throw InternalError("program link failed (" + fragmentPath + ", defines: " + definesText(fs) + "):\n" +
-                        mapShaderLog(log.c_str(), fs));
+    throw InternalError("program link failed (" + fragmentPath + ", defines: " + definesText(fs) +
+                        "):\n" + mapShaderLog(log.c_str(), fs));
   }
-  lastCompileMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  lastCompileMs_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   programs_[key] = prog;
   return prog;
 }

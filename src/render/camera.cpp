@@ -11,7 +11,8 @@ CameraBasis makeCamera(const CameraDesc& d) {
     c.forward = glm::normalize(d.lookAt - d.position);
   } else {
     const double yaw = glm::radians(d.yawDeg), pitch = glm::radians(d.pitchDeg);
-    c.forward = {std::sin(yaw) * std::cos(pitch), std::sin(pitch), -std::cos(yaw) * std::cos(pitch)};
+    c.forward = {std::sin(yaw) * std::cos(pitch), std::sin(pitch),
+                 -std::cos(yaw) * std::cos(pitch)};
   }
   // Looking straight up or down: any right vector in the horizontal plane will do; take
   // the one the yaw implies so that the image does not spin.
@@ -28,7 +29,8 @@ CameraBasis makeCamera(const CameraDesc& d) {
 }
 
 glm::dvec3 CameraBasis::rayDirection(glm::dvec2 ndc, double aspect) const {
-  return glm::normalize(forward + right * (ndc.x * tanHalfFovY * aspect) + up * (ndc.y * tanHalfFovY));
+  return glm::normalize(forward + right * (ndc.x * tanHalfFovY * aspect) +
+                        up * (ndc.y * tanHalfFovY));
 }
 
 glm::dmat4 CameraBasis::cameraFromWorld() const {

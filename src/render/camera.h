@@ -10,7 +10,7 @@
 namespace terra {
 
 struct CameraBasis {
-  glm::dvec3 position;  // metres, world
+  glm::dvec3 position;            // metres, world
   glm::dvec3 forward, right, up;  // unit vectors, world
   double tanHalfFovY;
 

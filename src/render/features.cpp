@@ -8,8 +8,8 @@ struct FeatureName {
   const char* define;
 };
 constexpr FeatureName kNames[] = {
-    {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},         {kFeatureAux, "HAS_AUX_OUTPUT"},
-    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"},       {kMethodLinear, "METHOD_LINEAR"},
+    {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},   {kFeatureAux, "HAS_AUX_OUTPUT"},
+    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"}, {kMethodLinear, "METHOD_LINEAR"},
 };
 }  // namespace
 
@@ -18,9 +18,15 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
   switch (s.render.method) {
-    case MarchMethod::Cone: m |= kMethodCone; break;
-    case MarchMethod::Pom: m |= kMethodPom; break;
-    case MarchMethod::Linear: m |= kMethodLinear; break;
+    case MarchMethod::Cone:
+      m |= kMethodCone;
+      break;
+    case MarchMethod::Pom:
+      m |= kMethodPom;
+      break;
+    case MarchMethod::Linear:
+      m |= kMethodLinear;
+      break;
   }
   return m;
 }

@@ -8,7 +8,8 @@ namespace terra {
 
 glm::dvec2 sampleJitter(int k) {
   if (k == 0) return {0.5, 0.5};
-  const double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // 1/g, 1/g^2, g the plastic number
+  const double a1 = 0.7548776662466927,
+               a2 = 0.5698402909980532;  // 1/g, 1/g^2, g the plastic number
   return {std::fmod(0.5 + a1 * k, 1.0), std::fmod(0.5 + a2 * k, 1.0)};
 }
 
@@ -25,8 +26,8 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
 
   u.terrainMin = glm::vec4(glm::vec3(f.boxMin - eye), float(f.lo - eye.y));
   u.terrainMax = glm::vec4(glm::vec3(f.boxMax - eye), float(f.heightScale));
-  u.terrainGrid = glm::vec4(float(f.minCorner.x - eye.x), float(f.minCorner.y - eye.z), float(f.cellMetres.x),
-                            float(f.cellMetres.y));
+  u.terrainGrid = glm::vec4(float(f.minCorner.x - eye.x), float(f.minCorner.y - eye.z),
+                            float(f.cellMetres.x), float(f.cellMetres.y));
   // Cone ratios are baked in cells per unit sample value; converting to metres per metre
   // with the smaller cell side keeps the cone conservative on non-square cells.
   const double minCell = std::min(f.cellMetres.x, f.cellMetres.y);
@@ -44,7 +45,8 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.skyGround = glm::vec4(glm::vec3(s.sky.ground), 0.0f);
   // Density at the camera's height: a * exp(-b * y) with y the eye's world height.
   const double b = 1.0 / s.fog.heightFalloffMetres;
-  u.fogParams = glm::vec4(float(s.fog.densityPerMetre * std::exp(-b * eye.y)), float(b), 0.0f, 0.0f);
+  u.fogParams =
+      glm::vec4(float(s.fog.densityPerMetre * std::exp(-b * eye.y)), float(b), 0.0f, 0.0f);
   u.fogColour = glm::vec4(glm::vec3(s.fog.colour), 0.0f);
   return u;
 }

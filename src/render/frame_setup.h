@@ -17,7 +17,8 @@ inline constexpr double kSunAngularRadiusDeg = 0.27;  // degrees, the sun's appa
 // low-discrepancy sequence (Roberts 2018), so any prefix of samples is well spread.
 glm::dvec2 sampleJitter(int k);
 
-FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera, const Heightfield& hf,
-                                const TerrainFrame& frame, int width, int height, int sampleIndex);
+FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,
+                                const Heightfield& hf, const TerrainFrame& frame, int width,
+                                int height, int sampleIndex);
 
 }  // namespace terra

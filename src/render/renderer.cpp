@@ -83,7 +83,8 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
   const Heightfield& hf = t.heightfield;
   if (hf.width > maxSize || hf.height > maxSize)
-    throw InputError(hf.source, "heightmap " + std::to_string(hf.width) + "x" + std::to_string(hf.height) +
+    throw InputError(hf.source, "heightmap " + std::to_string(hf.width) + "x" +
+                                    std::to_string(hf.height) +
                                     " exceeds the GL texture limit of " + std::to_string(maxSize));
   Impl& m = *impl_;
   glDeleteTextures(1, &m.heights);
@@ -103,7 +104,8 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   glCreateTextures(GL_TEXTURE_2D, 1, &m.cones);
   if (t.cones) {
     glTextureStorage2D(m.cones, 1, GL_RG32F, t.cones->width, t.cones->height);
-    glTextureSubImage2D(m.cones, 0, 0, 0, t.cones->width, t.cones->height, GL_RG, GL_FLOAT, t.cones->data.data());
+    glTextureSubImage2D(m.cones, 0, 0, 0, t.cones->width, t.cones->height, GL_RG, GL_FLOAT,
+                        t.cones->data.data());
   } else {
     const float none[2] = {0.0f, 1e30f};  // ratio 0, apex above everything: never cone-step
     glTextureStorage2D(m.cones, 1, GL_RG32F, 1, 1);
@@ -165,14 +167,16 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   auto t0 = Clock::now();
   glBeginQuery(GL_TIME_ELAPSED, query);
   for (int s = 0; s < spp; ++s) {
-    FrameUniforms u = makeFrameUniforms(scene, cam, m.terrain->heightfield, m.terrain->frame, W, H, s);
+    FrameUniforms u =
+        makeFrameUniforms(scene, cam, m.terrain->heightfield, m.terrain->frame, W, H, s);
     glNamedBufferSubData(m.ubo, 0, sizeof u, &u);
     // Only the first, unjittered sample writes the per-pixel record.
     const GLboolean auxMask = s == 0 ? GL_TRUE : GL_FALSE;
     glColorMaski(1, auxMask, auxMask, auxMask, auxMask);
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
-        glScissor(tx * tile, ty * tile, std::min(tile, W - tx * tile), std::min(tile, H - ty * tile));
+        glScissor(tx * tile, ty * tile, std::min(tile, W - tx * tile),
+                  std::min(tile, H - ty * tile));
         glDrawArrays(GL_TRIANGLES, 0, 3);
         // Finishing each tile keeps the progress bar honest and bounds the work queued.
         glFinish();
@@ -203,7 +207,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x)
         for (int c = 0; c < channels; ++c)
-          img.pixels[(size_t(y) * W + x) * channels + c] = rgba[(size_t(H - 1 - y) * W + x) * 4 + c];
+          img.pixels[(size_t(y) * W + x) * channels + c] =
+              rgba[(size_t(H - 1 - y) * W + x) * 4 + c];
   };
   readTarget(0, out.radiance, 3);
   readTarget(1, out.aux, 4);

@@ -26,7 +26,7 @@ struct RenderStats {
   double gpuQueryMs = 0.0;  // GL_TIME_ELAPSED over the same passes (unreliable on llvmpipe)
   double compileMs = 0.0;   // 0 when the program came from the cache
   double uploadMs = 0.0;
-  double stepsMean = 0.0;   // march iterations per primary ray, all pixels
+  double stepsMean = 0.0;       // march iterations per primary ray, all pixels
   double stepsMeanInBox = 0.0;  // the same over rays that enter the terrain's box
   int stepsMax = 0;
   long nanPixels = 0;

@@ -64,7 +64,8 @@ struct Resolver {
 
 }  // namespace
 
-ShaderSource resolveShader(const std::string& root, const std::string& relPath, const std::vector<std::string>& defines) {
+ShaderSource resolveShader(const std::string& root, const std::string& relPath,
+                           const std::vector<std::string>& defines) {
   Resolver r;
   r.root = root;
   r.out.defines = defines;
@@ -84,7 +85,7 @@ std::string mapShaderLog(const std::string& log, const ShaderSource& src) {
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, kMesa) && m.position(0) == 0) {
-      line = fileName(m[1]) + ":" + m[2].str() + ":" + m[3].str() + ":" + m.suffix().str();
+      line = fileName(m[1]) + ":" + m[2].str() + ":" + m[3].str() + m.suffix().str();
     } else if (std::regex_search(line, m, kNvidia) && m.position(0) == 0) {
       line = fileName(m[1]) + ":" + m[2].str() + ":" + m.suffix().str();
     }

@@ -11,15 +11,22 @@ using nlohmann::json;
 
 std::string jsonTypeName(const json& v) {
   switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "boolean";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return "boolean";
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number";
-    case json::value_t::string: return "string";
-    case json::value_t::array: return "array";
-    case json::value_t::object: return "object";
-    default: return "value";
+    case json::value_t::number_float:
+      return "number";
+    case json::value_t::string:
+      return "string";
+    case json::value_t::array:
+      return "array";
+    case json::value_t::object:
+      return "object";
+    default:
+      return "value";
   }
 }
 
@@ -29,9 +36,11 @@ static std::string formatNumber(double v) {
   return s.str();
 }
 
-JsonReader::JsonReader(const json& root, std::string file, std::map<std::string, std::string> origins)
+JsonReader::JsonReader(const json& root, std::string file,
+                       std::map<std::string, std::string> origins)
     : root_(root), file_(std::move(file)), origins_(std::move(origins)) {
-  if (!root_.is_object()) throw InputError(file_, "expected a JSON object at top level, got " + jsonTypeName(root_));
+  if (!root_.is_object())
+    throw InputError(file_, "expected a JSON object at top level, got " + jsonTypeName(root_));
 }
 
 const json* JsonReader::find(const std::string& path) const {
@@ -39,7 +48,8 @@ const json* JsonReader::find(const std::string& path) const {
   size_t start = 0;
   while (true) {
     size_t dot = path.find('.', start);
-    std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    std::string key =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (!node->is_object()) return nullptr;
     auto it = node->find(key);
     if (it == node->end()) return nullptr;
@@ -49,9 +59,13 @@ const json* JsonReader::find(const std::string& path) const {
   }
 }
 
-bool JsonReader::has(const std::string& path) const { return find(path) != nullptr; }
+bool JsonReader::has(const std::string& path) const {
+  return find(path) != nullptr;
+}
 
-bool JsonReader::fromCommandLine(const std::string& path) const { return origins_.count(path) != 0; }
+bool JsonReader::fromCommandLine(const std::string& path) const {
+  return origins_.count(path) != 0;
+}
 
 std::string JsonReader::location(const std::string& path) const {
   auto it = origins_.find(path);
@@ -77,7 +91,8 @@ double JsonReader::number(const std::string& path, double def, double lo, double
   double d = v->get<double>();
   if (!std::isfinite(d)) fail(path, "expected a finite number");
   if (d < lo || d > hi)
-    fail(path, "value " + formatNumber(d) + " is out of range [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
+    fail(path, "value " + formatNumber(d) + " is out of range [" + formatNumber(lo) + ", " +
+                   formatNumber(hi) + "]");
   return d;
 }
 
@@ -89,7 +104,8 @@ int JsonReader::integer(const std::string& path, int def, int lo, int hi) {
   double d = v->get<double>();
   if (d != std::floor(d)) fail(path, "expected integer, got " + formatNumber(d));
   if (d < lo || d > hi)
-    fail(path, "value " + formatNumber(d) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    fail(path, "value " + formatNumber(d) + " is out of range [" + std::to_string(lo) + ", " +
+                   std::to_string(hi) + "]");
   return int(d);
 }
 
@@ -109,7 +125,8 @@ std::string JsonReader::string(const std::string& path, const std::string& def) 
   return v->get<std::string>();
 }
 
-std::string JsonReader::choice(const std::string& path, const std::string& def, const std::vector<std::string>& allowed) {
+std::string JsonReader::choice(const std::string& path, const std::string& def,
+                               const std::vector<std::string>& allowed) {
   std::string s = string(path, def);
   for (const auto& a : allowed)
     if (a == s) return s;
@@ -121,14 +138,18 @@ std::string JsonReader::choice(const std::string& path, const std::string& def, 
 template <int N>
 static glm::vec<N, double> readVector(JsonReader& r, const json* v, const std::string& path) {
   glm::vec<N, double> out{};
-  if (!v->is_array()) r.fail(path, "expected array of " + std::to_string(N) + " numbers, got " + jsonTypeName(*v));
+  if (!v->is_array())
+    r.fail(path, "expected array of " + std::to_string(N) + " numbers, got " + jsonTypeName(*v));
   if (v->size() != size_t(N))
-    r.fail(path, "expected array of " + std::to_string(N) + " numbers, got " + std::to_string(v->size()));
+    r.fail(path,
+           "expected array of " + std::to_string(N) + " numbers, got " + std::to_string(v->size()));
   for (int i = 0; i < N; ++i) {
     const json& e = (*v)[size_t(i)];
-    if (!e.is_number()) r.fail(path, "element " + std::to_string(i) + ": expected number, got " + jsonTypeName(e));
+    if (!e.is_number())
+      r.fail(path, "element " + std::to_string(i) + ": expected number, got " + jsonTypeName(e));
     out[i] = e.get<double>();
-    if (!std::isfinite(out[i])) r.fail(path, "element " + std::to_string(i) + ": expected a finite number");
+    if (!std::isfinite(out[i]))
+      r.fail(path, "element " + std::to_string(i) + ": expected a finite number");
   }
   return out;
 }
@@ -157,6 +178,8 @@ void JsonReader::checkUnknown(const json& node, const std::string& prefix) const
   }
 }
 
-void JsonReader::finish() const { checkUnknown(root_, ""); }
+void JsonReader::finish() const {
+  checkUnknown(root_, "");
+}
 
 }  // namespace terra

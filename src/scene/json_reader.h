@@ -18,14 +18,16 @@ namespace terra {
 class JsonReader {
  public:
   // origins maps key paths set from the command line to how they were set ("--set k=v").
-  JsonReader(const nlohmann::json& root, std::string file, std::map<std::string, std::string> origins = {});
+  JsonReader(const nlohmann::json& root, std::string file,
+             std::map<std::string, std::string> origins = {});
 
   bool has(const std::string& path) const;
   double number(const std::string& path, double def, double lo = -1e300, double hi = 1e300);
   int integer(const std::string& path, int def, int lo, int hi);
   bool boolean(const std::string& path, bool def);
   std::string string(const std::string& path, const std::string& def);
-  std::string choice(const std::string& path, const std::string& def, const std::vector<std::string>& allowed);
+  std::string choice(const std::string& path, const std::string& def,
+                     const std::vector<std::string>& allowed);
   glm::dvec2 vec2(const std::string& path, glm::dvec2 def);
   glm::dvec3 vec3(const std::string& path, glm::dvec3 def);
   // Declares an object-valued key (a section) so that its presence is not "unknown".

@@ -15,18 +15,24 @@ namespace terra {
 
 const char* methodName(MarchMethod m) {
   switch (m) {
-    case MarchMethod::Cone: return "cone";
-    case MarchMethod::Pom: return "pom";
-    case MarchMethod::Linear: return "linear";
+    case MarchMethod::Cone:
+      return "cone";
+    case MarchMethod::Pom:
+      return "pom";
+    case MarchMethod::Linear:
+      return "linear";
   }
   return "?";
 }
 
 int defaultSteps(MarchMethod m) {
   switch (m) {
-    case MarchMethod::Cone: return 512;
-    case MarchMethod::Pom: return 256;
-    case MarchMethod::Linear: return 1024;
+    case MarchMethod::Cone:
+      return 512;
+    case MarchMethod::Pom:
+      return 256;
+    case MarchMethod::Linear:
+      return 1024;
   }
   return 256;
 }
@@ -34,10 +40,12 @@ int defaultSteps(MarchMethod m) {
 namespace {
 
 // Applies one "a.b.c=value" to the document, creating objects on the way.
-void applyOverride(json& doc, const std::string& assignment, std::map<std::string, std::string>& origins) {
+void applyOverride(json& doc, const std::string& assignment,
+                   std::map<std::string, std::string>& origins) {
   const std::string where = "--set " + assignment;
   size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--set " + assignment, "expected key.path=value");
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment, "expected key.path=value");
   std::string path = assignment.substr(0, eq);
   std::string text = assignment.substr(eq + 1);
   json value;
@@ -50,9 +58,11 @@ void applyOverride(json& doc, const std::string& assignment, std::map<std::strin
   size_t start = 0;
   while (true) {
     size_t dot = path.find('.', start);
-    std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    std::string key =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (key.empty()) throw InputError(where, "empty key in '" + path + "'");
-    if (!node->is_object()) throw InputError(where, "'" + path.substr(0, start - 1) + "' is not an object");
+    if (!node->is_object())
+      throw InputError(where, "'" + path.substr(0, start - 1) + "' is not an object");
     if (dot == std::string::npos) {
       (*node)[key] = value;
       break;
@@ -90,11 +100,14 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
     doc = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
     std::string msg = e.what();
-    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3,
+    // column 5: ..."
     size_t pos = msg.find("parse error");
-    throw InputError(fileLabel, "malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+    throw InputError(fileLabel,
+                     "malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
   }
-  if (!doc.is_object()) throw InputError(fileLabel, "expected a JSON object at top level, got " + jsonTypeName(doc));
+  if (!doc.is_object())
+    throw InputError(fileLabel, "expected a JSON object at top level, got " + jsonTypeName(doc));
   std::map<std::string, std::string> origins;
   for (const auto& s : sets) applyOverride(doc, s, origins);
   for (auto& [path, origin] : origins) origin = "--set " + path;
@@ -119,7 +132,8 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   TerrainDesc& t = s.terrain;
   t.heightmap = resolvePath(r, "terrain.heightmap", r.string("terrain.heightmap", ""), baseDir);
   t.sizeMetres = r.vec2("terrain.size", t.sizeMetres);
-  if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0)) r.fail("terrain.size", "both extents must be positive");
+  if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0))
+    r.fail("terrain.size", "both extents must be positive");
   t.centreMetres = r.vec2("terrain.centre", t.centreMetres);
   t.heightRangeMetres = r.vec2("terrain.height_range", t.heightRangeMetres);
   if (t.heightRangeMetres.y < t.heightRangeMetres.x)

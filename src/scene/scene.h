@@ -25,8 +25,8 @@ struct CameraDesc {
 
 struct TerrainDesc {
   std::string heightmap;  // resolved path; empty means a flat plane at height_range.x
-  glm::dvec2 sizeMetres{4000.0, 4000.0};  // world extent along x and z
-  glm::dvec2 centreMetres{0.0, 0.0};      // world x,z of the heightmap's centre
+  glm::dvec2 sizeMetres{4000.0, 4000.0};     // world extent along x and z
+  glm::dvec2 centreMetres{0.0, 0.0};         // world x,z of the heightmap's centre
   glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
 };
 
@@ -46,9 +46,9 @@ struct SkyDesc {
 };
 
 struct FogDesc {
-  double densityPerMetre = 0.0;  // 1/m, extinction at height 0
+  double densityPerMetre = 0.0;        // 1/m, extinction at height 0
   double heightFalloffMetres = 800.0;  // metres, e-folding height of the density
-  glm::dvec3 colour{0.62, 0.7, 0.8};  // linear RGB in-scattered radiance
+  glm::dvec3 colour{0.62, 0.7, 0.8};   // linear RGB in-scattered radiance
 };
 
 struct RenderDesc {
@@ -56,10 +56,10 @@ struct RenderDesc {
   int height = 540;
   int spp = 4;
   MarchMethod method = MarchMethod::Cone;
-  int steps = 0;           // iteration budget; 0 means the method's default
-  double exposure = 0.0;   // stops
+  int steps = 0;          // iteration budget; 0 means the method's default
+  double exposure = 0.0;  // stops
   std::string toneMap = "aces";
-  int tileSize = 128;      // pixels
+  int tileSize = 128;  // pixels
 };
 
 struct Scene {
@@ -75,12 +75,12 @@ struct Scene {
   int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
 };
 
-
 // Reads a scene file and applies overrides. Throws InputError naming the file or the
 // --set and the key path for anything wrong.
 Scene loadScene(const std::string& path, const std::vector<std::string>& sets = {});
 // The same from text already in memory (tests); relative paths resolve against baseDir.
 Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
-                 const std::vector<std::string>& sets = {}, std::set<std::string>* knownKeys = nullptr);
+                 const std::vector<std::string>& sets = {},
+                 std::set<std::string>* knownKeys = nullptr);
 
 }  // namespace terra

@@ -80,7 +80,8 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
       for (int dz = -1; dz <= 1; ++dz)
         for (int dx = -1; dx <= 1; ++dx) {
           int sx = x + dx, sz = z + dz;
-          if (sx >= 0 && sx < nx && sz >= 0 && sz < nz) m = std::max(m, cellMax[size_t(sz) * nx + sx]);
+          if (sx >= 0 && sx < nx && sz >= 0 && sz < nz)
+            m = std::max(m, cellMax[size_t(sz) * nx + sx]);
         }
       apex[size_t(z) * nx + x] = m;
     }
@@ -159,7 +160,8 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
 
 std::string cacheDirectory() {
   if (const char* d = std::getenv("TERRAMARCH_CACHE_DIR"); d && *d) return d;
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "terramarch").string();
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
+    return (fs::path(x) / "terramarch").string();
   if (const char* home = std::getenv("HOME"); home && *home)
     return (fs::path(home) / ".cache" / "terramarch").string();
   return (fs::temp_directory_path() / "terramarch-cache").string();
@@ -178,7 +180,8 @@ static bool readCache(const std::string& path, const Heightfield& hf, ConeMap& o
   out.width = hf.cellsX();
   out.height = hf.cellsZ();
   out.data.resize(size_t(out.width) * out.height * 2);
-  return bool(in.read(reinterpret_cast<char*>(out.data.data()), std::streamsize(out.data.size() * sizeof(float))));
+  return bool(in.read(reinterpret_cast<char*>(out.data.data()),
+                      std::streamsize(out.data.size() * sizeof(float))));
 }
 
 static void writeCache(const std::string& path, const Heightfield& hf, const ConeMap& cm) {
@@ -191,7 +194,8 @@ static void writeCache(const std::string& path, const Heightfield& hf, const Con
     uint32_t header[4] = {kConeMagic, kConeVersion, uint32_t(cm.width), uint32_t(cm.height)};
     out.write(reinterpret_cast<const char*>(header), sizeof header);
     out.write(reinterpret_cast<const char*>(&hf.contentHash), sizeof hf.contentHash);
-    out.write(reinterpret_cast<const char*>(cm.data.data()), std::streamsize(cm.data.size() * sizeof(float)));
+    out.write(reinterpret_cast<const char*>(cm.data.data()),
+              std::streamsize(cm.data.size() * sizeof(float)));
     if (!out) {
       out.close();
       fs::remove(tmp, ec);
@@ -204,8 +208,8 @@ static void writeCache(const std::string& path, const Heightfield& hf, const Con
 
 ConeMapLoad loadOrBakeConeMap(const Heightfield& hf) {
   ConeMapLoad r;
-  r.cachePath = (fs::path(cacheDirectory()) / ("cones-v" + std::to_string(kConeVersion) + "-" +
-                                               hex64(hf.contentHash) + ".bin"))
+  r.cachePath = (fs::path(cacheDirectory()) /
+                 ("cones-v" + std::to_string(kConeVersion) + "-" + hex64(hf.contentHash) + ".bin"))
                     .string();
   if (readCache(r.cachePath, hf, r.map)) {
     r.fromCache = true;

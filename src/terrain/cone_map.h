@@ -32,8 +32,8 @@ namespace terra {
 
 struct ConeMap {
   static constexpr float kMaxRatio = 1e9f;
-  int width = 0;   // cells along x (heightfield width - 1)
-  int height = 0;  // cells along z
+  int width = 0;            // cells along x (heightfield width - 1)
+  int height = 0;           // cells along z
   std::vector<float> data;  // interleaved (ratio, apex) per cell, row-major
 
   float ratio(int cx, int cz) const { return data[(size_t(cz) * width + cx) * 2]; }

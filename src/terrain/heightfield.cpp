@@ -21,8 +21,8 @@ Heightfield loadHeightfield(const std::string& path) {
   ImageFileInfo info;
   Image img = readImage(path, &info);
   if (img.width < 2 || img.height < 2)
-    throw InputError(path, "heightmap must be at least 2x2 samples, got " + std::to_string(img.width) + "x" +
-                               std::to_string(img.height));
+    throw InputError(path, "heightmap must be at least 2x2 samples, got " +
+                               std::to_string(img.width) + "x" + std::to_string(img.height));
   Heightfield hf;
   hf.width = img.width;
   hf.height = img.height;
@@ -58,8 +58,14 @@ TerrainFrame TerrainFrame::from(const TerrainDesc& desc, const Heightfield& hf) 
   f.heightScale = desc.heightRangeMetres.y - desc.heightRangeMetres.x;
   auto [mn, mx] = std::minmax_element(hf.values.begin(), hf.values.end());
   double y0 = f.worldHeight(*mn), y1 = f.worldHeight(*mx);
-  f.boxMin = {f.minCorner.x, std::min(y0, y1), f.minCorner.y};
-  f.boxMax = {f.minCorner.x + desc.sizeMetres.x, std::max(y0, y1), f.minCorner.y + desc.sizeMetres.y};
+  // Pad the box vertically: a ray leaving through the bottom face must be seen at or
+  // under the surface there, even where rounding puts the computed exit point a hair
+  // above it (a flat map's box has zero height). The box is only a bound, so a pad
+  // costs nothing in accuracy.
+  const double pad = 1e-3 + 1e-5 * std::max(std::abs(y0), std::abs(y1));
+  f.boxMin = {f.minCorner.x, std::min(y0, y1) - pad, f.minCorner.y};
+  f.boxMax = {f.minCorner.x + desc.sizeMetres.x, std::max(y0, y1) + pad,
+              f.minCorner.y + desc.sizeMetres.y};
   return f;
 }
 

@@ -12,8 +12,8 @@
 namespace terra {
 
 struct Heightfield {
-  int width = 0;   // samples along x
-  int height = 0;  // samples along z
+  int width = 0;              // samples along x
+  int height = 0;             // samples along z
   std::vector<float> values;  // sample values v; world height = lo + v * (hi - lo)
   std::string source;         // file it came from, or a description
   uint64_t contentHash = 0;   // of dimensions and values; keys the cone-map cache
@@ -33,10 +33,10 @@ Heightfield makeFlatHeightfield(int width, int height, float value);
 // World placement of a heightfield: sample (i, j) sits at
 // (minCorner.x + i * cell.x, lo + v * heightScale, minCorner.y + j * cell.y).
 struct TerrainFrame {
-  glm::dvec2 minCorner{0.0};  // metres, world x,z of sample (0,0)
-  glm::dvec2 cellMetres{1.0}; // metres, grid spacing along x and z
-  double lo = 0.0;            // metres, height of v = 0
-  double heightScale = 1.0;   // metres per unit of v
+  glm::dvec2 minCorner{0.0};            // metres, world x,z of sample (0,0)
+  glm::dvec2 cellMetres{1.0};           // metres, grid spacing along x and z
+  double lo = 0.0;                      // metres, height of v = 0
+  double heightScale = 1.0;             // metres per unit of v
   glm::dvec3 boxMin{0.0}, boxMax{0.0};  // metres, bounds of the whole surface
 
   static TerrainFrame from(const TerrainDesc& desc, const Heightfield& hf);

@@ -7,8 +7,8 @@
 
 namespace terra {
 
-bool rayBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& bmin, const glm::dvec3& bmax,
-            double& tEnter, double& tExit) {
+bool rayBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& bmin,
+            const glm::dvec3& bmax, double& tEnter, double& tExit) {
   tEnter = -std::numeric_limits<double>::infinity();
   tExit = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
@@ -26,8 +26,8 @@ bool rayBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& bmin, co
 }
 
 static glm::dvec4 cornerHeights(const Heightfield& hf, const TerrainFrame& f, int cx, int cz) {
-  return {f.worldHeight(hf.at(cx, cz)), f.worldHeight(hf.at(cx + 1, cz)), f.worldHeight(hf.at(cx, cz + 1)),
-          f.worldHeight(hf.at(cx + 1, cz + 1))};
+  return {f.worldHeight(hf.at(cx, cz)), f.worldHeight(hf.at(cx + 1, cz)),
+          f.worldHeight(hf.at(cx, cz + 1)), f.worldHeight(hf.at(cx + 1, cz + 1))};
 }
 
 RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& f, const glm::dvec3& o,

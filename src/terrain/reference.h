@@ -20,13 +20,13 @@ struct RayHit {
 
 // Slab test against an axis-aligned box. Returns false for a miss; handles zero
 // direction components without dividing by zero.
-bool rayBox(const glm::dvec3& origin, const glm::dvec3& dir, const glm::dvec3& boxMin, const glm::dvec3& boxMax,
-            double& tEnter, double& tExit);
+bool rayBox(const glm::dvec3& origin, const glm::dvec3& dir, const glm::dvec3& boxMin,
+            const glm::dvec3& boxMax, double& tEnter, double& tExit);
 
 // dir must be unit length. The first point of the ray with t in [tMin, tMax] that is on
 // or below the surface; a ray that starts below the surface hits at tMin.
-RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& frame, const glm::dvec3& origin,
-                                 const glm::dvec3& dir, double tMin = 0.0,
+RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& frame,
+                                 const glm::dvec3& origin, const glm::dvec3& dir, double tMin = 0.0,
                                  double tMax = std::numeric_limits<double>::infinity());
 
 // The surface normal (unit, y up) at a reference hit, from the patch's own gradient.

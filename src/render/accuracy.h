@@ -1,0 +1,45 @@
+// Per-pixel accuracy of a GPU terrain march against the exact CPU reference
+// (terrain/reference.h), for the primary rays of a scene's camera.
+//
+// Classification uses a hit tolerance that grows with distance, eps(t) = 1e-4 m +
+// 1e-5 * t: a pixel is a hole when the reference still hits with the ray raised by
+// eps (a robust hit) but the GPU missed, and a false hit when the reference still misses
+// with the ray lowered by eps but the GPU hit. Rays that only graze within eps are
+// ambiguous in float and counted separately.
+#pragma once
+
+#include <string>
+
+#include "core/image_io.h"
+#include "render/camera.h"
+#include "scene/scene.h"
+#include "terrain/heightfield.h"
+
+namespace terra {
+
+struct AccuracyReport {
+  long pixels = 0;
+  long referenceHits = 0;
+  long gpuHits = 0;
+  long holes = 0;
+  long falseHits = 0;
+  long grazing = 0;  // ambiguous within the tolerance
+  double depthErrorMaxMetres = 0.0;
+  double depthErrorMeanMetres = 0.0;
+  double depthErrorMaxTexels = 0.0;  // metres / smaller cell side
+  double depthErrorMeanTexels = 0.0;
+  double depthErrorMaxRelative = 0.0;  // |t_gpu - t_ref| / t_ref
+  double depthErrorMeanRelative = 0.0;
+};
+
+// The unit direction of pixel (x, y) (row 0 at the top) through its centre, computed in
+// float exactly as shaders/render/terrain.frag does, then widened to double.
+glm::dvec3 primaryRayDirection(const CameraBasis& cam, int x, int y, int width, int height);
+
+// aux is the renderer's per-pixel record (channel 0: hit t or -1). If errorImage is not
+// null it receives an RGB visualisation: holes red, false hits magenta, depth error
+// as a grey ramp (white = 0.05 texel or more), misses black.
+AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const TerrainFrame& frame,
+                               const Image& aux, Image* errorImage = nullptr);
+
+}  // namespace terra

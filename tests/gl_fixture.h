@@ -1,0 +1,35 @@
+// One headless GL context and renderer per test process (OSMesa), made on first use.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "gl/context.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace terra::test {
+
+inline Renderer& sharedRenderer() {
+  static std::unique_ptr<GLContext> context = createHeadlessContext(GLBackend::OSMesa);
+  static Renderer renderer(*context);
+  return renderer;
+}
+
+// A terrain asset built in memory: the cone map is baked directly (no disk cache).
+inline TerrainAsset makeAsset(const Heightfield& hf, const TerrainDesc& desc) {
+  TerrainAsset a;
+  a.heightfield = hf;
+  a.frame = TerrainFrame::from(desc, hf);
+  a.cones = bakeConeMap(hf);
+  return a;
+}
+
+inline RenderOutput renderWith(const Scene& scene, const TerrainAsset& asset) {
+  Renderer& r = sharedRenderer();
+  r.setTerrain(asset);
+  return r.render(scene);
+}
+
+}  // namespace terra::test

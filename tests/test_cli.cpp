@@ -1,0 +1,204 @@
+// The command line as a user meets it: every bad input exits 2 with a one-line error
+// naming the file and what is wrong, and writes (or clobbers) nothing; internal failures
+// exit 1; both backends render the same image.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "core/image_io.h"
+#include "test_util.h"
+
+using namespace terra;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string err;
+  std::string out;
+};
+
+CliRun runCli(const std::string& args, const std::string& env = "") {
+  test::TempDir logs;
+  const std::string cmd = env + " " + std::string(TERRAMARCH_BINARY) + " " + args + " >" +
+                          logs.file("out") + " 2>" + logs.file("err") + " </dev/null";
+  int raw = std::system(cmd.c_str());
+  CliRun r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  r.err = slurp(logs.file("err"));
+  r.out = slurp(logs.file("out"));
+  return r;
+}
+
+int lines(const std::string& s) {
+  return int(std::count(s.begin(), s.end(), '\n'));
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = dir_.file("s.json");
+    std::ofstream(scene_) << R"({"terrain": {"heightmap": ")"
+                          << test::sourcePath("textures/hills_1025.png")
+                          << R"(", "size": [4096, 4096], "height_range": [0, 400]},
+      "camera": {"position": [0, 600, 1800], "look_at": [0, 100, 0]},
+      "render": {"width": 64, "height": 36, "spp": 1}})";
+  }
+  // Runs a command that must fail with status 2 and leave out.png absent.
+  void expectInputError(const std::string& args, const std::string& needle) {
+    const std::string out = dir_.file("out.png");
+    CliRun r = runCli(args + " -o " + out);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  test::TempDir dir_;
+  std::string scene_;
+};
+
+}  // namespace
+
+TEST_F(Cli, RendersPngWithStats) {
+  const std::string out = dir_.file("a.png"), stats = dir_.file("a.json");
+  CliRun r =
+      runCli("render " + scene_ + " -o " + out + " --stats " + stats + " --width 48 --height 30");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(out), std::string::npos);  // says where it wrote
+  Image img = readImage(out);
+  EXPECT_EQ(img.width, 48);
+  EXPECT_EQ(img.height, 30);
+  std::ifstream in(stats);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const char* key : {"\"width\"", "\"height\"", "\"spp\"", "\"backend\"", "\"gl_renderer\"",
+                          "\"method\"", "\"frame_ms\"", "\"wall_ms\"", "\"steps_mean\"",
+                          "\"steps_max\"", "\"nan_pixels\"", "\"defines\""})
+    EXPECT_NE(ss.str().find(key), std::string::npos) << key;
+  for (auto& e : fs::directory_iterator(dir_.path()))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "leftover " << e.path();
+}
+
+TEST_F(Cli, BackendsAgreeWithinOneStep) {
+  const std::string a = dir_.file("osmesa.png"), b = dir_.file("egl.png");
+  ASSERT_EQ(runCli("render " + scene_ + " -o " + a + " --backend osmesa -q").status, 0);
+  CliRun r = runCli("render " + scene_ + " -o " + b + " --backend egl -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  Image ia = readImage(a), ib = readImage(b);
+  ASSERT_EQ(ia.pixels.size(), ib.pixels.size());
+  for (size_t i = 0; i < ia.pixels.size(); ++i)
+    ASSERT_LE(std::abs(ia.pixels[i] - ib.pixels[i]), 1.0f / 255 + 1e-6f);
+}
+
+TEST_F(Cli, ExrIsLinearWithMetadata) {
+  const std::string out = dir_.file("a.exr");
+  ASSERT_EQ(runCli("render " + scene_ + " -o " + out + " -q").status, 0);
+  ImageFileInfo info;
+  Image img = readImage(out, &info);
+  EXPECT_TRUE(info.isFloat);
+  EXPECT_EQ(img.channels, 3);
+}
+
+TEST_F(Cli, MissingScene) {
+  expectInputError("render " + dir_.file("nope.json"), "nope.json: no such scene file");
+}
+
+TEST_F(Cli, MalformedJson) {
+  std::ofstream(dir_.file("bad.json")) << "{\"render\": {";
+  expectInputError("render " + dir_.file("bad.json"), "bad.json: malformed JSON");
+}
+
+TEST_F(Cli, MissingHeightmap) {
+  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("gone.png"),
+                   "gone.png: no such file");
+}
+
+TEST_F(Cli, CorruptHeightmap) {
+  std::ofstream(dir_.file("corrupt.png"), std::ios::binary) << "\x89PNG\r\n\x1a\nnot really";
+  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("corrupt.png"),
+                   "corrupt.png:");
+}
+
+TEST_F(Cli, EmptyHeightmapFile) {
+  std::ofstream(dir_.file("empty.png")).close();
+  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("empty.png"),
+                   "empty.png:");
+}
+
+TEST_F(Cli, ZeroSizeImage) {
+  expectInputError("render " + scene_ + " --width 0", "render.width: value 0 is out of range");
+}
+
+TEST_F(Cli, UnknownSetKey) {
+  expectInputError("render " + scene_ + " --set render.colour=1",
+                   "--set render.colour: render.colour: unknown key");
+}
+
+TEST_F(Cli, BadOption) {
+  expectInputError("render " + scene_ + " --fast", "--fast: unknown option");
+}
+
+TEST_F(Cli, BadBackend) {
+  expectInputError("render " + scene_ + " --backend vulkan", "unknown backend");
+}
+
+TEST_F(Cli, BadOutputExtension) {
+  CliRun r = runCli("render " + scene_ + " -o " + dir_.file("x.jpg"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(fs::exists(dir_.file("x.jpg")));
+}
+
+TEST_F(Cli, FailedRenderDoesNotClobberOldOutput) {
+  const std::string out = dir_.file("out.png");
+  ASSERT_EQ(runCli("render " + scene_ + " -o " + out + " -q").status, 0);
+  const auto before = fs::file_size(out);
+  const auto mtime = fs::last_write_time(out);
+  CliRun r = runCli("render " + scene_ + " -o " + out +
+                    " --set terrain.heightmap=" + dir_.file("gone.png"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(fs::file_size(out), before);
+  EXPECT_EQ(fs::last_write_time(out), mtime);
+}
+
+TEST_F(Cli, ShaderCompileErrorExitsOneWithFileAndLine) {
+  // A copy of the shaders with a syntax error in a known line of an included file.
+  test::TempDir shaders;
+  fs::copy(test::sourcePath("shaders"), shaders.path(), fs::copy_options::recursive);
+  {
+    std::ofstream f(shaders.file("lighting/fog.glsl"), std::ios::app);
+    f << "\nthis is not glsl;\n";
+  }
+  std::ifstream in(shaders.file("lighting/fog.glsl"));
+  const int badLine = lines(std::string(std::istreambuf_iterator<char>(in), {}));
+  CliRun r = runCli("render " + scene_ + " -o " + dir_.file("x.png") + " --set fog.density=0.001",
+                    "TERRAMARCH_SHADER_DIR=" + shaders.path().string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("lighting/fog.glsl:" + std::to_string(badLine)), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("HAS_FOG 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.file("x.png")));
+}
+
+TEST_F(Cli, NoGLContextExitsOne) {
+  CliRun r = runCli("render " + scene_ + " -o " + dir_.file("x.png"),
+                    "TERRAMARCH_OSMESA_LIBRARY=/nonexistent/libOSMesa.so");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("OSMesa"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.file("x.png")));
+}
+
+TEST_F(Cli, HelpAndUnknownCommand) {
+  CliRun h = runCli("--help");
+  EXPECT_EQ(h.status, 0);
+  EXPECT_NE(h.out.find("terramarch render"), std::string::npos);
+  EXPECT_EQ(runCli("paint").status, 2);
+}

@@ -1,0 +1,160 @@
+// Image I/O: round trips through every format the renderer reads and writes, atomic
+// writes, and heightmap value conventions.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/tonemap.h"
+#include "terrain/heightfield.h"
+#include "test_util.h"
+
+using namespace terra;
+namespace fs = std::filesystem;
+
+namespace {
+
+Image ramp(int w, int h, int ch) {
+  Image img;
+  img.width = w;
+  img.height = h;
+  img.channels = ch;
+  img.pixels.resize(size_t(w) * h * ch);
+  for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(i % 251) / 250.0f;
+  return img;
+}
+
+size_t filesIn(const fs::path& dir) {
+  size_t n = 0;
+  for (auto& e : fs::directory_iterator(dir)) (void)e, ++n;
+  return n;
+}
+
+void writeRaw(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// Writes samples with OIIO directly in a given storage type.
+void writeTyped(const std::string& path, const std::vector<float>& v, int w, int h,
+                OIIO::TypeDesc type) {
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out);
+  OIIO::ImageSpec spec(w, h, 1, type);
+  ASSERT_TRUE(out->open(path, spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, v.data()));
+  out->close();
+}
+
+}  // namespace
+
+TEST(ImageIO, Png8RoundTripWithinHalfAStep) {
+  test::TempDir dir;
+  Image img = ramp(37, 11, 3);
+  writePng8(dir.file("a.png"), img);
+  ImageFileInfo info;
+  Image back = readImage(dir.file("a.png"), &info);
+  EXPECT_EQ(info.bitsPerSample, 8);
+  ASSERT_EQ(back.pixels.size(), img.pixels.size());
+  for (size_t i = 0; i < img.pixels.size(); ++i)
+    EXPECT_NEAR(back.pixels[i], img.pixels[i], 0.5 / 255 + 1e-6);
+}
+
+TEST(ImageIO, Png16AndExrRoundTrip) {
+  test::TempDir dir;
+  Image img = ramp(19, 23, 1);
+  writePng16(dir.file("h.png"), img);
+  Image back = readImage(dir.file("h.png"));
+  for (size_t i = 0; i < img.pixels.size(); ++i)
+    EXPECT_NEAR(back.pixels[i], img.pixels[i], 0.5 / 65535 + 1e-7);
+
+  Image rgb = ramp(8, 5, 3);
+  for (float& v : rgb.pixels) v *= 1000.0f;  // HDR values survive
+  ImageMetadata meta;
+  meta.strings.push_back({"terramarch:scene", "unit"});
+  meta.floats.push_back({"terramarch:camera_position", {1.0f, 2.0f, 3.0f}});
+  writeExr(dir.file("x.exr"), rgb, meta);
+  Image e = readImage(dir.file("x.exr"));
+  for (size_t i = 0; i < rgb.pixels.size(); ++i) EXPECT_EQ(e.pixels[i], rgb.pixels[i]);
+  auto in = OIIO::ImageInput::open(dir.file("x.exr"));
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().get_string_attribute("terramarch:scene"), "unit");
+}
+
+TEST(ImageIO, WritesAreAtomicAndFailuresLeaveNothing) {
+  test::TempDir dir;
+  writePng8(dir.file("keep.png"), ramp(4, 4, 3));
+  EXPECT_EQ(filesIn(dir.path()), 1u);  // no temporary left behind
+  EXPECT_THROW(writePng8(dir.file("missing/dir/x.png"), ramp(4, 4, 3)), InputError);
+  EXPECT_EQ(filesIn(dir.path()), 1u);
+}
+
+TEST(ImageIO, MissingCorruptAndEmptyFilesAreInputErrors) {
+  test::TempDir dir;
+  EXPECT_THROW(readImage(dir.file("none.png")), InputError);
+  writeRaw(dir.file("corrupt.png"), "\x89PNG\r\n\x1a\n garbage that is not a png");
+  EXPECT_THROW(readImage(dir.file("corrupt.png")), InputError);
+  writeRaw(dir.file("empty.png"), "");
+  EXPECT_THROW(readImage(dir.file("empty.png")), InputError);
+  try {
+    readImage(dir.file("none.png"));
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.png"), std::string::npos);
+  }
+}
+
+TEST(Heightfield, IntegerFormatsNormaliseFloatFormatsKeepValues) {
+  test::TempDir dir;
+  const int w = 5, h = 3;
+  std::vector<float> v(size_t(w) * h);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = float(i) / float(v.size() - 1);
+  writeTyped(dir.file("h8.png"), v, w, h, OIIO::TypeDesc::UINT8);
+  writeTyped(dir.file("h16.tif"), v, w, h, OIIO::TypeDesc::UINT16);
+  std::vector<float> metres(v);
+  for (float& m : metres) m = m * 1234.5f - 10.0f;
+  writeTyped(dir.file("h32.tif"), metres, w, h, OIIO::TypeDesc::FLOAT);
+  writeTyped(dir.file("hh.exr"), metres, w, h, OIIO::TypeDesc::HALF);
+
+  Heightfield a = loadHeightfield(dir.file("h8.png"));
+  Heightfield b = loadHeightfield(dir.file("h16.tif"));
+  Heightfield c = loadHeightfield(dir.file("h32.tif"));
+  Heightfield d = loadHeightfield(dir.file("hh.exr"));
+  ASSERT_EQ(a.width, w);
+  ASSERT_EQ(a.height, h);
+  for (size_t i = 0; i < v.size(); ++i) {
+    EXPECT_NEAR(a.values[i], v[i], 0.5 / 255 + 1e-6);
+    EXPECT_NEAR(b.values[i], v[i], 0.5 / 65535 + 1e-7);
+    EXPECT_EQ(c.values[i], metres[i]);
+    EXPECT_NEAR(d.values[i], metres[i], std::abs(metres[i]) * 1e-3 + 1e-3);
+  }
+  EXPECT_NE(a.contentHash, b.contentHash);
+}
+
+TEST(Heightfield, NonSquareNonPowerOfTwoMapsLoad) {
+  test::TempDir dir;
+  Heightfield hf = test::randomHeightfield(37, 19, 5);
+  test::writeHeightfieldPng16(dir.file("odd.png"), hf);
+  Heightfield back = loadHeightfield(dir.file("odd.png"));
+  EXPECT_EQ(back.width, 37);
+  EXPECT_EQ(back.height, 19);
+}
+
+TEST(Heightfield, TooSmallMapIsAnInputError) {
+  test::TempDir dir;
+  writeTyped(dir.file("one.png"), {0.5f}, 1, 1, OIIO::TypeDesc::UINT16);
+  EXPECT_THROW(loadHeightfield(dir.file("one.png")), InputError);
+}
+
+TEST(ToneMap, SrgbRoundTripAndAcesIsMonotone) {
+  for (float x = 0.0f; x <= 1.0f; x += 0.01f) EXPECT_NEAR(srgbDecode(srgbEncode(x)), x, 1e-5);
+  float prev = -1.0f;
+  for (float x = 0.0f; x < 20.0f; x += 0.05f) {
+    float y = acesFilmic(x);
+    EXPECT_GE(y, prev);
+    prev = y;
+  }
+  EXPECT_EQ(acesFilmic(0.0f), 0.0f);
+}

@@ -1,0 +1,193 @@
+// The exact CPU reference against analytic answers: a flat plane, a tilted plane, an
+// L1 pyramid (whose faces the bilinear patches reproduce exactly), and degenerate rays.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "terrain/reference.h"
+#include "terrain/surface.h"
+#include "test_util.h"
+
+using namespace terra;
+
+namespace {
+
+TerrainDesc squareDesc(double size, double lo, double hi) {
+  TerrainDesc d;
+  d.sizeMetres = {size, size};
+  d.centreMetres = {0.0, 0.0};
+  d.heightRangeMetres = {lo, hi};
+  return d;
+}
+
+glm::dvec3 randomDownward(std::mt19937& rng, double minDown = 0.05) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  while (true) {
+    glm::dvec3 d(u(rng), u(rng), u(rng));
+    double len = glm::length(d);
+    if (len < 1e-3 || len > 1.0) continue;
+    d /= len;
+    if (d.y < -minDown) return d;
+  }
+}
+
+}  // namespace
+
+TEST(Reference, FlatPlaneHitDistanceIsExact) {
+  Heightfield hf = makeFlatHeightfield(65, 65, 0.25f);
+  TerrainFrame f = TerrainFrame::from(squareDesc(1000.0, 0.0, 400.0), hf);  // plane at 100 m
+  std::mt19937 rng(1);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    glm::dvec3 o(0.0, 300.0, 0.0);
+    glm::dvec3 d = randomDownward(rng);
+    double tPlane = (100.0 - o.y) / d.y;
+    glm::dvec3 p = o + d * tPlane;
+    RayHit h = intersectTerrainReference(hf, f, o, d);
+    bool inside = std::abs(p.x) <= 500.0 && std::abs(p.z) <= 500.0;
+    ASSERT_EQ(h.hit, inside) << i;
+    if (h.hit) {
+      ++hits;
+      EXPECT_NEAR(h.t, tPlane, 1e-12 * tPlane);
+    }
+  }
+  EXPECT_GT(hits, 500);
+}
+
+TEST(Reference, TiltedPlaneHitDistanceIsExact) {
+  // h(x, z) = 0.3 x + 0.1 z + 50 sampled on the grid; bilinear reproduces a plane exactly.
+  const int n = 41;
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  TerrainFrame f0 = TerrainFrame::from(squareDesc(400.0, 0.0, 1.0), hf);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x) {
+      double wx = f0.minCorner.x + x * f0.cellMetres.x, wz = f0.minCorner.y + z * f0.cellMetres.y;
+      hf.values[size_t(z) * n + x] = float(0.3 * wx + 0.1 * wz + 50.0);
+    }
+  hf.rehash();
+  TerrainFrame f = TerrainFrame::from(squareDesc(400.0, 0.0, 1.0), hf);  // raw metres
+  const glm::dvec3 normal = glm::normalize(glm::dvec3(-0.3, 1.0, -0.1));
+  std::mt19937 rng(2);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    glm::dvec3 o(0.0, 400.0, 0.0);
+    glm::dvec3 d = randomDownward(rng, 0.2);
+    // Plane: y - 0.3x - 0.1z - 50 = 0, evaluated with the floats the map stores.
+    double denom = d.y - 0.3 * d.x - 0.1 * d.z;
+    double t = -(o.y - 0.3 * o.x - 0.1 * o.z - 50.0) / denom;
+    glm::dvec3 p = o + d * t;
+    if (std::abs(p.x) > 199.0 || std::abs(p.z) > 199.0) continue;
+    RayHit h = intersectTerrainReference(hf, f, o, d);
+    ASSERT_TRUE(h.hit) << i;
+    ++hits;
+    // Float storage of the samples limits agreement to about 1e-5 m in height.
+    EXPECT_NEAR(h.t, t, 1e-4 / std::abs(denom)) << i;
+    EXPECT_NEAR(glm::dot(referenceNormal(hf, f, h), normal), 1.0, 1e-6);
+  }
+  EXPECT_GT(hits, 300);
+}
+
+TEST(Reference, PyramidHitDistanceIsExact) {
+  // h = H - s (|x| + |z|) on a grid with samples on the axes: each cell is planar.
+  const int n = 65;
+  const double R = 320.0, s = 0.5, H = 2.0 * s * R;
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  TerrainFrame f0 = TerrainFrame::from(squareDesc(2 * R, 0.0, 1.0), hf);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x) {
+      double wx = f0.minCorner.x + x * f0.cellMetres.x, wz = f0.minCorner.y + z * f0.cellMetres.y;
+      hf.values[size_t(z) * n + x] = float(H - s * (std::abs(wx) + std::abs(wz)));
+    }
+  hf.rehash();
+  TerrainFrame f = TerrainFrame::from(squareDesc(2 * R, 0.0, 1.0), hf);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    glm::dvec3 o(u(rng) * 600.0, 500.0 + 200.0 * u(rng), u(rng) * 600.0);
+    glm::dvec3 target(u(rng) * R * 0.5, 0.0, u(rng) * R * 0.5);
+    glm::dvec3 d = glm::normalize(target - o);
+    // Analytic: the box's side wall if the ray enters it under the surface, else the
+    // first face plane crossing whose point lies in that face's quadrant.
+    double best = INFINITY;
+    double tIn, tOut;
+    ASSERT_TRUE(rayBox(o, d, f.boxMin, f.boxMax, tIn, tOut));
+    glm::dvec3 entry = o + d * tIn;
+    if (tIn > 0 && entry.y <= H - s * (std::abs(entry.x) + std::abs(entry.z))) best = tIn;
+    for (int sx : {-1, 1})
+      for (int sz : {-1, 1}) {
+        double denom = d.y + s * (sx * d.x + sz * d.z);
+        if (std::abs(denom) < 1e-12) continue;
+        double t = (H - o.y - s * (sx * o.x + sz * o.z)) / denom;
+        glm::dvec3 p = o + d * t;
+        if (t > 0 && sx * p.x >= -1e-9 && sz * p.z >= -1e-9 && std::abs(p.x) <= R &&
+            std::abs(p.z) <= R)
+          best = std::min(best, t);
+      }
+    RayHit h = intersectTerrainReference(hf, f, o, d);
+    ASSERT_TRUE(std::isfinite(best)) << i;
+    ASSERT_TRUE(h.hit) << i;
+    EXPECT_NEAR(h.t, best, 1e-4) << i;
+  }
+}
+
+TEST(Reference, AxisAlignedAndDegenerateRaysGiveNoNaN) {
+  Heightfield hf = test::randomHeightfield(33, 33, 9);
+  TerrainFrame f = TerrainFrame::from(squareDesc(320.0, 0.0, 100.0), hf);
+  // Straight down: t is the height difference.
+  for (double x : {-150.0, -10.0, 0.0, 37.5, 159.9}) {
+    glm::dvec3 o(x, 500.0, x * 0.5);
+    RayHit h = intersectTerrainReference(hf, f, o, {0.0, -1.0, 0.0});
+    ASSERT_TRUE(h.hit);
+    EXPECT_NEAR(h.t, 500.0 - surfaceHeight(hf, f, o.x, o.z), 1e-9);
+  }
+  // Exactly horizontal above everything: a miss. Horizontal below the surface: a hit
+  // at the ray's start.
+  EXPECT_FALSE(intersectTerrainReference(hf, f, {-400.0, 150.0, 3.0}, {1.0, 0.0, 0.0}).hit);
+  const double startY = 0.5 * (surfaceHeight(hf, f, 0.0, 0.0) + f.boxMin.y);
+  RayHit under = intersectTerrainReference(hf, f, {0.0, startY, 0.0}, {0.0, 0.0, 1.0});
+  ASSERT_TRUE(under.hit);
+  EXPECT_EQ(under.t, 0.0);
+  for (glm::dvec3 d :
+       {glm::dvec3(1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0), glm::dvec3(0, -1, 0)}) {
+    RayHit h = intersectTerrainReference(hf, f, {3.0, 40.0, -7.0}, d);
+    EXPECT_FALSE(std::isnan(h.t));
+  }
+}
+
+TEST(Surface, PatchFirstHitMatchesDenseSampling) {
+  // The per-cell quadratic against brute force on random patches and rays.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int roots = 0;
+  for (int i = 0; i < 20000; ++i) {
+    glm::dvec4 h(u(rng), u(rng), u(rng), u(rng));
+    glm::dvec2 uv0(u(rng), u(rng));
+    glm::dvec2 duv((u(rng) - 0.5) * 2.0, (u(rng) - 0.5) * 2.0);
+    double y0 = 1.0 + u(rng) * 0.2, dy = -u(rng) * 2.0, len = 1.0;
+    double s = surface::patchFirstHit(h, uv0, duv, y0, dy, len);
+    // Dense scan for the first sign change.
+    double first = -1.0;
+    const int N = 4000;
+    for (int k = 0; k <= N; ++k) {
+      double t = len * k / N;
+      if (surface::patchHeight(h, uv0 + duv * t) - (y0 + dy * t) >= 0.0) {
+        first = t;
+        break;
+      }
+    }
+    if (first < 0.0) {
+      // No sample found it; a true root can hide only within one scan step of a tangency.
+      if (s >= 0.0) {
+        double f = surface::patchHeight(h, uv0 + duv * s) - (y0 + dy * s);
+        EXPECT_NEAR(f, 0.0, 1e-9);
+      }
+    } else {
+      ASSERT_GE(s, 0.0) << i;
+      EXPECT_LE(s, first + 1e-12);
+      EXPECT_GE(s, first - len / N - 1e-12);
+      ++roots;
+    }
+  }
+  EXPECT_GT(roots, 1000);
+}

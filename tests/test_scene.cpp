@@ -1,0 +1,126 @@
+// Scene parsing: defaults, every error names the file (or --set) and the key path, and
+// the documentation lists every key the parser reads.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "scene/scene.h"
+#include "test_util.h"
+
+using namespace terra;
+
+namespace {
+
+std::string errorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parseScene(text, "scenes/x.json", "scenes", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(Scene, EmptyObjectGivesDefaults) {
+  Scene s = parseScene("{}", "scenes/x.json", "scenes");
+  EXPECT_EQ(s.name, "x");
+  EXPECT_EQ(s.render.method, MarchMethod::Cone);
+  EXPECT_EQ(s.render.width, 960);
+  EXPECT_TRUE(s.terrain.heightmap.empty());
+  EXPECT_NEAR(glm::length(s.sun.direction), 1.0, 1e-12);
+}
+
+TEST(Scene, CommentsAreAllowed) {
+  Scene s = parseScene("// a comment\n{ /* block */ \"render\": {\"spp\": 7} // trailing\n}",
+                       "a.json", ".");
+  EXPECT_EQ(s.render.spp, 7);
+}
+
+TEST(Scene, WrongTypeNamesFileAndKeyPath) {
+  EXPECT_EQ(errorOf(R"({"terrain": {"size": "big"}})"),
+            "scenes/x.json: terrain.size: expected array of 2 numbers, got string");
+  EXPECT_EQ(errorOf(R"({"camera": {"fov": "wide"}})"),
+            "scenes/x.json: camera.fov: expected number, got string");
+  EXPECT_EQ(errorOf(R"({"render": {"spp": 1.5}})"),
+            "scenes/x.json: render.spp: expected integer, got 1.5");
+}
+
+TEST(Scene, UnknownKeysAreErrors) {
+  EXPECT_EQ(errorOf(R"({"terrain": {"heigth_range": [0, 1]}})"),
+            "scenes/x.json: terrain.heigth_range: unknown key");
+  EXPECT_EQ(errorOf(R"({"lights": []})"), "scenes/x.json: lights: unknown key");
+}
+
+TEST(Scene, UnderscoreKeysAreComments) {
+  EXPECT_NO_THROW(parseScene(R"({"_note": "hi", "render": {"_why": 1}})", "a.json", "."));
+}
+
+TEST(Scene, RangesAreChecked) {
+  EXPECT_EQ(errorOf(R"({"render": {"width": 0}})"),
+            "scenes/x.json: render.width: value 0 is out of range [1, 16384]");
+  EXPECT_EQ(
+      errorOf(R"({"render": {"method": "magic"}})"),
+      "scenes/x.json: render.method: unknown value 'magic', expected one of: cone, pom, linear");
+  EXPECT_EQ(errorOf(R"({"sun": {"direction": [0, 0, 0]}})"),
+            "scenes/x.json: sun.direction: direction must not be zero");
+  EXPECT_EQ(errorOf(R"({"terrain": {"height_range": [5, 1]}})"),
+            "scenes/x.json: terrain.height_range: expected [min, max] with min <= max");
+}
+
+TEST(Scene, MalformedJsonNamesFileAndPosition) {
+  std::string e = errorOf("{\"render\": {\"spp\": 4,,}}");
+  EXPECT_EQ(e.rfind("scenes/x.json: malformed JSON: parse error at line 1", 0), 0u) << e;
+}
+
+TEST(Scene, SetOverridesUseTheSameKeysAndChecks) {
+  Scene s = parseScene(R"({"render": {"spp": 2}})", "scenes/x.json", "scenes",
+                       {"render.spp=9", "camera.position=[1,2,3]", "render.method=pom"});
+  EXPECT_EQ(s.render.spp, 9);
+  EXPECT_EQ(s.camera.position, glm::dvec3(1, 2, 3));
+  EXPECT_EQ(s.render.method, MarchMethod::Pom);
+  EXPECT_EQ(errorOf("{}", {"render.sp=4"}), "--set render.sp: render.sp: unknown key");
+  EXPECT_EQ(errorOf("{}", {"render.spp=many"}),
+            "--set render.spp: render.spp: expected integer, got string");
+  EXPECT_EQ(errorOf("{}", {"render.spp"}), "--set render.spp: expected key.path=value");
+}
+
+TEST(Scene, PathsResolveAgainstSceneFileButSetPathsAgainstCwd) {
+  Scene a =
+      parseScene(R"({"terrain": {"heightmap": "../textures/h.png"}})", "scenes/x.json", "scenes");
+  EXPECT_EQ(a.terrain.heightmap, "textures/h.png");
+  Scene b = parseScene("{}", "scenes/x.json", "scenes", {"terrain.heightmap=maps/h.png"});
+  EXPECT_EQ(b.terrain.heightmap, "maps/h.png");
+}
+
+TEST(Scene, MissingSceneFileIsAnInputError) {
+  try {
+    loadScene("/nonexistent/scene.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/scene.json: no such scene file");
+  }
+}
+
+TEST(Scene, EveryKeyIsDocumented) {
+  std::set<std::string> keys;
+  parseScene("{}", "a.json", ".", {}, &keys);
+  ASSERT_GT(keys.size(), 20u);
+  std::ifstream in(test::sourcePath("docs/scene-format.md"));
+  ASSERT_TRUE(in) << "docs/scene-format.md missing";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  for (const auto& k : keys)
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << k << " is not documented";
+}
+
+TEST(Scene, ShippedScenesParse) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(test::sourcePath("scenes"))) {
+    if (entry.path().extension() != ".json") continue;
+    EXPECT_NO_THROW(loadScene(entry.path().string())) << entry.path();
+  }
+}

@@ -1,0 +1,59 @@
+// The include resolver: defines after #version, each file once, and #line numbers that
+// map a driver's log back to file:line.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "render/features.h"
+#include "render/shader_source.h"
+#include "test_util.h"
+
+using namespace terra;
+
+TEST(ShaderSource, IncludesDefinesAndLineMapping) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir.path() / "common");
+  std::ofstream(dir.file("main.frag")) << "#version 450 core\n#include \"common/a.glsl\"\n#include "
+                                          "\"common/a.glsl\"\nvoid main() {}\n";
+  std::ofstream(dir.file("common/a.glsl")) << "// a\nfloat a() { return 1.0; }\n";
+  ShaderSource s = resolveShader(dir.path().string(), "main.frag", {"HAS_FOG 1"});
+  ASSERT_EQ(s.files.size(), 2u);
+  EXPECT_EQ(s.files[1], "common/a.glsl");
+  EXPECT_EQ(s.text,
+            "#version 450 core\n#define HAS_FOG 1\n#line 2 0\n#line 1 1\n// a\nfloat a() { return "
+            "1.0; }\n"
+            "#line 3 0\n#line 4 0\nvoid main() {}\n");
+  EXPECT_EQ(mapShaderLog("1:2(7): error: `b' undeclared\n", s),
+            "common/a.glsl:2:7: error: `b' undeclared\n");
+  EXPECT_EQ(mapShaderLog("0(4) : error C1008: bad\n", s), "main.frag:4: error C1008: bad\n");
+}
+
+TEST(ShaderSource, MissingIncludeIsAnInternalError) {
+  test::TempDir dir;
+  std::ofstream(dir.file("main.frag")) << "#version 450 core\n#include \"nope.glsl\"\n";
+  EXPECT_THROW(resolveShader(dir.path().string(), "main.frag", {}), InternalError);
+}
+
+TEST(ShaderSource, ProjectShadersResolve) {
+  ShaderSource s =
+      resolveShader(shaderRoot(), "render/terrain.frag", featureDefines(kMethodCone | kFeatureFog));
+  EXPECT_NE(s.text.find("#define METHOD_CONE 1"), std::string::npos);
+  EXPECT_NE(s.text.find("#define HAS_FOG 1"), std::string::npos);
+  EXPECT_EQ(s.text.find("HAS_SHADOWS 1"), std::string::npos);
+  EXPECT_GE(s.files.size(), 6u);
+}
+
+TEST(Features, SceneSelectsOnlyWhatItUses) {
+  Scene s;
+  s.fog.densityPerMetre = 0.0;
+  s.sun.shadows = false;
+  s.render.method = MarchMethod::Pom;
+  FeatureMask m = featuresFor(s);
+  EXPECT_FALSE(m & kFeatureFog);
+  EXPECT_FALSE(m & kFeatureShadows);
+  EXPECT_TRUE(m & kMethodPom);
+  EXPECT_FALSE(m & kMethodCone);
+  s.fog.densityPerMetre = 1e-4;
+  EXPECT_TRUE(featuresFor(s) & kFeatureFog);
+}
