@@ -86,3 +86,8 @@ if(TERRAMARCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+add_executable(terramarch-bench bench/terrain_bench.cpp)
+target_compile_options(terramarch-bench PRIVATE ${TERRAMARCH_WARNINGS})
+target_compile_definitions(terramarch-bench PRIVATE TERRAMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(terramarch-bench PRIVATE terramarch_render)

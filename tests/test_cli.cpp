@@ -202,3 +202,17 @@ TEST_F(Cli, HelpAndUnknownCommand) {
   EXPECT_NE(h.out.find("terramarch render"), std::string::npos);
   EXPECT_EQ(runCli("paint").status, 2);
 }
+
+TEST_F(Cli, AccuracyReportsHolesAndDepthError) {
+  const std::string json = dir_.file("acc.json"), img = dir_.file("err.png");
+  CliRun r = runCli("accuracy " + scene_ + " --json " + json + " --image " + img);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(json);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const char* key : {"\"holes\": 0", "\"false_hits\": 0", "\"depth_error_max_texels\"",
+                          "\"depth_error_mean_relative\"", "\"reference_hits\""})
+    EXPECT_NE(ss.str().find(key), std::string::npos) << key << " in " << ss.str();
+  EXPECT_TRUE(fs::exists(img));
+  EXPECT_EQ(runCli("accuracy " + scene_).status, 2);  // --json is required
+}

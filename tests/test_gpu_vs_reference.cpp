@@ -68,6 +68,63 @@ INSTANTIATE_TEST_SUITE_P(Heightmaps, ConeVsReference,
                          ::testing::Values(Case{1, 129, 129}, Case{2, 200, 77}, Case{3, 257, 257}),
                          [](const auto& info) { return "seed" + std::to_string(info.param.seed); });
 
+// Heightmaps built to break marchers: white noise at the sample rate, isolated
+// one-sample needles, vertical walls (unit steps between neighbours) and a checkerboard.
+enum class Adversary { WhiteNoise, Needles, Walls, Checker };
+
+Heightfield adversarialHeightfield(Adversary a, int n) {
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x) {
+      float& v = hf.values[size_t(z) * n + x];
+      switch (a) {
+        case Adversary::WhiteNoise: v = u(rng); break;
+        case Adversary::Needles: v = (u(rng) < 0.01f) ? 1.0f : 0.05f * u(rng); break;
+        case Adversary::Walls: v = float((x / 9 + z / 13) % 3) * 0.4f; break;
+        case Adversary::Checker: v = ((x + z) & 1) ? 1.0f : 0.0f; break;
+      }
+    }
+  hf.rehash();
+  return hf;
+}
+
+std::string adversaryName(Adversary a) {
+  switch (a) {
+    case Adversary::WhiteNoise: return "white_noise";
+    case Adversary::Needles: return "needles";
+    case Adversary::Walls: return "walls";
+    case Adversary::Checker: return "checker";
+  }
+  return "unknown";
+}
+
+class ConeVsReferenceAdversarial : public ::testing::TestWithParam<Adversary> {};
+
+TEST_P(ConeVsReferenceAdversarial, NoHolesNoFalseHits) {
+  Heightfield hf = adversarialHeightfield(GetParam(), 97);
+  TerrainDesc terrain;
+  terrain.sizeMetres = {384.0, 384.0};
+  terrain.heightRangeMetres = {0.0, 60.0};
+  TerrainAsset asset = test::makeAsset(hf, terrain);
+  std::mt19937 rng(77 + int(GetParam()));
+  for (int view = 0; view < 4; ++view) {
+    Scene s = randomView(rng, terrain, MarchMethod::Cone);
+    RenderOutput out = test::renderWith(s, asset);
+    AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
+    EXPECT_EQ(r.holes, 0) << "view " << view;
+    EXPECT_EQ(r.falseHits, 0) << "view " << view;
+    EXPECT_LE(r.depthErrorMaxTexels, 0.05) << "view " << view;
+    EXPECT_EQ(out.stats.budgetExhausted, 0) << "view " << view;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Maps, ConeVsReferenceAdversarial,
+                         ::testing::Values(Adversary::WhiteNoise, Adversary::Needles, Adversary::Walls,
+                                           Adversary::Checker),
+                         [](const auto& info) { return adversaryName(info.param); });
+
 TEST(LinearVsReference, FineFixedStepsFindTheSameSurface) {
   // The baseline with a generous budget agrees with the reference except at grazing
   // silhouettes, where a fixed step can jump over thin ridges.

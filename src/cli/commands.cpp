@@ -16,6 +16,7 @@
 #include "core/progress.h"
 #include "core/tonemap.h"
 #include "gl/context.h"
+#include "render/accuracy.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
@@ -33,6 +34,9 @@ constexpr const char* kUsage =
 
 usage:
   terramarch render SCENE.json -o OUT.png|OUT.exr [options]
+  terramarch accuracy SCENE.json --json OUT.json [--image ERR.png] [--method M] [--steps N]
+                                              compare the GPU march with the exact CPU
+                                              reference at every primary ray
   terramarch bake SCENE.json|HEIGHTMAP        bake (and cache) the cone map ahead of time
   terramarch --help | --version
 
@@ -243,6 +247,64 @@ int cmdRender(const Args& a) {
   return kExitOk;
 }
 
+json accuracyJson(const AccuracyReport& r, const RenderStats& st, const Scene& scene, const TerrainAsset& t) {
+  return json{{"scene", scene.name},
+              {"method", st.method},
+              {"steps", st.steps},
+              {"width", st.width},
+              {"height", st.height},
+              {"heightmap", t.heightfield.source},
+              {"cell_metres", std::min(t.frame.cellMetres.x, t.frame.cellMetres.y)},
+              {"pixels", r.pixels},
+              {"reference_hits", r.referenceHits},
+              {"gpu_hits", r.gpuHits},
+              {"holes", r.holes},
+              {"false_hits", r.falseHits},
+              {"grazing_ambiguous", r.grazing},
+              {"depth_error_max_texels", r.depthErrorMaxTexels},
+              {"depth_error_mean_texels", r.depthErrorMeanTexels},
+              {"depth_error_max_relative", r.depthErrorMaxRelative},
+              {"depth_error_mean_relative", r.depthErrorMeanRelative},
+              {"depth_error_max_metres", r.depthErrorMaxMetres},
+              {"depth_error_mean_metres", r.depthErrorMeanMetres},
+              {"frame_ms", st.frameMs},
+              {"steps_mean", st.stepsMean},
+              {"steps_max", st.stepsMax},
+              {"budget_exhausted", st.budgetExhausted},
+              {"nan_pixels", st.nanPixels}};
+}
+
+int cmdAccuracy(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("accuracy", "expected one scene file (see terramarch --help)");
+  const std::string jsonPath = opt(a, "--json");
+  const std::string imagePath = opt(a, "--image");
+  if (jsonPath.empty()) throw UsageError("accuracy", "missing --json OUT.json");
+  if (!imagePath.empty() && imageExtension(imagePath) != "png")
+    throw UsageError(imagePath, "error image must end in .png");
+  const GLBackend backend = backendFrom(a);
+  // Only the centre ray of each pixel is compared: one sample is enough.
+  std::vector<std::string> sets = a.sets;
+  sets.push_back("render.spp=1");
+  Scene scene = loadScene(a.positional[0], sets);
+  TerrainAsset terrain = loadTerrainAsset(scene);
+  auto context = createHeadlessContext(backend);
+  Renderer renderer(*context);
+  renderer.setTerrain(terrain);
+  RenderOutput result = renderer.render(scene);
+  Image errorImage;
+  AccuracyReport report = measureAccuracy(scene, terrain.heightfield, terrain.frame, result.aux,
+                                          imagePath.empty() ? nullptr : &errorImage);
+  if (!imagePath.empty()) writePng8(imagePath, errorImage);
+  writeJsonAtomically(jsonPath, accuracyJson(report, result.stats, scene, terrain));
+  if (!a.quiet)
+    std::printf("terramarch: %s %s/%d: %ld holes, %ld false hits, depth error max %.4g texel (mean %.3g), "
+                "%.1f steps/ray, %.0f ms -> %s\n",
+                scene.name.c_str(), result.stats.method.c_str(), result.stats.steps, report.holes,
+                report.falseHits, report.depthErrorMaxTexels, report.depthErrorMeanTexels, result.stats.stepsMean,
+                result.stats.frameMs, jsonPath.c_str());
+  return kExitOk;
+}
+
 int cmdBake(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("bake", "expected one scene file or heightmap");
   const std::string& in = a.positional[0];
@@ -281,6 +343,7 @@ int run(const std::vector<std::string>& args) {
     Args a = parseArgs(args, 1);
     if (cmd == "render") return cmdRender(a);
     if (cmd == "bake") return cmdBake(a);
+    if (cmd == "accuracy") return cmdAccuracy(a);
     throw UsageError(cmd, "unknown command (see terramarch --help)");
   } catch (const InputError& e) {
     std::fprintf(stderr, "terramarch: %s\n", e.what());

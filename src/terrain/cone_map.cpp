@@ -88,10 +88,30 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
   const MaxPyramid pyr = buildPyramid(cellMax, nx, nz);
   const int top = int(pyr.levels.size()) - 1;
 
+  auto ratioTo = [&](int cx, int cz, float hb, int dx, int dz) {
+    const float m = cellMax[size_t(dz) * nx + dx];
+    if (m <= hb) return double(ConeMap::kMaxRatio);
+    const double gx = std::max({0, dx - (cx + 1), cx - (dx + 1)});
+    const double gz = std::max({0, dz - (cz + 1), cz - (dz + 1)});
+    return std::sqrt(gx * gx + gz * gz) / double(m - hb);
+  };
+
   auto bakeRow = [&](int cz, std::vector<Node>& stack) {
+    // The cell that bounded the previous cell usually nearly bounds this one: its exact
+    // ratio here is a valid upper bound (it is one of the terms of the minimum), and
+    // starting from it lets the search prune from the first node.
+    int seedX = -1, seedZ = -1;
     for (int cx = 0; cx < nx; ++cx) {
       const float hb = apex[size_t(cz) * nx + cx];
       double best = ConeMap::kMaxRatio;
+      int argX = -1, argZ = -1;
+      if (seedX >= 0) {
+        best = ratioTo(cx, cz, hb, seedX, seedZ);
+        if (best < ConeMap::kMaxRatio) {
+          argX = seedX;
+          argZ = seedZ;
+        }
+      }
       stack.clear();
       stack.push_back({top, 0, 0});
       while (!stack.empty()) {
@@ -109,6 +129,8 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
         if (ratio >= best) continue;
         if (n.level == 0) {
           best = ratio;
+          argX = n.x;
+          argZ = n.z;
           continue;
         }
         // Children, farthest pushed first so the nearest is examined first and
@@ -137,6 +159,8 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
             }
         for (int i = 0; i < count; ++i) stack.push_back(kids[i]);
       }
+      seedX = argX;
+      seedZ = argZ;
       // Round down so that the float stored is never larger than the exact bound.
       float r = float(best);
       if (double(r) > best) r = std::nextafter(r, 0.0f);
