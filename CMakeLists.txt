@@ -46,6 +46,9 @@ add_library(terramarch_core STATIC
   src/terrain/heightfield.cpp
   src/terrain/cone_map.cpp
   src/terrain/reference.cpp
+  src/sky/cubemap.cpp
+  src/sky/dfg.cpp
+  src/sky/sky_asset.cpp
   src/render/features.cpp
   src/render/shader_source.cpp
   src/render/camera.cpp

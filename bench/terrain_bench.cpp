@@ -35,7 +35,9 @@ struct Result {
   double medianMs = 0.0;
   double stepsMean = 0.0;
   AccuracyReport acc;
-  bool exact() const { return acc.holes == 0 && acc.falseHits == 0 && acc.depthErrorMaxTexels <= 0.05; }
+  bool exact() const {
+    return acc.holes == 0 && acc.falseHits == 0 && acc.depthErrorMaxTexels <= 0.05;
+  }
 };
 
 }  // namespace
@@ -46,12 +48,17 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (a == "--width") width = std::stoi(next());
-    else if (a == "--height") height = std::stoi(next());
-    else if (a == "--reps") reps = std::max(1, std::stoi(next()));
-    else if (a == "--json") jsonPath = next();
+    if (a == "--width")
+      width = std::stoi(next());
+    else if (a == "--height")
+      height = std::stoi(next());
+    else if (a == "--reps")
+      reps = std::max(1, std::stoi(next()));
+    else if (a == "--json")
+      jsonPath = next();
     else {
-      std::fprintf(stderr, "usage: terramarch-bench [--width W] [--height H] [--reps N] [--json FILE]\n");
+      std::fprintf(stderr,
+                   "usage: terramarch-bench [--width W] [--height H] [--reps N] [--json FILE]\n");
       return kExitInput;
     }
   }
@@ -64,23 +71,27 @@ int main(int argc, char** argv) {
       {"real DEM: Puget Sound", "scenes/tests/puget_sound.json"},
       {"real DEM: St Helens", "scenes/tests/st_helens_closeup.json"},
   };
-  const std::vector<Config> configs = {{MarchMethod::Cone, 0},      {MarchMethod::Pom, 64},
-                                       {MarchMethod::Pom, 256},     {MarchMethod::Pom, 1024},
-                                       {MarchMethod::Linear, 256},  {MarchMethod::Linear, 1024},
+  const std::vector<Config> configs = {{MarchMethod::Cone, 0},     {MarchMethod::Pom, 64},
+                                       {MarchMethod::Pom, 256},    {MarchMethod::Pom, 1024},
+                                       {MarchMethod::Linear, 256}, {MarchMethod::Linear, 1024},
                                        {MarchMethod::Linear, 4096}};
   try {
     auto context = createHeadlessContext(GLBackend::OSMesa);
     Renderer renderer(*context);
     std::vector<Result> results;
-    std::printf("renderer: %s; %dx%d, 1 spp, median of %d\n\n", context->renderer().c_str(), width, height, reps);
-    std::printf("| shot | method | steps | median ms | steps/ray | holes | false hits | max err (texel) | mean err (texel) |\n");
+    std::printf("renderer: %s; %dx%d, 1 spp, median of %d\n\n", context->renderer().c_str(), width,
+                height, reps);
+    std::printf(
+        "| shot | method | steps | median ms | steps/ray | holes | false hits | max err (texel) | "
+        "mean err (texel) |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& [label, rel] : shots) {
       const std::string path = root + "/" + rel;
-      Scene base = loadScene(path, {"render.width=" + std::to_string(width), "render.height=" + std::to_string(height),
-                                    "render.spp=1"});
+      Scene base = loadScene(path, {"render.width=" + std::to_string(width),
+                                    "render.height=" + std::to_string(height), "render.spp=1"});
       if (!base.terrain.heightmap.empty() && !fs::exists(base.terrain.heightmap)) {
-        std::printf("| %s | skipped: %s missing | | | | | | | |\n", label.c_str(), base.terrain.heightmap.c_str());
+        std::printf("| %s | skipped: %s missing | | | | | | | |\n", label.c_str(),
+                    base.terrain.heightmap.c_str());
         continue;
       }
       Scene coneScene = base;
@@ -107,8 +118,8 @@ int main(int argc, char** argv) {
         res.stepsMean = first.stats.stepsMean;
         res.acc = measureAccuracy(s, asset.heightfield, asset.frame, first.aux);
         std::printf("| %s | %s | %d | %.1f | %.1f | %ld | %ld | %.4g | %.3g |\n", label.c_str(),
-                    methodName(c.method), s.steps(), res.medianMs, res.stepsMean, res.acc.holes, res.acc.falseHits,
-                    res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
+                    methodName(c.method), s.steps(), res.medianMs, res.stepsMean, res.acc.holes,
+                    res.acc.falseHits, res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
         std::fflush(stdout);
         results.push_back(res);
       }
@@ -116,7 +127,9 @@ int main(int argc, char** argv) {
     // Speed-up of cone at equal accuracy: against the cheapest config of each other method
     // that is as exact (0 holes, 0 false hits, max error <= 0.05 texel); where none is,
     // against its most expensive config, which bounds the speed-up from below.
-    std::printf("\n| shot | cone ms | pom: ms (config) | cone speed-up vs pom | linear: ms (config) | cone speed-up vs linear |\n");
+    std::printf(
+        "\n| shot | cone ms | pom: ms (config) | cone speed-up vs pom | linear: ms (config) | cone "
+        "speed-up vs linear |\n");
     std::printf("|---|---|---|---|---|---|\n");
     nlohmann::json j = nlohmann::json::array();
     for (const auto& [label, rel] : shots) {
@@ -138,9 +151,10 @@ int main(int argc, char** argv) {
       std::string pomNote, linNote;
       const Result* pom = pick(MarchMethod::Pom, pomNote);
       const Result* lin = pick(MarchMethod::Linear, linNote);
-      std::printf("| %s | %.1f | %.1f (%d steps, %s) | %.1fx | %.1f (%d steps, %s) | %.1fx |\n", label.c_str(),
-                  cone->medianMs, pom->medianMs, pom->config.steps, pomNote.c_str(), pom->medianMs / cone->medianMs,
-                  lin->medianMs, lin->config.steps, linNote.c_str(), lin->medianMs / cone->medianMs);
+      std::printf("| %s | %.1f | %.1f (%d steps, %s) | %.1fx | %.1f (%d steps, %s) | %.1fx |\n",
+                  label.c_str(), cone->medianMs, pom->medianMs, pom->config.steps, pomNote.c_str(),
+                  pom->medianMs / cone->medianMs, lin->medianMs, lin->config.steps, linNote.c_str(),
+                  lin->medianMs / cone->medianMs);
       for (const auto& r : results) {
         if (r.shot != label) continue;
         j.push_back({{"shot", r.shot},

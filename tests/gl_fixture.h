@@ -26,10 +26,22 @@ inline TerrainAsset makeAsset(const Heightfield& hf, const TerrainDesc& desc) {
   return a;
 }
 
-inline RenderOutput renderWith(const Scene& scene, const TerrainAsset& asset) {
+inline RenderOutput renderWithSky(const Scene& scene, const TerrainAsset& asset,
+                                  const SkyAsset& sky) {
   Renderer& r = sharedRenderer();
   r.setTerrain(asset);
+  r.setSky(sky, scene);
   return r.render(scene);
+}
+
+// Loads the scene's sky (prefiltered chains are cached on disk by content) and renders.
+inline RenderOutput renderWith(const Scene& scene, const TerrainAsset& asset) {
+  Renderer& r = sharedRenderer();
+  Scene s = scene;
+  SkyAsset sky = loadSkyAsset(s);
+  r.setTerrain(asset);
+  r.setSky(sky, s);
+  return r.render(s);
 }
 
 }  // namespace terra::test

@@ -27,6 +27,8 @@ Scene flatScene(MarchMethod m) {
   s.render.spp = 1;
   s.render.method = m;
   s.fog.densityPerMetre = 0.0;
+  s.sky.type = SkyType::Gradient;
+  s.sky.resolution = 32;
   return s;
 }
 
@@ -66,6 +68,7 @@ TEST(Sky, CameraLookingUpSeesOnlySky) {
   Scene s = flatScene(MarchMethod::Cone);
   s.camera.pitchDeg = 60.0;
   s.sun.direction = glm::normalize(glm::dvec3(0.0, -1.0, 0.3));  // below the horizon: no disc
+  s.sky.resolution = 128;
   TerrainAsset asset = test::makeAsset(test::randomHeightfield(65, 65, 3), s.terrain);
   RenderOutput out = test::renderWith(s, asset);
   EXPECT_EQ(out.stats.terrainPixels, 0);
@@ -78,8 +81,9 @@ TEST(Sky, CameraLookingUpSeesOnlySky) {
         float v = out.radiance.at(x, y, c);
         float a = float(s.sky.horizon[c] * s.sky.intensity),
               b = float(s.sky.zenith[c] * s.sky.intensity);
-        EXPECT_GE(v, std::min(a, b) - 1e-5f);
-        EXPECT_LE(v, std::max(a, b) + 1e-5f);
+        // The sky cube is stored as half floats: 11 significant bits.
+        EXPECT_GE(v, std::min(a, b) * (1.0f - 1e-3f));
+        EXPECT_LE(v, std::max(a, b) * (1.0f + 1e-3f));
       }
 }
 
@@ -99,4 +103,81 @@ TEST(Render, AxisAlignedCamerasGiveNoNaN) {
   s.camera.pitchDeg = 0.0;
   RenderOutput under = test::renderWith(s, asset);
   EXPECT_EQ(under.stats.nanPixels, 0);
+}
+
+TEST(WhiteFurnace, UniformWhiteSkyOnAlbedoOneGivesRadianceOne) {
+  // Uniform sky of radiance 1, no sun, Lambertian-plus-specular terrain of albedo 1: the
+  // diffuse (SH9) and specular (prefiltered, DFG) parts must add up to 1 everywhere.
+  Scene s = flatScene(MarchMethod::Cone);
+  s.sky.type = SkyType::Gradient;
+  s.sky.zenith = s.sky.horizon = s.sky.ground = glm::dvec3(1.0);
+  s.sky.sunDisc = false;
+  s.sun.intensity = 0.0;
+  s.terrain.albedo = glm::dvec3(1.0);
+  s.camera.pitchDeg = -30.0;
+  TerrainAsset asset = test::makeAsset(test::randomHeightfield(129, 129, 12, 5), s.terrain);
+  RenderOutput out = test::renderWith(s, asset);
+  ASSERT_GT(out.stats.terrainPixels, 1000);
+  double worst = 0.0, sum = 0.0;
+  long n = 0;
+  for (int y = 0; y < out.radiance.height; ++y)
+    for (int x = 0; x < out.radiance.width; ++x) {
+      if (out.aux.at(x, y, 0) < 0.0f) continue;
+      for (int c = 0; c < 3; ++c) {
+        double v = out.radiance.at(x, y, c);
+        worst = std::max(worst, std::abs(v - 1.0));
+        sum += v;
+        ++n;
+      }
+    }
+  std::printf("white furnace: max abs(L - 1) = %.5f, mean L = %.5f over %ld samples\n", worst,
+              sum / double(n), n);
+  EXPECT_LE(worst, 0.01) << "mean " << sum / double(n);
+}
+
+TEST(SkyOrientation, GpuSeesEachFaceWhereItShouldBe) {
+  // A cube with one colour per face and a white marker in the top-right quadrant of +Z.
+  const glm::vec3 colours[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
+  SkyAsset sky;
+  sky.cube.size = 16;
+  for (int f = 0; f < 6; ++f) {
+    Image& img = sky.cube.faces[size_t(f)];
+    img.width = img.height = 16;
+    img.channels = 3;
+    img.pixels.resize(16 * 16 * 3);
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x)
+        for (int c = 0; c < 3; ++c)
+          img.at(x, y, c) = (f == 4 && x >= 8 && y < 8) ? 1.0f : colours[f][c];
+  }
+  sky.sh = projectSH9(sky.cube);
+  sky.drawSunDisc = false;
+  sky.hash = cubemapHash(sky.cube);
+  Scene s = flatScene(MarchMethod::Cone);
+  s.camera.position = {0.0, 50000.0, 0.0};  // far above a small terrain: the view is all sky
+  s.terrain.sizeMetres = {10.0, 10.0};
+  s.camera.fovYDeg = 90.0;
+  s.render.width = s.render.height = 64;
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(2, 2, 0.0f), s.terrain);
+  struct View {
+    double yaw, pitch;
+    int face;
+  };
+  // north (-z) sees +Z, east +X, south -Z, west -X, up +Y, down (away from the terrain) -Y.
+  const View views[] = {{0, 0, 4}, {90, 0, 0}, {180, 0, 5}, {270, 0, 1}, {0, 90, 2}};
+  for (const View& v : views) {
+    s.camera.yawDeg = v.yaw;
+    s.camera.pitchDeg = v.pitch;
+    RenderOutput out = test::renderWithSky(s, asset, sky);
+    // Below the centre and left of it: clear of the +Z marker.
+    glm::vec3 c(out.radiance.at(24, 40, 0), out.radiance.at(24, 40, 1), out.radiance.at(24, 40, 2));
+    EXPECT_LT(glm::length(c - colours[v.face]), 1e-3) << "yaw " << v.yaw << " pitch " << v.pitch;
+  }
+  // Looking north, the marker is up and to the right on screen: not mirrored, not flipped.
+  s.camera.yawDeg = 0;
+  s.camera.pitchDeg = 0;
+  RenderOutput north = test::renderWithSky(s, asset, sky);
+  EXPECT_NEAR(north.radiance.at(48, 16, 1), 1.0f, 1e-3);  // white: green channel 1
+  EXPECT_NEAR(north.radiance.at(16, 16, 1), 0.0f, 1e-3);  // top-left is +Z's magenta
+  EXPECT_NEAR(north.radiance.at(48, 48, 1), 0.0f, 1e-3);  // bottom-right too
 }

@@ -34,6 +34,8 @@ Scene randomView(std::mt19937& rng, const TerrainDesc& terrain, MarchMethod m) {
   s.render.method = m;
   s.sun.shadows = false;
   s.fog.densityPerMetre = 0.0;
+  s.sky.type = SkyType::Gradient;
+  s.sky.resolution = 16;
   return s;
 }
 
@@ -80,10 +82,18 @@ Heightfield adversarialHeightfield(Adversary a, int n) {
     for (int x = 0; x < n; ++x) {
       float& v = hf.values[size_t(z) * n + x];
       switch (a) {
-        case Adversary::WhiteNoise: v = u(rng); break;
-        case Adversary::Needles: v = (u(rng) < 0.01f) ? 1.0f : 0.05f * u(rng); break;
-        case Adversary::Walls: v = float((x / 9 + z / 13) % 3) * 0.4f; break;
-        case Adversary::Checker: v = ((x + z) & 1) ? 1.0f : 0.0f; break;
+        case Adversary::WhiteNoise:
+          v = u(rng);
+          break;
+        case Adversary::Needles:
+          v = (u(rng) < 0.01f) ? 1.0f : 0.05f * u(rng);
+          break;
+        case Adversary::Walls:
+          v = float((x / 9 + z / 13) % 3) * 0.4f;
+          break;
+        case Adversary::Checker:
+          v = ((x + z) & 1) ? 1.0f : 0.0f;
+          break;
       }
     }
   hf.rehash();
@@ -92,10 +102,14 @@ Heightfield adversarialHeightfield(Adversary a, int n) {
 
 std::string adversaryName(Adversary a) {
   switch (a) {
-    case Adversary::WhiteNoise: return "white_noise";
-    case Adversary::Needles: return "needles";
-    case Adversary::Walls: return "walls";
-    case Adversary::Checker: return "checker";
+    case Adversary::WhiteNoise:
+      return "white_noise";
+    case Adversary::Needles:
+      return "needles";
+    case Adversary::Walls:
+      return "walls";
+    case Adversary::Checker:
+      return "checker";
   }
   return "unknown";
 }
@@ -121,8 +135,8 @@ TEST_P(ConeVsReferenceAdversarial, NoHolesNoFalseHits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, ConeVsReferenceAdversarial,
-                         ::testing::Values(Adversary::WhiteNoise, Adversary::Needles, Adversary::Walls,
-                                           Adversary::Checker),
+                         ::testing::Values(Adversary::WhiteNoise, Adversary::Needles,
+                                           Adversary::Walls, Adversary::Checker),
                          [](const auto& info) { return adversaryName(info.param); });
 
 TEST(LinearVsReference, FineFixedStepsFindTheSameSurface) {

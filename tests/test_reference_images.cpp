@@ -56,9 +56,9 @@ TEST_P(ReferenceImage, MatchesWithinTolerance) {
   const std::string name = GetParam();
   const std::string scenePath = test::sourcePath("scenes/tests/" + name + ".json");
   Scene scene = loadScene(scenePath);
-  if (!scene.terrain.heightmap.empty() && !fs::exists(scene.terrain.heightmap) &&
-      scene.terrain.heightmap.find("shared/assets") != std::string::npos)
-    GTEST_SKIP() << "shared asset missing: " << scene.terrain.heightmap;
+  for (const std::string& p : {scene.terrain.heightmap, scene.sky.cubemap})
+    if (!p.empty() && !fs::exists(p) && p.find("shared/assets") != std::string::npos)
+      GTEST_SKIP() << "shared asset missing: " << p;
   TerrainAsset asset = loadTerrainAsset(scene);
   RenderOutput out = test::renderWith(scene, asset);
   Image display = toDisplay(out.radiance, float(scene.render.exposure),

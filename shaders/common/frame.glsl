@@ -14,9 +14,7 @@ layout(std140, binding = 0) uniform Frame {
   ivec4 march;       // x = primary step budget; y = sample index; z = shadow step budget
   vec4 sunDirection; // xyz unit, towards the sun; w = cos(angular radius)
   vec4 sunRadiance;  // rgb = irradiance at normal incidence; w = disc radiance scale (1/sr)
-  vec4 skyZenith;    // rgb radiance; w = sky intensity
-  vec4 skyHorizon;   // rgb radiance
-  vec4 skyGround;    // rgb radiance
   vec4 fogParams;    // x = density at camera height, 1/m; y = height falloff, 1/m
   vec4 fogColour;    // rgb in-scattered radiance
+  vec4 terrainAlbedo; // rgb constant albedo; w = 1 when the scene fixes it (else slope/height palette)
 };

@@ -1,7 +1,21 @@
-// Terrain shading: albedo chosen by slope and height (grass, rock, snow), lit by the
-// sun (Lambert, shadowed by a shadow ray through the same intersector) and by the sky.
+// Terrain shading: a rough dielectric (F0 = 0.04) whose albedo and roughness are chosen
+// by slope and height (grass, rock, scree, snow), lit by the sun (shadowed through the
+// same intersector) and by the sky: SH9 irradiance for the diffuse part and the
+// prefiltered cube with the split-sum DFG for the specular part, weighted so that the
+// two add up to at most the incoming light (a white furnace stays white).
 
-vec3 terrainAlbedo(vec3 p, vec3 n) {
+struct TerrainMaterial {
+  vec3 albedo;
+  float roughness;  // perceptual, [0, 1]
+};
+
+TerrainMaterial terrainMaterial(vec3 p, vec3 n) {
+  TerrainMaterial m;
+  if (terrainAlbedo.w > 0.5) {  // the scene fixed a constant albedo
+    m.albedo = terrainAlbedo.rgb;
+    m.roughness = 1.0;
+    return m;
+  }
   float heightFrac = clamp((p.y - terrainMin.w) / max(terrainMax.w, 1e-6), 0.0, 1.0);
   float flatness = n.y;
   vec3 grass = vec3(0.10, 0.17, 0.04);
@@ -11,10 +25,12 @@ vec3 terrainAlbedo(vec3 p, vec3 n) {
   vec3 snow = vec3(0.85, 0.88, 0.92);
   vec3 ground = mix(grass, dryGrass, smoothstep(0.2, 0.55, heightFrac));
   vec3 stone = mix(rock, scree, smoothstep(0.55, 0.8, flatness));
-  vec3 c = mix(stone, ground, smoothstep(0.78, 0.9, flatness));
+  float grassAmount = smoothstep(0.78, 0.9, flatness);
   float snowLine = 0.74 + 0.1 * (1.0 - flatness);
   float snowAmount = smoothstep(snowLine, snowLine + 0.08, heightFrac) * smoothstep(0.55, 0.75, flatness);
-  return mix(c, snow, snowAmount);
+  m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
+  m.roughness = mix(mix(0.8, 0.95, grassAmount), 0.55, snowAmount);
+  return m;
 }
 
 float sunVisibility(vec3 p, vec3 n) {
@@ -29,9 +45,15 @@ float sunVisibility(vec3 p, vec3 n) {
 #endif
 }
 
-vec3 shadeTerrain(vec3 p, vec3 n) {
-  vec3 albedo = terrainAlbedo(p, n);
+// p: camera-relative hit point; n: shading normal; v: unit vector towards the eye.
+vec3 shadeTerrain(vec3 p, vec3 n, vec3 v) {
+  TerrainMaterial m = terrainMaterial(p, n);
+  float nv = clamp(dot(n, v), 1e-4, 1.0);
+  vec2 dfg = skyDfg(nv, m.roughness);
+  float specularAlbedo = 0.04 * dfg.x + dfg.y;
+  float diffuseWeight = 1.0 - specularAlbedo;
+  vec3 ambient = m.albedo * diffuseWeight * skyIrradianceOverPi(n) + specularAlbedo * skySpecular(reflect(-v, n), m.roughness);
   float cosSun = max(dot(n, sunDirection.xyz), 0.0);
-  vec3 direct = cosSun > 0.0 ? sunRadiance.rgb * (cosSun * sunVisibility(p, n) / kPi) : vec3(0.0);
-  return albedo * (direct + skyIrradianceOverPi(n));
+  vec3 direct = cosSun > 0.0 ? m.albedo * diffuseWeight * sunRadiance.rgb * (cosSun * sunVisibility(p, n) / kPi) : vec3(0.0);
+  return direct + ambient;
 }

@@ -7,7 +7,7 @@
 #include "common/math.glsl"
 #include "terrain/heightfield.glsl"
 #include "terrain/march.glsl"
-#include "sky/gradient.glsl"
+#include "sky/cubemap.glsl"
 #include "lighting/fog.glsl"
 #include "lighting/terrain_shading.glsl"
 
@@ -21,6 +21,8 @@ void main() {
   vec2 ndc = pixel / viewport.xy * 2.0 - 1.0;
   vec3 rd = normalize(camForward.xyz + camRight.xyz * (ndc.x * camRight.w) + camUp.xyz * (ndc.y * camUp.w));
   vec3 ro = vec3(0.0);
+  // Derivatives for the sky's trilinear/anisotropic lookup, in uniform control flow.
+  vec3 rdDx = dFdx(rd), rdDy = dFdy(rd);
 
   TerrainHit hit = marchTerrain(ro, rd, kBig, march.x);
   vec3 radiance;
@@ -28,10 +30,10 @@ void main() {
   if (hit.hit) {
     vec3 p = ro + rd * hit.t;
     vec3 n = terrainShadingNormal(hit.cell, hit.uv);
-    radiance = shadeTerrain(p, n);
+    radiance = shadeTerrain(p, n, -rd);
     tFog = hit.t;
   } else {
-    radiance = skyRadiance(rd);
+    radiance = skyBackground(rd, rdDx, rdDy);
     tFog = 1e6;
   }
 #if defined(HAS_FOG)

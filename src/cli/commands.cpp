@@ -217,10 +217,12 @@ int cmdRender(const Args& a) {
   const GLBackend backend = backendFrom(a);
 
   Scene scene = loadScene(a.positional[0], a.sets);
+  SkyAsset sky = loadSkyAsset(scene);
   TerrainAsset terrain = loadTerrainAsset(scene);
   auto context = createHeadlessContext(backend);
   Renderer renderer(*context);
   renderer.setTerrain(terrain);
+  renderer.setSky(sky, scene);
   std::optional<ProgressBar> bar;
   RenderOutput result = renderer.render(scene, [&](int, int total) {
     if (!bar) bar.emplace("rendering", total, !a.quiet);
@@ -238,8 +240,16 @@ int cmdRender(const Args& a) {
   }
   const double wallMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
-  if (!statsPath.empty())
-    writeJsonAtomically(statsPath, statsJson(result.stats, terrain, wallMs, scene));
+  if (!statsPath.empty()) {
+    json stats = statsJson(result.stats, terrain, wallMs, scene);
+    stats["sky"] = sky.source;
+    stats["sky_face_size"] = sky.cube.size;
+    stats["sky_load_ms"] = sky.loadMs;
+    stats["sky_prefilter_ms"] = result.stats.skyPrefilterMs;
+    stats["sky_prefilter_from_cache"] = result.stats.skyPrefilterFromCache;
+    stats["sun_direction"] = {scene.sun.direction.x, scene.sun.direction.y, scene.sun.direction.z};
+    writeJsonAtomically(statsPath, stats);
+  }
   if (!a.quiet)
     std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n",
                 out.c_str(), result.stats.width, result.stats.height, result.stats.spp,
@@ -247,7 +257,8 @@ int cmdRender(const Args& a) {
   return kExitOk;
 }
 
-json accuracyJson(const AccuracyReport& r, const RenderStats& st, const Scene& scene, const TerrainAsset& t) {
+json accuracyJson(const AccuracyReport& r, const RenderStats& st, const Scene& scene,
+                  const TerrainAsset& t) {
   return json{{"scene", scene.name},
               {"method", st.method},
               {"steps", st.steps},
@@ -275,7 +286,8 @@ json accuracyJson(const AccuracyReport& r, const RenderStats& st, const Scene& s
 }
 
 int cmdAccuracy(const Args& a) {
-  if (a.positional.size() != 1) throw UsageError("accuracy", "expected one scene file (see terramarch --help)");
+  if (a.positional.size() != 1)
+    throw UsageError("accuracy", "expected one scene file (see terramarch --help)");
   const std::string jsonPath = opt(a, "--json");
   const std::string imagePath = opt(a, "--image");
   if (jsonPath.empty()) throw UsageError("accuracy", "missing --json OUT.json");
@@ -286,10 +298,12 @@ int cmdAccuracy(const Args& a) {
   std::vector<std::string> sets = a.sets;
   sets.push_back("render.spp=1");
   Scene scene = loadScene(a.positional[0], sets);
+  SkyAsset sky = loadSkyAsset(scene);
   TerrainAsset terrain = loadTerrainAsset(scene);
   auto context = createHeadlessContext(backend);
   Renderer renderer(*context);
   renderer.setTerrain(terrain);
+  renderer.setSky(sky, scene);
   RenderOutput result = renderer.render(scene);
   Image errorImage;
   AccuracyReport report = measureAccuracy(scene, terrain.heightfield, terrain.frame, result.aux,
@@ -297,11 +311,12 @@ int cmdAccuracy(const Args& a) {
   if (!imagePath.empty()) writePng8(imagePath, errorImage);
   writeJsonAtomically(jsonPath, accuracyJson(report, result.stats, scene, terrain));
   if (!a.quiet)
-    std::printf("terramarch: %s %s/%d: %ld holes, %ld false hits, depth error max %.4g texel (mean %.3g), "
-                "%.1f steps/ray, %.0f ms -> %s\n",
-                scene.name.c_str(), result.stats.method.c_str(), result.stats.steps, report.holes,
-                report.falseHits, report.depthErrorMaxTexels, report.depthErrorMeanTexels, result.stats.stepsMean,
-                result.stats.frameMs, jsonPath.c_str());
+    std::printf(
+        "terramarch: %s %s/%d: %ld holes, %ld false hits, depth error max %.4g texel (mean %.3g), "
+        "%.1f steps/ray, %.0f ms -> %s\n",
+        scene.name.c_str(), result.stats.method.c_str(), result.stats.steps, report.holes,
+        report.falseHits, report.depthErrorMaxTexels, report.depthErrorMeanTexels,
+        result.stats.stepsMean, result.stats.frameMs, jsonPath.c_str());
   return kExitOk;
 }
 

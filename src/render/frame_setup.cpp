@@ -40,14 +40,13 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const double solidAngle = 2.0 * std::numbers::pi * (1.0 - cosRadius);
   u.sunDirection = glm::vec4(glm::vec3(s.sun.direction), float(cosRadius));
   u.sunRadiance = glm::vec4(glm::vec3(s.sun.colour * s.sun.intensity), float(1.0 / solidAngle));
-  u.skyZenith = glm::vec4(glm::vec3(s.sky.zenith), float(s.sky.intensity));
-  u.skyHorizon = glm::vec4(glm::vec3(s.sky.horizon), 0.0f);
-  u.skyGround = glm::vec4(glm::vec3(s.sky.ground), 0.0f);
   // Density at the camera's height: a * exp(-b * y) with y the eye's world height.
   const double b = 1.0 / s.fog.heightFalloffMetres;
   u.fogParams =
       glm::vec4(float(s.fog.densityPerMetre * std::exp(-b * eye.y)), float(b), 0.0f, 0.0f);
   u.fogColour = glm::vec4(glm::vec3(s.fog.colour), 0.0f);
+  u.terrainAlbedo =
+      s.terrain.albedo ? glm::vec4(glm::vec3(*s.terrain.albedo), 1.0f) : glm::vec4(0.0f);
   return u;
 }
 

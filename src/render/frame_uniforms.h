@@ -21,11 +21,9 @@ struct alignas(16) FrameUniforms {
   glm::ivec4 march;        // primary budget, sample index, shadow budget, unused
   glm::vec4 sunDirection;  // xyz unit towards the sun; w = cos(angular radius)
   glm::vec4 sunRadiance;   // rgb irradiance; w = disc radiance per unit irradiance, 1/sr
-  glm::vec4 skyZenith;     // rgb radiance; w = sky intensity
-  glm::vec4 skyHorizon;    // rgb radiance
-  glm::vec4 skyGround;     // rgb radiance
   glm::vec4 fogParams;     // density at camera height, 1/m; height falloff, 1/m
   glm::vec4 fogColour;     // rgb radiance
+  glm::vec4 terrainAlbedo;  // rgb constant albedo; w = 1 when the scene fixes it
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -34,7 +32,19 @@ static_assert(offsetof(FrameUniforms, viewport) == 3 * 16);
 static_assert(offsetof(FrameUniforms, terrainSize) == 8 * 16);
 static_assert(offsetof(FrameUniforms, march) == 9 * 16);
 static_assert(offsetof(FrameUniforms, sunDirection) == 10 * 16);
-static_assert(offsetof(FrameUniforms, fogColour) == 16 * 16);
-static_assert(sizeof(FrameUniforms) == 17 * 16);
+static_assert(offsetof(FrameUniforms, fogColour) == 13 * 16);
+static_assert(offsetof(FrameUniforms, terrainAlbedo) == 14 * 16);
+static_assert(sizeof(FrameUniforms) == 15 * 16);
+
+// The Sky block (shaders/sky/cubemap.glsl), std140: an array of vec4 has a 16-byte
+// stride, as here.
+struct alignas(16) SkyUniforms {
+  glm::vec4 sh[9];     // rgb: irradiance/pi coefficients in the sky's frame
+  glm::vec4 params;    // intensity, draw sun disc (0/1), specular mip count, unused
+  glm::vec4 rotation;  // cos, sin of the sky's rotation about +y
+};
+static_assert(offsetof(SkyUniforms, params) == 9 * 16);
+static_assert(offsetof(SkyUniforms, rotation) == 10 * 16);
+static_assert(sizeof(SkyUniforms) == 11 * 16);
 
 }  // namespace terra

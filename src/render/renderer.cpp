@@ -5,12 +5,19 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/hash.h"
 #include "gl/context.h"
 #include "gl/gl.h"
 #include "gl/program.h"
 #include "render/camera.h"
 #include "render/features.h"
 #include "render/frame_setup.h"
+#include "sky/dfg.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 namespace terra {
 
@@ -37,6 +44,11 @@ struct Renderer::Impl {
   GLContext& context;
   ProgramCache programs;
   GLuint heights = 0, cones = 0, ubo = 0, vao = 0, fbo = 0;
+  GLuint skyUbo = 0, skyCube = 0, skySpecular = 0, dfgLut = 0, prefilterFbo = 0;
+  int specularLevels = 1;
+  double prefilterMs = 0.0;
+  bool prefilterFromCache = false;
+  bool haveSky = false;
   GLuint targets[2] = {0, 0};
   int targetW = 0, targetH = 0;
   const TerrainAsset* terrain = nullptr;
@@ -47,6 +59,20 @@ struct Renderer::Impl {
     glCreateBuffers(1, &ubo);
     glNamedBufferStorage(ubo, sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateFramebuffers(1, &fbo);
+    glCreateFramebuffers(1, &prefilterFbo);
+    glCreateBuffers(1, &skyUbo);
+    glNamedBufferStorage(skyUbo, sizeof(SkyUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    // The split-sum DFG table: computed once per process (about 10 ms), bilinear.
+    constexpr int kDfgSize = 64;
+    std::vector<glm::vec2> lut = computeDfgLut(kDfgSize, 256);
+    glCreateTextures(GL_TEXTURE_2D, 1, &dfgLut);
+    glTextureStorage2D(dfgLut, 1, GL_RG32F, kDfgSize, kDfgSize);
+    glTextureSubImage2D(dfgLut, 0, 0, 0, kDfgSize, kDfgSize, GL_RG, GL_FLOAT, lut.data());
+    glTextureParameteri(dfgLut, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(dfgLut, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(dfgLut, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(dfgLut, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   ~Impl() {
     glDeleteTextures(1, &heights);
@@ -55,7 +81,13 @@ struct Renderer::Impl {
     glDeleteBuffers(1, &ubo);
     glDeleteVertexArrays(1, &vao);
     glDeleteFramebuffers(1, &fbo);
+    glDeleteFramebuffers(1, &prefilterFbo);
+    glDeleteBuffers(1, &skyUbo);
+    GLuint tex[3] = {skyCube, skySpecular, dfgLut};
+    glDeleteTextures(3, tex);
   }
+
+  void prefilter(const SkyAsset& sky);
 
   void ensureTargets(int w, int h) {
     if (w == targetW && h == targetH) return;
@@ -118,9 +150,166 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   m.uploadMs = msSince(t0);
 }
 
+namespace {
+
+// Seamless filtering makes wrap modes irrelevant by the spec; clamping anyway keeps a
+// driver without it from wrapping to the opposite side of a face.
+void clampToEdge(GLuint tex) {
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+}
+
+constexpr int kSpecularSize = 128;      // face edge of the prefiltered chain, mip 0
+constexpr int kPrefilterSamples = 128;  // GGX samples per texel
+constexpr uint32_t kPrefilterVersion = 1;
+
+int mipCount(int size) {
+  int n = 1;
+  while ((size >> n) > 0) ++n;
+  return n;
+}
+
+std::string prefilterCachePath(uint64_t hash) {
+  return (std::filesystem::path(cacheDirectory()) /
+          ("sky-ggx-v" + std::to_string(kPrefilterVersion) + "-" + std::to_string(kSpecularSize) +
+           "-" + std::to_string(kPrefilterSamples) + "-" + hex64(hash) + ".bin"))
+      .string();
+}
+
+}  // namespace
+
+void Renderer::Impl::prefilter(const SkyAsset& sky) {
+  auto t0 = Clock::now();
+  const int size = std::min(kSpecularSize, sky.cube.size);
+  // Down to 4x4 faces: below that the GGX lobe of roughness 1 is wider than a texel anyway.
+  specularLevels = std::max(1, mipCount(size) - 2);
+  glDeleteTextures(1, &skySpecular);
+  glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &skySpecular);
+  glTextureStorage2D(skySpecular, specularLevels, GL_RGBA16F, size, size);
+  glTextureParameteri(skySpecular, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(skySpecular, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  clampToEdge(skySpecular);
+
+  // The cache holds every level of every face, RGBA half floats as GL returns them.
+  const std::string cachePath = prefilterCachePath(sky.hash ^ uint64_t(size));
+  size_t total = 0;
+  for (int l = 0; l < specularLevels; ++l) total += size_t(size >> l) * (size >> l) * 6 * 4;
+  std::vector<uint16_t> data(total);
+  {
+    std::ifstream in(cachePath, std::ios::binary);
+    if (in && in.read(reinterpret_cast<char*>(data.data()), std::streamsize(total * 2))) {
+      size_t off = 0;
+      for (int l = 0; l < specularLevels; ++l) {
+        const int s = size >> l;
+        glTextureSubImage3D(skySpecular, l, 0, 0, 0, s, s, 6, GL_RGBA, GL_HALF_FLOAT,
+                            data.data() + off);
+        off += size_t(s) * s * 6 * 4;
+      }
+      prefilterFromCache = true;
+      prefilterMs = msSince(t0);
+      return;
+    }
+  }
+  GLuint prog = programs.get("render/fullscreen.vert", "sky/prefilter.frag", 0);
+  glUseProgram(prog);
+  glBindVertexArray(vao);
+  glBindTextureUnit(0, skyCube);
+  glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
+  glBindFramebuffer(GL_FRAMEBUFFER, prefilterFbo);
+  glProgramUniform1f(prog, 2, float(sky.cube.size));
+  for (int l = 0; l < specularLevels; ++l) {
+    const int s = size >> l;
+    const float roughness = specularLevels > 1 ? float(l) / float(specularLevels - 1) : 0.0f;
+    glViewport(0, 0, s, s);
+    glProgramUniform1f(prog, 1, roughness);
+    glProgramUniform1i(prog, 3, l == 0 ? 1 : kPrefilterSamples);
+    glProgramUniform1f(prog, 4, float(s));
+    for (int face = 0; face < 6; ++face) {
+      glNamedFramebufferTextureLayer(prefilterFbo, GL_COLOR_ATTACHMENT0, skySpecular, l, face);
+      glNamedFramebufferDrawBuffer(prefilterFbo, GL_COLOR_ATTACHMENT0);
+      glProgramUniform1i(prog, 0, face);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glFinish();
+  prefilterFromCache = false;
+  prefilterMs = msSince(t0);
+  // Store for next time; a cache that cannot be written only costs time.
+  size_t off = 0;
+  for (int l = 0; l < specularLevels; ++l) {
+    const int s = size >> l;
+    const size_t n = size_t(s) * s * 6 * 4;
+    glGetTextureImage(skySpecular, l, GL_RGBA, GL_HALF_FLOAT, GLsizei(n * 2), data.data() + off);
+    off += n;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(cachePath).parent_path(), ec);
+  const std::string tmp = cachePath + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(data.data()), std::streamsize(total * 2));
+  }
+  std::filesystem::rename(tmp, cachePath, ec);
+  if (ec) std::filesystem::remove(tmp, ec);
+}
+
+void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
+  Impl& m = *impl_;
+  const int size = sky.cube.size;
+  TM_CHECK(size > 0);
+  GLint maxCube = 0;
+  glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube);
+  if (size > maxCube)
+    throw InputError(sky.source, "sky faces of " + std::to_string(size) +
+                                     " pixels exceed the GL limit of " + std::to_string(maxCube));
+  glDeleteTextures(1, &m.skyCube);
+  glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &m.skyCube);
+  glTextureStorage2D(m.skyCube, mipCount(size), GL_RGBA16F, size, size);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // All six faces in one RGBA upload.
+  std::vector<float> rgba(size_t(size) * size * 6 * 4, 1.0f);
+  for (int face = 0; face < 6; ++face) {
+    const auto& px = sky.cube.faces[size_t(face)].pixels;
+    float* dst = rgba.data() + size_t(face) * size * size * 4;
+    for (size_t i = 0; i < size_t(size) * size; ++i)
+      for (int c = 0; c < 3; ++c) dst[i * 4 + c] = px[i * 3 + c];
+  }
+  glTextureSubImage3D(m.skyCube, 0, 0, 0, 0, size, size, 6, GL_RGBA, GL_FLOAT, rgba.data());
+  glGenerateTextureMipmap(m.skyCube);
+  glTextureParameteri(m.skyCube, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(m.skyCube, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  clampToEdge(m.skyCube);
+  // No anisotropy on the sky: llvmpipe's anisotropic filter takes the implicit
+  // derivatives even under textureLod, and across a cube edge they jump from one face's
+  // coordinates to another's, which draws a dotted line along every edge. A sky seen
+  // from inside is never at a grazing angle, so trilinear loses nothing there;
+  // anisotropic filtering goes on the terrain's material textures, where it matters.
+  m.prefilter(sky);
+  SkyUniforms u{};
+  const auto sh = shShaderCoefficients(sky.sh);
+  for (int i = 0; i < 9; ++i) u.sh[i] = sh[size_t(i)];
+  u.params = glm::vec4(float(scene.sky.intensity), sky.drawSunDisc ? 1.0f : 0.0f,
+                       float(m.specularLevels), 0.0f);
+  const double a = glm::radians(scene.sky.rotationDeg);
+  u.rotation = glm::vec4(float(std::cos(a)), float(std::sin(a)), 0.0f, 0.0f);
+  glNamedBufferSubData(m.skyUbo, 0, sizeof u, &u);
+  m.haveSky = true;
+}
+
+double Renderer::skyPrefilterMs() const {
+  return impl_->prefilterMs;
+}
+bool Renderer::skyPrefilterFromCache() const {
+  return impl_->prefilterFromCache;
+}
+
 RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, int)>& progress) {
   Impl& m = *impl_;
   TM_CHECK_MSG(m.terrain != nullptr, "setTerrain before render");
+  TM_CHECK_MSG(m.haveSky, "setSky before render");
   const int W = scene.render.width, H = scene.render.height, spp = scene.render.spp;
   const FeatureMask mask = featuresFor(scene);
   GLuint prog = m.programs.get("render/fullscreen.vert", "render/terrain.frag", mask);
@@ -137,6 +326,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   st.steps = scene.steps();
   st.compileMs = m.programs.lastCompileMs();
   st.uploadMs = m.uploadMs;
+  st.skyPrefilterMs = m.prefilterMs;
+  st.skyPrefilterFromCache = m.prefilterFromCache;
   st.defines = featureDefines(mask);
 
   m.ensureTargets(W, H);
@@ -150,6 +341,10 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   glBindBufferBase(GL_UNIFORM_BUFFER, 0, m.ubo);
   glBindTextureUnit(0, m.heights);
   glBindTextureUnit(1, m.cones);
+  glBindBufferBase(GL_UNIFORM_BUFFER, 1, m.skyUbo);
+  glBindTextureUnit(2, m.skyCube);
+  glBindTextureUnit(3, m.skySpecular);
+  glBindTextureUnit(4, m.dfgLut);
   glEnablei(GL_BLEND, 0);
   glBlendFunci(0, GL_ONE, GL_ONE);
   glDisablei(GL_BLEND, 1);

@@ -13,6 +13,7 @@
 #include "scene/scene.h"
 #include "terrain/cone_map.h"
 #include "terrain/heightfield.h"
+#include "sky/sky_asset.h"
 
 namespace terra {
 
@@ -26,6 +27,8 @@ struct RenderStats {
   double gpuQueryMs = 0.0;  // GL_TIME_ELAPSED over the same passes (unreliable on llvmpipe)
   double compileMs = 0.0;   // 0 when the program came from the cache
   double uploadMs = 0.0;
+  double skyPrefilterMs = 0.0;
+  bool skyPrefilterFromCache = false;
   double stepsMean = 0.0;       // march iterations per primary ray, all pixels
   double stepsMeanInBox = 0.0;  // the same over rays that enter the terrain's box
   int stepsMax = 0;
@@ -63,6 +66,11 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   void setTerrain(const TerrainAsset& terrain);
+  // Uploads the sky cube with its mip chain, prefilters (or loads from the cache) the
+  // specular chain, and sets the SH block. Compiles nothing the terrain pass uses.
+  void setSky(const SkyAsset& sky, const Scene& scene);
+  double skyPrefilterMs() const;
+  bool skyPrefilterFromCache() const;
   // progress(done, total) is called after each tile.
   RenderOutput render(const Scene& scene, const std::function<void(int, int)>& progress = {});
 

@@ -125,6 +125,30 @@ std::string JsonReader::string(const std::string& path, const std::string& def) 
   return v->get<std::string>();
 }
 
+std::optional<std::string> JsonReader::stringIfString(const std::string& path) {
+  known_.insert(path);
+  const json* v = find(path);
+  if (v && v->is_string()) return v->get<std::string>();
+  return std::nullopt;
+}
+
+std::vector<std::string> JsonReader::strings(const std::string& path, size_t n) {
+  known_.insert(path);
+  const json* v = find(path);
+  if (!v) return {};
+  if (!v->is_array() || v->size() != n)
+    fail(path, "expected array of " + std::to_string(n) + " strings, got " +
+                   (v->is_array() ? std::to_string(v->size()) + " elements" : jsonTypeName(*v)));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n; ++i) {
+    if (!(*v)[i].is_string())
+      fail(path,
+           "element " + std::to_string(i) + ": expected string, got " + jsonTypeName((*v)[i]));
+    out.push_back((*v)[i].get<std::string>());
+  }
+  return out;
+}
+
 std::string JsonReader::choice(const std::string& path, const std::string& def,
                                const std::vector<std::string>& allowed) {
   std::string s = string(path, def);

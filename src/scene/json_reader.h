@@ -30,6 +30,11 @@ class JsonReader {
                      const std::vector<std::string>& allowed);
   glm::dvec2 vec2(const std::string& path, glm::dvec2 def);
   glm::dvec3 vec3(const std::string& path, glm::dvec3 def);
+  // The value if it is a string (and the key is known either way); for keys that take a
+  // string or another type ("auto" or [x, y, z]).
+  std::optional<std::string> stringIfString(const std::string& path);
+  // An array of exactly n strings, or an empty vector when absent.
+  std::vector<std::string> strings(const std::string& path, size_t n);
   // Declares an object-valued key (a section) so that its presence is not "unknown".
   void section(const std::string& path);
 

@@ -136,17 +136,57 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
     r.fail("terrain.size", "both extents must be positive");
   t.centreMetres = r.vec2("terrain.centre", t.centreMetres);
   t.heightRangeMetres = r.vec2("terrain.height_range", t.heightRangeMetres);
+  if (r.has("terrain.albedo"))
+    t.albedo = r.vec3("terrain.albedo", {});
+  else
+    r.vec3("terrain.albedo", {});
   if (t.heightRangeMetres.y < t.heightRangeMetres.x)
     r.fail("terrain.height_range", "expected [min, max] with min <= max");
 
   r.section("sun");
-  s.sun.direction = normalised(r, "sun.direction", r.vec3("sun.direction", s.sun.direction));
+  if (auto word = r.stringIfString("sun.direction")) {
+    if (*word != "auto")
+      r.fail("sun.direction", "expected [x, y, z] or \"auto\", got '" + *word + "'");
+    s.sun.autoDirection = true;
+  } else {
+    s.sun.direction = normalised(r, "sun.direction", r.vec3("sun.direction", s.sun.direction));
+  }
   s.sun.colour = r.vec3("sun.colour", s.sun.colour);
   s.sun.intensity = r.number("sun.intensity", s.sun.intensity, 0.0, 1e6);
   s.sun.shadows = r.boolean("sun.shadows", s.sun.shadows);
 
   r.section("sky");
-  s.sky.type = r.choice("sky.type", s.sky.type, {"gradient"});
+  SkyDesc& sky = s.sky;
+  sky.cubemap = resolvePath(r, "sky.cubemap", r.string("sky.cubemap", ""), baseDir);
+  std::vector<std::string> faces = r.strings("sky.faces", 6);
+  for (size_t i = 0; i < faces.size(); ++i)
+    sky.faces[i] = resolvePath(r, "sky.faces", faces[i], baseDir);
+  if (!sky.cubemap.empty() && !faces.empty())
+    r.fail("sky.faces", "give sky.cubemap or sky.faces, not both");
+  const bool hasCube = !sky.cubemap.empty() || !faces.empty();
+  std::string type = r.choice("sky.type", hasCube ? "cubemap" : "procedural",
+                              {"procedural", "gradient", "cubemap"});
+  if (hasCube && type != "cubemap") {
+    // A cubemap swapped in from the command line replaces the file's sky type; in the
+    // file itself the two keys contradict each other.
+    const bool cubeFromCli = r.fromCommandLine("sky.cubemap") || r.fromCommandLine("sky.faces");
+    if (!cubeFromCli || r.fromCommandLine("sky.type"))
+      r.fail("sky.type", "'" + type + "' contradicts sky.cubemap/sky.faces");
+    type = "cubemap";
+  }
+  sky.type = type == "cubemap"    ? SkyType::Cubemap
+             : type == "gradient" ? SkyType::Gradient
+                                  : SkyType::Procedural;
+  if (sky.type == SkyType::Cubemap && !hasCube)
+    r.fail("sky.type", "'cubemap' needs sky.cubemap or sky.faces");
+  sky.rotationDeg = r.number("sky.rotation", sky.rotationDeg, -3600.0, 3600.0);
+  sky.maxFaceSize = r.integer("sky.max_face_size", sky.maxFaceSize, 4, 8192);
+  sky.resolution = r.integer("sky.resolution", sky.resolution, 4, 2048);
+  sky.turbidity = r.number("sky.turbidity", sky.turbidity, 0.0, 64.0);
+  if (r.has("sky.sun_disc"))
+    sky.sunDisc = r.boolean("sky.sun_disc", true);
+  else
+    r.boolean("sky.sun_disc", true);
   s.sky.zenith = r.vec3("sky.zenith", s.sky.zenith);
   s.sky.horizon = r.vec3("sky.horizon", s.sky.horizon);
   s.sky.ground = r.vec3("sky.ground", s.sky.ground);

@@ -3,7 +3,9 @@
 // default, is documented in docs/scene-format.md.
 #pragma once
 
+#include <array>
 #include <glm/glm.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -28,17 +30,28 @@ struct TerrainDesc {
   glm::dvec2 sizeMetres{4000.0, 4000.0};     // world extent along x and z
   glm::dvec2 centreMetres{0.0, 0.0};         // world x,z of the heightmap's centre
   glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
+  std::optional<glm::dvec3> albedo;          // constant albedo instead of the slope/height palette
 };
 
 struct SunDesc {
   glm::dvec3 direction{0.4, 0.5, -0.6};  // towards the sun, normalised on read
+  bool autoDirection = false;            // "auto": found from the sky's brightest region
   glm::dvec3 colour{1.0, 0.95, 0.85};    // linear RGB
   double intensity = 3.0;                // irradiance scale (radiance units)
   bool shadows = true;
 };
 
+enum class SkyType { Procedural, Gradient, Cubemap };
+
 struct SkyDesc {
-  std::string type = "gradient";
+  SkyType type = SkyType::Procedural;
+  std::string cubemap;                   // resolved path: a folder of faces, or one image
+  std::array<std::string, 6> faces;      // resolved paths in GL order, when given as a list
+  double rotationDeg = 0.0;              // degrees, about +y, applied to the whole sky
+  int maxFaceSize = 1024;                // pixels; larger inputs are downsampled
+  int resolution = 128;                  // pixels, face size of the procedural and gradient skies
+  double turbidity = 2.0;                // procedural: aerosol amount (Mie scale), 1 = clean air
+  std::optional<bool> sunDisc;           // draw the sun's disc; default on for procedural/gradient
   glm::dvec3 zenith{0.18, 0.34, 0.62};   // linear RGB radiance
   glm::dvec3 horizon{0.62, 0.72, 0.82};  // linear RGB radiance
   glm::dvec3 ground{0.22, 0.2, 0.18};    // linear RGB radiance below the horizon

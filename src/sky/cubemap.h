@@ -1,0 +1,107 @@
+// Cubemaps on the CPU: the one representation every sky becomes (six-face sets, cross
+// and strip layouts, equirectangular panoramas, the gradient and the procedural sky),
+// plus what is computed from it on the CPU: spherical-harmonic irradiance (Ramamoorthi &
+// Hanrahan, "An Efficient Representation for Irradiance Environment Maps", SIGGRAPH
+// 2001) and the sun's direction.
+//
+// Orientation. Faces are stored in GL order (+X, -X, +Y, -Y, +Z, -Z), each as seen from
+// inside the cube with GL's face conventions (OpenGL 4.5 spec, table 8.19), row 0 at the
+// top. GL's cube space is left-handed; terramarch's world is right-handed with y up, so
+// a world direction d is looked up at cubeFromWorld(d) = (d.x, d.y, -d.z). Looking north
+// (world -z) you see the +Z face ("pz", "posz", "front"), east (+x) the +X face
+// ("px", "right"), with the images upright and not mirrored.
+#pragma once
+
+#include <array>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "core/image_io.h"
+
+namespace terra {
+
+struct Cubemap {
+  int size = 0;                // face edge, pixels
+  std::array<Image, 6> faces;  // RGB linear radiance, GL face order
+
+  glm::vec3 texel(int face, int x, int y) const {
+    const Image& f = faces[size_t(face)];
+    return {f.at(x, y, 0), f.at(x, y, 1), f.at(x, y, 2)};
+  }
+};
+
+inline glm::dvec3 cubeFromWorld(const glm::dvec3& d) {
+  return {d.x, d.y, -d.z};
+}
+inline glm::dvec3 worldFromCube(const glm::dvec3& c) {
+  return {c.x, c.y, -c.z};
+}
+
+// Cube-space direction (not normalised) through face texel coordinates (s, t) in
+// [0,1]^2, t = 0 at the top row; and its inverse, for a unit or any non-zero vector.
+glm::dvec3 cubeDirection(int face, double s, double t);
+void cubeFaceCoords(const glm::dvec3& cubeDir, int& face, double& s, double& t);
+
+// Solid angle of texel (x, y) on a face of the given size, steradians.
+double texelSolidAngle(int x, int y, int size);
+
+// Bilinear lookup of the cube along a world direction (nearest face, clamped at edges).
+glm::vec3 sampleCubemap(const Cubemap& cube, const glm::dvec3& worldDir);
+
+// Spherical harmonics of radiance, bands 0-2, in the real basis order
+// (0,0), (1,-1), (1,0), (1,1), (2,-2), (2,-1), (2,0), (2,1), (2,2), in world space.
+struct SH9 {
+  std::array<glm::dvec3, 9> c{};
+};
+SH9 projectSH9(const Cubemap& cube);
+// Irradiance on a surface of world normal n, divided by pi: what a Lambertian albedo
+// multiplies to give outgoing radiance.
+glm::dvec3 shIrradianceOverPi(const SH9& sh, const glm::dvec3& n);
+// The coefficients the shader takes: each band pre-scaled by A_l / pi (A_0 = pi,
+// A_1 = 2pi/3, A_2 = pi/4), so that irradiance / pi = sum_i k_i Y_i(n).
+std::array<glm::vec4, 9> shShaderCoefficients(const SH9& sh);
+
+// The brightest region of the sky, as a world direction: the peak of a blurred,
+// luminance-weighted copy, refined by the centroid around it.
+glm::dvec3 findSunDirection(const Cubemap& cube);
+
+// --- Making cubemaps ---------------------------------------------------------------
+
+// Reads a sky: a folder of six faces (px/nx/py/ny/pz/nz, posx/negx/..., or
+// right/left/top/bottom/front/back, any image extension), one image in a layout
+// recognised by its aspect (4:3 horizontal cross, 3:4 vertical cross, 1:6 vertical
+// strip, 6:1 horizontal strip, 2:1 equirectangular), or six files given in GL order.
+// 8-bit images are taken as sRGB and linearised; float images as linear. Faces larger
+// than maxFaceSize are downsampled. Throws InputError naming the file.
+Cubemap loadCubemap(const std::string& path, int maxFaceSize = 1024);
+Cubemap loadCubemapFaces(const std::array<std::string, 6>& files, int maxFaceSize = 1024);
+// Equirectangular (latitude-longitude) panorama to cube: the image's centre column looks
+// north (world -z), its left edge south, and its top row straight up.
+Cubemap cubemapFromEquirect(const Image& equirect, int faceSize);
+
+// The closed-form gradient sky (zenith, horizon, ground), no sun disc.
+Cubemap makeGradientSky(const glm::dvec3& zenith, const glm::dvec3& horizon,
+                        const glm::dvec3& ground, int size);
+
+// Single-scattering sky (Rayleigh + Mie; Nishita et al. 1993, as in Preetham-style
+// daylight), sun disc excluded (the shader draws it), ground below the horizon lit by
+// the sun and sky. Radiance is scaled so that the sun's irradiance is sunIrradiance.
+struct ProceduralSkyParams {
+  glm::dvec3 sunDirection{0.4, 0.5, -0.6};  // towards the sun, world
+  double sunIrradiance = 3.0;               // the scene's sun intensity
+  double turbidity = 2.0;                   // aerosol amount, 1 = clean air (scales Mie)
+  glm::dvec3 groundAlbedo{0.25, 0.23, 0.2};
+  int size = 128;
+};
+Cubemap makeProceduralSky(const ProceduralSkyParams& p);
+
+// A copy halved (box filter) until its faces are at most maxSize pixels.
+Cubemap downsampleCubemap(const Cubemap& cube, int maxSize);
+
+// Writes the six faces as FOLDER/{px,nx,py,ny,pz,nz}.EXT (exr: linear half; png: sRGB).
+void writeCubemapFaces(const Cubemap& cube, const std::string& folder, const std::string& ext);
+
+uint64_t cubemapHash(const Cubemap& cube);
+
+}  // namespace terra

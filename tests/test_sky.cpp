@@ -1,0 +1,258 @@
+// The sky on the CPU: SH9 known answers, cube orientation, every input layout, the sun
+// finder and the DFG table.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "core/tonemap.h"
+#include "sky/cubemap.h"
+#include "sky/dfg.h"
+#include "test_util.h"
+
+using namespace terra;
+
+namespace {
+
+Cubemap fromFunction(int size, const std::function<glm::dvec3(const glm::dvec3&)>& f) {
+  Cubemap c;
+  c.size = size;
+  for (int face = 0; face < 6; ++face) {
+    Image& img = c.faces[size_t(face)];
+    img.width = img.height = size;
+    img.channels = 3;
+    img.pixels.resize(size_t(size) * size * 3);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        glm::dvec3 d =
+            glm::normalize(worldFromCube(cubeDirection(face, (x + 0.5) / size, (y + 0.5) / size)));
+        glm::dvec3 v = f(d);
+        for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = float(v[ch]);
+      }
+  }
+  return c;
+}
+
+// Six flat colours, one per face, and a white marker in the top-right quadrant of +Z.
+const glm::vec3 kFaceColour[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
+Cubemap colouredCube(int size) {
+  Cubemap c;
+  c.size = size;
+  for (int face = 0; face < 6; ++face) {
+    Image& img = c.faces[size_t(face)];
+    img.width = img.height = size;
+    img.channels = 3;
+    img.pixels.resize(size_t(size) * size * 3);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        glm::vec3 col = kFaceColour[face];
+        if (face == 4 && x >= size / 2 && y < size / 2) col = {1, 1, 1};
+        for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = col[ch];
+      }
+  }
+  return c;
+}
+
+void expectSameCube(const Cubemap& a, const Cubemap& b, float tol) {
+  ASSERT_EQ(a.size, b.size);
+  for (int f = 0; f < 6; ++f)
+    for (size_t i = 0; i < a.faces[size_t(f)].pixels.size(); ++i)
+      ASSERT_NEAR(a.faces[size_t(f)].pixels[i], b.faces[size_t(f)].pixels[i], tol) << "face " << f;
+}
+
+}  // namespace
+
+TEST(SH9, ConstantSkyHasItsKnownValue) {
+  Cubemap c = fromFunction(16, [](const glm::dvec3&) { return glm::dvec3(0.7, 1.0, 2.5); });
+  SH9 sh = projectSH9(c);
+  // L00 = L * integral of Y00 = L * 0.2820948 * 4 pi; every other coefficient vanishes.
+  EXPECT_NEAR(sh.c[0].x, 0.7 * 0.28209479 * 4 * M_PI, 1e-6);
+  for (int i = 1; i < 9; ++i) EXPECT_NEAR(glm::length(sh.c[size_t(i)]), 0.0, 1e-9) << i;
+  for (glm::dvec3 n :
+       {glm::dvec3(0, 1, 0), glm::dvec3(1, 0, 0), glm::normalize(glm::dvec3(-1, -2, 3))}) {
+    glm::dvec3 e = shIrradianceOverPi(sh, n);
+    EXPECT_NEAR(e.x, 0.7, 1e-6);
+    EXPECT_NEAR(e.z, 2.5, 1e-6);
+  }
+}
+
+TEST(SH9, LinearSkyIrradianceIsExact) {
+  // L(d) = 1 + a.d: the clamped-cosine convolution gives E/pi = 1 + (2/3) a.n exactly.
+  const glm::dvec3 a(0.3, -0.5, 0.2);
+  Cubemap c =
+      fromFunction(32, [&](const glm::dvec3& d) { return glm::dvec3(1.0 + glm::dot(a, d)); });
+  SH9 sh = projectSH9(c);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 50; ++i) {
+    glm::dvec3 n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    EXPECT_NEAR(shIrradianceOverPi(sh, n).x, 1.0 + 2.0 / 3.0 * glm::dot(a, n), 2e-4);
+  }
+}
+
+TEST(Cubemap, TexelSolidAnglesCoverTheSphere) {
+  double sum = 0;
+  for (int y = 0; y < 7; ++y)
+    for (int x = 0; x < 7; ++x) sum += texelSolidAngle(x, y, 7);
+  EXPECT_NEAR(sum * 6, 4 * M_PI, 1e-9);
+}
+
+TEST(Cubemap, OrientationEachFaceWhereItShouldBe) {
+  Cubemap c = colouredCube(8);
+  // World directions and the face each must see: east +X, west -X, up +Y, down -Y,
+  // north (world -z) +Z, south -Z.
+  const glm::dvec3 dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, -1}, {0, 0, 1}};
+  for (int f = 0; f < 6; ++f) {
+    glm::dvec3 d = dirs[f] + glm::dvec3(0.01, -0.02, 0.015);  // off-centre, away from the marker
+    if (f == 4) d = dirs[f] + glm::dvec3(-0.2, -0.2, 0.0);
+    EXPECT_EQ(sampleCubemap(c, glm::normalize(d)), kFaceColour[f]) << "face " << f;
+  }
+  // Not mirrored: looking north, the marker (top-right of the +Z image) is up and to the
+  // right, i.e. towards east (+x) and up.
+  EXPECT_EQ(sampleCubemap(c, glm::normalize(glm::dvec3(0.5, 0.5, -1.0))), glm::vec3(1, 1, 1));
+  EXPECT_NE(sampleCubemap(c, glm::normalize(glm::dvec3(-0.5, 0.5, -1.0))), glm::vec3(1, 1, 1));
+  EXPECT_NE(sampleCubemap(c, glm::normalize(glm::dvec3(0.5, -0.5, -1.0))), glm::vec3(1, 1, 1));
+}
+
+TEST(Cubemap, AllLayoutsGiveTheSameCube) {
+  test::TempDir dir;
+  const int s = 8;
+  Cubemap ref = colouredCube(s);
+  // Add a gradient so that rotations and flips would show.
+  for (auto& f : ref.faces)
+    for (int y = 0; y < s; ++y)
+      for (int x = 0; x < s; ++x) f.at(x, y, 1) = float(x + s * y) / float(s * s);
+  auto encode = [](Image img) {
+    for (float& v : img.pixels) v = srgbEncode(v);
+    return img;
+  };
+  // Six files with the learnopengl names.
+  const char* names[6] = {"right", "left", "top", "bottom", "front", "back"};
+  std::filesystem::create_directories(dir.path() / "faces");
+  for (int f = 0; f < 6; ++f)
+    writeExr(dir.file(std::string("faces/") + names[f] + ".exr"), ref.faces[size_t(f)], {});
+  expectSameCube(loadCubemap(dir.file("faces")), ref, 1e-6f);
+  // 8-bit PNG faces are sRGB: linearised on load, to 8-bit precision.
+  std::filesystem::create_directories(dir.path() / "png");
+  const char* pnames[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+  for (int f = 0; f < 6; ++f)
+    writePng8(dir.file(std::string("png/") + pnames[f] + ".png"), encode(ref.faces[size_t(f)]));
+  expectSameCube(loadCubemap(dir.file("png")), ref, 0.01f);
+
+  auto canvas = [&](int w, int h) {
+    Image img;
+    img.width = w * s;
+    img.height = h * s;
+    img.channels = 3;
+    img.pixels.assign(size_t(img.width) * img.height * 3, 0.0f);
+    return img;
+  };
+  auto paste = [&](Image& dst, const Image& face, int cx, int cy, bool rot) {
+    for (int y = 0; y < s; ++y)
+      for (int x = 0; x < s; ++x)
+        for (int ch = 0; ch < 3; ++ch)
+          dst.at(cx * s + x, cy * s + y, ch) =
+              rot ? face.at(s - 1 - x, s - 1 - y, ch) : face.at(x, y, ch);
+  };
+  Image hcross = canvas(4, 3);
+  paste(hcross, ref.faces[2], 1, 0, false);
+  paste(hcross, ref.faces[1], 0, 1, false);
+  paste(hcross, ref.faces[4], 1, 1, false);
+  paste(hcross, ref.faces[0], 2, 1, false);
+  paste(hcross, ref.faces[5], 3, 1, false);
+  paste(hcross, ref.faces[3], 1, 2, false);
+  writeExr(dir.file("hcross.exr"), hcross, {});
+  expectSameCube(loadCubemap(dir.file("hcross.exr")), ref, 1e-6f);
+
+  Image vcross = canvas(3, 4);
+  paste(vcross, ref.faces[2], 1, 0, false);
+  paste(vcross, ref.faces[1], 0, 1, false);
+  paste(vcross, ref.faces[4], 1, 1, false);
+  paste(vcross, ref.faces[0], 2, 1, false);
+  paste(vcross, ref.faces[3], 1, 2, false);
+  paste(vcross, ref.faces[5], 1, 3, true);
+  writeExr(dir.file("vcross.exr"), vcross, {});
+  expectSameCube(loadCubemap(dir.file("vcross.exr")), ref, 1e-6f);
+
+  Image strip = canvas(1, 6);
+  for (int f = 0; f < 6; ++f) paste(strip, ref.faces[size_t(f)], 0, f, false);
+  writeExr(dir.file("strip.exr"), strip, {});
+  expectSameCube(loadCubemap(dir.file("strip.exr")), ref, 1e-6f);
+}
+
+TEST(Cubemap, EquirectConvertsToTheSameDirections) {
+  // Panorama of colour = direction; after conversion the cube must return each
+  // direction's own value.
+  const int w = 512, h = 256;
+  Image eq;
+  eq.width = w;
+  eq.height = h;
+  eq.channels = 3;
+  eq.pixels.resize(size_t(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double u = (x + 0.5) / w, v = (y + 0.5) / h;
+      double phi = (u - 0.5) * 2 * M_PI, theta = v * M_PI;
+      glm::dvec3 d(std::sin(theta) * std::sin(phi), std::cos(theta),
+                   -std::sin(theta) * std::cos(phi));
+      for (int ch = 0; ch < 3; ++ch) eq.at(x, y, ch) = float(d[ch]);
+    }
+  // The centre column is north (-z), the top row up.
+  EXPECT_NEAR(eq.at(w / 2, h / 2, 2), -1.0f, 1e-3f);
+  Cubemap c = cubemapFromEquirect(eq, 32);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 200; ++i) {
+    glm::dvec3 d = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    if (std::abs(d.y) > 0.95) continue;  // the poles squeeze a whole row into a point
+    glm::vec3 v = sampleCubemap(c, d);
+    EXPECT_NEAR(glm::length(glm::dvec3(v) - d), 0.0, 0.03) << d.x << " " << d.y << " " << d.z;
+  }
+}
+
+TEST(Cubemap, BadInputsNameTheFile) {
+  test::TempDir dir;
+  EXPECT_THROW(loadCubemap(dir.file("none")), InputError);
+  std::filesystem::create_directories(dir.path() / "partial");
+  Image face;
+  face.width = face.height = 4;
+  face.channels = 3;
+  face.pixels.assign(48, 0.5f);
+  writeExr(dir.file("partial/px.exr"), face, {});
+  try {
+    loadCubemap(dir.file("partial"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nx/left"), std::string::npos) << e.what();
+  }
+  Image odd = face;
+  odd.width = 5;
+  odd.height = 3;
+  odd.pixels.assign(45, 0.5f);
+  writeExr(dir.file("odd.exr"), odd, {});
+  EXPECT_THROW(loadCubemap(dir.file("odd.exr")), InputError);
+}
+
+TEST(Cubemap, SunFinderRecoversABrightSpot) {
+  const glm::dvec3 sun = glm::normalize(glm::dvec3(0.4, 0.35, -0.7));
+  Cubemap c = fromFunction(64, [&](const glm::dvec3& d) {
+    double cosang = glm::dot(d, sun);
+    return glm::dvec3(0.2 + (cosang > 0.9995 ? 500.0 : 0.0) + 0.3 * std::max(d.y, 0.0));
+  });
+  glm::dvec3 found = findSunDirection(c);
+  EXPECT_GT(glm::dot(found, sun), std::cos(glm::radians(1.0)));
+}
+
+TEST(Dfg, TableIsEnergyBoundedAndSmoothAtTheCorners) {
+  const int n = 16;
+  auto lut = computeDfgLut(n, 512);
+  for (const auto& v : lut) {
+    EXPECT_GE(v.x, 0.0f);
+    EXPECT_GE(v.y, 0.0f);
+    EXPECT_LE(v.x + v.y, 1.0f + 1e-3f);
+  }
+  // Smooth surfaces seen head-on reflect everything the Fresnel term allows: A + B ~ 1.
+  glm::vec2 smoothHeadOn = lut[size_t(0) * n + (n - 1)];
+  EXPECT_NEAR(smoothHeadOn.x + smoothHeadOn.y, 1.0f, 0.03f);
+}
