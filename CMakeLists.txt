@@ -58,7 +58,8 @@ add_library(terramarch_core STATIC
 target_include_directories(terramarch_core PUBLIC src)
 target_compile_options(terramarch_core PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL
-  TERRAMARCH_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")
+  TERRAMARCH_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
+  TERRAMARCH_TEXTURE_DIR="${CMAKE_SOURCE_DIR}/textures")
 target_link_libraries(terramarch_core PUBLIC glm::glm PkgConfig::OIIO nlohmann_json::nlohmann_json Threads::Threads)
 
 # --- GL-facing renderer library, linked by the CLI and the viewer.

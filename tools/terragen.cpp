@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/tonemap.h"
 
 using namespace terra;
 
@@ -20,6 +21,7 @@ namespace {
 
 struct Noise {
   std::vector<int> perm;
+  int period = 256;  // lattice cells after which the noise repeats (must divide 256)
   explicit Noise(uint32_t seed) : perm(512) {
     std::vector<int> p(256);
     for (int i = 0; i < 256; ++i) p[size_t(i)] = i;
@@ -88,6 +90,67 @@ double ridged(const Noise& n, double x, double y, int octaves) {
   return sum / norm;
 }
 
+// Tileable fBm over [0, period)^2: octaves double the frequency and the period together,
+// and shift by whole lattice cells, so every octave repeats on the tile.
+double tileFbm(Noise& n, double x, double y, int basePeriod, int octaves, double gain = 0.5) {
+  double sum = 0, amp = 1, norm = 0;
+  for (int i = 0; i < octaves; ++i) {
+    const int scale = 1 << i;
+    n.period = basePeriod * scale;
+    sum += amp * n(x * scale + 17 * i, y * scale + 31 * i);
+    norm += amp;
+    amp *= gain;
+  }
+  n.period = 256;
+  return sum / norm;
+}
+
+// Material albedo textures (sRGB PNG), tileable, for triplanar use on the terrain.
+Image materialTexture(const std::string& kind, int size, uint32_t seed) {
+  Noise a(seed), b(seed + 7), c(seed + 13);
+  Image img;
+  img.width = img.height = size;
+  img.channels = 3;
+  img.pixels.resize(size_t(size) * size * 3);
+  const int P = 8;  // lattice cells across the tile at the lowest octave
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const double u = double(x) / size * P, v = double(y) / size * P;
+      double r, g, bl;
+      const double base = tileFbm(a, u, v, P, 6);
+      const double detail = tileFbm(b, u * 4, v * 4, P * 4, 3);
+      if (kind == "rock") {
+        // Layered stone with darker cracks along the zero set of a second noise.
+        double crack =
+            1.0 - std::exp(-std::pow(std::abs(tileFbm(c, u * 2, v * 2, P * 2, 4)) * 9.0, 2.0));
+        double t = 0.5 + 0.35 * base + 0.15 * detail;
+        r = 0.20 + 0.14 * t;
+        g = 0.17 + 0.12 * t;
+        bl = 0.14 + 0.10 * t;
+        double k = 0.55 + 0.45 * crack;
+        r *= k;
+        g *= k;
+        bl *= k;
+      } else if (kind == "grass") {
+        double dry =
+            std::clamp(0.5 + 1.2 * tileFbm(c, u * 0.5 + 3, v * 0.5 + 5, P / 2, 3), 0.0, 1.0);
+        double t = 0.5 + 0.3 * base + 0.35 * detail;
+        r = (0.07 + 0.10 * dry) * (0.7 + 0.6 * t);
+        g = (0.15 + 0.05 * dry) * (0.7 + 0.6 * t);
+        bl = (0.03 + 0.03 * dry) * (0.7 + 0.6 * t);
+      } else {  // snow
+        double t = 0.5 + 0.25 * base + 0.1 * detail;
+        r = 0.78 + 0.12 * t;
+        g = 0.82 + 0.11 * t;
+        bl = 0.88 + 0.08 * t;
+      }
+      img.at(x, y, 0) = float(srgbEncode(float(r)));
+      img.at(x, y, 1) = float(srgbEncode(float(g)));
+      img.at(x, y, 2) = float(srgbEncode(float(bl)));
+    }
+  return img;
+}
+
 void thermalErosion(std::vector<double>& h, int w, int hgt, int iterations, double talus,
                     double rate) {
   std::vector<double> delta(h.size());
@@ -126,7 +189,7 @@ int usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out, style = "alpine";
+  std::string out, style = "alpine", material;
   int width = 1025, height = -1;
   uint32_t seed = 1;
   for (int i = 1; i < argc; ++i) {
@@ -149,6 +212,8 @@ int main(int argc, char** argv) {
         seed = uint32_t(std::stoul(next()));
       else if (a == "--style")
         style = next();
+      else if (a == "--material")
+        material = next();
       else
         return usage();
     } catch (const std::exception&) {
@@ -157,6 +222,18 @@ int main(int argc, char** argv) {
     }
   }
   if (height < 0) height = width;
+  if (!material.empty()) {
+    if (material != "rock" && material != "grass" && material != "snow") return usage();
+    try {
+      writePng8(out, materialTexture(material, width, seed));
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "terramarch-terragen: %s\n", e.what());
+      return kExitInput;
+    }
+    std::printf("terramarch-terragen: wrote %s (%dx%d %s texture, seed %u)\n", out.c_str(), width,
+                width, material.c_str(), seed);
+    return kExitOk;
+  }
   if (out.empty() || width < 2 || height < 2 || width > 16384 || height > 16384 ||
       (style != "alpine" && style != "hills"))
     return usage();

@@ -1,5 +1,5 @@
 // Terrain shading: a rough dielectric (F0 = 0.04) whose albedo and roughness are chosen
-// by slope and height (grass, rock, scree, snow), lit by the sun (shadowed through the
+// by slope and height (grass, rock, scree, snow), textured triplanar (HAS_MATERIAL_TEXTURES), lit by the sun (shadowed through the
 // same intersector) and by the sky: SH9 irradiance for the diffuse part and the
 // prefiltered cube with the split-sum DFG for the specular part, weighted so that the
 // two add up to at most the incoming light (a white furnace stays white).
@@ -9,7 +9,40 @@ struct TerrainMaterial {
   float roughness;  // perceptual, [0, 1]
 };
 
-TerrainMaterial terrainMaterial(vec3 p, vec3 n) {
+// The screen-space footprint of a hit, for texture filtering in non-uniform control flow
+// (where implicit derivatives are undefined): ray differentials (Igehy 1999) transferred
+// to the surface plane give dP/dx and dP/dy.
+struct Footprint {
+  vec3 dPdx, dPdy;
+};
+
+Footprint hitFootprint(vec3 rd, float t, vec3 n, vec3 rdDx, vec3 rdDy) {
+  float dn = dot(rd, n);
+  dn = abs(dn) < 1e-4 ? (dn < 0.0 ? -1e-4 : 1e-4) : dn;
+  Footprint f;
+  f.dPdx = t * rdDx - (t * dot(rdDx, n) / dn) * rd;
+  f.dPdy = t * rdDy - (t * dot(rdDy, n) / dn) * rd;
+  return f;
+}
+
+#if defined(HAS_MATERIAL_TEXTURES)
+// sRGB albedo textures with mipmaps: trilinear, 16x anisotropic, repeating.
+layout(binding = 5) uniform sampler2D uRockTexture;
+layout(binding = 6) uniform sampler2D uGrassTexture;
+layout(binding = 7) uniform sampler2D uSnowTexture;
+
+// Triplanar mapping (weights |n|^4): no stretching on cliffs. Each projection is filtered
+// with its own analytic gradients.
+vec3 triplanar(sampler2D tex, vec3 q, vec3 w, Footprint f) {
+  float s = materialFrame.x;
+  vec3 cx = textureGrad(tex, q.zy, f.dPdx.zy * s, f.dPdy.zy * s).rgb;
+  vec3 cy = textureGrad(tex, q.xz, f.dPdx.xz * s, f.dPdy.xz * s).rgb;
+  vec3 cz = textureGrad(tex, q.xy, f.dPdx.xy * s, f.dPdy.xy * s).rgb;
+  return cx * w.x + cy * w.y + cz * w.z;
+}
+#endif
+
+TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   TerrainMaterial m;
   if (terrainAlbedo.w > 0.5) {  // the scene fixed a constant albedo
     m.albedo = terrainAlbedo.rgb;
@@ -28,6 +61,18 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n) {
   float grassAmount = smoothstep(0.78, 0.9, flatness);
   float snowLine = 0.74 + 0.1 * (1.0 - flatness);
   float snowAmount = smoothstep(snowLine, snowLine + 0.08, heightFrac) * smoothstep(0.55, 0.75, flatness);
+#if defined(HAS_MATERIAL_TEXTURES)
+  vec3 q = (p + materialFrame.yzw) * materialFrame.x;
+  vec3 w = pow(abs(n), vec3(4.0));
+  w /= (w.x + w.y + w.z);
+  vec3 rockTex = triplanar(uRockTexture, q, w, f);
+  vec3 grassTex = triplanar(uGrassTexture, q, w, f);
+  vec3 snowTex = triplanar(uSnowTexture, q, w, f);
+  // The palette sets the large-scale colour, the textures the detail around it.
+  stone *= rockTex / vec3(0.24, 0.20, 0.17);
+  ground *= grassTex / vec3(0.11, 0.17, 0.04);
+  snow *= snowTex / vec3(0.84, 0.88, 0.92);
+#endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
   m.roughness = mix(mix(0.8, 0.95, grassAmount), 0.55, snowAmount);
   return m;
@@ -45,9 +90,10 @@ float sunVisibility(vec3 p, vec3 n) {
 #endif
 }
 
-// p: camera-relative hit point; n: shading normal; v: unit vector towards the eye.
-vec3 shadeTerrain(vec3 p, vec3 n, vec3 v) {
-  TerrainMaterial m = terrainMaterial(p, n);
+// p: camera-relative hit point; n: shading normal; v: unit vector towards the eye;
+// f: the pixel's footprint on the surface.
+vec3 shadeTerrain(vec3 p, vec3 n, vec3 v, Footprint f) {
+  TerrainMaterial m = terrainMaterial(p, n, f);
   float nv = clamp(dot(n, v), 1e-4, 1.0);
   vec2 dfg = skyDfg(nv, m.roughness);
   float specularAlbedo = 0.04 * dfg.x + dfg.y;

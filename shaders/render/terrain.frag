@@ -30,7 +30,7 @@ void main() {
   if (hit.hit) {
     vec3 p = ro + rd * hit.t;
     vec3 n = terrainShadingNormal(hit.cell, hit.uv);
-    radiance = shadeTerrain(p, n, -rd);
+    radiance = shadeTerrain(p, n, -rd, hitFootprint(rd, hit.t, n, rdDx, rdDy));
     tFog = hit.t;
   } else {
     radiance = skyBackground(rd, rdDx, rdDy);

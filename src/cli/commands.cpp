@@ -38,6 +38,8 @@ usage:
                                               compare the GPU march with the exact CPU
                                               reference at every primary ray
   terramarch bake SCENE.json|HEIGHTMAP        bake (and cache) the cone map ahead of time
+  terramarch sky SCENE.json -o FOLDER [--format exr|png]
+                                              write the scene's sky as six cube faces
   terramarch --help | --version
 
 render options:
@@ -73,6 +75,7 @@ const std::map<std::string, std::string> kValueOptions = {
     {"--stats", ""},
     {"--backend", ""},
     {"--json", ""},
+    {"--format", ""},
     {"--image", ""},
     {"--set", ""},
     {"--width", "render.width"},
@@ -320,6 +323,24 @@ int cmdAccuracy(const Args& a) {
   return kExitOk;
 }
 
+// Writes a scene's sky (procedural, gradient or a converted image) as six cube faces.
+int cmdSky(const Args& a) {
+  if (a.positional.size() != 1)
+    throw UsageError("sky", "expected one scene file (see terramarch --help)");
+  const std::string folder = opt(a, "-o");
+  if (folder.empty()) throw UsageError("sky", "missing -o FOLDER");
+  const std::string format = opt(a, "--format", "exr");
+  if (format != "exr" && format != "png")
+    throw UsageError("--format " + format, "expected exr or png");
+  Scene scene = loadScene(a.positional[0], a.sets);
+  SkyAsset sky = loadSkyAsset(scene);
+  writeCubemapFaces(sky.cube, folder, format);
+  if (!a.quiet)
+    std::printf("terramarch: wrote the %s sky (%d px faces) to %s/{px,nx,py,ny,pz,nz}.%s\n",
+                sky.source.c_str(), sky.cube.size, folder.c_str(), format.c_str());
+  return kExitOk;
+}
+
 int cmdBake(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("bake", "expected one scene file or heightmap");
   const std::string& in = a.positional[0];
@@ -359,6 +380,7 @@ int run(const std::vector<std::string>& args) {
     if (cmd == "render") return cmdRender(a);
     if (cmd == "bake") return cmdBake(a);
     if (cmd == "accuracy") return cmdAccuracy(a);
+    if (cmd == "sky") return cmdSky(a);
     throw UsageError(cmd, "unknown command (see terramarch --help)");
   } catch (const InputError& e) {
     std::fprintf(stderr, "terramarch: %s\n", e.what());

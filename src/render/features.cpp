@@ -8,8 +8,10 @@ struct FeatureName {
   const char* define;
 };
 constexpr FeatureName kNames[] = {
-    {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},   {kFeatureAux, "HAS_AUX_OUTPUT"},
-    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"}, {kMethodLinear, "METHOD_LINEAR"},
+    {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},
+    {kFeatureAux, "HAS_AUX_OUTPUT"},  {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
+    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"},
+    {kMethodLinear, "METHOD_LINEAR"},
 };
 }  // namespace
 
@@ -17,6 +19,7 @@ FeatureMask featuresFor(const Scene& s) {
   FeatureMask m = kFeatureAux;
   if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
+  if (!s.terrain.albedo) m |= kFeatureMaterialTextures;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

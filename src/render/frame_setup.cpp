@@ -45,6 +45,12 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.fogParams =
       glm::vec4(float(s.fog.densityPerMetre * std::exp(-b * eye.y)), float(b), 0.0f, 0.0f);
   u.fogColour = glm::vec4(glm::vec3(s.fog.colour), 0.0f);
+  // Texture coordinates are world position / tile size; the camera's part is reduced
+  // modulo a whole number of tiles in double, so that float keeps its precision far
+  // from the origin.
+  const double tile = s.terrain.textureScaleMetres, period = 256.0 * tile;
+  const glm::dvec3 eyeMod = glm::mod(eye, glm::dvec3(period));
+  u.materialFrame = glm::vec4(float(1.0 / tile), float(eyeMod.x), float(eyeMod.y), float(eyeMod.z));
   u.terrainAlbedo =
       s.terrain.albedo ? glm::vec4(glm::vec3(*s.terrain.albedo), 1.0f) : glm::vec4(0.0f);
   return u;

@@ -24,6 +24,7 @@ struct alignas(16) FrameUniforms {
   glm::vec4 fogParams;     // density at camera height, 1/m; height falloff, 1/m
   glm::vec4 fogColour;     // rgb radiance
   glm::vec4 terrainAlbedo;  // rgb constant albedo; w = 1 when the scene fixes it
+  glm::vec4 materialFrame;  // 1 / tile size (1/m); camera position modulo 256 tiles (metres)
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -34,7 +35,8 @@ static_assert(offsetof(FrameUniforms, march) == 9 * 16);
 static_assert(offsetof(FrameUniforms, sunDirection) == 10 * 16);
 static_assert(offsetof(FrameUniforms, fogColour) == 13 * 16);
 static_assert(offsetof(FrameUniforms, terrainAlbedo) == 14 * 16);
-static_assert(sizeof(FrameUniforms) == 15 * 16);
+static_assert(offsetof(FrameUniforms, materialFrame) == 15 * 16);
+static_assert(sizeof(FrameUniforms) == 16 * 16);
 
 // The Sky block (shaders/sky/cubemap.glsl), std140: an array of vec4 has a 16-byte
 // stride, as here.

@@ -31,6 +31,14 @@ TerrainAsset loadTerrainAsset(const Scene& scene) {
   a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
                                                   : loadHeightfield(scene.terrain.heightmap);
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
+  a.anisotropy = scene.render.anisotropy;
+  if (!scene.terrain.albedo)
+    for (size_t i = 0; i < 3; ++i) {
+      a.materials[i] = readImage(scene.terrain.materialTextures[i]);
+      if (a.materials[i].channels < 3)
+        throw InputError(scene.terrain.materialTextures[i],
+                         "material texture must have RGB channels");
+    }
   if (scene.render.method == MarchMethod::Cone) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);
     a.cones = std::move(load.map);
@@ -44,6 +52,7 @@ struct Renderer::Impl {
   GLContext& context;
   ProgramCache programs;
   GLuint heights = 0, cones = 0, ubo = 0, vao = 0, fbo = 0;
+  GLuint materials[3] = {0, 0, 0};
   GLuint skyUbo = 0, skyCube = 0, skySpecular = 0, dfgLut = 0, prefilterFbo = 0;
   int specularLevels = 1;
   double prefilterMs = 0.0;
@@ -77,6 +86,7 @@ struct Renderer::Impl {
   ~Impl() {
     glDeleteTextures(1, &heights);
     glDeleteTextures(1, &cones);
+    glDeleteTextures(3, materials);
     glDeleteTextures(2, targets);
     glDeleteBuffers(1, &ubo);
     glDeleteVertexArrays(1, &vao);
@@ -145,6 +155,33 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   }
   glTextureParameteri(m.cones, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(m.cones, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  // Material textures: sRGB, full mip chain, trilinear, anisotropic up to
+  // render.anisotropy. On llvmpipe any anisotropy above 1 costs about 25x in texturing
+  // (a 480x270 frame: 0.44 s trilinear, 9.4-11 s at 2x-16x), so 1 is the default there.
+  glDeleteTextures(3, m.materials);
+  for (int i = 0; i < 3; ++i) m.materials[i] = 0;
+  GLfloat maxAniso = 1.0f;
+  glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &maxAniso);
+  for (int i = 0; i < 3; ++i) {
+    const Image& img = t.materials[size_t(i)];
+    if (img.width == 0) continue;
+    std::vector<float> rgb(size_t(img.width) * img.height * 3);
+    for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
+      for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = img.pixels[p * img.channels + c];
+    int levels = 1;
+    while ((std::max(img.width, img.height) >> levels) > 0) ++levels;
+    glCreateTextures(GL_TEXTURE_2D, 1, &m.materials[i]);
+    glTextureStorage2D(m.materials[i], levels, GL_SRGB8_ALPHA8, img.width, img.height);
+    glTextureSubImage2D(m.materials[i], 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT,
+                        rgb.data());
+    glGenerateTextureMipmap(m.materials[i]);
+    glTextureParameteri(m.materials[i], GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(m.materials[i], GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(m.materials[i], GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTextureParameteri(m.materials[i], GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glTextureParameterf(m.materials[i], GL_TEXTURE_MAX_ANISOTROPY,
+                        std::min(maxAniso, float(t.anisotropy)));
+  }
   m.terrain = &t;
   glFinish();
   m.uploadMs = msSince(t0);
@@ -345,6 +382,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   glBindTextureUnit(2, m.skyCube);
   glBindTextureUnit(3, m.skySpecular);
   glBindTextureUnit(4, m.dfgLut);
+  for (int i = 0; i < 3; ++i) glBindTextureUnit(GLuint(5 + i), m.materials[i]);
   glEnablei(GL_BLEND, 0);
   glBlendFunci(0, GL_ONE, GL_ONE);
   glDisablei(GL_BLEND, 1);

@@ -3,6 +3,7 @@
 // the whole image), then read back. Shared by the CLI and the viewer.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -52,6 +53,9 @@ struct TerrainAsset {
   std::optional<ConeMap> cones;
   double coneBakeMs = 0.0;
   bool coneFromCache = false;
+  int anisotropy = 1;  // maximum anisotropy of the material textures
+  std::array<Image, 3>
+      materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty with terrain.albedo
 };
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone

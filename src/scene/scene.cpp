@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -35,6 +36,12 @@ int defaultSteps(MarchMethod m) {
       return 1024;
   }
   return 256;
+}
+
+std::string materialTextureDir() {
+  if (const char* d = std::getenv("TERRAMARCH_TEXTURE_DIR"); d && *d)
+    return (fs::path(d) / "materials").string();
+  return TERRAMARCH_TEXTURE_DIR "/materials";
 }
 
 namespace {
@@ -140,6 +147,16 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
     t.albedo = r.vec3("terrain.albedo", {});
   else
     r.vec3("terrain.albedo", {});
+  t.textureScaleMetres = r.number("terrain.texture_scale", t.textureScaleMetres, 1e-3, 1e6);
+  static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
+                                         "terrain.snow_texture"};
+  static const char* kMaterialFiles[3] = {"rock.png", "grass.png", "snow.png"};
+  for (int i = 0; i < 3; ++i) {
+    const std::string given = r.string(kMaterialKeys[i], "");
+    t.materialTextures[size_t(i)] =
+        given.empty() ? (fs::path(materialTextureDir()) / kMaterialFiles[i]).string()
+                      : resolvePath(r, kMaterialKeys[i], given, baseDir);
+  }
   if (t.heightRangeMetres.y < t.heightRangeMetres.x)
     r.fail("terrain.height_range", "expected [min, max] with min <= max");
 
@@ -208,6 +225,7 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   rd.exposure = r.number("render.exposure", rd.exposure, -32.0, 32.0);
   rd.toneMap = r.choice("render.tonemap", rd.toneMap, {"aces", "linear"});
   rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
+  rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
 
   r.finish();
   if (knownKeys) *knownKeys = r.knownKeys();

@@ -31,6 +31,8 @@ struct TerrainDesc {
   glm::dvec2 centreMetres{0.0, 0.0};         // world x,z of the heightmap's centre
   glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
   std::optional<glm::dvec3> albedo;          // constant albedo instead of the slope/height palette
+  double textureScaleMetres = 24.0;          // metres covered by one tile of a material texture
+  std::array<std::string, 3> materialTextures;  // rock, grass, snow (resolved paths)
 };
 
 struct SunDesc {
@@ -73,6 +75,7 @@ struct RenderDesc {
   double exposure = 0.0;  // stops
   std::string toneMap = "aces";
   int tileSize = 128;  // pixels
+  int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
 };
 
 struct Scene {
@@ -87,6 +90,10 @@ struct Scene {
 
   int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
 };
+
+// The project's material textures: $TERRAMARCH_TEXTURE_DIR/materials, else the source
+// tree's textures/materials.
+std::string materialTextureDir();
 
 // Reads a scene file and applies overrides. Throws InputError naming the file or the
 // --set and the key path for anything wrong.
