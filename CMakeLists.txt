@@ -43,6 +43,7 @@ add_library(terramarch_core STATIC
   src/core/tonemap.cpp
   src/scene/scene.cpp
   src/scene/json_reader.cpp
+  src/scene/camera_controller.cpp
   src/terrain/heightfield.cpp
   src/terrain/cone_map.cpp
   src/terrain/reference.cpp

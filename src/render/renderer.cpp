@@ -99,6 +99,57 @@ struct Renderer::Impl {
 
   void prefilter(const SkyAsset& sky);
 
+  // Binds the terrain program, its inputs and the accumulation targets; clears them
+  // when starting a new accumulation.
+  void beginPass(GLuint prog, int w, int h, bool clear) {
+    ensureTargets(w, h);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, w, h);
+    if (clear) {
+      const float zero[4] = {0, 0, 0, 0};
+      glClearNamedFramebufferfv(fbo, GL_COLOR, 0, zero);
+      glClearNamedFramebufferfv(fbo, GL_COLOR, 1, zero);
+    }
+    glUseProgram(prog);
+    glBindVertexArray(vao);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, ubo);
+    glBindTextureUnit(0, heights);
+    glBindTextureUnit(1, cones);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 1, skyUbo);
+    glBindTextureUnit(2, skyCube);
+    glBindTextureUnit(3, skySpecular);
+    glBindTextureUnit(4, dfgLut);
+    for (int i = 0; i < 3; ++i) glBindTextureUnit(GLuint(5 + i), materials[i]);
+    glEnablei(GL_BLEND, 0);
+    glBlendFunci(0, GL_ONE, GL_ONE);
+    glDisablei(GL_BLEND, 1);
+    glEnable(GL_SCISSOR_TEST);
+  }
+
+  // One jittered sample of the whole image, tile by tile; afterTile runs after each draw.
+  void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex, int tile,
+                  const std::function<void()>& afterTile) {
+    FrameUniforms u = makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
+    glNamedBufferSubData(ubo, 0, sizeof u, &u);
+    // Only the first, unjittered sample writes the per-pixel record.
+    const GLboolean auxMask = sampleIndex == 0 ? GL_TRUE : GL_FALSE;
+    glColorMaski(1, auxMask, auxMask, auxMask, auxMask);
+    const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
+    for (int ty = 0; ty < tilesY; ++ty)
+      for (int tx = 0; tx < tilesX; ++tx) {
+        glScissor(tx * tile, ty * tile, std::min(tile, w - tx * tile), std::min(tile, h - ty * tile));
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        if (afterTile) afterTile();
+      }
+  }
+
+  void endPass() {
+    glDisable(GL_SCISSOR_TEST);
+    glDisablei(GL_BLEND, 0);
+    glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
   void ensureTargets(int w, int h) {
     if (w == targetW && h == targetH) return;
     glDeleteTextures(2, targets);
@@ -336,6 +387,19 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   m.haveSky = true;
 }
 
+void Renderer::renderSample(const Scene& scene, int width, int height, int sampleIndex) {
+  Impl& m = *impl_;
+  TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
+  GLuint prog = m.programs.get("render/fullscreen.vert", "render/terrain.frag", featuresFor(scene));
+  m.beginPass(prog, width, height, sampleIndex == 0);
+  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height), {});
+  m.endPass();
+}
+
+unsigned Renderer::radianceTexture() const { return impl_->targets[0]; }
+
+double Renderer::lastCompileMs() const { return impl_->programs.lastCompileMs(); }
+
 double Renderer::skyPrefilterMs() const {
   return impl_->prefilterMs;
 }
@@ -367,31 +431,10 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   st.skyPrefilterFromCache = m.prefilterFromCache;
   st.defines = featureDefines(mask);
 
-  m.ensureTargets(W, H);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-  glViewport(0, 0, W, H);
-  const float zero[4] = {0, 0, 0, 0};
-  glClearNamedFramebufferfv(m.fbo, GL_COLOR, 0, zero);
-  glClearNamedFramebufferfv(m.fbo, GL_COLOR, 1, zero);
-  glUseProgram(prog);
-  glBindVertexArray(m.vao);
-  glBindBufferBase(GL_UNIFORM_BUFFER, 0, m.ubo);
-  glBindTextureUnit(0, m.heights);
-  glBindTextureUnit(1, m.cones);
-  glBindBufferBase(GL_UNIFORM_BUFFER, 1, m.skyUbo);
-  glBindTextureUnit(2, m.skyCube);
-  glBindTextureUnit(3, m.skySpecular);
-  glBindTextureUnit(4, m.dfgLut);
-  for (int i = 0; i < 3; ++i) glBindTextureUnit(GLuint(5 + i), m.materials[i]);
-  glEnablei(GL_BLEND, 0);
-  glBlendFunci(0, GL_ONE, GL_ONE);
-  glDisablei(GL_BLEND, 1);
-  glEnable(GL_SCISSOR_TEST);
-
+  m.beginPass(prog, W, H, true);
   const CameraBasis cam = makeCamera(scene.camera);
   const int tile = scene.render.tileSize;
-  const int tilesX = (W + tile - 1) / tile, tilesY = (H + tile - 1) / tile;
-  const int totalDraws = tilesX * tilesY * spp;
+  const int totalDraws = ((W + tile - 1) / tile) * ((H + tile - 1) / tile) * spp;
   int draws = 0;
 
   GLuint query = 0;
@@ -399,24 +442,13 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   glFinish();
   auto t0 = Clock::now();
   glBeginQuery(GL_TIME_ELAPSED, query);
-  for (int s = 0; s < spp; ++s) {
-    FrameUniforms u =
-        makeFrameUniforms(scene, cam, m.terrain->heightfield, m.terrain->frame, W, H, s);
-    glNamedBufferSubData(m.ubo, 0, sizeof u, &u);
-    // Only the first, unjittered sample writes the per-pixel record.
-    const GLboolean auxMask = s == 0 ? GL_TRUE : GL_FALSE;
-    glColorMaski(1, auxMask, auxMask, auxMask, auxMask);
-    for (int ty = 0; ty < tilesY; ++ty)
-      for (int tx = 0; tx < tilesX; ++tx) {
-        glScissor(tx * tile, ty * tile, std::min(tile, W - tx * tile),
-                  std::min(tile, H - ty * tile));
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        // Finishing each tile keeps the progress bar honest and bounds the work queued.
-        glFinish();
-        ++draws;
-        if (progress) progress(draws, totalDraws);
-      }
-  }
+  for (int s = 0; s < spp; ++s)
+    m.drawSample(scene, cam, W, H, s, tile, [&] {
+      // Finishing each tile keeps the progress bar honest and bounds the work queued.
+      glFinish();
+      ++draws;
+      if (progress) progress(draws, totalDraws);
+    });
   glEndQuery(GL_TIME_ELAPSED);
   glFinish();
   st.frameMs = msSince(t0);
@@ -424,8 +456,6 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
   st.gpuQueryMs = double(ns) * 1e-6;
   glDeleteQueries(1, &query);
-  glDisable(GL_SCISSOR_TEST);
-  glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 
   // Read back, flipping GL's bottom-up rows to top-down.
   auto readTarget = [&](int attachment, Image& img, int channels) {
@@ -445,7 +475,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   };
   readTarget(0, out.radiance, 3);
   readTarget(1, out.aux, 4);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  m.endPass();
 
   const float inv = 1.0f / float(spp);
   double stepSum = 0.0, stepSumBox = 0.0;

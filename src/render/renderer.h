@@ -74,6 +74,13 @@ class Renderer {
   // specular chain, and sets the SH block. Compiles nothing the terrain pass uses.
   void setSky(const SkyAsset& sky, const Scene& scene);
   double skyPrefilterMs() const;
+  double lastCompileMs() const;
+
+  // Interactive use (the viewer): adds one jittered sample of the scene at the given
+  // size to the accumulation target, cleared when sampleIndex is 0; no readback. The
+  // target's RGB is the sum of the samples so far.
+  void renderSample(const Scene& scene, int width, int height, int sampleIndex);
+  unsigned radianceTexture() const;
   bool skyPrefilterFromCache() const;
   // progress(done, total) is called after each tile.
   RenderOutput render(const Scene& scene, const std::function<void(int, int)>& progress = {});
