@@ -96,3 +96,15 @@ add_executable(terramarch-bench bench/terrain_bench.cpp)
 target_compile_options(terramarch-bench PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch-bench PRIVATE TERRAMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(terramarch-bench PRIVATE terramarch_render)
+
+# --- The explorer: GLFW window + Dear ImGui (Debian's libimgui-dev ships the GLFW and
+# OpenGL 3 backends in libimgui.a).
+find_package(glfw3 REQUIRED)
+find_library(IMGUI_LIBRARY imgui REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)  # libimgui.a leaves stb_truetype/stb_rect_pack to libstb
+find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
+add_executable(terramarch-view src/viewer/main.cpp)
+target_compile_options(terramarch-view PRIVATE ${TERRAMARCH_WARNINGS})
+target_compile_definitions(terramarch-view PRIVATE GLFW_INCLUDE_NONE)
+target_include_directories(terramarch-view SYSTEM PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
+target_link_libraries(terramarch-view PRIVATE terramarch_render ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw ${CMAKE_DL_LIBS})

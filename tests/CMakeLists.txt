@@ -25,3 +25,10 @@ target_link_libraries(test_cli PRIVATE terramarch_core GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE ${TEST_DEFS})
 add_dependencies(test_cli terramarch)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli TIMEOUT 300)
+
+# The explorer in a real window under Xvfb (xvfb-run from tools/install-deps.sh).
+add_executable(test_viewer test_viewer.cpp)
+target_link_libraries(test_viewer PRIVATE terramarch_core GTest::gtest_main)
+target_compile_definitions(test_viewer PRIVATE ${TEST_DEFS} TERRAMARCH_VIEWER="$<TARGET_FILE:terramarch-view>")
+add_dependencies(test_viewer terramarch-view terramarch)
+gtest_discover_tests(test_viewer DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS viewer TIMEOUT 300)

@@ -23,7 +23,8 @@ struct Ramp {
     hf = makeFlatHeightfield(101, 101, 0.0f);
     TerrainFrame f0 = TerrainFrame::from(d, hf);
     for (int z = 0; z < 101; ++z)
-      for (int x = 0; x < 101; ++x) hf.values[size_t(z) * 101 + x] = float(0.5 * (500.0 - (f0.minCorner.y + z * 10.0)));
+      for (int x = 0; x < 101; ++x)
+        hf.values[size_t(z) * 101 + x] = float(0.5 * (500.0 - (f0.minCorner.y + z * 10.0)));
     hf.rehash();
     frame = TerrainFrame::from(d, hf);
   }

@@ -124,3 +124,26 @@ TEST(Scene, ShippedScenesParse) {
     EXPECT_NO_THROW(loadScene(entry.path().string())) << entry.path();
   }
 }
+
+TEST(Scene, SerialisedSceneParsesBackToTheSame) {
+  Scene a = parseScene(R"({"camera": {"position": [1, 2, 3], "yaw": 33, "pitch": -7, "fov": 61},
+    "terrain": {"size": [100, 200], "height_range": [-5, 50]},
+    "sun": {"direction": [0, 1, 1], "intensity": 2.5}, "sky": {"type": "gradient", "rotation": 12},
+    "fog": {"density": 0.001}, "render": {"width": 320, "height": 200, "spp": 9, "method": "pom", "steps": 77}})",
+                       "a.json", ".");
+  Scene b = parseScene(sceneToJson(a), "b.json", ".");
+  EXPECT_EQ(b.camera.position, a.camera.position);
+  EXPECT_DOUBLE_EQ(b.camera.yawDeg, a.camera.yawDeg);
+  EXPECT_DOUBLE_EQ(b.camera.pitchDeg, a.camera.pitchDeg);
+  EXPECT_DOUBLE_EQ(b.camera.fovYDeg, a.camera.fovYDeg);
+  EXPECT_EQ(b.terrain.sizeMetres, a.terrain.sizeMetres);
+  EXPECT_EQ(b.terrain.heightRangeMetres, a.terrain.heightRangeMetres);
+  EXPECT_EQ(b.terrain.materialTextures, a.terrain.materialTextures);
+  EXPECT_NEAR(glm::length(b.sun.direction - a.sun.direction), 0.0, 1e-12);
+  EXPECT_EQ(b.sky.type, a.sky.type);
+  EXPECT_DOUBLE_EQ(b.sky.rotationDeg, 12.0);
+  EXPECT_DOUBLE_EQ(b.fog.densityPerMetre, 0.001);
+  EXPECT_EQ(b.render.method, MarchMethod::Pom);
+  EXPECT_EQ(b.render.steps, 77);
+  EXPECT_EQ(b.render.spp, 9);
+}

@@ -11,7 +11,7 @@ packages=(
   libgl1-mesa-dri libegl-mesa0
   python3 python3-glad python3-jinja2
   nlohmann-json3-dev libgtest-dev libgmock-dev
-  libimgui-dev xvfb xauth
+  libimgui-dev libstb-dev xvfb xauth
 )
 
 missing=()

@@ -20,7 +20,22 @@ bool parseBackend(const std::string& name, GLBackend& out) {
 }
 
 const char* backendName(GLBackend b) {
-  return b == GLBackend::OSMesa ? "osmesa" : "egl";
+  switch (b) {
+    case GLBackend::OSMesa:
+      return "osmesa";
+    case GLBackend::EGL:
+      return "egl";
+    case GLBackend::Window:
+      return "window";
+  }
+  return "?";
+}
+
+void loadGLForCurrentContext(void* (*getProcAddress)(const char*)) {
+  const int version = gladLoadGL(reinterpret_cast<GLADloadfunc>(getProcAddress));
+  if (version == 0 || GLAD_VERSION_MAJOR(version) * 10 + GLAD_VERSION_MINOR(version) < 45)
+    throw InternalError("the window's GL context is not GL 4.5 core");
+  installDebugCallback();
 }
 
 namespace {

@@ -6,7 +6,7 @@
 
 namespace terra {
 
-enum class GLBackend { OSMesa, EGL };
+enum class GLBackend { OSMesa, EGL, Window };
 
 // "osmesa" / "egl"; returns false for anything else.
 bool parseBackend(const std::string& name, GLBackend& out);
@@ -20,6 +20,9 @@ class GLContext {
   std::string renderer() const;              // GL_RENDERER
   std::string version() const;               // GL_VERSION
 };
+
+// Loads GL entry points for a context made current elsewhere (the viewer's GLFW window).
+void loadGLForCurrentContext(void* (*getProcAddress)(const char*));
 
 // Throws InternalError when the backend is missing or cannot give GL 4.5 core.
 std::unique_ptr<GLContext> createHeadlessContext(GLBackend backend);

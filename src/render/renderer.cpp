@@ -127,9 +127,10 @@ struct Renderer::Impl {
   }
 
   // One jittered sample of the whole image, tile by tile; afterTile runs after each draw.
-  void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex, int tile,
-                  const std::function<void()>& afterTile) {
-    FrameUniforms u = makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
+  void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex,
+                  int tile, const std::function<void()>& afterTile) {
+    FrameUniforms u =
+        makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
     glNamedBufferSubData(ubo, 0, sizeof u, &u);
     // Only the first, unjittered sample writes the per-pixel record.
     const GLboolean auxMask = sampleIndex == 0 ? GL_TRUE : GL_FALSE;
@@ -137,7 +138,8 @@ struct Renderer::Impl {
     const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
-        glScissor(tx * tile, ty * tile, std::min(tile, w - tx * tile), std::min(tile, h - ty * tile));
+        glScissor(tx * tile, ty * tile, std::min(tile, w - tx * tile),
+                  std::min(tile, h - ty * tile));
         glDrawArrays(GL_TRIANGLES, 0, 3);
         if (afterTile) afterTile();
       }
@@ -392,13 +394,18 @@ void Renderer::renderSample(const Scene& scene, int width, int height, int sampl
   TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
   GLuint prog = m.programs.get("render/fullscreen.vert", "render/terrain.frag", featuresFor(scene));
   m.beginPass(prog, width, height, sampleIndex == 0);
-  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height), {});
+  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
+               {});
   m.endPass();
 }
 
-unsigned Renderer::radianceTexture() const { return impl_->targets[0]; }
+unsigned Renderer::radianceTexture() const {
+  return impl_->targets[0];
+}
 
-double Renderer::lastCompileMs() const { return impl_->programs.lastCompileMs(); }
+double Renderer::lastCompileMs() const {
+  return impl_->programs.lastCompileMs();
+}
 
 double Renderer::skyPrefilterMs() const {
   return impl_->prefilterMs;

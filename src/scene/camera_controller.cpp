@@ -5,7 +5,8 @@
 
 namespace terra {
 
-CameraController::CameraController(const CameraDesc& d, GroundFn ground) : ground_(std::move(ground)) {
+CameraController::CameraController(const CameraDesc& d, GroundFn ground)
+    : ground_(std::move(ground)) {
   position_ = d.position;
   if (d.hasLookAt) {
     const glm::dvec3 f = glm::normalize(d.lookAt - d.position);
@@ -49,7 +50,9 @@ bool CameraController::update(const MoveInput& in, double dt) {
       // jolt the eye; on a steady slope it converges to the slope's rate, so the eye
       // does not lag behind (or sink into) the hill.
       const double rate = (g - groundBefore) / dt;
-      groundRate_ += (rate - groundRate_) * (1.0 - std::exp(-dt / std::max(followTimeSeconds, 1e-3)));
+      groundRate_ +=
+          (rate - groundRate_) * (1.0 - std::exp(-dt / std::max(followTimeSeconds, 1e-3)));
+      if (glm::length(move) == 0.0) groundRate_ = 0.0;  // standing still: nothing to follow
       // Feedback: a critically damped spring pulls what is left of the error to zero,
       // without overshoot.
       const double target = g + eyeHeight;
@@ -66,7 +69,9 @@ bool CameraController::update(const MoveInput& in, double dt) {
       verticalVelocity_ = std::max(verticalVelocity_, 0.0);
     }
   }
-  return position_ != before || yawDeg_ != yawBefore || pitchDeg_ != pitchBefore;
+  // Sub-millimetre settling of the walk spring is not movement: it must not restart the
+  // viewer's progressive refinement every frame.
+  return glm::length(position_ - before) > 2e-3 || yawDeg_ != yawBefore || pitchDeg_ != pitchBefore;
 }
 
 CameraDesc CameraController::desc(double fovYDeg) const {

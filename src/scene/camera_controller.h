@@ -13,8 +13,8 @@
 namespace terra {
 
 struct MoveInput {
-  double forward = 0.0, right = 0.0, up = 0.0;  // each in [-1, 1] (W/S, D/A, Space/C)
-  bool run = false, slow = false;               // Shift, Ctrl
+  double forward = 0.0, right = 0.0, up = 0.0;    // each in [-1, 1] (W/S, D/A, Space/C)
+  bool run = false, slow = false;                 // Shift, Ctrl
   double yawDeltaDeg = 0.0, pitchDeltaDeg = 0.0;  // mouse look this frame
 };
 
@@ -41,11 +41,11 @@ class CameraController {
   double yawDeg() const { return yawDeg_; }
   double pitchDeg() const { return pitchDeg_; }
 
-  double speed = 40.0;            // metres per second, walking pace scaled for landscapes
-  double runFactor = 5.0;         // Shift
-  double slowFactor = 0.2;        // Ctrl
-  double eyeHeight = 1.8;         // metres above the surface in walk mode
-  double minClearance = 0.3;      // metres: the eye is never closer to the surface
+  double speed = 40.0;              // metres per second, walking pace scaled for landscapes
+  double runFactor = 5.0;           // Shift
+  double slowFactor = 0.2;          // Ctrl
+  double eyeHeight = 1.8;           // metres above the surface in walk mode
+  double minClearance = 0.3;        // metres: the eye is never closer to the surface
   double followTimeSeconds = 0.15;  // walk mode: time constant of the height spring
 
  private:

@@ -232,6 +232,70 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   return s;
 }
 
+std::string sceneToJson(const Scene& s) {
+  auto v3 = [](const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); };
+  auto v2 = [](const glm::dvec2& v) { return json::array({v.x, v.y}); };
+  auto absPath = [](const std::string& p) {
+    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
+  };
+  json j;
+  j["name"] = s.name;
+  j["camera"] = {{"position", v3(s.camera.position)}, {"fov", s.camera.fovYDeg}};
+  if (s.camera.hasLookAt) {
+    j["camera"]["look_at"] = v3(s.camera.lookAt);
+  } else {
+    j["camera"]["yaw"] = s.camera.yawDeg;
+    j["camera"]["pitch"] = s.camera.pitchDeg;
+  }
+  json& t = j["terrain"];
+  if (!s.terrain.heightmap.empty()) t["heightmap"] = absPath(s.terrain.heightmap);
+  t["size"] = v2(s.terrain.sizeMetres);
+  t["centre"] = v2(s.terrain.centreMetres);
+  t["height_range"] = v2(s.terrain.heightRangeMetres);
+  if (s.terrain.albedo) t["albedo"] = v3(*s.terrain.albedo);
+  t["texture_scale"] = s.terrain.textureScaleMetres;
+  t["rock_texture"] = absPath(s.terrain.materialTextures[0]);
+  t["grass_texture"] = absPath(s.terrain.materialTextures[1]);
+  t["snow_texture"] = absPath(s.terrain.materialTextures[2]);
+  j["sun"] = {{"direction", v3(s.sun.direction)},
+              {"colour", v3(s.sun.colour)},
+              {"intensity", s.sun.intensity},
+              {"shadows", s.sun.shadows}};
+  json& k = j["sky"];
+  const SkyDesc& sky = s.sky;
+  k["type"] = sky.type == SkyType::Cubemap    ? "cubemap"
+              : sky.type == SkyType::Gradient ? "gradient"
+                                              : "procedural";
+  if (!sky.cubemap.empty()) k["cubemap"] = absPath(sky.cubemap);
+  if (!sky.faces[0].empty()) {
+    k["faces"] = json::array();
+    for (const auto& f : sky.faces) k["faces"].push_back(absPath(f));
+  }
+  k["rotation"] = sky.rotationDeg;
+  k["max_face_size"] = sky.maxFaceSize;
+  k["resolution"] = sky.resolution;
+  k["turbidity"] = sky.turbidity;
+  if (sky.sunDisc) k["sun_disc"] = *sky.sunDisc;
+  k["zenith"] = v3(sky.zenith);
+  k["horizon"] = v3(sky.horizon);
+  k["ground"] = v3(sky.ground);
+  k["intensity"] = sky.intensity;
+  j["fog"] = {{"density", s.fog.densityPerMetre},
+              {"height_falloff", s.fog.heightFalloffMetres},
+              {"colour", v3(s.fog.colour)}};
+  const RenderDesc& r = s.render;
+  j["render"] = {{"width", r.width},
+                 {"height", r.height},
+                 {"spp", r.spp},
+                 {"method", methodName(r.method)},
+                 {"steps", r.steps},
+                 {"exposure", r.exposure},
+                 {"tonemap", r.toneMap},
+                 {"tile", r.tileSize},
+                 {"anisotropy", r.anisotropy}};
+  return j.dump(2) + "\n";
+}
+
 Scene loadScene(const std::string& path, const std::vector<std::string>& sets) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "no such scene file");

@@ -91,6 +91,10 @@ struct Scene {
   int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
 };
 
+// The scene as JSON that parseScene reads back to the same Scene (paths absolute):
+// what the viewer writes when it saves a shot.
+std::string sceneToJson(const Scene& scene);
+
 // The project's material textures: $TERRAMARCH_TEXTURE_DIR/materials, else the source
 // tree's textures/materials.
 std::string materialTextureDir();
