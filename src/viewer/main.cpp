@@ -573,7 +573,8 @@ int main(int argc, char** argv) {
       if (wasMoving) {
         movingFrameMs.push_back(v.lastFrameMs);
         // Hold the target rate: pixel count scales with scale^2.
-        const double want = 1000.0 / v.targetFps;
+        // Aim 15% above the target so that the median frame, not just the mean, makes it.
+        const double want = 1000.0 / (v.targetFps * 1.15);
         v.scale = std::clamp(v.scale * std::sqrt(want / std::max(v.lastFrameMs, 1.0)), 0.15, 1.0);
       }
       v.moved = false;
