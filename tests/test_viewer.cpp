@@ -68,3 +68,19 @@ TEST(Viewer, ScriptedWalkSwapAndSavedShot) {
   ASSERT_EQ(headless.pixels.size(), after.pixels.size());
   EXPECT_LT(meanAbsDiff(headless, after), 1.0 / 255.0);
 }
+
+TEST(Viewer, BadInputExitsTwoBeforeOpeningAWindow) {
+  test::TempDir dir;
+  EXPECT_EQ(run(std::string(TERRAMARCH_VIEWER) + " " + dir.file("missing.json") + " 2> " +
+                dir.file("err.txt")),
+            2);
+  std::stringstream err;
+  err << std::ifstream(dir.file("err.txt")).rdbuf();
+  EXPECT_NE(err.str().find("missing.json: no such scene file"), std::string::npos) << err.str();
+  std::ofstream(dir.file("bad.txt")) << "0.5\n";
+  EXPECT_EQ(
+      run(std::string(TERRAMARCH_VIEWER) + " " + test::sourcePath("tests/scenes/viewer_walk.json") +
+          " --script " + dir.file("bad.txt") + " 2>/dev/null"),
+      2);
+  EXPECT_EQ(run(std::string(TERRAMARCH_VIEWER) + " --bogus 2>/dev/null"), 2);
+}

@@ -208,6 +208,28 @@ ImageMetadata exrMetadata(const Scene& scene) {
   return meta;
 }
 
+// Everything a headless command renders with: the scene and its assets, read before
+// any GL context exists (so bad input exits 2 without touching GL), then the context
+// and a renderer holding the uploaded assets.
+struct HeadlessSession {
+  Scene scene;
+  SkyAsset sky;
+  TerrainAsset terrain;
+  std::unique_ptr<GLContext> context;
+  std::unique_ptr<Renderer> renderer;
+
+  HeadlessSession(const std::string& scenePath, const std::vector<std::string>& sets,
+                  GLBackend backend)
+      : scene(loadScene(scenePath, sets)),
+        sky(loadSkyAsset(scene)),
+        terrain(loadTerrainAsset(scene)) {
+    context = createHeadlessContext(backend);
+    renderer = std::make_unique<Renderer>(*context);
+    renderer->setTerrain(terrain);
+    renderer->setSky(sky, scene);
+  }
+};
+
 int cmdRender(const Args& a) {
   auto wall0 = std::chrono::steady_clock::now();
   if (a.positional.size() != 1)
@@ -219,13 +241,11 @@ int cmdRender(const Args& a) {
   const std::string statsPath = opt(a, "--stats");
   const GLBackend backend = backendFrom(a);
 
-  Scene scene = loadScene(a.positional[0], a.sets);
-  SkyAsset sky = loadSkyAsset(scene);
-  TerrainAsset terrain = loadTerrainAsset(scene);
-  auto context = createHeadlessContext(backend);
-  Renderer renderer(*context);
-  renderer.setTerrain(terrain);
-  renderer.setSky(sky, scene);
+  HeadlessSession session(a.positional[0], a.sets, backend);
+  Scene& scene = session.scene;
+  const SkyAsset& sky = session.sky;
+  const TerrainAsset& terrain = session.terrain;
+  Renderer& renderer = *session.renderer;
   std::optional<ProgressBar> bar;
   RenderOutput result = renderer.render(scene, [&](int, int total) {
     if (!bar) bar.emplace("rendering", total, !a.quiet);
@@ -300,14 +320,10 @@ int cmdAccuracy(const Args& a) {
   // Only the centre ray of each pixel is compared: one sample is enough.
   std::vector<std::string> sets = a.sets;
   sets.push_back("render.spp=1");
-  Scene scene = loadScene(a.positional[0], sets);
-  SkyAsset sky = loadSkyAsset(scene);
-  TerrainAsset terrain = loadTerrainAsset(scene);
-  auto context = createHeadlessContext(backend);
-  Renderer renderer(*context);
-  renderer.setTerrain(terrain);
-  renderer.setSky(sky, scene);
-  RenderOutput result = renderer.render(scene);
+  HeadlessSession session(a.positional[0], sets, backend);
+  const Scene& scene = session.scene;
+  const TerrainAsset& terrain = session.terrain;
+  RenderOutput result = session.renderer->render(scene);
   Image errorImage;
   AccuracyReport report = measureAccuracy(scene, terrain.heightfield, terrain.frame, result.aux,
                                           imagePath.empty() ? nullptr : &errorImage);

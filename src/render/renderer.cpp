@@ -372,11 +372,16 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   glTextureParameteri(m.skyCube, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(m.skyCube, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   clampToEdge(m.skyCube);
-  // No anisotropy on the sky: llvmpipe's anisotropic filter takes the implicit
-  // derivatives even under textureLod, and across a cube edge they jump from one face's
-  // coordinates to another's, which draws a dotted line along every edge. A sky seen
-  // from inside is never at a grazing angle, so trilinear loses nothing there;
-  // anisotropic filtering goes on the terrain's material textures, where it matters.
+  // Anisotropic where the driver does it right. Not on llvmpipe (Mesa 22.3): its
+  // anisotropic filter takes the implicit derivatives even under textureLod, and across
+  // a cube edge they jump from one face's coordinates to another's, which draws a dotted
+  // line along every edge. A sky seen from inside is never at a grazing angle, so
+  // trilinear loses little there.
+  if (m.context.renderer().find("llvmpipe") == std::string::npos) {
+    GLfloat maxAniso = 1.0f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &maxAniso);
+    glTextureParameterf(m.skyCube, GL_TEXTURE_MAX_ANISOTROPY, std::min(maxAniso, 16.0f));
+  }
   m.prefilter(sky);
   SkyUniforms u{};
   const auto sh = shShaderCoefficients(sky.sh);

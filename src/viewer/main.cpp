@@ -279,16 +279,29 @@ struct Viewer {
     }
   }
 
+  // The HUD: always on screen, top right.
+  void hud() {
+    int w, h;
+    glfwGetFramebufferSize(window, &w, &h);
+    ImGui::SetNextWindowPos(ImVec2(float(w) - 8.0f, 8.0f), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+    ImGui::SetNextWindowBgAlpha(0.45f);
+    ImGui::Begin("hud", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                     ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing |
+                     ImGuiWindowFlags_NoNav);
+    const glm::dvec3 p = camera.position();
+    ImGui::Text("%.1f fps (%.0f ms)  scale %.2f  %dx%d  %d spp", fps, lastFrameMs, scale, renderW,
+                renderH, samples);
+    ImGui::Text("camera %.1f %.1f %.1f  yaw %.1f  pitch %.1f  %s", p.x, p.y, p.z, camera.yawDeg(),
+                camera.pitchDeg(), camera.mode() == CameraController::Mode::Walk ? "walk" : "fly");
+    ImGui::Text("method %s, %d steps", methodName(scene.render.method), scene.steps());
+    ImGui::End();
+  }
+
   void panel() {
     if (!showPanel) return;
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
     ImGui::Begin("terramarch");
-    const glm::dvec3 p = camera.position();
-    ImGui::Text("%.1f fps  %.0f ms  scale %.2f (%dx%d)  %d spp", fps, lastFrameMs, scale, renderW,
-                renderH, samples);
-    ImGui::Text("camera %.1f %.1f %.1f  yaw %.1f pitch %.1f  %s", p.x, p.y, p.z, camera.yawDeg(),
-                camera.pitchDeg(), camera.mode() == CameraController::Mode::Walk ? "walk" : "fly");
-    ImGui::Text("method %s, %d steps", methodName(scene.render.method), scene.steps());
     int method = int(scene.render.method);
     if (ImGui::Combo("method", &method, "cone\0pom\0linear\0")) {
       scene.render.method = MarchMethod(method);
@@ -583,6 +596,7 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
+      v.hud();
       v.panel();
       ImGui::Render();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
