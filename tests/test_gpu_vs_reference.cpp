@@ -39,6 +39,28 @@ Scene randomView(std::mt19937& rng, const TerrainDesc& terrain, MarchMethod m) {
   return s;
 }
 
+// Renders `views` random views of the map with the cone method and expects each to
+// match the exact reference: no holes, no false hits, depth within 0.05 texel, no ray
+// out of budget, no NaN. Returns the number of reference hits seen.
+long expectExactOnRandomViews(const Heightfield& hf, const TerrainDesc& terrain, uint32_t seed,
+                              int views) {
+  TerrainAsset asset = test::makeAsset(hf, terrain);
+  std::mt19937 rng(seed);
+  long hits = 0;
+  for (int view = 0; view < views; ++view) {
+    Scene s = randomView(rng, terrain, MarchMethod::Cone);
+    RenderOutput out = test::renderWith(s, asset);
+    AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
+    EXPECT_EQ(r.holes, 0) << "view " << view;
+    EXPECT_EQ(r.falseHits, 0) << "view " << view;
+    EXPECT_LE(r.depthErrorMaxTexels, 0.05) << "view " << view;
+    EXPECT_EQ(out.stats.budgetExhausted, 0) << "view " << view;
+    EXPECT_EQ(out.stats.nanPixels, 0) << "view " << view;
+    hits += r.referenceHits;
+  }
+  return hits;
+}
+
 }  // namespace
 
 class ConeVsReference : public ::testing::TestWithParam<Case> {};
@@ -49,21 +71,7 @@ TEST_P(ConeVsReference, NoHolesNoFalseHitsSubTexelDepth) {
   TerrainDesc terrain;
   terrain.sizeMetres = {double(c.w - 1) * 4.0, double(c.h - 1) * 4.0};
   terrain.heightRangeMetres = {0.0, 300.0};
-  TerrainAsset asset = test::makeAsset(hf, terrain);
-  std::mt19937 rng(c.seed * 7 + 1);
-  long hits = 0;
-  for (int view = 0; view < 6; ++view) {
-    Scene s = randomView(rng, terrain, MarchMethod::Cone);
-    RenderOutput out = test::renderWith(s, asset);
-    AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
-    EXPECT_EQ(r.holes, 0) << "view " << view;
-    EXPECT_EQ(r.falseHits, 0) << "view " << view;
-    EXPECT_LE(r.depthErrorMaxTexels, 0.05) << "view " << view;
-    EXPECT_EQ(out.stats.budgetExhausted, 0);
-    EXPECT_EQ(out.stats.nanPixels, 0);
-    hits += r.referenceHits;
-  }
-  EXPECT_GT(hits, 1000);
+  EXPECT_GT(expectExactOnRandomViews(hf, terrain, c.seed * 7 + 1, 6), 1000);
 }
 
 INSTANTIATE_TEST_SUITE_P(Heightmaps, ConeVsReference,
@@ -121,17 +129,9 @@ TEST_P(ConeVsReferenceAdversarial, NoHolesNoFalseHits) {
   TerrainDesc terrain;
   terrain.sizeMetres = {384.0, 384.0};
   terrain.heightRangeMetres = {0.0, 60.0};
-  TerrainAsset asset = test::makeAsset(hf, terrain);
-  std::mt19937 rng(77 + int(GetParam()));
-  for (int view = 0; view < 4; ++view) {
-    Scene s = randomView(rng, terrain, MarchMethod::Cone);
-    RenderOutput out = test::renderWith(s, asset);
-    AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
-    EXPECT_EQ(r.holes, 0) << "view " << view;
-    EXPECT_EQ(r.falseHits, 0) << "view " << view;
-    EXPECT_LE(r.depthErrorMaxTexels, 0.05) << "view " << view;
-    EXPECT_EQ(out.stats.budgetExhausted, 0) << "view " << view;
-  }
+  const long hits = expectExactOnRandomViews(hf, terrain, 77 + uint32_t(GetParam()), 4);
+  std::printf("%s: %ld reference hits over 4 views\n", adversaryName(GetParam()).c_str(), hits);
+  EXPECT_GT(hits, 2000);
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, ConeVsReferenceAdversarial,

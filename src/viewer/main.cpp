@@ -433,9 +433,10 @@ int main(int argc, char** argv) {
         targetFps = std::stod(next());
       else if (a == "--walk")
         walk = true;
-      else if (a == "--help" || a == "-h")
-        return usage() == kExitInput ? kExitOk : kExitOk;
-      else if (!a.empty() && a[0] == '-') {
+      else if (a == "--help" || a == "-h") {
+        usage();
+        return kExitOk;
+      } else if (!a.empty() && a[0] == '-') {
         std::fprintf(stderr, "terramarch-view: %s: unknown option\n", a.c_str());
         return kExitInput;
       } else
