@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "core/error.h"
@@ -179,6 +180,45 @@ TEST(Cubemap, AllLayoutsGiveTheSameCube) {
   for (int f = 0; f < 6; ++f) paste(strip, ref.faces[size_t(f)], 0, f, false);
   writeExr(dir.file("strip.exr"), strip, {});
   expectSameCube(loadCubemap(dir.file("strip.exr")), ref, 1e-6f);
+}
+
+TEST(Cubemap, DdsCubeLoadsWithEachFaceInPlace) {
+  // An uncompressed BGRA8 DDS cube (DDSCAPS2_CUBEMAP with all six faces): OpenImageIO
+  // presents it as a 1:6 strip in +X -X +Y -Y +Z -Z order.
+  test::TempDir dir;
+  const uint32_t S = 8;
+  std::vector<unsigned char> file(128, 0);
+  auto put = [&](size_t off, uint32_t v) {
+    for (int i = 0; i < 4; ++i) file[off + size_t(i)] = (unsigned char)(v >> (8 * i));
+  };
+  file[0] = 'D', file[1] = 'D', file[2] = 'S', file[3] = ' ';
+  put(4, 124);
+  put(8, 0x1 | 0x2 | 0x4 | 0x8 | 0x1000);  // caps, height, width, pitch, pixel format
+  put(12, S);
+  put(16, S);
+  put(20, S * 4);
+  put(28, 1);
+  put(76, 32);
+  put(80, 0x41);  // RGB | alpha
+  put(88, 32);
+  put(92, 0x00ff0000);
+  put(96, 0x0000ff00);
+  put(100, 0x000000ff);
+  put(104, 0xff000000);
+  put(108, 0x1000 | 0x8);    // texture | complex
+  put(112, 0x200 | 0xfc00);  // cubemap, all six faces
+  for (int f = 0; f < 6; ++f)
+    for (uint32_t i = 0; i < S * S; ++i) {
+      file.push_back((unsigned char)(kFaceColour[f].z * 255));
+      file.push_back((unsigned char)(kFaceColour[f].y * 255));
+      file.push_back((unsigned char)(kFaceColour[f].x * 255));
+      file.push_back(255);
+    }
+  std::ofstream(dir.file("cube.dds"), std::ios::binary)
+      .write(reinterpret_cast<const char*>(file.data()), std::streamsize(file.size()));
+  Cubemap c = loadCubemap(dir.file("cube.dds"));
+  ASSERT_EQ(c.size, int(S));
+  for (int f = 0; f < 6; ++f) EXPECT_EQ(c.texel(f, 3, 3), kFaceColour[f]) << "face " << f;
 }
 
 TEST(Cubemap, EquirectConvertsToTheSameDirections) {
