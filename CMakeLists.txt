@@ -48,6 +48,7 @@ add_library(terramarch_core STATIC
   src/terrain/cone_map.cpp
   src/terrain/reference.cpp
   src/sky/cubemap.cpp
+  src/sdf/sdf_scene.cpp
   src/sky/dfg.cpp
   src/sky/sky_asset.cpp
   src/render/features.cpp

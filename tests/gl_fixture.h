@@ -23,6 +23,12 @@ inline TerrainAsset makeAsset(const Heightfield& hf, const TerrainDesc& desc) {
   a.heightfield = hf;
   a.frame = TerrainFrame::from(desc, hf);
   a.cones = bakeConeMap(hf);
+  Scene withDesc;
+  withDesc.terrain = desc;
+  withDesc.terrain.materialTextures = {materialTextureDir() + "/rock.png",
+                                       materialTextureDir() + "/grass.png",
+                                       materialTextureDir() + "/snow.png"};
+  loadTerrainMaterials(withDesc, a);
   return a;
 }
 

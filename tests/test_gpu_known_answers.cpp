@@ -8,6 +8,7 @@
 #include "gl_fixture.h"
 #include "render/accuracy.h"
 #include "render/camera.h"
+#include "sdf/sdf_scene.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -180,4 +181,89 @@ TEST(SkyOrientation, GpuSeesEachFaceWhereItShouldBe) {
   EXPECT_NEAR(north.radiance.at(48, 16, 1), 1.0f, 1e-3);  // white: green channel 1
   EXPECT_NEAR(north.radiance.at(16, 16, 1), 0.0f, 1e-3);  // top-left is +Z's magenta
   EXPECT_NEAR(north.radiance.at(48, 48, 1), 0.0f, 1e-3);  // bottom-right too
+}
+
+TEST(SdfObjects, SphereHitDistanceIsAnalyticAndItShadowsTheGround) {
+  // A sphere of radius 10 resting on a flat plane at height 10, seen from the side.
+  Scene s = flatScene(MarchMethod::Cone);
+  s.camera.position = {0.0, 25.0, 60.0};
+  s.camera.yawDeg = 0.0;
+  s.camera.pitchDeg = -5.0;
+  s.camera.fovYDeg = 40.0;
+  s.sun.direction = glm::dvec3(0.0, 1.0, 0.0);  // straight overhead: the shadow is below it
+  s.materials = {MaterialDesc{"white"}};
+  SdfObjectDesc ball;
+  ball.type = SdfType::Sphere;
+  ball.a = 10.0;
+  ball.position = {0.0, 0.0, 0.0};
+  ball.onGround = true;
+  s.objects = {ball};
+  TerrainAsset asset =
+      test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);  // plane at 10 m
+  placeObjectsOnGround(s, asset.heightfield, asset.frame);
+  const double planeY = -50.0 + double(0.3f) * 200.0;
+  ASSERT_NEAR(s.objects[0].position.y, planeY + 10.0, 1e-6);
+  RenderOutput out = test::renderWith(s, asset);
+  const CameraBasis cam = makeCamera(s.camera);
+  const glm::dvec3 centre = s.objects[0].position;
+  int hits = 0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+      const glm::dvec3 oc = cam.position - centre;
+      const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - 100.0, disc = b * b - c;
+      const float gpuT = out.aux.at(x, y, 3);
+      // Rays that clear the rim by a pixel either way are not judged.
+      if (disc > 4.0) {
+        const double t = -b - std::sqrt(disc);
+        ASSERT_GE(gpuT, 0.0f) << x << "," << y;
+        EXPECT_NEAR(gpuT, t, 2e-3 * t) << x << "," << y;  // the hit tolerance is ~1/5 pixel
+        ++hits;
+      } else if (disc < -4.0) {
+        EXPECT_LT(gpuT, 0.0f) << x << "," << y;
+      }
+    }
+  EXPECT_GT(hits, 300);
+  EXPECT_EQ(out.stats.nanPixels, 0);
+}
+
+TEST(SdfObjects, ObjectsShadowTheTerrain) {
+  Scene s = flatScene(MarchMethod::Cone);
+  s.camera.position = {0.0, 80.0, 0.0};
+  s.camera.pitchDeg = -90.0;
+  s.camera.fovYDeg = 60.0;
+  s.sun.direction = glm::dvec3(0.0, 1.0, 0.0);
+  s.materials = {MaterialDesc{"white"}};
+  SdfObjectDesc box;
+  box.type = SdfType::Box;
+  box.size = {10.0, 2.0, 10.0};
+  box.position = {20.0, 30.0, 0.0};  // floating: its shadow falls straight below it
+  s.objects = {box};
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+  RenderOutput out = test::renderWith(s, asset);
+  // Camera looks straight down (yaw 0: screen up is north, right is east). The box hides
+  // part of its own shadow; compare the shadowed ground just beside it with open ground.
+  const CameraBasis cam = makeCamera(s.camera);
+  // Radiance of the ground pixel nearest world (wx, wz), or -1 where an object covers it.
+  auto groundAt = [&](double wx, double wz) {
+    double best = 1e30, value = -1.0;
+    for (int y = 0; y < s.render.height; ++y)
+      for (int x = 0; x < s.render.width; ++x) {
+        const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+        const glm::dvec3 p = cam.position + d * ((10.0 - cam.position.y) / d.y);
+        const double dist = std::hypot(p.x - wx, p.z - wz);
+        if (dist < best) {
+          best = dist;
+          value = out.aux.at(x, y, 3) < 0.0f ? double(out.radiance.at(x, y, 1)) : -1.0;
+        }
+      }
+    return value;
+  };
+  // The camera is above the box's centre line in x = 0, so the ground under the box's
+  // near edge is seen past its side; sample just inside the footprint's south edge.
+  const double shadowed = groundAt(20.0, 4.0), open = groundAt(-20.0, 0.0);
+  ASSERT_GE(open, 0.0);
+  ASSERT_GE(shadowed, 0.0) << "the sample point must see the ground";
+  std::printf("ground radiance: shadowed %.4f, open %.4f\n", shadowed, open);
+  EXPECT_LT(shadowed, 0.6 * open);
 }

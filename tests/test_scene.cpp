@@ -106,7 +106,9 @@ TEST(Scene, MissingSceneFileIsAnInputError) {
 
 TEST(Scene, EveryKeyIsDocumented) {
   std::set<std::string> keys;
-  parseScene("{}", "a.json", ".", {}, &keys);
+  // One material and one object, so that the keys of array elements are read too.
+  parseScene(R"({"materials": [{"name": "m"}], "objects": [{"material": "m"}]})", "a.json", ".", {},
+             &keys);
   ASSERT_GT(keys.size(), 20u);
   std::ifstream in(test::sourcePath("docs/scene-format.md"));
   ASSERT_TRUE(in) << "docs/scene-format.md missing";
@@ -146,4 +148,29 @@ TEST(Scene, SerialisedSceneParsesBackToTheSame) {
   EXPECT_EQ(b.render.method, MarchMethod::Pom);
   EXPECT_EQ(b.render.steps, 77);
   EXPECT_EQ(b.render.spp, 9);
+}
+
+TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {
+  Scene s = parseScene(R"({"materials": [{"name": "gold", "type": "metal", "roughness": 0.2}],
+      "objects": [{"type": "torus", "radius": 3, "tube": 0.5, "material": "gold", "on_ground": true},
+                  {"type": "box", "size": [1, 2, 3], "op": "smooth_subtract", "blend": 0.5}]})",
+                       "a.json", ".");
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].type, SdfType::Torus);
+  EXPECT_DOUBLE_EQ(s.objects[0].b, 0.5);
+  EXPECT_TRUE(s.objects[0].onGround);
+  EXPECT_EQ(s.objects[1].op, SdfOp::SmoothSubtract);
+  EXPECT_EQ(s.materials[size_t(s.objects[0].material)].type, MaterialType::Metal);
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere"}, {"type": "blob"}]})"),
+            "scenes/x.json: objects[1].type: unknown value 'blob', expected one of: sphere, box, "
+            "round_box, torus, "
+            "capsule, cylinder, cone, hex_prism");
+  EXPECT_EQ(errorOf(R"({"objects": [{"radius": "big"}]})"),
+            "scenes/x.json: objects[0].radius: expected number, got string");
+  EXPECT_EQ(errorOf(R"({"objects": [{"colour": 1}]})"),
+            "scenes/x.json: objects[0].colour: unknown key");
+  EXPECT_EQ(errorOf(R"({"objects": [{"material": "nope"}]})"),
+            "scenes/x.json: objects[0].material: no material named 'nope'");
+  EXPECT_EQ(errorOf(R"({"objects": 3})"),
+            "scenes/x.json: objects: expected array of objects, got number");
 }

@@ -84,7 +84,10 @@ float sunVisibility(vec3 p, vec3 n) {
   // float positions are coarser.
   float bias = 0.02 + 2e-5 * length(p);
   TerrainHit s = marchTerrain(p + n * bias, sunDirection.xyz, kBig, march.z);
-  return s.hit ? 0.0 : 1.0;
+  if (s.hit) return 0.0;
+#endif
+#if defined(HAS_SDF)
+  return sdfSoftShadow(p + n * (0.02 + 2e-5 * length(p)), sunDirection.xyz, 12.0);
 #else
   return 1.0;
 #endif

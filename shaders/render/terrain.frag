@@ -9,11 +9,16 @@
 #include "terrain/march.glsl"
 #include "sky/cubemap.glsl"
 #include "lighting/fog.glsl"
+#if defined(HAS_SDF)
+#include "sdf/scene.glsl"
+#include "lighting/object_shading.glsl"
+#endif
 #include "lighting/terrain_shading.glsl"
 
 layout(location = 0) out vec4 outRadiance;
 #if defined(HAS_AUX_OUTPUT)
-layout(location = 1) out vec4 outAux;  // x = hit t (metres) or -1; y = steps; z = 1 if budget ran out
+layout(location = 1) out vec4 outAux;  // x = terrain hit t (metres) or -1; y = steps; z = 1 if budget ran out;
+                                       // w = SDF object hit t or -1
 #endif
 
 void main() {
@@ -27,6 +32,14 @@ void main() {
   TerrainHit hit = marchTerrain(ro, rd, kBig, march.x);
   vec3 radiance;
   float tFog;
+#if defined(HAS_SDF)
+  SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
+  if (object.hit) {
+    vec3 p = ro + rd * object.t;
+    radiance = shadeObject(p, sdfNormal(p, object.t), -rd, object.material);
+    tFog = object.t;
+  } else
+#endif
   if (hit.hit) {
     vec3 p = ro + rd * hit.t;
     vec3 n = terrainShadingNormal(hit.cell, hit.uv);
@@ -41,6 +54,11 @@ void main() {
 #endif
   outRadiance = vec4(radiance, 1.0);
 #if defined(HAS_AUX_OUTPUT)
-  outAux = vec4(hit.hit ? hit.t : -1.0, float(hit.steps), (!hit.hit && hit.steps >= march.x) ? 1.0 : 0.0, 1.0);
+#if defined(HAS_SDF)
+  float objectT = object.hit ? object.t : -1.0;
+#else
+  float objectT = -1.0;
+#endif
+  outAux = vec4(hit.hit ? hit.t : -1.0, float(hit.steps), (!hit.hit && hit.steps >= march.x) ? 1.0 : 0.0, objectT);
 #endif
 }

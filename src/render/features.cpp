@@ -10,8 +10,8 @@ struct FeatureName {
 constexpr FeatureName kNames[] = {
     {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},
     {kFeatureAux, "HAS_AUX_OUTPUT"},  {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
-    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"},
-    {kMethodLinear, "METHOD_LINEAR"},
+    {kFeatureSdf, "HAS_SDF"},         {kMethodCone, "METHOD_CONE"},
+    {kMethodPom, "METHOD_POM"},       {kMethodLinear, "METHOD_LINEAR"},
 };
 }  // namespace
 
@@ -20,6 +20,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
   if (!s.terrain.albedo) m |= kFeatureMaterialTextures;
+  if (!s.objects.empty()) m |= kFeatureSdf;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

@@ -17,8 +17,9 @@ enum Feature : FeatureMask {
   kFeatureShadows = 1u << 0,  // sun shadow rays through the terrain intersector
   kFeatureFog = 1u << 1,      // analytic height-exponential fog
   kFeatureAux = 1u << 2,      // second output: hit distance and step count (stats, accuracy)
-  kFeatureMaterialTextures =
-      1u << 3,  // triplanar rock/grass/snow textures (off with terrain.albedo)
+  // Triplanar rock/grass/snow textures (off with terrain.albedo).
+  kFeatureMaterialTextures = 1u << 3,
+  kFeatureSdf = 1u << 4,  // SDF objects: sphere tracing, object shading, their soft shadows
   kMethodCone = 1u << 8,
   kMethodPom = 1u << 9,
   kMethodLinear = 1u << 10,

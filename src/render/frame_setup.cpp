@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sdf/sdf_scene.h"
+
 namespace terra {
 
 glm::dvec2 sampleJitter(int k) {
@@ -53,6 +55,32 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.materialFrame = glm::vec4(float(1.0 / tile), float(eyeMod.x), float(eyeMod.y), float(eyeMod.z));
   u.terrainAlbedo =
       s.terrain.albedo ? glm::vec4(glm::vec3(*s.terrain.albedo), 1.0f) : glm::vec4(0.0f);
+  return u;
+}
+
+ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
+  ObjectUniforms u{};
+  u.count = glm::ivec4(int(s.objects.size()), 0, 0, 0);
+  for (size_t i = 0; i < s.objects.size() && i < kMaxSdfObjects; ++i) {
+    const SdfObjectDesc& o = s.objects[i];
+    SdfObjectUniform& g = u.objects[i];
+    g.positionScale = glm::vec4(glm::vec3(o.position - cam.position), float(o.scale));
+    const glm::dmat3 r = objectLocalFromWorld(o);
+    for (int row = 0; row < 3; ++row)
+      g.localFromWorld[row] = glm::vec4(float(r[0][row]), float(r[1][row]), float(r[2][row]), 0.0f);
+    double a = o.a;
+    if (o.type == SdfType::RoundBox)
+      a = std::min(o.a, 0.5 * std::min({o.size.x, o.size.y, o.size.z}));
+    g.params = glm::vec4(float(a), float(o.b), float(o.c), 0.0f);
+    g.halfSize = glm::vec4(glm::vec3(o.size * 0.5), 0.0f);
+    g.info = glm::ivec4(int(o.type), int(o.op), o.material, 0);
+    g.extra = glm::vec4(float(o.blendMetres), float(objectBoundRadius(o)), 0.0f, 0.0f);
+  }
+  for (size_t i = 0; i < s.materials.size() && i < size_t(kMaxSdfMaterials); ++i) {
+    const MaterialDesc& m = s.materials[i];
+    u.materialAlbedo[i] = glm::vec4(glm::vec3(m.albedo), float(m.roughness));
+    u.materialEmission[i] = glm::vec4(glm::vec3(m.emission), float(int(m.type)));
+  }
   return u;
 }
 

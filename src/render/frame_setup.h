@@ -21,4 +21,7 @@ FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,
                                 const Heightfield& hf, const TerrainFrame& frame, int width,
                                 int height, int sampleIndex);
 
+// The Objects block: SDF objects camera-relative, and their materials.
+ObjectUniforms makeObjectUniforms(const Scene& scene, const CameraBasis& camera);
+
 }  // namespace terra

@@ -50,3 +50,32 @@ static_assert(offsetof(SkyUniforms, rotation) == 10 * 16);
 static_assert(sizeof(SkyUniforms) == 11 * 16);
 
 }  // namespace terra
+
+namespace terra {
+
+inline constexpr int kMaxSdfMaterials = 16;
+
+// One SDF object (shaders/sdf/scene.glsl), std140, eight vec4s.
+struct alignas(16) SdfObjectUniform {
+  glm::vec4 positionScale;      // xyz camera-relative position, metres; w = scale
+  glm::vec4 localFromWorld[3];  // rows of the rotation taking world directions to local
+  glm::vec4 params;             // type-specific a, b, c (see SdfObjectDesc), unused
+  glm::vec4 halfSize;           // box and round box: half extents; w unused
+  glm::ivec4 info;              // type, op, material, unused
+  glm::vec4 extra;              // blend radius, bounding radius (world metres), unused, unused
+};
+static_assert(sizeof(SdfObjectUniform) == 8 * 16);
+
+// The Objects block, std140.
+struct alignas(16) ObjectUniforms {
+  glm::ivec4 count;  // x = number of objects
+  SdfObjectUniform objects[32];
+  glm::vec4 materialAlbedo[kMaxSdfMaterials];    // rgb albedo / F0; w = roughness
+  glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb emission; w = type (0 diffuse, 1 metal, 2
+                                                 // emissive)
+};
+static_assert(offsetof(ObjectUniforms, objects) == 16);
+static_assert(offsetof(ObjectUniforms, materialAlbedo) == 16 + 32 * 128);
+static_assert(sizeof(ObjectUniforms) == 16 + 32 * 128 + 2 * 16 * 16);
+
+}  // namespace terra

@@ -26,19 +26,24 @@ static double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
+  a.anisotropy = scene.render.anisotropy;
+  for (size_t i = 0; i < 3; ++i) {
+    a.materials[i] = Image();
+    if (scene.terrain.albedo) continue;  // a constant albedo needs no textures
+    a.materials[i] = readImage(scene.terrain.materialTextures[i]);
+    if (a.materials[i].channels < 3)
+      throw InputError(scene.terrain.materialTextures[i],
+                       "material texture must have RGB channels");
+  }
+}
+
 TerrainAsset loadTerrainAsset(const Scene& scene) {
   TerrainAsset a;
   a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
                                                   : loadHeightfield(scene.terrain.heightmap);
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
-  a.anisotropy = scene.render.anisotropy;
-  if (!scene.terrain.albedo)
-    for (size_t i = 0; i < 3; ++i) {
-      a.materials[i] = readImage(scene.terrain.materialTextures[i]);
-      if (a.materials[i].channels < 3)
-        throw InputError(scene.terrain.materialTextures[i],
-                         "material texture must have RGB channels");
-    }
+  loadTerrainMaterials(scene, a);
   if (scene.render.method == MarchMethod::Cone) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);
     a.cones = std::move(load.map);
@@ -53,6 +58,7 @@ struct Renderer::Impl {
   ProgramCache programs;
   GLuint heights = 0, cones = 0, ubo = 0, vao = 0, fbo = 0;
   GLuint materials[3] = {0, 0, 0};
+  GLuint objectUbo = 0;
   GLuint skyUbo = 0, skyCube = 0, skySpecular = 0, dfgLut = 0, prefilterFbo = 0;
   int specularLevels = 1;
   double prefilterMs = 0.0;
@@ -69,6 +75,8 @@ struct Renderer::Impl {
     glNamedBufferStorage(ubo, sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateFramebuffers(1, &fbo);
     glCreateFramebuffers(1, &prefilterFbo);
+    glCreateBuffers(1, &objectUbo);
+    glNamedBufferStorage(objectUbo, sizeof(ObjectUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateBuffers(1, &skyUbo);
     glNamedBufferStorage(skyUbo, sizeof(SkyUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -93,6 +101,7 @@ struct Renderer::Impl {
     glDeleteFramebuffers(1, &fbo);
     glDeleteFramebuffers(1, &prefilterFbo);
     glDeleteBuffers(1, &skyUbo);
+    glDeleteBuffers(1, &objectUbo);
     GLuint tex[3] = {skyCube, skySpecular, dfgLut};
     glDeleteTextures(3, tex);
   }
@@ -116,6 +125,7 @@ struct Renderer::Impl {
     glBindTextureUnit(0, heights);
     glBindTextureUnit(1, cones);
     glBindBufferBase(GL_UNIFORM_BUFFER, 1, skyUbo);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 2, objectUbo);
     glBindTextureUnit(2, skyCube);
     glBindTextureUnit(3, skySpecular);
     glBindTextureUnit(4, dfgLut);
@@ -132,6 +142,10 @@ struct Renderer::Impl {
     FrameUniforms u =
         makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
     glNamedBufferSubData(ubo, 0, sizeof u, &u);
+    if (!scene.objects.empty()) {
+      const ObjectUniforms objs = makeObjectUniforms(scene, cam);
+      glNamedBufferSubData(objectUbo, 0, sizeof objs, &objs);
+    }
     // Only the first, unjittered sample writes the per-pixel record.
     const GLboolean auxMask = sampleIndex == 0 ? GL_TRUE : GL_FALSE;
     glColorMaski(1, auxMask, auxMask, auxMask, auxMask);
@@ -425,6 +439,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   TM_CHECK_MSG(m.haveSky, "setSky before render");
   const int W = scene.render.width, H = scene.render.height, spp = scene.render.spp;
   const FeatureMask mask = featuresFor(scene);
+  TM_CHECK_MSG(!(mask & kFeatureMaterialTextures) || m.materials[0] != 0,
+               "the scene uses material textures that the terrain asset did not load");
   GLuint prog = m.programs.get("render/fullscreen.vert", "render/terrain.frag", mask);
 
   RenderOutput out;

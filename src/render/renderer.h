@@ -41,7 +41,8 @@ struct RenderStats {
 
 struct RenderOutput {
   Image radiance;  // RGB linear, mean over samples, row 0 at the top
-  Image aux;       // centre ray per pixel: (hit t or -1, steps, budget ran out, 1)
+  Image aux;  // centre ray per pixel: (terrain hit t or -1, steps, budget ran out, object hit t or
+              // -1)
   RenderStats stats;
 };
 
@@ -61,6 +62,8 @@ struct TerrainAsset {
 // Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone
 // method, loads or bakes its cone map. Throws InputError for a bad heightmap.
 TerrainAsset loadTerrainAsset(const Scene& scene);
+// (Re)loads only the material textures the scene names (none with terrain.albedo).
+void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
 
 class Renderer {
  public:

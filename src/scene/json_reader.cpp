@@ -43,6 +43,22 @@ JsonReader::JsonReader(const json& root, std::string file,
     throw InputError(file_, "expected a JSON object at top level, got " + jsonTypeName(root_));
 }
 
+namespace {
+
+// "objects[3].radius" -> "objects[].radius": the form known keys are recorded in.
+std::string normalisePath(const std::string& path) {
+  std::string out;
+  for (size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 const json* JsonReader::find(const std::string& path) const {
   const json* node = &root_;
   size_t start = 0;
@@ -50,13 +66,33 @@ const json* JsonReader::find(const std::string& path) const {
     size_t dot = path.find('.', start);
     std::string key =
         path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    long index = -1;
+    if (size_t br = key.find('['); br != std::string::npos) {
+      index = std::stol(key.substr(br + 1));
+      key = key.substr(0, br);
+    }
     if (!node->is_object()) return nullptr;
     auto it = node->find(key);
     if (it == node->end()) return nullptr;
     node = &*it;
+    if (index >= 0) {
+      if (!node->is_array() || size_t(index) >= node->size()) return nullptr;
+      node = &(*node)[size_t(index)];
+    }
     if (dot == std::string::npos) return node;
     start = dot + 1;
   }
+}
+
+size_t JsonReader::objectArray(const std::string& path) {
+  known_.insert(normalisePath(path));
+  const json* v = find(path);
+  if (!v) return 0;
+  if (!v->is_array()) fail(path, "expected array of objects, got " + jsonTypeName(*v));
+  for (size_t i = 0; i < v->size(); ++i)
+    if (!(*v)[i].is_object())
+      fail(path + "[" + std::to_string(i) + "]", "expected object, got " + jsonTypeName((*v)[i]));
+  return v->size();
 }
 
 bool JsonReader::has(const std::string& path) const {
@@ -78,13 +114,13 @@ void JsonReader::fail(const std::string& path, const std::string& what) const {
 }
 
 void JsonReader::section(const std::string& path) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   if (const json* v = find(path); v && !v->is_object())
     fail(path, "expected object, got " + jsonTypeName(*v));
 }
 
 double JsonReader::number(const std::string& path, double def, double lo, double hi) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return def;
   if (!v->is_number()) fail(path, "expected number, got " + jsonTypeName(*v));
@@ -97,7 +133,7 @@ double JsonReader::number(const std::string& path, double def, double lo, double
 }
 
 int JsonReader::integer(const std::string& path, int def, int lo, int hi) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return def;
   if (!v->is_number()) fail(path, "expected integer, got " + jsonTypeName(*v));
@@ -110,7 +146,7 @@ int JsonReader::integer(const std::string& path, int def, int lo, int hi) {
 }
 
 bool JsonReader::boolean(const std::string& path, bool def) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return def;
   if (!v->is_boolean()) fail(path, "expected boolean, got " + jsonTypeName(*v));
@@ -118,7 +154,7 @@ bool JsonReader::boolean(const std::string& path, bool def) {
 }
 
 std::string JsonReader::string(const std::string& path, const std::string& def) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return def;
   if (!v->is_string()) fail(path, "expected string, got " + jsonTypeName(*v));
@@ -126,14 +162,14 @@ std::string JsonReader::string(const std::string& path, const std::string& def) 
 }
 
 std::optional<std::string> JsonReader::stringIfString(const std::string& path) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   if (v && v->is_string()) return v->get<std::string>();
   return std::nullopt;
 }
 
 std::vector<std::string> JsonReader::strings(const std::string& path, size_t n) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return {};
   if (!v->is_array() || v->size() != n)
@@ -179,13 +215,13 @@ static glm::vec<N, double> readVector(JsonReader& r, const json* v, const std::s
 }
 
 glm::dvec2 JsonReader::vec2(const std::string& path, glm::dvec2 def) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   return v ? readVector<2>(*this, v, path) : def;
 }
 
 glm::dvec3 JsonReader::vec3(const std::string& path, glm::dvec3 def) {
-  known_.insert(path);
+  known_.insert(normalisePath(path));
   const json* v = find(path);
   return v ? readVector<3>(*this, v, path) : def;
 }
@@ -193,12 +229,15 @@ glm::dvec3 JsonReader::vec3(const std::string& path, glm::dvec3 def) {
 void JsonReader::checkUnknown(const json& node, const std::string& prefix) const {
   for (auto it = node.begin(); it != node.end(); ++it) {
     std::string path = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (!known_.count(path)) {
+    if (!known_.count(normalisePath(path))) {
       // Leading-underscore keys are comments by convention ("_note": "...").
       if (!it.key().empty() && it.key()[0] == '_') continue;
       fail(path, "unknown key");
     }
     if (it->is_object()) checkUnknown(*it, path);
+    if (it->is_array())
+      for (size_t i = 0; i < it->size(); ++i)
+        if ((*it)[i].is_object()) checkUnknown((*it)[i], path + "[" + std::to_string(i) + "]");
   }
 }
 

@@ -35,6 +35,9 @@ class JsonReader {
   std::optional<std::string> stringIfString(const std::string& path);
   // An array of exactly n strings, or an empty vector when absent.
   std::vector<std::string> strings(const std::string& path, size_t n);
+  // Arrays of objects: the length of the array at path (0 when absent); elements are
+  // then read as "path[i].key". Known keys are recorded as "path[].key".
+  size_t objectArray(const std::string& path);
   // Declares an object-valued key (a section) so that its presence is not "unknown".
   void section(const std::string& path);
 

@@ -1,6 +1,7 @@
 #include "scene/scene.h"
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -226,6 +227,68 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   rd.toneMap = r.choice("render.tonemap", rd.toneMap, {"aces", "linear"});
   rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
   rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
+
+  const size_t nMaterials = r.objectArray("materials");
+  for (size_t i = 0; i < nMaterials; ++i) {
+    const std::string k = "materials[" + std::to_string(i) + "]";
+    MaterialDesc m;
+    m.name = r.string(k + ".name", "");
+    if (m.name.empty()) r.fail(k + ".name", "every material needs a name");
+    for (const auto& other : s.materials)
+      if (other.name == m.name) r.fail(k + ".name", "material '" + m.name + "' is defined twice");
+    const std::string type = r.choice(k + ".type", "diffuse", {"diffuse", "metal", "emissive"});
+    m.type = type == "metal"      ? MaterialType::Metal
+             : type == "emissive" ? MaterialType::Emissive
+                                  : MaterialType::Diffuse;
+    m.albedo = r.vec3(k + ".albedo", m.albedo);
+    m.roughness = r.number(k + ".roughness", m.roughness, 0.0, 1.0);
+    m.emission = r.vec3(k + ".emission", m.emission);
+    s.materials.push_back(m);
+  }
+  if (s.materials.size() > 16)
+    r.fail("materials", "at most 16 materials, got " + std::to_string(s.materials.size()));
+  const size_t nObjects = r.objectArray("objects");
+  if (nObjects > kMaxSdfObjects)
+    r.fail("objects", "at most " + std::to_string(kMaxSdfObjects) + " objects, got " +
+                          std::to_string(nObjects));
+  if (nObjects > 0 && s.materials.empty()) s.materials.push_back(MaterialDesc{"default"});
+  static const std::vector<std::string> kTypes = {"sphere",  "box",      "round_box", "torus",
+                                                  "capsule", "cylinder", "cone",      "hex_prism"};
+  static const std::vector<std::string> kOps = {
+      "union", "subtract", "intersect", "smooth_union", "smooth_subtract", "smooth_intersect"};
+  for (size_t i = 0; i < nObjects; ++i) {
+    const std::string k = "objects[" + std::to_string(i) + "]";
+    SdfObjectDesc o;
+    const std::string type = r.choice(k + ".type", "sphere", kTypes);
+    o.type = SdfType(std::find(kTypes.begin(), kTypes.end(), type) - kTypes.begin());
+    const std::string op = r.choice(k + ".op", "union", kOps);
+    o.op = SdfOp(std::find(kOps.begin(), kOps.end(), op) - kOps.begin());
+    o.blendMetres = r.number(k + ".blend", 0.0, 0.0, 1e6);
+    o.position = r.vec3(k + ".position", o.position);
+    o.rotationDeg = r.vec3(k + ".rotation", o.rotationDeg);
+    o.scale = r.number(k + ".scale", 1.0, 1e-6, 1e6);
+    o.size = r.vec3(k + ".size", o.size);
+    if (!(o.size.x > 0 && o.size.y > 0 && o.size.z > 0))
+      r.fail(k + ".size", "extents must be positive");
+    o.a = r.number(k + ".radius", 1.0, 0.0, 1e7);
+    o.b = r.number(k + ".height", 2.0, 0.0, 1e7);
+    o.c = r.number(k + ".top_radius", 0.0, 0.0, 1e7);
+    if (o.type == SdfType::Torus)
+      o.b = r.number(k + ".tube", 0.25, 0.0, 1e7);
+    else
+      r.number(k + ".tube", 0.25, 0.0, 1e7);
+    if (o.type == SdfType::RoundBox)
+      o.a = r.number(k + ".rounding", 0.1, 0.0, 1e7);
+    else
+      r.number(k + ".rounding", 0.1, 0.0, 1e7);
+    o.onGround = r.boolean(k + ".on_ground", false);
+    const std::string mat = r.string(k + ".material", s.materials.front().name);
+    auto it = std::find_if(s.materials.begin(), s.materials.end(),
+                           [&](const MaterialDesc& m) { return m.name == mat; });
+    if (it == s.materials.end()) r.fail(k + ".material", "no material named '" + mat + "'");
+    o.material = int(it - s.materials.begin());
+    s.objects.push_back(o);
+  }
 
   r.finish();
   if (knownKeys) *knownKeys = r.knownKeys();

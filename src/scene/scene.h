@@ -66,6 +66,39 @@ struct FogDesc {
   glm::dvec3 colour{0.62, 0.7, 0.8};   // linear RGB in-scattered radiance
 };
 
+// SDF objects (shaders/sdf/primitives.glsl). Parameters by type, in metres before scale:
+//   sphere: a = radius; box: size = full extents; round_box: size, a = edge radius;
+//   torus: a = ring radius, b = tube radius; capsule/cylinder: a = radius, b = full height;
+//   cone: a = bottom radius, c = top radius, b = full height;
+//   hex_prism: a = distance from axis to a flat side, b = full length (along local z).
+inline constexpr size_t kMaxSdfObjects = 32;  // the shader's uniform array size
+
+enum class SdfType { Sphere, Box, RoundBox, Torus, Capsule, Cylinder, Cone, HexPrism };
+enum class SdfOp { Union, Subtract, Intersect, SmoothUnion, SmoothSubtract, SmoothIntersect };
+
+struct SdfObjectDesc {
+  SdfType type = SdfType::Sphere;
+  SdfOp op = SdfOp::Union;      // how it combines with all the objects before it
+  double blendMetres = 0.0;     // smooth operators' blend radius
+  glm::dvec3 position{0.0};     // metres, world; y is replaced when onGround
+  glm::dvec3 rotationDeg{0.0};  // yaw (about y), pitch (about x), roll (about z), degrees
+  double scale = 1.0;
+  glm::dvec3 size{1.0};              // box and round box: full extents, metres
+  double a = 1.0, b = 1.0, c = 0.0;  // type-specific, see above
+  int material = 0;                  // index into Scene::materials
+  bool onGround = false;             // rest the lowest point on the terrain at x, z
+};
+
+enum class MaterialType { Diffuse, Metal, Emissive };
+
+struct MaterialDesc {
+  std::string name;
+  MaterialType type = MaterialType::Diffuse;
+  glm::dvec3 albedo{0.8};    // diffuse albedo, or metal F0 colour
+  double roughness = 0.5;    // perceptual, 0-1 (metal)
+  glm::dvec3 emission{0.0};  // radiance (emissive)
+};
+
 struct RenderDesc {
   int width = 960;
   int height = 540;
@@ -87,6 +120,8 @@ struct Scene {
   SkyDesc sky;
   FogDesc fog;
   RenderDesc render;
+  std::vector<MaterialDesc> materials;
+  std::vector<SdfObjectDesc> objects;
 
   int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
 };

@@ -1,0 +1,88 @@
+// Signed distance functions of the primitives and their CSG operators, after Inigo
+// Quilez, "Distance functions" (iquilezles.org/articles/distfunctions). Every primitive
+// is exact (|grad d| = 1 outside, d is the true Euclidean distance), in its own local
+// frame, y up, centred at the origin.
+//
+// Like terrain/surface.glsl this file is compiled twice: as GLSL (real = float) and as
+// C++ (real = double, glm types; src/sdf/sdf.h), so that the CPU reference and the
+// shader compute the same distances. Keep it in the common subset of GLSL and C++: no
+// swizzles, no out parameters.
+#ifndef TM_FN
+#define TM_FN
+#endif
+
+TM_FN real sdLength2(vec2 v) { return sqrt(v.x * v.x + v.y * v.y); }
+TM_FN real sdDot2(vec2 v) { return v.x * v.x + v.y * v.y; }
+
+// Sphere of radius r.
+TM_FN real sdSphere(vec3 p, real r) { return length(p) - r; }
+
+// Box of half extents b.
+TM_FN real sdBox(vec3 p, vec3 b) {
+  vec3 q = abs(p) - b;
+  return length(max(q, vec3(0.0))) + min(max(q.x, max(q.y, q.z)), real(0.0));
+}
+
+// Box of half extents b whose edges are rounded by r (the result stays within b).
+TM_FN real sdRoundBox(vec3 p, vec3 b, real r) { return sdBox(p, b - vec3(r)) - r; }
+
+// Torus in the xz plane: ring radius t.x, tube radius t.y.
+TM_FN real sdTorus(vec3 p, vec2 t) {
+  vec2 q = vec2(sdLength2(vec2(p.x, p.z)) - t.x, p.y);
+  return sdLength2(q) - t.y;
+}
+
+// Capsule along y from -h to +h, radius r.
+TM_FN real sdCapsule(vec3 p, real h, real r) {
+  real y = p.y - clamp(p.y, -h, h);
+  return length(vec3(p.x, y, p.z)) - r;
+}
+
+// Cylinder along y, half height h, radius r.
+TM_FN real sdCylinder(vec3 p, real h, real r) {
+  vec2 d = abs(vec2(sdLength2(vec2(p.x, p.z)), p.y)) - vec2(r, h);
+  return min(max(d.x, d.y), real(0.0)) + sdLength2(max(d, vec2(0.0)));
+}
+
+// Capped cone along y from -h (radius r1) to +h (radius r2).
+TM_FN real sdCappedCone(vec3 p, real h, real r1, real r2) {
+  vec2 q = vec2(sdLength2(vec2(p.x, p.z)), p.y);
+  vec2 k1 = vec2(r2, h);
+  vec2 k2 = vec2(r2 - r1, 2.0 * h);
+  vec2 ca = vec2(q.x - min(q.x, q.y < 0.0 ? r1 : r2), abs(q.y) - h);
+  vec2 cb = q - k1 + k2 * clamp(dot(k1 - q, k2) / sdDot2(k2), real(0.0), real(1.0));
+  real s = (cb.x < 0.0 && ca.y < 0.0) ? -1.0 : 1.0;
+  return s * sqrt(min(sdDot2(ca), sdDot2(cb)));
+}
+
+// Hexagonal prism along z: h.x is the distance from the axis to each flat side, h.y the
+// half length.
+TM_FN real sdHexPrism(vec3 p, vec2 h) {
+  // Fold into the sector where the flat side faces +y.
+  real kx = -0.8660254037844386, ky = 0.5, kz = 0.5773502691896258;
+  real ax = abs(p.x), ay = abs(p.y), az = abs(p.z);
+  real f = 2.0 * min(kx * ax + ky * ay, real(0.0));
+  ax -= f * kx;
+  ay -= f * ky;
+  real cx = clamp(ax, -kz * h.x, kz * h.x);
+  real side = ay - h.x;
+  real dx = sdLength2(vec2(ax - cx, side)) * (side < 0.0 ? -1.0 : 1.0);
+  vec2 d = vec2(dx, az - h.y);
+  return min(max(d.x, d.y), real(0.0)) + sdLength2(max(d, vec2(0.0)));
+}
+
+// CSG on two distances. The plain operators are exact outside for union; intersection
+// and subtraction are bounds (never larger than the true distance), which is what
+// sphere tracing needs.
+TM_FN real opUnion(real a, real b) { return min(a, b); }
+TM_FN real opIntersect(real a, real b) { return max(a, b); }
+TM_FN real opSubtract(real a, real b) { return max(a, -b); }  // a minus b
+
+// Smooth variants (polynomial smooth minimum, blend radius k): the result differs from
+// the hard one by at most k / 4, and stays a distance bound.
+TM_FN real opSmoothUnion(real a, real b, real k) {
+  real h = max(k - abs(a - b), real(0.0)) / max(k, real(1e-12));
+  return min(a, b) - h * h * k * 0.25;
+}
+TM_FN real opSmoothIntersect(real a, real b, real k) { return -opSmoothUnion(-a, -b, k); }
+TM_FN real opSmoothSubtract(real a, real b, real k) { return -opSmoothUnion(-a, b, k); }

@@ -1,0 +1,133 @@
+// The SDF library on the CPU: known distances at chosen points, exactness (|grad d| = 1
+// and d equal to the distance to the nearest surface point found by brute force), and
+// the smooth operators' bounds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "sdf/sdf.h"
+
+using namespace terra;
+using glm::dvec2;
+using glm::dvec3;
+
+namespace {
+
+using Sdf = std::function<double(const dvec3&)>;
+
+struct Primitive {
+  const char* name;
+  Sdf f;
+  double extent;  // a radius that contains the shape
+};
+
+std::vector<Primitive> primitives() {
+  return {
+      {"sphere", [](const dvec3& p) { return sdf::sdSphere(p, 1.5); }, 1.5},
+      {"box",
+       [](const dvec3& p) {
+         return sdf::sdBox(p, {1.0, 0.5, 2.0});
+       },
+       2.3},
+      {"round_box",
+       [](const dvec3& p) {
+         return sdf::sdRoundBox(p, {1.0, 0.5, 2.0}, 0.2);
+       },
+       2.3},
+      {"torus",
+       [](const dvec3& p) {
+         return sdf::sdTorus(p, {2.0, 0.5});
+       },
+       2.5},
+      {"capsule", [](const dvec3& p) { return sdf::sdCapsule(p, 1.0, 0.5); }, 1.5},
+      {"cylinder", [](const dvec3& p) { return sdf::sdCylinder(p, 1.0, 0.7); }, 1.3},
+      {"cone", [](const dvec3& p) { return sdf::sdCappedCone(p, 1.0, 1.0, 0.2); }, 1.5},
+      {"hex_prism",
+       [](const dvec3& p) {
+         return sdf::sdHexPrism(p, {1.0, 1.5});
+       },
+       2.0},
+  };
+}
+
+}  // namespace
+
+TEST(Sdf, KnownDistancesAtChosenPoints) {
+  EXPECT_DOUBLE_EQ(sdf::sdSphere({3, 0, 4}, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(sdf::sdBox({3, 0, 0}, {1, 1, 1}), 2.0);
+  EXPECT_DOUBLE_EQ(sdf::sdBox({0, 0, 0}, {1, 2, 3}), -1.0);
+  EXPECT_NEAR(sdf::sdBox({2, 2, 0}, {1, 1, 1}), std::sqrt(2.0), 1e-15);  // nearest an edge
+  EXPECT_NEAR(sdf::sdRoundBox({2, 2, 0}, {1, 1, 1}, 0.25), std::hypot(1.25, 1.25) - 0.25, 1e-15);
+  EXPECT_DOUBLE_EQ(sdf::sdTorus({2, 0, 0}, {2, 0.5}), -0.5);   // inside the tube's core
+  EXPECT_DOUBLE_EQ(sdf::sdTorus({0, 0, 0}, {2, 0.5}), 1.5);    // the hole's centre
+  EXPECT_DOUBLE_EQ(sdf::sdCapsule({0, 3, 0}, 1.0, 0.5), 1.5);  // above the top cap
+  EXPECT_DOUBLE_EQ(sdf::sdCapsule({2, 0.5, 0}, 1.0, 0.5), 1.5);
+  EXPECT_DOUBLE_EQ(sdf::sdCylinder({0, 3, 0}, 1.0, 0.7), 2.0);
+  EXPECT_NEAR(sdf::sdCylinder({1.7, 2, 0}, 1.0, 0.7), std::sqrt(2.0), 1e-15);  // nearest the rim
+  EXPECT_DOUBLE_EQ(sdf::sdCappedCone({0, 3, 0}, 1.0, 1.0, 0.2), 2.0);          // above the top disc
+  EXPECT_DOUBLE_EQ(sdf::sdCappedCone({0, -4, 0}, 1.0, 1.0, 0.2), 3.0);         // below the base
+  EXPECT_DOUBLE_EQ(sdf::sdHexPrism({0, 3, 0}, {1.0, 1.5}), 2.0);               // off a flat side
+  EXPECT_DOUBLE_EQ(sdf::sdHexPrism({0, 0, 4}, {1.0, 1.5}), 2.5);               // off an end
+  // A hexagon's vertex sits at apothem / cos(30 degrees) along x.
+  EXPECT_NEAR(sdf::sdHexPrism({1.0 / std::cos(M_PI / 6) + 1.0, 0, 0}, {1.0, 1.5}), 1.0, 1e-12);
+}
+
+TEST(Sdf, EveryPrimitiveIsExact) {
+  // Exactness, checked two ways at random points outside: the gradient has unit length,
+  // and d equals the distance to the nearest point of a dense sample of the surface
+  // (surface points found by projecting random points along the gradient).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const Primitive& prim : primitives()) {
+    auto grad = [&](const dvec3& p) {
+      const double e = 1e-6;
+      return dvec3(prim.f(p + dvec3(e, 0, 0)) - prim.f(p - dvec3(e, 0, 0)),
+                   prim.f(p + dvec3(0, e, 0)) - prim.f(p - dvec3(0, e, 0)),
+                   prim.f(p + dvec3(0, 0, e)) - prim.f(p - dvec3(0, 0, e))) /
+             (2 * e);
+    };
+    std::vector<dvec3> surface;
+    for (int i = 0; i < 40000; ++i) {
+      dvec3 p(u(rng) * prim.extent * 1.3, u(rng) * prim.extent * 1.3, u(rng) * prim.extent * 1.3);
+      for (int k = 0; k < 4; ++k) p -= grad(p) * prim.f(p);  // exact SDF: one step lands
+      if (std::abs(prim.f(p)) < 1e-9) surface.push_back(p);
+    }
+    ASSERT_GT(surface.size(), 20000u) << prim.name;
+    int checked = 0;
+    for (int i = 0; i < 300; ++i) {
+      dvec3 p(u(rng) * prim.extent * 2, u(rng) * prim.extent * 2, u(rng) * prim.extent * 2);
+      const double d = prim.f(p);
+      if (d < 0.05) continue;
+      const dvec3 g = grad(p);
+      EXPECT_NEAR(glm::length(g), 1.0, 1e-5) << prim.name;
+      double nearest = 1e30;
+      for (const dvec3& s : surface) nearest = std::min(nearest, glm::length(p - s));
+      // The sample is dense but finite: the true distance is at most the nearest sample.
+      EXPECT_LE(d, nearest + 1e-9) << prim.name;
+      EXPECT_GE(d, nearest - 0.05) << prim.name;
+      ++checked;
+    }
+    EXPECT_GT(checked, 100) << prim.name;
+  }
+}
+
+TEST(Sdf, SmoothOperatorsStayWithinAQuarterOfTheBlend) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int i = 0; i < 10000; ++i) {
+    double a = u(rng), b = u(rng), k = std::abs(u(rng)) * 0.5;
+    const double su = sdf::opSmoothUnion(a, b, k);
+    EXPECT_LE(su, sdf::opUnion(a, b) + 1e-15);
+    EXPECT_GE(su, sdf::opUnion(a, b) - k / 4 - 1e-15);
+    const double si = sdf::opSmoothIntersect(a, b, k);
+    EXPECT_GE(si, sdf::opIntersect(a, b) - 1e-15);
+    EXPECT_LE(si, sdf::opIntersect(a, b) + k / 4 + 1e-15);
+    const double ss = sdf::opSmoothSubtract(a, b, k);
+    EXPECT_GE(ss, sdf::opSubtract(a, b) - 1e-15);
+    EXPECT_LE(ss, sdf::opSubtract(a, b) + k / 4 + 1e-15);
+    // Far from each other the smooth and hard results agree exactly.
+    if (std::abs(a - b) >= k) EXPECT_DOUBLE_EQ(su, std::min(a, b));
+  }
+}
