@@ -164,7 +164,7 @@ TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {
   EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere"}, {"type": "blob"}]})"),
             "scenes/x.json: objects[1].type: unknown value 'blob', expected one of: sphere, box, "
             "round_box, torus, "
-            "capsule, cylinder, cone, hex_prism");
+            "capsule, cylinder, cone, hex_prism, menger, mandelbulb, mandelbox");
   EXPECT_EQ(errorOf(R"({"objects": [{"radius": "big"}]})"),
             "scenes/x.json: objects[0].radius: expected number, got string");
   EXPECT_EQ(errorOf(R"({"objects": [{"colour": 1}]})"),

@@ -131,3 +131,56 @@ TEST(Sdf, SmoothOperatorsStayWithinAQuarterOfTheBlend) {
     if (std::abs(a - b) >= k) EXPECT_DOUBLE_EQ(su, std::min(a, b));
   }
 }
+
+TEST(Sdf, FractalEstimatesAreLipschitzAndNeverOverstep) {
+  // A distance estimate is safe for sphere tracing when it never exceeds the distance
+  // to the set: checked against interior points found on a grid, from 400 points
+  // outside. (The escape-time estimates of the Mandelbulb and Mandelbox are not
+  // 1-Lipschitz where the iteration count at bailout changes; the Menger sponge's is,
+  // and that is checked too.)
+  struct Fractal {
+    const char* name;
+    Sdf f;
+    double extent;
+  };
+  const std::vector<Fractal> fractals = {
+      {"menger", [](const dvec3& p) { return sdf::sdMenger(p, 4); }, 1.1},
+      {"mandelbulb", [](const dvec3& p) { return sdf::sdMandelbulb(p, 10); }, 1.3},
+      {"mandelbox", [](const dvec3& p) { return sdf::sdMandelbox(p, 12); }, 6.5},
+  };
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const Fractal& fr : fractals) {
+    // Interior points on a grid.
+    std::vector<dvec3> inside;
+    const int n = 40;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          dvec3 p = (dvec3(i, j, k) / double(n - 1) * 2.0 - 1.0) * fr.extent;
+          if (fr.f(p) < 0.0) inside.push_back(p);
+        }
+    ASSERT_GT(inside.size(), 50u) << fr.name;
+    int checked = 0;
+    for (int i = 0; i < 400; ++i) {
+      dvec3 p(u(rng), u(rng), u(rng));
+      p *= fr.extent * 1.6;
+      const double d = fr.f(p);
+      if (d <= 0.0) continue;
+      double nearest = 1e30;
+      for (const dvec3& q : inside) nearest = std::min(nearest, glm::length(p - q));
+      EXPECT_LE(d, nearest + 1e-9)
+          << fr.name << " oversteps at " << p.x << "," << p.y << "," << p.z;
+      ++checked;
+    }
+    EXPECT_GT(checked, 100) << fr.name;
+  }
+  // Far away the sponge is a cube; and its estimate is 1-Lipschitz everywhere.
+  EXPECT_NEAR(sdf::sdMenger({5, 0, 0}, 4), 4.0, 1e-12);
+  for (int i = 0; i < 20000; ++i) {
+    dvec3 p(u(rng) * 1.5, u(rng) * 1.5, u(rng) * 1.5),
+        step(u(rng) * 1e-3, u(rng) * 1e-3, u(rng) * 1e-3);
+    ASSERT_LE(std::abs(sdf::sdMenger(p + step, 4) - sdf::sdMenger(p, 4)),
+              glm::length(step) * (1 + 1e-9));
+  }
+}

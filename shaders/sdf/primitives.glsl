@@ -86,3 +86,70 @@ TM_FN real opSmoothUnion(real a, real b, real k) {
 }
 TM_FN real opSmoothIntersect(real a, real b, real k) { return -opSmoothUnion(-a, -b, k); }
 TM_FN real opSmoothSubtract(real a, real b, real k) { return -opSmoothUnion(-a, b, k); }
+
+// --- Fractals: distance estimates that are lower bounds of the true distance, so that
+// sphere tracing never oversteps (no fudge factor for the user to tune).
+
+// Menger sponge (an iterated function system of box folds), unit cube [-1, 1]^3: the
+// box distance, carved by a cross at every level and scale 1/3^i. Exact to within the
+// carving at the deepest level.
+TM_FN real sdMenger(vec3 p, int levels) {
+  real d = sdBox(p, vec3(1.0));
+  real s = 1.0;
+  for (int i = 0; i < levels; ++i) {
+    // Position within the current 3x3x3 cell, mapped to [-1, 1].
+    vec3 a = vec3(p.x * s, p.y * s, p.z * s);
+    a = vec3(a.x - 2.0 * floor(a.x * 0.5 + 0.5), a.y - 2.0 * floor(a.y * 0.5 + 0.5), a.z - 2.0 * floor(a.z * 0.5 + 0.5));
+    s *= 3.0;
+    vec3 r = abs(vec3(1.0) - 3.0 * abs(a));
+    real da = max(r.x, r.y), db = max(r.y, r.z), dc = max(r.z, r.x);
+    real c = (min(da, min(db, dc)) - 1.0) / s;
+    d = max(d, c);
+  }
+  return d;
+}
+
+// Mandelbulb of power 8 (White & Nylander), the analytic estimate
+// 0.5 * log(r) * r / |dr| from the running derivative (Hart, Sandin & Kauffman 1989).
+TM_FN real sdMandelbulb(vec3 p, int iterations) {
+  vec3 z = p;
+  real dr = 1.0, r = 0.0;
+  for (int i = 0; i < iterations; ++i) {
+    r = length(z);
+    if (r > 2.0) break;
+    real theta = acos(clamp(z.z / max(r, real(1e-12)), real(-1.0), real(1.0)));
+    real phi = atan(z.y, z.x);
+    real r7 = pow(r, real(7.0));
+    dr = r7 * 8.0 * dr + 1.0;
+    real zr = r7 * r;
+    theta *= 8.0;
+    phi *= 8.0;
+    z = vec3(zr * sin(theta) * cos(phi), zr * sin(phi) * sin(theta), zr * cos(theta)) + p;
+  }
+  r = max(r, real(1e-12));
+  return 0.5 * log(r) * r / dr;
+}
+
+// Mandelbox (Lowe 2010), scale 2: box fold, sphere fold, scale and translate; the
+// estimate from the running scalar derivative.
+TM_FN real sdMandelbox(vec3 p, int iterations) {
+  const real scale = 2.0, minR2 = 0.25, fixedR2 = 1.0;
+  vec3 z = p;
+  real dr = 1.0;
+  for (int i = 0; i < iterations; ++i) {
+    z = clamp(z, vec3(-1.0), vec3(1.0)) * 2.0 - z;  // box fold
+    real r2 = dot(z, z);
+    if (r2 < minR2) {
+      z = z * (fixedR2 / minR2);
+      dr = dr * (fixedR2 / minR2);
+    } else if (r2 < fixedR2) {
+      z = z * (fixedR2 / r2);
+      dr = dr * (fixedR2 / r2);
+    }
+    z = z * scale + p;
+    dr = dr * abs(scale) + 1.0;
+  }
+  // The escape radius |scale| - 1 of a scale-2 box, and the shell left after the last
+  // iteration, |scale|^(1 - n): negative inside the set, a lower bound outside.
+  return (length(z) - (abs(scale) - 1.0)) / abs(dr) - pow(abs(scale), real(1 - iterations));
+}

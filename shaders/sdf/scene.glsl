@@ -9,7 +9,7 @@
 struct SdfObject {
   vec4 positionScale;  // camera-relative position; w = scale
   vec4 rot0, rot1, rot2;  // rows of localFromWorld
-  vec4 params;         // a, b, c
+  vec4 params;         // a, b, c, fractal iterations
   vec4 halfSize;       // box half extents
   ivec4 info;          // type, op, material
   vec4 extra;          // blend radius, bounding radius
@@ -36,7 +36,10 @@ float objectDistance(int i, vec3 p) {
   else if (type == 4) r = sdCapsule(q, 0.5 * b, a);
   else if (type == 5) r = sdCylinder(q, 0.5 * b, a);
   else if (type == 6) r = sdCappedCone(q, 0.5 * b, a, c);
-  else r = sdHexPrism(q, vec2(a, 0.5 * b));
+  else if (type == 7) r = sdHexPrism(q, vec2(a, 0.5 * b));
+  else if (type == 8) r = sdMenger(q, int(o.params.w));
+  else if (type == 9) r = sdMandelbulb(q, int(o.params.w));
+  else r = sdMandelbox(q, int(o.params.w));
   return r * o.positionScale.w;
 }
 

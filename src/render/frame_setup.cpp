@@ -71,7 +71,7 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
     double a = o.a;
     if (o.type == SdfType::RoundBox)
       a = std::min(o.a, 0.5 * std::min({o.size.x, o.size.y, o.size.z}));
-    g.params = glm::vec4(float(a), float(o.b), float(o.c), 0.0f);
+    g.params = glm::vec4(float(a), float(o.b), float(o.c), float(fractalIterations(o)));
     g.halfSize = glm::vec4(glm::vec3(o.size * 0.5), 0.0f);
     g.info = glm::ivec4(int(o.type), int(o.op), o.material, 0);
     g.extra = glm::vec4(float(o.blendMetres), float(objectBoundRadius(o)), 0.0f, 0.0f);

@@ -59,7 +59,7 @@ inline constexpr int kMaxSdfMaterials = 16;
 struct alignas(16) SdfObjectUniform {
   glm::vec4 positionScale;      // xyz camera-relative position, metres; w = scale
   glm::vec4 localFromWorld[3];  // rows of the rotation taking world directions to local
-  glm::vec4 params;             // type-specific a, b, c (see SdfObjectDesc), unused
+  glm::vec4 params;             // type-specific a, b, c (see SdfObjectDesc), fractal iterations
   glm::vec4 halfSize;           // box and round box: half extents; w unused
   glm::ivec4 info;              // type, op, material, unused
   glm::vec4 extra;              // blend radius, bounding radius (world metres), unused, unused

@@ -252,8 +252,9 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
     r.fail("objects", "at most " + std::to_string(kMaxSdfObjects) + " objects, got " +
                           std::to_string(nObjects));
   if (nObjects > 0 && s.materials.empty()) s.materials.push_back(MaterialDesc{"default"});
-  static const std::vector<std::string> kTypes = {"sphere",  "box",      "round_box", "torus",
-                                                  "capsule", "cylinder", "cone",      "hex_prism"};
+  static const std::vector<std::string> kTypes = {"sphere",  "box",        "round_box", "torus",
+                                                  "capsule", "cylinder",   "cone",      "hex_prism",
+                                                  "menger",  "mandelbulb", "mandelbox"};
   static const std::vector<std::string> kOps = {
       "union", "subtract", "intersect", "smooth_union", "smooth_subtract", "smooth_intersect"};
   for (size_t i = 0; i < nObjects; ++i) {
@@ -281,6 +282,7 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
       o.a = r.number(k + ".rounding", 0.1, 0.0, 1e7);
     else
       r.number(k + ".rounding", 0.1, 0.0, 1e7);
+    o.iterations = r.integer(k + ".iterations", 0, 0, 64);
     o.onGround = r.boolean(k + ".on_ground", false);
     const std::string mat = r.string(k + ".material", s.materials.front().name);
     auto it = std::find_if(s.materials.begin(), s.materials.end(),

@@ -70,10 +70,24 @@ struct FogDesc {
 //   sphere: a = radius; box: size = full extents; round_box: size, a = edge radius;
 //   torus: a = ring radius, b = tube radius; capsule/cylinder: a = radius, b = full height;
 //   cone: a = bottom radius, c = top radius, b = full height;
-//   hex_prism: a = distance from axis to a flat side, b = full length (along local z).
+//   hex_prism: a = distance from axis to a flat side, b = full length (along local z);
+//   menger (the cube [-1, 1]^3), mandelbulb (radius about 1.2), mandelbox (about
+//   [-4, 4]^3): sized by scale alone; iterations = levels or iterations.
 inline constexpr size_t kMaxSdfObjects = 32;  // the shader's uniform array size
 
-enum class SdfType { Sphere, Box, RoundBox, Torus, Capsule, Cylinder, Cone, HexPrism };
+enum class SdfType {
+  Sphere,
+  Box,
+  RoundBox,
+  Torus,
+  Capsule,
+  Cylinder,
+  Cone,
+  HexPrism,
+  Menger,
+  Mandelbulb,
+  Mandelbox
+};
 enum class SdfOp { Union, Subtract, Intersect, SmoothUnion, SmoothSubtract, SmoothIntersect };
 
 struct SdfObjectDesc {
@@ -85,6 +99,7 @@ struct SdfObjectDesc {
   double scale = 1.0;
   glm::dvec3 size{1.0};              // box and round box: full extents, metres
   double a = 1.0, b = 1.0, c = 0.0;  // type-specific, see above
+  int iterations = 0;                // fractals: 0 = the type's default
   int material = 0;                  // index into Scene::materials
   bool onGround = false;             // rest the lowest point on the terrain at x, z
 };

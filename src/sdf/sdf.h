@@ -2,6 +2,7 @@
 // with real = double and glm's vector types, for the CPU reference and the tests.
 #pragma once
 
+#include <cmath>
 #include <glm/glm.hpp>
 
 namespace terra::sdf {
@@ -16,6 +17,15 @@ using glm::length;
 using glm::max;
 using glm::min;
 using glm::sqrt;
+using std::acos;
+using std::cos;
+using std::floor;
+using std::log;
+using std::pow;
+using std::sin;
+inline double atan(double y, double x) {
+  return std::atan2(y, x);
+}
 
 #define TM_FN inline
 #include "../../shaders/sdf/primitives.glsl"

@@ -8,6 +8,11 @@
 
 namespace terra {
 
+int fractalIterations(const SdfObjectDesc& o) {
+  if (o.iterations > 0) return o.iterations;
+  return o.type == SdfType::Menger ? 4 : o.type == SdfType::Mandelbulb ? 8 : 12;
+}
+
 glm::dmat3 objectLocalFromWorld(const SdfObjectDesc& o) {
   const double y = glm::radians(o.rotationDeg.x), p = glm::radians(o.rotationDeg.y),
                r = glm::radians(o.rotationDeg.z);
@@ -37,6 +42,12 @@ static double localDistance(const SdfObjectDesc& o, const glm::dvec3& q) {
       return sdf::sdCappedCone(q, 0.5 * o.b, o.a, o.c);
     case SdfType::HexPrism:
       return sdf::sdHexPrism(q, {o.a, 0.5 * o.b});
+    case SdfType::Menger:
+      return sdf::sdMenger(q, fractalIterations(o));
+    case SdfType::Mandelbulb:
+      return sdf::sdMandelbulb(q, fractalIterations(o));
+    case SdfType::Mandelbox:
+      return sdf::sdMandelbox(q, fractalIterations(o));
   }
   return 1e30;
 }
@@ -70,6 +81,15 @@ double objectBoundRadius(const SdfObjectDesc& o) {
       break;
     case SdfType::HexPrism:
       r = std::hypot(o.a / std::cos(3.14159265358979 / 6.0), 0.5 * o.b);
+      break;
+    case SdfType::Menger:
+      r = std::sqrt(3.0);
+      break;
+    case SdfType::Mandelbulb:
+      r = 1.25;
+      break;
+    case SdfType::Mandelbox:
+      r = 4.0 * std::sqrt(3.0);
       break;
   }
   // Smooth blends can grow a shape by up to a quarter of the blend radius.

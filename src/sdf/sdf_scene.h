@@ -9,6 +9,9 @@
 
 namespace terra {
 
+// Levels (Menger) or iterations of a fractal object: its own, or the type's default.
+int fractalIterations(const SdfObjectDesc& o);
+
 // Local-from-world rotation of an object (the inverse of yaw * pitch * roll).
 glm::dmat3 objectLocalFromWorld(const SdfObjectDesc& o);
 
