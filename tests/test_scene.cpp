@@ -148,6 +148,27 @@ TEST(Scene, SerialisedSceneParsesBackToTheSame) {
   EXPECT_EQ(b.render.method, MarchMethod::Pom);
   EXPECT_EQ(b.render.steps, 77);
   EXPECT_EQ(b.render.spp, 9);
+
+  Scene c = parseScene(
+      R"({"materials": [{"name": "g", "type": "glass", "ior": 1.33}, {"name": "m", "type": "metal"}],
+      "objects": [{"type": "torus", "radius": 3, "tube": 0.5, "material": "g", "rotation": [10, 20, 30]},
+                  {"type": "round_box", "size": [1, 2, 3], "rounding": 0.2, "op": "smooth_union", "blend": 0.5,
+                   "material": "m"}, {"type": "menger", "iterations": 3, "scale": 4}]})",
+      "c.json", ".");
+  Scene d = parseScene(sceneToJson(c), "d.json", ".");
+  ASSERT_EQ(d.objects.size(), 3u);
+  ASSERT_EQ(d.materials.size(), 2u);
+  EXPECT_EQ(d.materials[0].type, MaterialType::Glass);
+  EXPECT_DOUBLE_EQ(d.materials[0].ior, 1.33);
+  EXPECT_DOUBLE_EQ(d.objects[0].a, 3.0);
+  EXPECT_DOUBLE_EQ(d.objects[0].b, 0.5);
+  EXPECT_EQ(d.objects[0].rotationDeg, glm::dvec3(10, 20, 30));
+  EXPECT_DOUBLE_EQ(d.objects[1].a, 0.2);
+  EXPECT_EQ(d.objects[1].op, SdfOp::SmoothUnion);
+  EXPECT_EQ(d.objects[1].material, 1);
+  EXPECT_EQ(d.objects[2].type, SdfType::Menger);
+  EXPECT_EQ(d.objects[2].iterations, 3);
+  EXPECT_DOUBLE_EQ(d.objects[2].scale, 4.0);
 }
 
 TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {

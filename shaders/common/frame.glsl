@@ -11,7 +11,7 @@ layout(std140, binding = 0) uniform Frame {
   vec4 terrainGrid;  // xy = x,z of sample (0,0); zw = cell size along x,z, metres
   vec4 terrainCone;  // x = metres of horizontal per (cone ratio * metre of height); y = 1 when a cone map is bound
   ivec4 terrainSize; // xy = samples along x,z; zw = cells along x,z
-  ivec4 march;       // x = primary step budget; y = sample index; z = shadow step budget
+  ivec4 march;       // x = primary step budget; y = sample index; z = secondary step budget; w = max bounces
   vec4 sunDirection; // xyz unit, towards the sun; w = cos(angular radius)
   vec4 sunRadiance;  // rgb = irradiance at normal incidence; w = disc radiance scale (1/sr)
   vec4 fogParams;    // x = density at camera height, 1/m; y = height falloff, 1/m

@@ -21,44 +21,93 @@ layout(location = 1) out vec4 outAux;  // x = terrain hit t (metres) or -1; y = 
                                        // w = SDF object hit t or -1
 #endif
 
+// A per-pixel, per-sample uniform number in [0, 1) (Hoskins' hash without sine): picks
+// reflection or refraction at glass, so that the progressive average converges to the
+// Fresnel-weighted sum.
+float hash13(vec3 p) {
+  p = fract(p * 0.1031);
+  p += dot(p, p.zyx + 31.32);
+  return fract((p.x + p.y) * p.z);
+}
+
 void main() {
   vec2 pixel = gl_FragCoord.xy - 0.5 + viewport.zw;  // gl_FragCoord is the pixel centre
   vec2 ndc = pixel / viewport.xy * 2.0 - 1.0;
   vec3 rd = normalize(camForward.xyz + camRight.xyz * (ndc.x * camRight.w) + camUp.xyz * (ndc.y * camUp.w));
   vec3 ro = vec3(0.0);
-  // Derivatives for the sky's trilinear/anisotropic lookup, in uniform control flow.
+  // Derivatives for the sky's and the textures' filtering, in uniform control flow.
   vec3 rdDx = dFdx(rd), rdDy = dFdy(rd);
 
-  TerrainHit hit = marchTerrain(ro, rd, kBig, march.x);
-  vec3 radiance;
-  float tFog;
+  // An iterative bounce loop: mirrors reflect, glass reflects or refracts (by Fresnel,
+  // one branch per sample), anything else ends the path. march.w bounds the depth.
+  vec3 radiance = vec3(0.0), throughput = vec3(1.0);
+  TerrainHit primary;
+  float primaryObjectT = -1.0;
+  for (int bounce = 0; bounce <= march.w; ++bounce) {
+    TerrainHit hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+    if (bounce == 0) primary = hit;
+    vec3 segment;
+    float tSegment;
 #if defined(HAS_SDF)
-  SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
-  if (object.hit) {
-    vec3 p = ro + rd * object.t;
-    radiance = shadeObject(p, sdfNormal(p, object.t), -rd, object.material);
-    tFog = object.t;
-  } else
+    SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
+    if (bounce == 0 && object.hit) primaryObjectT = object.t;
+    if (object.hit) {
+      vec3 p = ro + rd * object.t;
+      vec3 n = sdfNormal(p, object.t);
+      int type = int(materialEmission[object.material].w + 0.5);
+      if ((type == 3 || type == 4) && bounce < march.w) {
+        // Fog over the segment so far, then continue along the new direction.
+        radiance += throughput * fogInscattered(ro, rd, object.t);
+        throughput *= fogTransmittance(ro, rd, object.t) * materialAlbedo[object.material].rgb;
+        float bias = 2e-3 + 2e-5 * length(p);
+        if (type == 3) {
+          ro = p + n * bias;
+          rd = reflect(rd, n);
+          continue;
+        }
+        float ior = materialAlbedo[object.material].w;
+        float cosi = clamp(-dot(rd, n), 0.0, 1.0);
+        float f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
+        float fresnel = f0 + (1.0 - f0) * pow(1.0 - cosi, 5.0);
+        if (hash13(vec3(gl_FragCoord.xy, float(march.y * 8 + bounce))) < fresnel) {
+          ro = p + n * bias;
+          rd = reflect(rd, n);
+          continue;
+        }
+        // Through the object: in, across the inside, and out (total internal reflection
+        // at the exit leaves along the reflected direction).
+        vec3 inside = refract(rd, n, 1.0 / ior);
+        SdfHit exit = traceSdfInside(p - n * bias, inside, 160);
+        vec3 q = p - n * bias + inside * exit.t;
+        vec3 nq = sdfNormal(q, object.t + exit.t);
+        vec3 outDir = refract(inside, -nq, ior);
+        if (dot(outDir, outDir) < 1e-8) outDir = reflect(inside, -nq);
+        ro = q + nq * bias;
+        rd = normalize(outDir);
+        continue;
+      }
+      segment = type >= 3 ? skyRadiance(reflect(rd, n)) * materialAlbedo[object.material].rgb
+                          : shadeObject(p, n, -rd, object.material);
+      tSegment = object.t;
+    } else
 #endif
-  if (hit.hit) {
-    vec3 p = ro + rd * hit.t;
-    vec3 n = terrainShadingNormal(hit.cell, hit.uv);
-    radiance = shadeTerrain(p, n, -rd, hitFootprint(rd, hit.t, n, rdDx, rdDy));
-    tFog = hit.t;
-  } else {
-    radiance = skyBackground(rd, rdDx, rdDy);
-    tFog = 1e6;
+    if (hit.hit) {
+      vec3 p = ro + rd * hit.t;
+      vec3 n = terrainShadingNormal(hit.cell, hit.uv);
+      // Secondary rays have no screen footprint here: their textures are read at the
+      // finest level.
+      segment = shadeTerrain(p, n, -rd, bounce == 0 ? hitFootprint(rd, hit.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
+      tSegment = hit.t;
+    } else {
+      segment = bounce == 0 ? skyBackground(rd, rdDx, rdDy) : skyRadiance(rd);
+      tSegment = 1e6;
+    }
+    radiance += throughput * (segment * fogTransmittance(ro, rd, tSegment) + fogInscattered(ro, rd, tSegment));
+    break;
   }
-#if defined(HAS_FOG)
-  radiance = applyFog(radiance, rd, tFog);
-#endif
   outRadiance = vec4(radiance, 1.0);
 #if defined(HAS_AUX_OUTPUT)
-#if defined(HAS_SDF)
-  float objectT = object.hit ? object.t : -1.0;
-#else
-  float objectT = -1.0;
-#endif
-  outAux = vec4(hit.hit ? hit.t : -1.0, float(hit.steps), (!hit.hit && hit.steps >= march.x) ? 1.0 : 0.0, objectT);
+  outAux = vec4(primary.hit ? primary.t : -1.0, float(primary.steps),
+                (!primary.hit && primary.steps >= march.x) ? 1.0 : 0.0, primaryObjectT);
 #endif
 }

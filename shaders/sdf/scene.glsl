@@ -18,8 +18,8 @@ struct SdfObject {
 layout(std140, binding = 2) uniform Objects {
   ivec4 objectCount;
   SdfObject objects[32];
-  vec4 materialAlbedo[16];    // rgb, w = roughness
-  vec4 materialEmission[16];  // rgb, w = type: 0 diffuse, 1 metal, 2 emissive
+  vec4 materialAlbedo[16];    // rgb albedo / F0 / tint; w = roughness (metal) or index of refraction (glass)
+  vec4 materialEmission[16];  // rgb, w = type: 0 diffuse, 1 metal, 2 emissive, 3 mirror, 4 glass
 };
 
 float objectDistance(int i, vec3 p) {
@@ -105,6 +105,27 @@ SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
     }
     t += d.x;
   }
+  return h;
+}
+
+// From inside an object to where the ray leaves it: tracing the negated distance.
+SdfHit traceSdfInside(vec3 ro, vec3 rd, int budget) {
+  SdfHit h;
+  h.hit = false;
+  h.t = 0.0;
+  h.material = 0;
+  h.steps = 0;
+  float t = 0.0;
+  for (int i = 0; i < budget; ++i) {
+    float d = -sceneSdf(ro + rd * t).x;
+    h.steps = i + 1;
+    if (d < 1e-4 + 1e-5 * t) {
+      h.hit = true;
+      break;
+    }
+    t += d;
+  }
+  h.t = t;
   return h;
 }
 

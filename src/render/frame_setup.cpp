@@ -36,7 +36,7 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const double coneScale = f.heightScale > 0.0 ? minCell / f.heightScale : 1e20;
   u.terrainCone = glm::vec4(float(std::min(coneScale, 1e20)), 1.0f, 0.0f, 0.0f);
   u.terrainSize = glm::ivec4(hf.width, hf.height, hf.cellsX(), hf.cellsZ());
-  u.march = glm::ivec4(s.steps(), sampleIndex, s.steps(), 0);
+  u.march = glm::ivec4(s.steps(), sampleIndex, s.steps(), s.render.maxDepth);
 
   const double cosRadius = std::cos(glm::radians(kSunAngularRadiusDeg));
   const double solidAngle = 2.0 * std::numbers::pi * (1.0 - cosRadius);
@@ -78,7 +78,8 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
   }
   for (size_t i = 0; i < s.materials.size() && i < size_t(kMaxSdfMaterials); ++i) {
     const MaterialDesc& m = s.materials[i];
-    u.materialAlbedo[i] = glm::vec4(glm::vec3(m.albedo), float(m.roughness));
+    u.materialAlbedo[i] =
+        glm::vec4(glm::vec3(m.albedo), float(m.type == MaterialType::Glass ? m.ior : m.roughness));
     u.materialEmission[i] = glm::vec4(glm::vec3(m.emission), float(int(m.type)));
   }
   return u;

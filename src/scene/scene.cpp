@@ -227,6 +227,7 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   rd.toneMap = r.choice("render.tonemap", rd.toneMap, {"aces", "linear"});
   rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
   rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
+  rd.maxDepth = r.integer("render.max_depth", rd.maxDepth, 0, 16);
 
   const size_t nMaterials = r.objectArray("materials");
   for (size_t i = 0; i < nMaterials; ++i) {
@@ -236,13 +237,17 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
     if (m.name.empty()) r.fail(k + ".name", "every material needs a name");
     for (const auto& other : s.materials)
       if (other.name == m.name) r.fail(k + ".name", "material '" + m.name + "' is defined twice");
-    const std::string type = r.choice(k + ".type", "diffuse", {"diffuse", "metal", "emissive"});
+    const std::string type =
+        r.choice(k + ".type", "diffuse", {"diffuse", "metal", "emissive", "mirror", "glass"});
     m.type = type == "metal"      ? MaterialType::Metal
              : type == "emissive" ? MaterialType::Emissive
+             : type == "mirror"   ? MaterialType::Mirror
+             : type == "glass"    ? MaterialType::Glass
                                   : MaterialType::Diffuse;
     m.albedo = r.vec3(k + ".albedo", m.albedo);
     m.roughness = r.number(k + ".roughness", m.roughness, 0.0, 1.0);
     m.emission = r.vec3(k + ".emission", m.emission);
+    m.ior = r.number(k + ".ior", m.ior, 1.0, 4.0);
     s.materials.push_back(m);
   }
   if (s.materials.size() > 16)
@@ -357,7 +362,48 @@ std::string sceneToJson(const Scene& s) {
                  {"exposure", r.exposure},
                  {"tonemap", r.toneMap},
                  {"tile", r.tileSize},
-                 {"anisotropy", r.anisotropy}};
+                 {"anisotropy", r.anisotropy},
+                 {"max_depth", r.maxDepth}};
+  static const char* kMaterialTypes[] = {"diffuse", "metal", "emissive", "mirror", "glass"};
+  static const char* kObjectTypes[] = {"sphere",  "box",        "round_box", "torus",
+                                       "capsule", "cylinder",   "cone",      "hex_prism",
+                                       "menger",  "mandelbulb", "mandelbox"};
+  static const char* kOps[] = {"union",        "subtract",        "intersect",
+                               "smooth_union", "smooth_subtract", "smooth_intersect"};
+  if (!s.materials.empty()) {
+    j["materials"] = json::array();
+    for (const MaterialDesc& m : s.materials)
+      j["materials"].push_back({{"name", m.name},
+                                {"type", kMaterialTypes[int(m.type)]},
+                                {"albedo", v3(m.albedo)},
+                                {"roughness", m.roughness},
+                                {"emission", v3(m.emission)},
+                                {"ior", m.ior}});
+  }
+  if (!s.objects.empty()) {
+    j["objects"] = json::array();
+    for (const SdfObjectDesc& o : s.objects) {
+      // Positions are written as placed: on_ground has already been applied.
+      json e = {{"type", kObjectTypes[int(o.type)]},
+                {"op", kOps[int(o.op)]},
+                {"blend", o.blendMetres},
+                {"position", v3(o.position)},
+                {"rotation", v3(o.rotationDeg)},
+                {"scale", o.scale},
+                {"size", v3(o.size)},
+                {"height", o.b},
+                {"top_radius", o.c},
+                {"iterations", o.iterations},
+                {"material", s.materials[size_t(o.material)].name}};
+      if (o.type == SdfType::Torus)
+        e["tube"] = o.b, e["radius"] = o.a;
+      else if (o.type == SdfType::RoundBox)
+        e["rounding"] = o.a;
+      else
+        e["radius"] = o.a;
+      j["objects"].push_back(e);
+    }
+  }
   return j.dump(2) + "\n";
 }
 

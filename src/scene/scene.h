@@ -104,7 +104,7 @@ struct SdfObjectDesc {
   bool onGround = false;             // rest the lowest point on the terrain at x, z
 };
 
-enum class MaterialType { Diffuse, Metal, Emissive };
+enum class MaterialType { Diffuse, Metal, Emissive, Mirror, Glass };
 
 struct MaterialDesc {
   std::string name;
@@ -112,6 +112,7 @@ struct MaterialDesc {
   glm::dvec3 albedo{0.8};    // diffuse albedo, or metal F0 colour
   double roughness = 0.5;    // perceptual, 0-1 (metal)
   glm::dvec3 emission{0.0};  // radiance (emissive)
+  double ior = 1.5;          // glass: index of refraction
 };
 
 struct RenderDesc {
@@ -124,6 +125,7 @@ struct RenderDesc {
   std::string toneMap = "aces";
   int tileSize = 128;  // pixels
   int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
+  int maxDepth = 4;    // reflection/refraction bounces
 };
 
 struct Scene {
