@@ -34,7 +34,7 @@ vec3 shadeObject(vec3 p, vec3 n, vec3 v, int material) {
     float rough = max(am.w, 0.02);
     vec2 dfg = skyDfg(nv, rough);
     vec3 f0 = am.rgb;
-    vec3 env = skySpecular(reflect(-v, n), rough) * (f0 * dfg.x + dfg.y);
+    vec3 env = skySpecular(reflect(-v, n), rough) * (f0 * dfg.x + dfg.y) * ambientOcclusion(p, n, false);
     vec3 h = normalize(v + sunDirection.xyz);
     float a = rough * rough;
     vec3 fresnel = f0 + (1.0 - f0) * pow(1.0 - max(dot(v, h), 0.0), 5.0);
@@ -42,5 +42,5 @@ vec3 shadeObject(vec3 p, vec3 n, vec3 v, int material) {
                sunRadiance.rgb * vis;
     return env + (cosSun > 0.0 ? sun : vec3(0.0));
   }
-  return am.rgb * (sunRadiance.rgb * (cosSun * vis / kPi) + skyIrradianceOverPi(n));
+  return am.rgb * (sunRadiance.rgb * (cosSun * vis / kPi) + skyIrradianceOverPi(n) * ambientOcclusion(p, n, false));
 }

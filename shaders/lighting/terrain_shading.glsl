@@ -101,7 +101,9 @@ vec3 shadeTerrain(vec3 p, vec3 n, vec3 v, Footprint f) {
   vec2 dfg = skyDfg(nv, m.roughness);
   float specularAlbedo = 0.04 * dfg.x + dfg.y;
   float diffuseWeight = 1.0 - specularAlbedo;
-  vec3 ambient = m.albedo * diffuseWeight * skyIrradianceOverPi(n) + specularAlbedo * skySpecular(reflect(-v, n), m.roughness);
+  vec3 ambient = (m.albedo * diffuseWeight * skyIrradianceOverPi(n) +
+                  specularAlbedo * skySpecular(reflect(-v, n), m.roughness)) *
+                 ambientOcclusion(p, n, true);
   float cosSun = max(dot(n, sunDirection.xyz), 0.0);
   vec3 direct = cosSun > 0.0 ? m.albedo * diffuseWeight * sunRadiance.rgb * (cosSun * sunVisibility(p, n) / kPi) : vec3(0.0);
   return direct + ambient;

@@ -11,6 +11,9 @@
 #include "lighting/fog.glsl"
 #if defined(HAS_SDF)
 #include "sdf/scene.glsl"
+#endif
+#include "lighting/ao.glsl"
+#if defined(HAS_SDF)
 #include "lighting/object_shading.glsl"
 #endif
 #include "lighting/terrain_shading.glsl"

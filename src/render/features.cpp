@@ -10,8 +10,9 @@ struct FeatureName {
 constexpr FeatureName kNames[] = {
     {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},
     {kFeatureAux, "HAS_AUX_OUTPUT"},  {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
-    {kFeatureSdf, "HAS_SDF"},         {kMethodCone, "METHOD_CONE"},
-    {kMethodPom, "METHOD_POM"},       {kMethodLinear, "METHOD_LINEAR"},
+    {kFeatureSdf, "HAS_SDF"},         {kFeatureAo, "HAS_AO"},
+    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"},
+    {kMethodLinear, "METHOD_LINEAR"},
 };
 }  // namespace
 
@@ -21,6 +22,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
   if (!s.terrain.albedo) m |= kFeatureMaterialTextures;
   if (!s.objects.empty()) m |= kFeatureSdf;
+  if (s.render.ao) m |= kFeatureAo;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

@@ -20,6 +20,7 @@ enum Feature : FeatureMask {
   // Triplanar rock/grass/snow textures (off with terrain.albedo).
   kFeatureMaterialTextures = 1u << 3,
   kFeatureSdf = 1u << 4,  // SDF objects: sphere tracing, object shading, their soft shadows
+  kFeatureAo = 1u << 5,   // ambient occlusion: terrain horizon-based, objects by SDF samples
   kMethodCone = 1u << 8,
   kMethodPom = 1u << 9,
   kMethodLinear = 1u << 10,

@@ -228,6 +228,7 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
   rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
   rd.maxDepth = r.integer("render.max_depth", rd.maxDepth, 0, 16);
+  rd.ao = r.boolean("render.ao", rd.ao);
 
   const size_t nMaterials = r.objectArray("materials");
   for (size_t i = 0; i < nMaterials; ++i) {
@@ -363,7 +364,8 @@ std::string sceneToJson(const Scene& s) {
                  {"tonemap", r.toneMap},
                  {"tile", r.tileSize},
                  {"anisotropy", r.anisotropy},
-                 {"max_depth", r.maxDepth}};
+                 {"max_depth", r.maxDepth},
+                 {"ao", r.ao}};
   static const char* kMaterialTypes[] = {"diffuse", "metal", "emissive", "mirror", "glass"};
   static const char* kObjectTypes[] = {"sphere",  "box",        "round_box", "torus",
                                        "capsule", "cylinder",   "cone",      "hex_prism",

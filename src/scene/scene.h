@@ -126,6 +126,7 @@ struct RenderDesc {
   int tileSize = 128;  // pixels
   int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
   int maxDepth = 4;    // reflection/refraction bounces
+  bool ao = true;      // ambient occlusion
 };
 
 struct Scene {
