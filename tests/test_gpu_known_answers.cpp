@@ -115,6 +115,9 @@ TEST(WhiteFurnace, UniformWhiteSkyOnAlbedoOneGivesRadianceOne) {
   s.sky.sunDisc = false;
   s.sun.intensity = 0.0;
   s.terrain.albedo = glm::dvec3(1.0);
+  // AO darkens the sky light without adding back the light that albedo-1 surfaces would
+  // interreflect, which is what keeps a real furnace at exactly 1: it is off here.
+  s.render.ao = false;
   s.camera.pitchDeg = -30.0;
   TerrainAsset asset = test::makeAsset(test::randomHeightfield(129, 129, 12, 5), s.terrain);
   RenderOutput out = test::renderWith(s, asset);
