@@ -97,7 +97,9 @@ int main(int argc, char** argv) {
       Scene coneScene = base;
       coneScene.render.method = MarchMethod::Cone;
       TerrainAsset asset = loadTerrainAsset(coneScene);  // with cones; the others ignore them
+      SkyAsset sky = loadSkyAsset(base);
       renderer.setTerrain(asset);
+      renderer.setSky(sky, base);
       for (const Config& c : configs) {
         Scene s = base;
         s.render.method = c.method;
