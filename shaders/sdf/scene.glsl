@@ -47,9 +47,16 @@ float objectDistance(int i, vec3 p) {
 vec2 sceneSdf(vec3 p) {
   vec2 acc = vec2(kBig, 0.0);
   for (int i = 0; i < objectCount.x; ++i) {
+    int op = objects[i].info.y;
+    // A union member can only lower the distance where its bounding sphere is nearer
+    // than the distance so far: elsewhere its (possibly costly) evaluation is skipped.
+    // The sphere's distance is itself a valid lower bound of the member's.
+    if (i > 0 && op == 0) {
+      float bound = length(p - objects[i].positionScale.xyz) - objects[i].extra.y;
+      if (bound >= acc.x) continue;
+    }
     float d = objectDistance(i, p);
     float mat = float(objects[i].info.z);
-    int op = objects[i].info.y;
     float k = objects[i].extra.x;
     if (i == 0) { acc = vec2(d, mat); continue; }
     if (op == 0) acc = d < acc.x ? vec2(d, mat) : acc;
@@ -60,6 +67,13 @@ vec2 sceneSdf(vec3 p) {
     else acc.x = opSmoothIntersect(acc.x, d, k);
   }
   return acc;
+}
+
+// A lower bound of the distance from p to every object: the nearest bounding sphere.
+float sdfBoundDistance(vec3 p) {
+  float d = kBig;
+  for (int i = 0; i < objectCount.x; ++i) d = min(d, length(p - objects[i].positionScale.xyz) - objects[i].extra.y);
+  return d;
 }
 
 // The span of the ray inside the objects' bounding spheres: nothing is traced outside.
