@@ -16,6 +16,15 @@ std::string definesText(const ShaderSource& s) {
   return out.empty() ? "(none)" : out;
 }
 
+// The info log of a shader or program object, through the matching pair of getters.
+std::string infoLog(GLuint object, PFNGLGETSHADERIVPROC getiv, PFNGLGETSHADERINFOLOGPROC getLog) {
+  GLint len = 0;
+  getiv(object, GL_INFO_LOG_LENGTH, &len);
+  std::string log(size_t(len > 0 ? len : 1), '\0');
+  getLog(object, len, nullptr, log.data());
+  return log.c_str();
+}
+
 GLuint compileStage(GLenum stage, const ShaderSource& src) {
   GLuint sh = glCreateShader(stage);
   const char* text = src.text.c_str();
@@ -24,10 +33,7 @@ GLuint compileStage(GLenum stage, const ShaderSource& src) {
   GLint ok = 0;
   glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetShaderiv(sh, GL_INFO_LOG_LENGTH, &len);
-    std::string log(size_t(len > 0 ? len : 1), '\0');
-    glGetShaderInfoLog(sh, len, nullptr, log.data());
+    const std::string log = infoLog(sh, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(sh);
     throw InternalError("shader compile failed (" + src.files.front() +
                         ", defines: " + definesText(src) + "):\n" + mapShaderLog(log.c_str(), src));
@@ -69,10 +75,7 @@ unsigned ProgramCache::get(const std::string& vertexPath, const std::string& fra
   GLint ok = 0;
   glGetProgramiv(prog, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(prog, GL_INFO_LOG_LENGTH, &len);
-    std::string log(size_t(len > 0 ? len : 1), '\0');
-    glGetProgramInfoLog(prog, len, nullptr, log.data());
+    const std::string log = infoLog(prog, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(prog);
     throw InternalError("program link failed (" + fragmentPath + ", defines: " + definesText(fs) +
                         "):\n" + mapShaderLog(log.c_str(), fs));
