@@ -12,7 +12,6 @@
 #include "core/image_io.h"
 #include "core/tonemap.h"
 #include "gl_fixture.h"
-#include "sdf/sdf_scene.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -61,7 +60,6 @@ TEST_P(ReferenceImage, MatchesWithinTolerance) {
     if (!p.empty() && !fs::exists(p) && p.find("shared/assets") != std::string::npos)
       GTEST_SKIP() << "shared asset missing: " << p;
   TerrainAsset asset = loadTerrainAsset(scene);
-  placeObjectsOnGround(scene, asset.heightfield, asset.frame);
   RenderOutput out = test::renderWith(scene, asset);
   Image display = toDisplay(out.radiance, float(scene.render.exposure),
                             scene.render.toneMap == "aces" ? ToneMap::Aces : ToneMap::Linear);

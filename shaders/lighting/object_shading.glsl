@@ -1,6 +1,6 @@
 // Shading of SDF objects: diffuse (Lambert), metal (GGX: the sky's prefiltered chain and
 // DFG for the environment, the analytic lobe for the sun) and emissive materials, lit
-// by the sun (shadowed by the terrain and by the objects' soft shadows) and the sky.
+// by the sun (lighting/shadows.glsl) and the sky.
 
 float ggxD(float nh, float a) {
   float a2 = a * a, d = nh * nh * (a2 - 1.0) + 1.0;
@@ -12,23 +12,13 @@ float smithG1(float nx, float a) {
   return nx / (nx * (1.0 - k) + k);
 }
 
-float objectSunVisibility(vec3 p, vec3 n) {
-  float bias = 0.01 + 2e-5 * length(p);
-  vec3 o = p + n * bias;
-  float v = sdfSoftShadow(o, sunDirection.xyz, 12.0);
-#if defined(HAS_SHADOWS)
-  if (v > 0.0 && marchTerrain(o, sunDirection.xyz, kBig, march.z).hit) v = 0.0;
-#endif
-  return v;
-}
-
 vec3 shadeObject(vec3 p, vec3 n, vec3 v, int material) {
   vec4 am = materialAlbedo[material];
   vec4 em = materialEmission[material];
   int type = int(em.w + 0.5);
   if (type == 2) return em.rgb;
   float cosSun = max(dot(n, sunDirection.xyz), 0.0);
-  float vis = cosSun > 0.0 ? objectSunVisibility(p, n) : 0.0;
+  float vis = cosSun > 0.0 ? sunVisibility(p, n, 0.01) : 0.0;
   float nv = clamp(dot(n, v), 1e-4, 1.0);
   if (type == 1) {
     float rough = max(am.w, 0.02);

@@ -78,21 +78,6 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   return m;
 }
 
-float sunVisibility(vec3 p, vec3 n) {
-#if defined(HAS_SHADOWS)
-  // Start a little off the surface; the offset grows with distance from the eye, where
-  // float positions are coarser.
-  float bias = 0.02 + 2e-5 * length(p);
-  TerrainHit s = marchTerrain(p + n * bias, sunDirection.xyz, kBig, march.z);
-  if (s.hit) return 0.0;
-#endif
-#if defined(HAS_SDF)
-  return sdfSoftShadow(p + n * (0.02 + 2e-5 * length(p)), sunDirection.xyz, 12.0);
-#else
-  return 1.0;
-#endif
-}
-
 // p: camera-relative hit point; n: shading normal; v: unit vector towards the eye;
 // f: the pixel's footprint on the surface.
 vec3 shadeTerrain(vec3 p, vec3 n, vec3 v, Footprint f) {
@@ -105,6 +90,6 @@ vec3 shadeTerrain(vec3 p, vec3 n, vec3 v, Footprint f) {
                   specularAlbedo * skySpecular(reflect(-v, n), m.roughness)) *
                  ambientOcclusion(p, n, true);
   float cosSun = max(dot(n, sunDirection.xyz), 0.0);
-  vec3 direct = cosSun > 0.0 ? m.albedo * diffuseWeight * sunRadiance.rgb * (cosSun * sunVisibility(p, n) / kPi) : vec3(0.0);
+  vec3 direct = cosSun > 0.0 ? m.albedo * diffuseWeight * sunRadiance.rgb * (cosSun * sunVisibility(p, n, 0.02) / kPi) : vec3(0.0);
   return direct + ambient;
 }

@@ -13,6 +13,7 @@
 #include "sdf/scene.glsl"
 #endif
 #include "lighting/ao.glsl"
+#include "lighting/shadows.glsl"
 #if defined(HAS_SDF)
 #include "lighting/object_shading.glsl"
 #endif

@@ -19,7 +19,6 @@
 #include "render/accuracy.h"
 #include "render/camera.h"
 #include "render/renderer.h"
-#include "sdf/sdf_scene.h"
 #include "scene/scene.h"
 #include "terrain/cone_map.h"
 
@@ -224,7 +223,6 @@ struct HeadlessSession {
       : scene(loadScene(scenePath, sets)),
         sky(loadSkyAsset(scene)),
         terrain(loadTerrainAsset(scene)) {
-    placeObjectsOnGround(scene, terrain.heightfield, terrain.frame);
     context = createHeadlessContext(backend);
     renderer = std::make_unique<Renderer>(*context);
     renderer->setTerrain(terrain);

@@ -12,6 +12,7 @@
 #include "render/camera.h"
 #include "render/features.h"
 #include "render/frame_setup.h"
+#include "sdf/sdf_scene.h"
 #include "sky/dfg.h"
 
 #include <cstdlib>
@@ -38,7 +39,7 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
   }
 }
 
-TerrainAsset loadTerrainAsset(const Scene& scene) {
+TerrainAsset loadTerrainAsset(Scene& scene) {
   TerrainAsset a;
   a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
                                                   : loadHeightfield(scene.terrain.heightmap);
@@ -50,6 +51,7 @@ TerrainAsset loadTerrainAsset(const Scene& scene) {
     a.coneBakeMs = load.bakeSeconds * 1000.0;
     a.coneFromCache = load.fromCache;
   }
+  placeObjectsOnGround(scene, a.heightfield, a.frame);
   return a;
 }
 

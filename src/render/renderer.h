@@ -61,7 +61,8 @@ struct TerrainAsset {
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone
 // method, loads or bakes its cone map. Throws InputError for a bad heightmap.
-TerrainAsset loadTerrainAsset(const Scene& scene);
+// Also rests the scene's on_ground objects on that terrain.
+TerrainAsset loadTerrainAsset(Scene& scene);
 // (Re)loads only the material textures the scene names (none with terrain.albedo).
 void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
 

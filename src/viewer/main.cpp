@@ -30,7 +30,6 @@
 #include "render/renderer.h"
 #include "scene/camera_controller.h"
 #include "scene/scene.h"
-#include "sdf/sdf_scene.h"
 
 namespace fs = std::filesystem;
 using namespace terra;
@@ -129,7 +128,6 @@ struct Viewer {
     s.terrain.heightmap = path;
     try {
       TerrainAsset t = loadTerrainAsset(s);
-      placeObjectsOnGround(s, t.heightfield, t.frame);
       scene = s;
       terrain = std::move(t);
       renderer->setTerrain(terrain);
@@ -458,7 +456,6 @@ int main(int argc, char** argv) {
     if (!scriptPath.empty()) script = loadScript(scriptPath);
     v.sky = loadSkyAsset(v.scene);
     v.terrain = loadTerrainAsset(v.scene);
-    placeObjectsOnGround(v.scene, v.terrain.heightfield, v.terrain.frame);
   } catch (const InputError& e) {
     std::fprintf(stderr, "terramarch-view: %s\n", e.what());
     return kExitInput;
