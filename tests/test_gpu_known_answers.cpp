@@ -203,7 +203,7 @@ TEST(SdfObjects, SphereHitDistanceIsAnalyticAndItShadowsTheGround) {
   s.objects = {ball};
   TerrainAsset asset =
       test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);  // plane at 10 m
-  placeObjectsOnGround(s, asset.heightfield, asset.frame);
+  placeOnGround(s, asset.heightfield, asset.frame);
   const double planeY = -50.0 + double(0.3f) * 200.0;
   ASSERT_NEAR(s.objects[0].position.y, planeY + 10.0, 1e-6);
   RenderOutput out = test::renderWith(s, asset);
@@ -263,8 +263,9 @@ TEST(SdfObjects, ObjectsShadowTheTerrain) {
     return value;
   };
   // The camera is above the box's centre line in x = 0, so the ground under the box's
-  // near edge is seen past its side; sample just inside the footprint's south edge.
-  const double shadowed = groundAt(20.0, 4.0), open = groundAt(-20.0, 0.0);
+  // near edge is seen past its west side (the ray clears it by 0.8 m, beyond the hit
+  // tolerance of a fifth of a 1.3 m pixel); sample just inside the footprint's south edge.
+  const double shadowed = groundAt(19.5, 4.0), open = groundAt(-20.0, 0.0);
   ASSERT_GE(open, 0.0);
   ASSERT_GE(shadowed, 0.0) << "the sample point must see the ground";
   std::printf("ground radiance: shadowed %.4f, open %.4f\n", shadowed, open);

@@ -1,4 +1,5 @@
-// Reference images: each scenes/tests/*.json rendered small and compared with
+// Reference images: each scenes/tests/*.json as it is, and each showcase
+// scenes/showcase/NAME.json at 240x135 and 4 spp (as showcase_NAME), compared with
 // tests/references/NAME.png under its own tolerance (tests/references/tolerances.json).
 // Regenerate after an intended change with: tools/update-references.sh
 #include <gtest/gtest.h>
@@ -19,10 +20,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr const char* kShowcasePrefix = "showcase_";
+// The showcases' reference size; tools/update-references.sh uses the same.
+const std::vector<std::string> kShowcaseSets = {"render.width=240", "render.height=135",
+                                                "render.spp=4"};
+
 std::vector<std::string> testScenes() {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(test::sourcePath("scenes/tests")))
     if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  for (const auto& e : fs::directory_iterator(test::sourcePath("scenes/showcase")))
+    if (e.path().extension() == ".json")
+      names.push_back(kShowcasePrefix + e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -54,8 +63,11 @@ class ReferenceImage : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ReferenceImage, MatchesWithinTolerance) {
   const std::string name = GetParam();
-  const std::string scenePath = test::sourcePath("scenes/tests/" + name + ".json");
-  Scene scene = loadScene(scenePath);
+  const bool showcase = name.rfind(kShowcasePrefix, 0) == 0;
+  const std::string scenePath =
+      showcase ? test::sourcePath("scenes/showcase/" + name.substr(9) + ".json")
+               : test::sourcePath("scenes/tests/" + name + ".json");
+  Scene scene = loadScene(scenePath, showcase ? kShowcaseSets : std::vector<std::string>{});
   for (const std::string& p : {scene.terrain.heightmap, scene.sky.cubemap})
     if (!p.empty() && !fs::exists(p) && p.find("shared/assets") != std::string::npos)
       GTEST_SKIP() << "shared asset missing: " << p;

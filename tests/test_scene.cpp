@@ -51,7 +51,7 @@ TEST(Scene, WrongTypeNamesFileAndKeyPath) {
 TEST(Scene, UnknownKeysAreErrors) {
   EXPECT_EQ(errorOf(R"({"terrain": {"heigth_range": [0, 1]}})"),
             "scenes/x.json: terrain.heigth_range: unknown key");
-  EXPECT_EQ(errorOf(R"({"lights": []})"), "scenes/x.json: lights: unknown key");
+  EXPECT_EQ(errorOf(R"({"lamps": []})"), "scenes/x.json: lamps: unknown key");
 }
 
 TEST(Scene, UnderscoreKeysAreComments) {

@@ -32,7 +32,7 @@ float sdfAO(vec3 p, vec3 n, float scaleMetres) {
   float shortfall = 0.0, weight = 0.0, w = 1.0;
   for (int i = 1; i <= 5; ++i) {
     float h = scaleMetres * float(i) / 5.0;
-    float d = sceneSdf(p + n * h).x;
+    float d = sceneSdf(p + n * h, h);  // exact only where it shortfalls h
     shortfall += w * clamp((h - d) / h, 0.0, 1.0);
     weight += w;
     w *= 0.75;

@@ -8,7 +8,7 @@ float sunVisibility(vec3 p, vec3 n, float minBias) {
   if (marchTerrain(o, sunDirection.xyz, kBig, march.z).hit) return 0.0;
 #endif
 #if defined(HAS_SDF)
-  return sdfSoftShadow(o, sunDirection.xyz, 12.0);
+  return sdfSoftShadow(o, sunDirection.xyz, 12.0, kBig);
 #else
   return 1.0;
 #endif

@@ -1,8 +1,6 @@
-// Terrain shading: a rough dielectric (F0 = 0.04) whose albedo and roughness are chosen
-// by slope and height (grass, rock, scree, snow), textured triplanar (HAS_MATERIAL_TEXTURES), lit by the sun (shadowed through the
-// same intersector) and by the sky: SH9 irradiance for the diffuse part and the
-// prefiltered cube with the split-sum DFG for the specular part, weighted so that the
-// two add up to at most the incoming light (a white furnace stays white).
+// The terrain's material: a rough dielectric (F0 = 0.04) whose albedo and roughness are
+// chosen by slope and height (grass, rock, scree, snow), textured triplanar
+// (HAS_MATERIAL_TEXTURES); lit by lighting/surface.glsl like every other surface.
 
 struct TerrainMaterial {
   vec3 albedo;
@@ -78,18 +76,9 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   return m;
 }
 
-// p: camera-relative hit point; n: shading normal; v: unit vector towards the eye;
-// f: the pixel's footprint on the surface.
-vec3 shadeTerrain(vec3 p, vec3 n, vec3 v, Footprint f) {
+// The terrain as a Surface (lighting/surface.glsl): a rough dielectric. p: camera-relative
+// hit point; n: shading normal; f: the pixel's footprint on the surface.
+Surface terrainSurface(vec3 p, vec3 n, Footprint f) {
   TerrainMaterial m = terrainMaterial(p, n, f);
-  float nv = clamp(dot(n, v), 1e-4, 1.0);
-  vec2 dfg = skyDfg(nv, m.roughness);
-  float specularAlbedo = 0.04 * dfg.x + dfg.y;
-  float diffuseWeight = 1.0 - specularAlbedo;
-  vec3 ambient = (m.albedo * diffuseWeight * skyIrradianceOverPi(n) +
-                  specularAlbedo * skySpecular(reflect(-v, n), m.roughness)) *
-                 ambientOcclusion(p, n, true);
-  float cosSun = max(dot(n, sunDirection.xyz), 0.0);
-  vec3 direct = cosSun > 0.0 ? m.albedo * diffuseWeight * sunRadiance.rgb * (cosSun * sunVisibility(p, n, 0.02) / kPi) : vec3(0.0);
-  return direct + ambient;
+  return Surface(p, n, m.albedo, vec3(0.04), m.roughness, true);
 }

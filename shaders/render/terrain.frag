@@ -14,6 +14,11 @@
 #endif
 #include "lighting/ao.glsl"
 #include "lighting/shadows.glsl"
+#include "lighting/brdf.glsl"
+#if defined(HAS_LIGHTS)
+#include "lighting/lights.glsl"
+#endif
+#include "lighting/surface.glsl"
 #if defined(HAS_SDF)
 #include "lighting/object_shading.glsl"
 #endif
@@ -50,14 +55,16 @@ void main() {
   for (int bounce = 0; bounce <= march.w; ++bounce) {
     TerrainHit hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
     if (bounce == 0) primary = hit;
-    vec3 segment;
+    vec3 segment = vec3(0.0);
     float tSegment;
+    Surface surface;
+    bool opaque = false;
 #if defined(HAS_SDF)
     SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
     if (bounce == 0 && object.hit) primaryObjectT = object.t;
     if (object.hit) {
       vec3 p = ro + rd * object.t;
-      vec3 n = sdfNormal(p, object.t);
+      vec3 n = sdfNormal(p, object.t, object.group);
       int type = int(materialEmission[object.material].w + 0.5);
       if ((type == 3 || type == 4) && bounce < march.w) {
         // Fog over the segment so far, then continue along the new direction.
@@ -81,18 +88,24 @@ void main() {
         // Through the object: in, across the inside, and out (total internal reflection
         // at the exit leaves along the reflected direction).
         vec3 inside = refract(rd, n, 1.0 / ior);
-        SdfHit exit = traceSdfInside(p - n * bias, inside, 160);
+        SdfHit exit = traceSdfInside(p - n * bias, inside, 160, object.group);
         vec3 q = p - n * bias + inside * exit.t;
-        vec3 nq = sdfNormal(q, object.t + exit.t);
+        vec3 nq = sdfNormal(q, object.t + exit.t, object.group);
         vec3 outDir = refract(inside, -nq, ior);
         if (dot(outDir, outDir) < 1e-8) outDir = reflect(inside, -nq);
         ro = q + nq * bias;
         rd = normalize(outDir);
         continue;
       }
-      segment = type >= 3 ? skyRadiance(reflect(rd, n)) * materialAlbedo[object.material].rgb
-                          : shadeObject(p, n, -rd, object.material);
       tSegment = object.t;
+      if (type >= 2) {
+        // Emissive, or a mirror or glass at the last bounce: what they would reflect.
+        segment = type == 2 ? materialEmission[object.material].rgb
+                            : skyRadiance(reflect(rd, n)) * materialAlbedo[object.material].rgb;
+      } else {
+        surface = objectSurface(p, n, object.material);
+        opaque = true;
+      }
     } else
 #endif
     if (hit.hit) {
@@ -100,12 +113,15 @@ void main() {
       vec3 n = terrainShadingNormal(hit.cell, hit.uv);
       // Secondary rays have no screen footprint here: their textures are read at the
       // finest level.
-      segment = shadeTerrain(p, n, -rd, bounce == 0 ? hitFootprint(rd, hit.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
+      surface = terrainSurface(p, n, bounce == 0 ? hitFootprint(rd, hit.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
+      opaque = true;
       tSegment = hit.t;
     } else {
       segment = bounce == 0 ? skyBackground(rd, rdDx, rdDy) : skyRadiance(rd);
       tSegment = 1e6;
     }
+    // One call site: the shading (its shadow rays, AO and lights) is compiled once.
+    if (opaque) segment = shadeSurface(surface, -rd);
     radiance += throughput * (segment * fogTransmittance(ro, rd, tSegment) + fogInscattered(ro, rd, tSegment));
     break;
   }

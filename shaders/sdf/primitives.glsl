@@ -87,6 +87,34 @@ TM_FN real opSmoothUnion(real a, real b, real k) {
 TM_FN real opSmoothIntersect(real a, real b, real k) { return -opSmoothUnion(-a, -b, k); }
 TM_FN real opSmoothSubtract(real a, real b, real k) { return -opSmoothUnion(-a, b, k); }
 
+// Finite domain repetition (after Quilez, "Domain repetition"): count copies along each
+// axis, spacing apart, centred on the origin; an axis with count 1 is not repeated.
+// The offset, in spacings, of the copy whose cell holds p (clamped to the grid).
+TM_FN vec3 repeatCell(vec3 p, vec3 spacing, vec3 count) {
+  vec3 c = (count - vec3(1.0)) * 0.5;
+  vec3 s = max(spacing, vec3(1e-20));
+  return clamp(floor(p / s + c + vec3(0.5)) - c, -c, c);
+}
+
+// The neighbouring copy on p's side of its cell's centre, along each axis.
+TM_FN vec3 repeatNeighbour(vec3 p, vec3 spacing, vec3 count) {
+  vec3 c = (count - vec3(1.0)) * 0.5;
+  vec3 id = repeatCell(p, spacing, count);
+  vec3 u = p - spacing * id;
+  vec3 side = vec3(u.x < 0.0 ? -1.0 : 1.0, u.y < 0.0 ? -1.0 : 1.0, u.z < 0.0 ? -1.0 : 1.0);
+  return clamp(id + side, -c, c);
+}
+
+// A lower bound of the distance to every copy but those two per axis: each lies at least
+// half a spacing away, as long as no copy reaches beyond its own cell.
+TM_FN real repeatFarBound(vec3 spacing, vec3 count) {
+  real b = 1e30;
+  if (count.x > 1.5) b = min(b, real(0.5) * spacing.x);
+  if (count.y > 1.5) b = min(b, real(0.5) * spacing.y);
+  if (count.z > 1.5) b = min(b, real(0.5) * spacing.z);
+  return b;
+}
+
 // --- Fractals: distance estimates that are lower bounds of the true distance, so that
 // sphere tracing never oversteps (no fudge factor for the user to tune).
 
@@ -119,7 +147,8 @@ TM_FN real sdMandelbulb(vec3 p, int iterations) {
     if (r > 2.0) break;
     real theta = acos(clamp(z.z / max(r, real(1e-12)), real(-1.0), real(1.0)));
     real phi = atan(z.y, z.x);
-    real r7 = pow(r, real(7.0));
+    real r2 = r * r;
+    real r7 = r2 * r2 * r2 * r;  // not pow: that is a log and an exp per iteration
     dr = r7 * 8.0 * dr + 1.0;
     real zr = r7 * r;
     theta *= 8.0;

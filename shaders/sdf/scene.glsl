@@ -1,31 +1,39 @@
 // The scene's SDF objects: uniform block, distance, sphere tracing, normals and soft
-// shadows. Objects combine left to right by each one's operator (union, subtraction,
-// intersection, or their smooth variants); the distance functions are those of
+// shadows. Objects combine in groups: a union object opens one, and each following
+// object acts on it by its operator (subtraction, intersection, smooth variants); the distance functions are those of
 // sdf/primitives.glsl, shared with the CPU reference (src/sdf/sdf_scene.cpp).
 #define real float
 #include "sdf/primitives.glsl"
 #undef real
 
 struct SdfObject {
-  vec4 positionScale;  // camera-relative position; w = scale
+  vec4 positionScale;     // camera-relative position; w = scale
   vec4 rot0, rot1, rot2;  // rows of localFromWorld
-  vec4 params;         // a, b, c, fractal iterations
-  vec4 halfSize;       // box half extents
-  ivec4 info;          // type, op, material
-  vec4 extra;          // blend radius, bounding radius
+  vec4 params;            // a, b, c, fractal iterations
+  vec4 halfSize;          // box half extents
+  ivec4 info;             // type, op, material
+  vec4 extra;             // blend radius, bounding radius
+  vec4 repeatSpacing;     // metres per copy along x, y, z
+  vec4 repeatCount;       // copies along x, y, z; w = 1 if repeated at all
+  vec4 localBound;        // half extents of a local box holding one copy
 };
 
 layout(std140, binding = 2) uniform Objects {
-  ivec4 objectCount;
+  ivec4 objectCount;       // x = objects, y = groups
+  vec4 groupBound[32];     // camera-relative centre, radius (metres) of each group's sphere
+  ivec4 groupRange[32];    // x = first object, y = one past the last
   SdfObject objects[32];
   vec4 materialAlbedo[16];    // rgb albedo / F0 / tint; w = roughness (metal) or index of refraction (glass)
   vec4 materialEmission[16];  // rgb, w = type: 0 diffuse, 1 metal, 2 emissive, 3 mirror, 4 glass
 };
 
-float objectDistance(int i, vec3 p) {
-  SdfObject o = objects[i];
-  vec3 d = p - o.positionScale.xyz;
+// One copy of object o at offset d from its position. Where the distance to a local box
+// holding the copy is at least limit, that cheap lower bound is returned instead: the
+// callers need the exact distance only below limit.
+float copyDistance(SdfObject o, vec3 d, float limit) {
   vec3 q = vec3(dot(o.rot0.xyz, d), dot(o.rot1.xyz, d), dot(o.rot2.xyz, d)) / o.positionScale.w;
+  float boxBound = sdBox(q, o.localBound.xyz) * o.positionScale.w;
+  if (boxBound >= limit) return boxBound;
   float a = o.params.x, b = o.params.y, c = o.params.z;
   float r;
   int type = o.info.x;
@@ -43,23 +51,45 @@ float objectDistance(int i, vec3 p) {
   return r * o.positionScale.w;
 }
 
-// x = distance, y = material of the surface nearest p.
-vec2 sceneSdf(vec3 p) {
+// Object i, all its copies: the nearest cell's and, along each repeated axis, the
+// neighbour on p's side (as objectDistance in src/sdf/sdf_scene.cpp). One call site of
+// copyDistance, so that the shader inlines each distance function once.
+float objectDistance(int i, vec3 p, float limit) {
+  SdfObject o = objects[i];
+  vec3 rel = p - o.positionScale.xyz;
+  bool repeated = o.repeatCount.w > 0.5;
+  vec3 id = vec3(0.0), nb = vec3(0.0);
+  float d = kBig;
+  if (repeated) {
+    id = repeatCell(rel, o.repeatSpacing.xyz, o.repeatCount.xyz);
+    nb = repeatNeighbour(rel, o.repeatSpacing.xyz, o.repeatCount.xyz);
+    d = repeatFarBound(o.repeatSpacing.xyz, o.repeatCount.xyz);
+  }
+  for (int corner = 0; corner < (repeated ? 8 : 1); ++corner) {
+    vec3 cell = mix(id, nb, bvec3((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0));
+    if (corner != 0 && cell == id) continue;
+    d = min(d, copyDistance(o, rel - o.repeatSpacing.xyz * cell, limit));
+  }
+  return d;
+}
+
+// Group g: its first object, acted on by each of the others' operators in turn.
+// x = distance, y = material. Exact below limit, a lower bound above it: every operator
+// is monotone in its first operand, and so are union and intersection in the second,
+// which may therefore be bounded too; a subtrahend must be exact.
+vec2 groupSdf(int g, vec3 p, float limit) {
+  ivec2 range = groupRange[g].xy;
   vec2 acc = vec2(kBig, 0.0);
-  for (int i = 0; i < objectCount.x; ++i) {
-    int op = objects[i].info.y;
-    // A union member can only lower the distance where its bounding sphere is nearer
-    // than the distance so far: elsewhere its (possibly costly) evaluation is skipped.
-    // The sphere's distance is itself a valid lower bound of the member's.
-    if (i > 0 && op == 0) {
-      float bound = length(p - objects[i].positionScale.xyz) - objects[i].extra.y;
-      if (bound >= acc.x) continue;
-    }
-    float d = objectDistance(i, p);
-    float mat = float(objects[i].info.z);
+  for (int i = range.x; i < range.y; ++i) {
+    int op = i == range.x ? 0 : objects[i].info.y;
+    // A plain subtraction changes nothing where the distance so far is above minus the
+    // distance to the member's bounding sphere (a lower bound of its own distance).
+    float bound = length(p - objects[i].positionScale.xyz) - objects[i].extra.y;
+    if (op == 1 && acc.x >= -bound) continue;
     float k = objects[i].extra.x;
-    if (i == 0) { acc = vec2(d, mat); continue; }
-    if (op == 0) acc = d < acc.x ? vec2(d, mat) : acc;
+    float d = objectDistance(i, p, op == 1 || op == 4 ? kBig : limit + k);
+    float mat = float(objects[i].info.z);
+    if (op == 0) acc = vec2(d, mat);
     else if (op == 1) acc.x = opSubtract(acc.x, d);
     else if (op == 2) acc.x = opIntersect(acc.x, d);
     else if (op == 3) acc = vec2(opSmoothUnion(acc.x, d, k), d < acc.x ? mat : acc.y);
@@ -69,69 +99,111 @@ vec2 sceneSdf(vec3 p) {
   return acc;
 }
 
-// A lower bound of the distance from p to every object: the nearest bounding sphere.
+// The union of the groups, exact below limit (and limit itself where nothing is
+// nearer). A group is evaluated only where its bounding sphere is nearer than the
+// distance so far: elsewhere it cannot be the minimum, and its (possibly costly)
+// distance is skipped.
+float sceneSdf(vec3 p, float limit) {
+  float best = limit;
+  for (int g = 0; g < objectCount.y; ++g) {
+    if (length(p - groupBound[g].xyz) - groupBound[g].w >= best) continue;
+    best = min(best, groupSdf(g, p, best).x);
+  }
+  return best;
+}
+
+// A lower bound of the distance from p to every object: the nearest group sphere.
 float sdfBoundDistance(vec3 p) {
   float d = kBig;
-  for (int i = 0; i < objectCount.x; ++i) d = min(d, length(p - objects[i].positionScale.xyz) - objects[i].extra.y);
+  for (int g = 0; g < objectCount.y; ++g) d = min(d, length(p - groupBound[g].xyz) - groupBound[g].w);
   return d;
 }
 
-// The span of the ray inside the objects' bounding spheres: nothing is traced outside.
-vec2 sdfBounds(vec3 ro, vec3 rd) {
-  vec2 span = vec2(kBig, -kBig);
-  for (int i = 0; i < objectCount.x; ++i) {
-    vec3 oc = ro - objects[i].positionScale.xyz;
-    float r = objects[i].extra.y;
-    float b = dot(oc, rd), c = dot(oc, oc) - r * r, disc = b * b - c;
-    if (disc < 0.0) continue;
-    float s = sqrt(disc);
-    span = vec2(min(span.x, -b - s), max(span.y, -b + s));
-  }
-  return vec2(max(span.x, 0.0), span.y);
+// The hit tolerance at distance t along a primary ray, metres: a fifth of the pixel's
+// footprint (2 t tan(fovY/2) / height), and 0.1 mm near the eye. A tighter one buys
+// only steps, at silhouettes and in fractal detail, that the pixel cannot show.
+float sdfHitTolerance(float t) { return 1e-4 + 0.4 * t * camUp.w / viewport.y; }
+
+// The span of a ray inside group g's bounding sphere; empty (x > y) if it misses.
+vec2 groupSpan(int g, vec3 ro, vec3 rd) {
+  vec3 oc = ro - groupBound[g].xyz;
+  float rad = groupBound[g].w;
+  float b = dot(oc, rd), c = dot(oc, oc) - rad * rad, disc = b * b - c;
+  if (disc < 0.0) return vec2(kBig, -kBig);
+  float s = sqrt(disc);
+  return vec2(-b - s, -b + s);
 }
 
 struct SdfHit {
   bool hit;
   float t;
   int material;
+  int group;
   int steps;
 };
 
-// Sphere tracing (Hart 1996) with a hit tolerance that grows with distance, so that
-// far objects cost no more steps than the pixel footprint warrants.
+// The scene is the union of its groups, so a ray's first hit is the nearest of each
+// group's first hit: each group is traced alone, against its own distance only, and
+// only inside its bounding sphere and before the nearest hit so far.
+//
+// Sphere tracing (Hart 1996) with over-relaxation (Keinert et al. 2014, "Enhanced
+// sphere tracing"): steps of omega * d while successive unbounding spheres overlap, and
+// a plain step back from the last point where they do not, so no surface is skipped.
+// The hit tolerance grows with distance, about a fifth of a pixel, so far objects cost
+// no more steps than the pixel footprint warrants. budget bounds the steps of all
+// groups together.
 SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
   SdfHit h;
   h.hit = false;
   h.t = kBig;
   h.material = 0;
+  h.group = 0;
   h.steps = 0;
-  vec2 span = sdfBounds(ro, rd);
-  float t = span.x, tEnd = min(span.y, tMax);
-  for (int i = 0; i < budget && t < tEnd; ++i) {
-    vec2 d = sceneSdf(ro + rd * t);
-    float eps = 1e-4 + 2e-4 * t * camUp.w / viewport.y;  // about a fifth of a pixel
-    h.steps = i + 1;
-    if (d.x < eps) {
-      h.hit = true;
-      h.t = t;
-      h.material = int(d.y);
-      return h;
+  float tBest = tMax;
+  for (int g = 0; g < objectCount.y; ++g) {
+    vec2 span = groupSpan(g, ro, rd);
+    float t = max(span.x, 0.0), tEnd = min(span.y, tBest);
+    float omega = 1.6, prevRadius = 0.0, stepLength = 0.0;
+    while (t < tEnd && h.steps < budget) {
+      vec2 d = groupSdf(g, ro + rd * t, kBig);
+      float radius = abs(d.x);
+      ++h.steps;
+      // The relaxed step overshot: this sphere and the last do not overlap. Go back to
+      // the last point's safe step and relax no more.
+      if (omega > 1.0 && radius + prevRadius < stepLength) {
+        t -= stepLength - prevRadius;
+        stepLength = prevRadius;
+        omega = 1.0;
+        continue;
+      }
+      float eps = sdfHitTolerance(t);
+      if (d.x < eps) {
+        h.hit = true;
+        h.t = tBest = t;
+        h.material = int(d.y);
+        h.group = g;
+        break;
+      }
+      prevRadius = radius;
+      stepLength = d.x * omega;
+      t += stepLength;
     }
-    t += d.x;
   }
   return h;
 }
 
 // From inside an object to where the ray leaves it: tracing the negated distance.
-SdfHit traceSdfInside(vec3 ro, vec3 rd, int budget) {
+// Only the group entered is traced: nothing else can be inside it.
+SdfHit traceSdfInside(vec3 ro, vec3 rd, int budget, int group) {
   SdfHit h;
   h.hit = false;
   h.t = 0.0;
   h.material = 0;
+  h.group = 0;
   h.steps = 0;
   float t = 0.0;
   for (int i = 0; i < budget; ++i) {
-    float d = -sceneSdf(ro + rd * t).x;
+    float d = -groupSdf(group, ro + rd * t, kBig).x;
     h.steps = i + 1;
     if (d < 1e-4 + 1e-5 * t) {
       h.hit = true;
@@ -143,32 +215,46 @@ SdfHit traceSdfInside(vec3 ro, vec3 rd, int budget) {
   return h;
 }
 
-vec3 sdfNormal(vec3 p, float t) {
-  // Tetrahedral central differences: four evaluations.
-  float e = 2e-4 + 1e-4 * t * camUp.w / viewport.y;
-  vec2 k = vec2(1.0, -1.0);
-  return normalize(k.xyy * sceneSdf(p + k.xyy * e).x + k.yyx * sceneSdf(p + k.yyx * e).x +
-                   k.yxy * sceneSdf(p + k.yxy * e).x + k.xxx * sceneSdf(p + k.xxx * e).x);
+// The surface normal of group g at p, by tetrahedral central differences (four
+// evaluations of that group alone, in a loop so that it is inlined once).
+vec3 sdfNormal(vec3 p, float t, int g) {
+  float e = 2e-4 + 0.1 * t * camUp.w / viewport.y;  // a twentieth of a pixel
+  vec3 n = vec3(0.0);
+  for (int i = 0; i < 4; ++i) {
+    vec3 k = vec3(((i + 3) >> 1) & 1, (i >> 1) & 1, i & 1) * 2.0 - 1.0;
+    n += k * groupSdf(g, p + k * e, kBig).x;
+  }
+  return normalize(n);
 }
 
 // Soft shadow towards l from the objects (Quilez's improved penumbra estimate):
-// 1 = lit, 0 = umbra; k sets the penumbra's sharpness.
-float sdfSoftShadow(vec3 ro, vec3 l, float k) {
-  vec2 span = sdfBounds(ro, l);
-  if (span.y <= span.x) return 1.0;
+// 1 = lit, 0 = umbra; k sets the penumbra's sharpness. The estimate is a minimum over
+// the ray of the scene's clearance, and the scene's is the least of its groups', so
+// each group is marched alone inside its bounding sphere, up to tMax.
+float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
   const float tMin = 1e-3;
-  float res = 1.0, t = max(span.x, tMin), prev = 1e20;
-  for (int i = 0; i < 96 && t < span.y; ++i) {
-    float h = sceneSdf(ro + l * t).x;
-    if (h < 1e-4) return 0.0;
-    // Closest approach between the last two spheres, at tc along the ray, passing at d.
-    // One at or behind the ray's start is the surface the ray leaves, not an occluder.
-    float y = h * h / (2.0 * prev);
-    float tc = t - y;
-    if (tc > tMin) res = min(res, k * sqrt(max(h * h - y * y, 0.0)) / tc);
-    else res = min(res, k * h / t);
-    prev = h;
-    t += h;
+  float res = 1.0;
+  int steps = 0;
+  for (int g = 0; g < objectCount.y && res > 1e-3; ++g) {
+    vec2 span = groupSpan(g, ro, l);
+    float t = max(span.x, tMin), tEnd = min(span.y, tMax), prev = 1e20;
+    while (t < tEnd && steps < 128) {
+      ++steps;
+      // Clearances above 2t/k cannot darken the result (k h / t >= 2): there a cheap
+      // lower bound will do, and it is still a safe step.
+      float h = groupSdf(g, ro + l * t, max(2.0 * t / k, 1e-3)).x;
+      if (h < 1e-4) return 0.0;
+      // Closest approach between the last two spheres, at tc along the ray, passing at
+      // sqrt(h^2 - y^2). One at or behind the ray's start is the surface the ray
+      // leaves, not an occluder.
+      float y = h * h / (2.0 * prev);
+      float tc = t - y;
+      if (tc > tMin) res = min(res, k * sqrt(max(h * h - y * y, 0.0)) / tc);
+      else res = min(res, k * h / t);
+      if (res < 1e-3) return 0.0;
+      prev = h;
+      t += h;
+    }
   }
   return clamp(res, 0.0, 1.0);
 }

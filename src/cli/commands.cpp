@@ -174,6 +174,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"gpu_query_ms", s.gpuQueryMs},
               {"wall_ms", wallMs},
               {"compile_ms", s.compileMs},
+              {"warmup_ms", s.warmupMs},
               {"upload_ms", s.uploadMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},

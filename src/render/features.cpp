@@ -11,8 +11,8 @@ constexpr FeatureName kNames[] = {
     {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},
     {kFeatureAux, "HAS_AUX_OUTPUT"},  {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
     {kFeatureSdf, "HAS_SDF"},         {kFeatureAo, "HAS_AO"},
-    {kMethodCone, "METHOD_CONE"},     {kMethodPom, "METHOD_POM"},
-    {kMethodLinear, "METHOD_LINEAR"},
+    {kFeatureLights, "HAS_LIGHTS"},   {kMethodCone, "METHOD_CONE"},
+    {kMethodPom, "METHOD_POM"},       {kMethodLinear, "METHOD_LINEAR"},
 };
 }  // namespace
 
@@ -23,6 +23,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (!s.terrain.albedo) m |= kFeatureMaterialTextures;
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;
+  if (!s.lights.empty()) m |= kFeatureLights;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

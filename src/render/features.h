@@ -19,8 +19,9 @@ enum Feature : FeatureMask {
   kFeatureAux = 1u << 2,      // second output: hit distance and step count (stats, accuracy)
   // Triplanar rock/grass/snow textures (off with terrain.albedo).
   kFeatureMaterialTextures = 1u << 3,
-  kFeatureSdf = 1u << 4,  // SDF objects: sphere tracing, object shading, their soft shadows
-  kFeatureAo = 1u << 5,   // ambient occlusion: terrain horizon-based, objects by SDF samples
+  kFeatureSdf = 1u << 4,     // SDF objects: sphere tracing, object shading, their soft shadows
+  kFeatureAo = 1u << 5,      // ambient occlusion: terrain horizon-based, objects by SDF samples
+  kFeatureLights = 1u << 6,  // point and spot lights, with their shadows
   kMethodCone = 1u << 8,
   kMethodPom = 1u << 9,
   kMethodLinear = 1u << 10,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/error.h"
 #include "sdf/sdf_scene.h"
 
 namespace terra {
@@ -60,8 +61,15 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
 
 ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
   ObjectUniforms u{};
-  u.count = glm::ivec4(int(s.objects.size()), 0, 0, 0);
-  for (size_t i = 0; i < s.objects.size() && i < kMaxSdfObjects; ++i) {
+  const std::vector<SdfGroup> groups = sdfGroups(s.objects);
+  TM_CHECK(s.objects.size() <= kMaxSdfObjects);
+  u.count = glm::ivec4(int(s.objects.size()), int(groups.size()), 0, 0);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    u.groupBound[g] =
+        glm::vec4(glm::vec3(groups[g].centre - cam.position), float(groups[g].radius));
+    u.groupRange[g] = glm::ivec4(groups[g].first, groups[g].end, 0, 0);
+  }
+  for (size_t i = 0; i < s.objects.size(); ++i) {
     const SdfObjectDesc& o = s.objects[i];
     SdfObjectUniform& g = u.objects[i];
     g.positionScale = glm::vec4(glm::vec3(o.position - cam.position), float(o.scale));
@@ -75,12 +83,37 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
     g.halfSize = glm::vec4(glm::vec3(o.size * 0.5), 0.0f);
     g.info = glm::ivec4(int(o.type), int(o.op), o.material, 0);
     g.extra = glm::vec4(float(o.blendMetres), float(objectBoundRadius(o)), 0.0f, 0.0f);
+    g.repeatSpacing = glm::vec4(glm::vec3(o.repeatSpacingMetres), 0.0f);
+    g.repeatCount = glm::vec4(glm::vec3(o.repeatCount), o.repeated() ? 1.0f : 0.0f);
+    g.localBound = glm::vec4(glm::vec3(objectLocalHalfExtent(o)), 0.0f);
   }
   for (size_t i = 0; i < s.materials.size() && i < size_t(kMaxSdfMaterials); ++i) {
     const MaterialDesc& m = s.materials[i];
     u.materialAlbedo[i] =
         glm::vec4(glm::vec3(m.albedo), float(m.type == MaterialType::Glass ? m.ior : m.roughness));
     u.materialEmission[i] = glm::vec4(glm::vec3(m.emission), float(int(m.type)));
+  }
+  return u;
+}
+
+LightUniforms makeLightUniforms(const Scene& s, const CameraBasis& cam) {
+  LightUniforms u{};
+  TM_CHECK(s.lights.size() <= kMaxLights);
+  u.count = glm::ivec4(int(s.lights.size()), 0, 0, 0);
+  for (size_t i = 0; i < s.lights.size(); ++i) {
+    const LightDesc& l = s.lights[i];
+    u.positionRange[i] = glm::vec4(glm::vec3(l.position - cam.position), float(l.effectiveRange()));
+    u.intensity[i] = glm::vec4(glm::vec3(l.colour * l.intensity), float(l.radiusMetres));
+    if (l.type == LightType::Spot) {
+      const double cosOuter = std::cos(glm::radians(l.outerAngleDeg));
+      const double cosInner = std::cos(glm::radians(l.innerAngleDeg));
+      const double scale = 1.0 / std::max(cosInner - cosOuter, 1e-4);
+      u.spotDirection[i] = glm::vec4(glm::vec3(l.direction), float(cosOuter));
+      u.spotScaleOffset[i] = glm::vec4(float(scale), float(-cosOuter * scale), 0.0f, 0.0f);
+    } else {
+      u.spotDirection[i] = glm::vec4(0.0f, -1.0f, 0.0f, -2.0f);
+      u.spotScaleOffset[i] = glm::vec4(0.0f, 1.0f, 0.0f, 0.0f);
+    }
   }
   return u;
 }

@@ -24,4 +24,7 @@ FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,
 // The Objects block: SDF objects camera-relative, and their materials.
 ObjectUniforms makeObjectUniforms(const Scene& scene, const CameraBasis& camera);
 
+// The Lights block: point and spot lights, camera-relative.
+LightUniforms makeLightUniforms(const Scene& scene, const CameraBasis& camera);
+
 }  // namespace terra

@@ -55,7 +55,7 @@ namespace terra {
 
 inline constexpr int kMaxSdfMaterials = 16;
 
-// One SDF object (shaders/sdf/scene.glsl), std140, eight vec4s.
+// One SDF object (shaders/sdf/scene.glsl), std140, eleven vec4s.
 struct alignas(16) SdfObjectUniform {
   glm::vec4 positionScale;      // xyz camera-relative position, metres; w = scale
   glm::vec4 localFromWorld[3];  // rows of the rotation taking world directions to local
@@ -63,19 +63,39 @@ struct alignas(16) SdfObjectUniform {
   glm::vec4 halfSize;           // box and round box: half extents; w unused
   glm::ivec4 info;              // type, op, material, unused
   glm::vec4 extra;              // blend radius, bounding radius (world metres), unused, unused
+  glm::vec4 repeatSpacing;      // metres between copies along x, y, z; w unused
+  glm::vec4 repeatCount;        // copies along x, y, z; w = 1 if repeated at all
+  glm::vec4 localBound;         // half extents of a local box holding one copy; w unused
 };
-static_assert(sizeof(SdfObjectUniform) == 8 * 16);
+static_assert(sizeof(SdfObjectUniform) == 11 * 16);
 
-// The Objects block, std140.
+// The Objects block, std140: arrays of vec4/ivec4 have a 16-byte stride, as here.
 struct alignas(16) ObjectUniforms {
-  glm::ivec4 count;  // x = number of objects
-  SdfObjectUniform objects[32];
-  glm::vec4 materialAlbedo[kMaxSdfMaterials];    // rgb albedo / F0; w = roughness
-  glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb emission; w = type (0 diffuse, 1 metal, 2
-                                                 // emissive)
+  glm::ivec4 count;                       // x = objects, y = groups
+  glm::vec4 groupBound[kMaxSdfObjects];   // camera-relative centre, radius (metres)
+  glm::ivec4 groupRange[kMaxSdfObjects];  // first object, one past the last
+  SdfObjectUniform objects[kMaxSdfObjects];
+  glm::vec4 materialAlbedo[kMaxSdfMaterials];    // rgb albedo / F0; w = roughness or ior
+  glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb emission; w = type (0 diffuse, 1 metal,
+                                                 // 2 emissive, 3 mirror, 4 glass)
 };
-static_assert(offsetof(ObjectUniforms, objects) == 16);
-static_assert(offsetof(ObjectUniforms, materialAlbedo) == 16 + 32 * 128);
-static_assert(sizeof(ObjectUniforms) == 16 + 32 * 128 + 2 * 16 * 16);
+static_assert(offsetof(ObjectUniforms, groupBound) == 16);
+static_assert(offsetof(ObjectUniforms, groupRange) == 16 + 32 * 16);
+static_assert(offsetof(ObjectUniforms, objects) == 16 + 2 * 32 * 16);
+static_assert(offsetof(ObjectUniforms, materialAlbedo) == 16 + 2 * 32 * 16 + 32 * 176);
+static_assert(sizeof(ObjectUniforms) == 16 + 2 * 32 * 16 + 32 * 176 + 2 * 16 * 16);
+
+// The Lights block (shaders/lighting/lights.glsl), std140.
+struct alignas(16) LightUniforms {
+  glm::ivec4 count;                     // x = number of lights
+  glm::vec4 positionRange[kMaxLights];  // camera-relative position (metres); w = range (metres)
+  glm::vec4 intensity[kMaxLights];      // rgb = colour x intensity; w = emitter radius (metres)
+  glm::vec4 spotDirection[kMaxLights];  // unit axis; w = cos of the outer angle (-2: a point light)
+  glm::vec4 spotScaleOffset[kMaxLights];  // cone fall-off: x = 1 / (cos inner - cos outer),
+                                          // y = -cos outer * x
+};
+static_assert(offsetof(LightUniforms, positionRange) == 16);
+static_assert(offsetof(LightUniforms, spotScaleOffset) == 16 + 3 * kMaxLights * 16);
+static_assert(sizeof(LightUniforms) == 16 + 4 * kMaxLights * 16);
 
 }  // namespace terra

@@ -51,8 +51,29 @@ TerrainAsset loadTerrainAsset(Scene& scene) {
     a.coneBakeMs = load.bakeSeconds * 1000.0;
     a.coneFromCache = load.fromCache;
   }
-  placeObjectsOnGround(scene, a.heightfield, a.frame);
+  placeOnGround(scene, a.heightfield, a.frame);
   return a;
+}
+
+// Each uniform block's C++ mirror must have the size the driver's std140 layout gives
+// it; a block compiled out by the feature mask is not checked.
+void checkUniformBlock(GLuint prog, const char* name, size_t bytes) {
+  const GLuint index = glGetUniformBlockIndex(prog, name);
+  if (index == GL_INVALID_INDEX) return;
+  GLint size = 0;
+  glGetActiveUniformBlockiv(prog, index, GL_UNIFORM_BLOCK_DATA_SIZE, &size);
+  TM_CHECK_MSG(size_t(size) == bytes, std::string("uniform block ") + name + " is " +
+                                          std::to_string(size) + " bytes in GLSL, " +
+                                          std::to_string(bytes) + " in C++");
+}
+
+GLuint terrainProgram(ProgramCache& programs, FeatureMask mask) {
+  const GLuint prog = programs.get("render/fullscreen.vert", "render/terrain.frag", mask);
+  checkUniformBlock(prog, "Frame", sizeof(FrameUniforms));
+  checkUniformBlock(prog, "Sky", sizeof(SkyUniforms));
+  checkUniformBlock(prog, "Objects", sizeof(ObjectUniforms));
+  checkUniformBlock(prog, "Lights", sizeof(LightUniforms));
+  return prog;
 }
 
 struct Renderer::Impl {
@@ -60,7 +81,7 @@ struct Renderer::Impl {
   ProgramCache programs;
   GLuint heights = 0, cones = 0, ubo = 0, vao = 0, fbo = 0;
   GLuint materials[3] = {0, 0, 0};
-  GLuint objectUbo = 0;
+  GLuint objectUbo = 0, lightUbo = 0;
   GLuint skyUbo = 0, skyCube = 0, skySpecular = 0, dfgLut = 0, prefilterFbo = 0;
   int specularLevels = 1;
   double prefilterMs = 0.0;
@@ -79,6 +100,8 @@ struct Renderer::Impl {
     glCreateFramebuffers(1, &prefilterFbo);
     glCreateBuffers(1, &objectUbo);
     glNamedBufferStorage(objectUbo, sizeof(ObjectUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glCreateBuffers(1, &lightUbo);
+    glNamedBufferStorage(lightUbo, sizeof(LightUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateBuffers(1, &skyUbo);
     glNamedBufferStorage(skyUbo, sizeof(SkyUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -104,6 +127,7 @@ struct Renderer::Impl {
     glDeleteFramebuffers(1, &prefilterFbo);
     glDeleteBuffers(1, &skyUbo);
     glDeleteBuffers(1, &objectUbo);
+    glDeleteBuffers(1, &lightUbo);
     GLuint tex[3] = {skyCube, skySpecular, dfgLut};
     glDeleteTextures(3, tex);
   }
@@ -128,6 +152,7 @@ struct Renderer::Impl {
     glBindTextureUnit(1, cones);
     glBindBufferBase(GL_UNIFORM_BUFFER, 1, skyUbo);
     glBindBufferBase(GL_UNIFORM_BUFFER, 2, objectUbo);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 3, lightUbo);
     glBindTextureUnit(2, skyCube);
     glBindTextureUnit(3, skySpecular);
     glBindTextureUnit(4, dfgLut);
@@ -147,6 +172,10 @@ struct Renderer::Impl {
     if (!scene.objects.empty()) {
       const ObjectUniforms objs = makeObjectUniforms(scene, cam);
       glNamedBufferSubData(objectUbo, 0, sizeof objs, &objs);
+    }
+    if (!scene.lights.empty()) {
+      const LightUniforms lights = makeLightUniforms(scene, cam);
+      glNamedBufferSubData(lightUbo, 0, sizeof lights, &lights);
     }
     // Only the first, unjittered sample writes the per-pixel record.
     const GLboolean auxMask = sampleIndex == 0 ? GL_TRUE : GL_FALSE;
@@ -413,7 +442,7 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
 void Renderer::renderSample(const Scene& scene, int width, int height, int sampleIndex) {
   Impl& m = *impl_;
   TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
-  GLuint prog = m.programs.get("render/fullscreen.vert", "render/terrain.frag", featuresFor(scene));
+  GLuint prog = terrainProgram(m.programs, featuresFor(scene));
   m.beginPass(prog, width, height, sampleIndex == 0);
   m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
                {});
@@ -443,7 +472,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   const FeatureMask mask = featuresFor(scene);
   TM_CHECK_MSG(!(mask & kFeatureMaterialTextures) || m.materials[0] != 0,
                "the scene uses material textures that the terrain asset did not load");
-  GLuint prog = m.programs.get("render/fullscreen.vert", "render/terrain.frag", mask);
+  GLuint prog = terrainProgram(m.programs, mask);
 
   RenderOutput out;
   RenderStats& st = out.stats;
@@ -463,6 +492,16 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
 
   m.beginPass(prog, W, H, true);
   const CameraBasis cam = makeCamera(scene.camera);
+  {
+    // llvmpipe compiles a program's machine code at its first draw in each state (the
+    // aux output's write mask differs between sample 0 and the rest), which can take
+    // seconds. One-pixel draws in both states move that out of frameMs.
+    auto tw = Clock::now();
+    for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
+    glFinish();
+    st.warmupMs = msSince(tw);
+    m.beginPass(prog, W, H, true);
+  }
   const int tile = scene.render.tileSize;
   const int totalDraws = ((W + tile - 1) / tile) * ((H + tile - 1) / tile) * spp;
   int draws = 0;

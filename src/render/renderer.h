@@ -27,6 +27,7 @@ struct RenderStats {
   double frameMs = 0.0;     // all passes, bracketed by glFinish, steady clock
   double gpuQueryMs = 0.0;  // GL_TIME_ELAPSED over the same passes (unreliable on llvmpipe)
   double compileMs = 0.0;   // 0 when the program came from the cache
+  double warmupMs = 0.0;    // the driver's first draws of the program (its JIT), before frameMs
   double uploadMs = 0.0;
   double skyPrefilterMs = 0.0;
   bool skyPrefilterFromCache = false;

@@ -30,7 +30,7 @@ std::string jsonTypeName(const json& v) {
   }
 }
 
-static std::string formatNumber(double v) {
+std::string formatNumber(double v) {
   std::ostringstream s;
   s << v;
   return s.str();

@@ -62,5 +62,7 @@ class JsonReader {
 };
 
 std::string jsonTypeName(const nlohmann::json& v);
+// A number as error messages show it: shortest round-trip form.
+std::string formatNumber(double v);
 
 }  // namespace terra

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "scene/json_reader.h"
+#include "sdf/sdf_scene.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -182,19 +183,19 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   if (!sky.cubemap.empty() && !faces.empty())
     r.fail("sky.faces", "give sky.cubemap or sky.faces, not both");
   const bool hasCube = !sky.cubemap.empty() || !faces.empty();
-  std::string type = r.choice("sky.type", hasCube ? "cubemap" : "procedural",
-                              {"procedural", "gradient", "cubemap"});
-  if (hasCube && type != "cubemap") {
+  std::string skyType = r.choice("sky.type", hasCube ? "cubemap" : "procedural",
+                                 {"procedural", "gradient", "cubemap"});
+  if (hasCube && skyType != "cubemap") {
     // A cubemap swapped in from the command line replaces the file's sky type; in the
     // file itself the two keys contradict each other.
     const bool cubeFromCli = r.fromCommandLine("sky.cubemap") || r.fromCommandLine("sky.faces");
     if (!cubeFromCli || r.fromCommandLine("sky.type"))
-      r.fail("sky.type", "'" + type + "' contradicts sky.cubemap/sky.faces");
-    type = "cubemap";
+      r.fail("sky.type", "'" + skyType + "' contradicts sky.cubemap/sky.faces");
+    skyType = "cubemap";
   }
-  sky.type = type == "cubemap"    ? SkyType::Cubemap
-             : type == "gradient" ? SkyType::Gradient
-                                  : SkyType::Procedural;
+  sky.type = skyType == "cubemap"    ? SkyType::Cubemap
+             : skyType == "gradient" ? SkyType::Gradient
+                                     : SkyType::Procedural;
   if (sky.type == SkyType::Cubemap && !hasCube)
     r.fail("sky.type", "'cubemap' needs sky.cubemap or sky.faces");
   sky.rotationDeg = r.number("sky.rotation", sky.rotationDeg, -3600.0, 3600.0);
@@ -220,8 +221,11 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   rd.width = r.integer("render.width", rd.width, 1, 16384);
   rd.height = r.integer("render.height", rd.height, 1, 16384);
   rd.spp = r.integer("render.spp", rd.spp, 1, 4096);
-  std::string m = r.choice("render.method", methodName(rd.method), {"cone", "pom", "linear"});
-  rd.method = m == "cone" ? MarchMethod::Cone : m == "pom" ? MarchMethod::Pom : MarchMethod::Linear;
+  const std::string method =
+      r.choice("render.method", methodName(rd.method), {"cone", "pom", "linear"});
+  rd.method = method == "cone"  ? MarchMethod::Cone
+              : method == "pom" ? MarchMethod::Pom
+                                : MarchMethod::Linear;
   rd.steps = r.integer("render.steps", rd.steps, 0, 1 << 20);
   rd.exposure = r.number("render.exposure", rd.exposure, -32.0, 32.0);
   rd.toneMap = r.choice("render.tonemap", rd.toneMap, {"aces", "linear"});
@@ -290,12 +294,57 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
       r.number(k + ".rounding", 0.1, 0.0, 1e7);
     o.iterations = r.integer(k + ".iterations", 0, 0, 64);
     o.onGround = r.boolean(k + ".on_ground", false);
+    const glm::dvec3 count = r.vec3(k + ".repeat_count", glm::dvec3(1.0));
+    for (int a = 0; a < 3; ++a)
+      if (!(count[a] >= 1.0 && count[a] <= 1024.0 && count[a] == std::floor(count[a])))
+        r.fail(k + ".repeat_count",
+               "expected whole numbers 1 … 1024, got " + formatNumber(count[a]));
+    o.repeatCount = glm::ivec3(count);
+    o.repeatSpacingMetres = r.vec3(k + ".repeat_spacing", o.repeatSpacingMetres);
+    if (!(glm::all(glm::greaterThanEqual(o.repeatSpacingMetres, glm::dvec3(0.0)))))
+      r.fail(k + ".repeat_spacing", "spacings must not be negative");
+    if (o.repeated()) {
+      // Each copy is evaluated with its nearest neighbours only, which is exact when no
+      // copy reaches into a neighbour's cell.
+      const glm::dvec3 extent = objectExtentMetres(o);
+      static const char* kAxes = "xyz";
+      for (int a = 0; a < 3; ++a)
+        if (o.repeatCount[a] > 1 && o.repeatSpacingMetres[a] < 2.0 * extent[a])
+          r.fail(k + ".repeat_spacing", std::string("copies would overlap: at least ") +
+                                            formatNumber(2.0 * extent[a]) + " m needed along " +
+                                            kAxes[a] + ", got " +
+                                            formatNumber(o.repeatSpacingMetres[a]));
+    }
     const std::string mat = r.string(k + ".material", s.materials.front().name);
     auto it = std::find_if(s.materials.begin(), s.materials.end(),
                            [&](const MaterialDesc& m) { return m.name == mat; });
     if (it == s.materials.end()) r.fail(k + ".material", "no material named '" + mat + "'");
     o.material = int(it - s.materials.begin());
     s.objects.push_back(o);
+  }
+
+  const size_t nLights = r.objectArray("lights");
+  if (nLights > kMaxLights)
+    r.fail("lights",
+           "at most " + std::to_string(kMaxLights) + " lights, got " + std::to_string(nLights));
+  for (size_t i = 0; i < nLights; ++i) {
+    const std::string k = "lights[" + std::to_string(i) + "]";
+    LightDesc l;
+    l.type = r.choice(k + ".type", "point", {"point", "spot"}) == "spot" ? LightType::Spot
+                                                                         : LightType::Point;
+    l.position = r.vec3(k + ".position", l.position);
+    l.colour = r.vec3(k + ".colour", l.colour);
+    if (!(l.colour.x >= 0 && l.colour.y >= 0 && l.colour.z >= 0))
+      r.fail(k + ".colour", "components must not be negative");
+    l.intensity = r.number(k + ".intensity", l.intensity, 0.0, 1e9);
+    l.rangeMetres = r.number(k + ".range", l.rangeMetres, 0.0, 1e6);
+    l.radiusMetres = r.number(k + ".radius", l.radiusMetres, 0.0, 1e4);
+    l.onGround = r.boolean(k + ".on_ground", l.onGround);
+    l.direction = normalised(r, k + ".direction", r.vec3(k + ".direction", l.direction));
+    l.outerAngleDeg = r.number(k + ".angle", l.outerAngleDeg, 0.1, 89.9);
+    l.innerAngleDeg = r.number(k + ".inner_angle", std::min(l.innerAngleDeg, l.outerAngleDeg), 0.0,
+                               l.outerAngleDeg);
+    s.lights.push_back(l);
   }
 
   r.finish();
@@ -396,7 +445,9 @@ std::string sceneToJson(const Scene& s) {
                 {"height", o.b},
                 {"top_radius", o.c},
                 {"iterations", o.iterations},
-                {"material", s.materials[size_t(o.material)].name}};
+                {"material", s.materials[size_t(o.material)].name},
+                {"repeat_count", {o.repeatCount.x, o.repeatCount.y, o.repeatCount.z}},
+                {"repeat_spacing", v3(o.repeatSpacingMetres)}};
       if (o.type == SdfType::Torus)
         e["tube"] = o.b, e["radius"] = o.a;
       else if (o.type == SdfType::RoundBox)
@@ -406,7 +457,27 @@ std::string sceneToJson(const Scene& s) {
       j["objects"].push_back(e);
     }
   }
+  if (!s.lights.empty()) {
+    j["lights"] = json::array();
+    for (const LightDesc& l : s.lights)
+      // Positions are written as placed: on_ground has already been applied.
+      j["lights"].push_back({{"type", l.type == LightType::Spot ? "spot" : "point"},
+                             {"position", v3(l.position)},
+                             {"colour", v3(l.colour)},
+                             {"intensity", l.intensity},
+                             {"range", l.rangeMetres},
+                             {"radius", l.radiusMetres},
+                             {"direction", v3(l.direction)},
+                             {"angle", l.outerAngleDeg},
+                             {"inner_angle", l.innerAngleDeg}});
+  }
   return j.dump(2) + "\n";
+}
+
+double LightDesc::effectiveRange() const {
+  if (rangeMetres > 0.0) return rangeMetres;
+  const double peak = intensity * std::max({colour.x, colour.y, colour.z});
+  return std::max(std::sqrt(peak / 1e-3), 1e-3);
 }
 
 Scene loadScene(const std::string& path, const std::vector<std::string>& sets) {

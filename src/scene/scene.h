@@ -92,7 +92,7 @@ enum class SdfOp { Union, Subtract, Intersect, SmoothUnion, SmoothSubtract, Smoo
 
 struct SdfObjectDesc {
   SdfType type = SdfType::Sphere;
-  SdfOp op = SdfOp::Union;      // how it combines with all the objects before it
+  SdfOp op = SdfOp::Union;      // union opens a group; any other op acts on the open group
   double blendMetres = 0.0;     // smooth operators' blend radius
   glm::dvec3 position{0.0};     // metres, world; y is replaced when onGround
   glm::dvec3 rotationDeg{0.0};  // yaw (about y), pitch (about x), roll (about z), degrees
@@ -102,6 +102,30 @@ struct SdfObjectDesc {
   int iterations = 0;                // fractals: 0 = the type's default
   int material = 0;                  // index into Scene::materials
   bool onGround = false;             // rest the lowest point on the terrain at x, z
+  // Finite domain repetition along the world axes: count copies per axis, spacing apart
+  // (metres), centred on position. A count of 1 leaves that axis alone.
+  glm::ivec3 repeatCount{1};
+  glm::dvec3 repeatSpacingMetres{0.0};
+  bool repeated() const { return repeatCount.x * repeatCount.y * repeatCount.z > 1; }
+};
+
+// Point and spot lights (lighting/lights.glsl). Radiant intensity falls off as 1/d^2,
+// windowed to reach zero at range (Karis 2013), so that a light costs nothing beyond it.
+inline constexpr size_t kMaxLights = 8;  // the shader's uniform array size
+enum class LightType { Point, Spot };
+
+struct LightDesc {
+  LightType type = LightType::Point;
+  glm::dvec3 position{0.0};              // metres, world
+  glm::dvec3 colour{1.0};                // linear RGB, scales intensity
+  double intensity = 100.0;              // radiance x m^2: the radiance of a unit reflector at 1 m
+  double rangeMetres = 0.0;              // 0 = where the unwindowed falloff drops to 1e-3
+  double radiusMetres = 0.1;             // the emitter's size: sets the soft shadows' penumbra
+  glm::dvec3 direction{0.0, -1.0, 0.0};  // spot: unit axis
+  double outerAngleDeg = 30.0;           // spot: half angle where the light ends
+  double innerAngleDeg = 20.0;           // spot: half angle where the fall-off begins
+  bool onGround = false;                 // position.y is a height above the terrain
+  double effectiveRange() const;
 };
 
 enum class MaterialType { Diffuse, Metal, Emissive, Mirror, Glass };
@@ -140,6 +164,7 @@ struct Scene {
   RenderDesc render;
   std::vector<MaterialDesc> materials;
   std::vector<SdfObjectDesc> objects;
+  std::vector<LightDesc> lights;
 
   int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
 };

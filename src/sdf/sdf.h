@@ -13,6 +13,7 @@ using vec3 = glm::dvec3;
 using glm::abs;
 using glm::clamp;
 using glm::dot;
+using glm::floor;
 using glm::length;
 using glm::max;
 using glm::min;

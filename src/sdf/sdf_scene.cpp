@@ -52,9 +52,77 @@ static double localDistance(const SdfObjectDesc& o, const glm::dvec3& q) {
   return 1e30;
 }
 
+// The copies whose distance is evaluated at p: the nearest cell's and, along each
+// repeated axis, the neighbour on p's side. Every other copy is at least half a spacing
+// away, which bounds the result (exact while no copy reaches into a neighbour's cell).
 double objectDistance(const SdfObjectDesc& o, const glm::dvec3& p) {
-  const glm::dvec3 q = objectLocalFromWorld(o) * (p - o.position) / o.scale;
-  return localDistance(o, q) * o.scale;
+  const glm::dmat3 localFromWorld = objectLocalFromWorld(o);
+  const glm::dvec3 rel = p - o.position;
+  auto copyDistance = [&](const glm::dvec3& offset) {
+    return localDistance(o, localFromWorld * (rel - offset) / o.scale) * o.scale;
+  };
+  if (!o.repeated()) return copyDistance(glm::dvec3(0.0));
+  const glm::dvec3 count(o.repeatCount), spacing = o.repeatSpacingMetres;
+  const glm::dvec3 id = sdf::repeatCell(rel, spacing, count);
+  const glm::dvec3 nb = sdf::repeatNeighbour(rel, spacing, count);
+  double d = sdf::repeatFarBound(spacing, count);
+  for (int corner = 0; corner < 8; ++corner) {
+    glm::dvec3 cell = id;
+    for (int a = 0; a < 3; ++a)
+      if (corner & (1 << a)) cell[a] = nb[a];
+    if (corner != 0 && cell == id) continue;
+    d = std::min(d, copyDistance(spacing * cell));
+  }
+  return d;
+}
+
+glm::dvec3 objectLocalHalfExtent(const SdfObjectDesc& o) {
+  glm::dvec3 e(1.0);
+  switch (o.type) {
+    case SdfType::Sphere:
+      e = glm::dvec3(o.a);
+      break;
+    case SdfType::Box:
+    case SdfType::RoundBox:
+      e = o.size * 0.5;
+      break;
+    case SdfType::Torus:
+      e = glm::dvec3(o.a + o.b, o.b, o.a + o.b);
+      break;
+    case SdfType::Capsule:
+      e = glm::dvec3(o.a, 0.5 * o.b + o.a, o.a);
+      break;
+    case SdfType::Cylinder:
+      e = glm::dvec3(o.a, 0.5 * o.b, o.a);
+      break;
+    case SdfType::Cone:
+      e = glm::dvec3(std::max(o.a, o.c), 0.5 * o.b, std::max(o.a, o.c));
+      break;
+    case SdfType::HexPrism:
+      e = glm::dvec3(o.a / std::cos(3.14159265358979 / 6.0), o.a, 0.5 * o.b);
+      break;
+    case SdfType::Menger:
+      e = glm::dvec3(1.0);
+      break;
+    case SdfType::Mandelbulb:
+      e = glm::dvec3(1.25);
+      break;
+    case SdfType::Mandelbox:
+      e = glm::dvec3(4.0);
+      break;
+  }
+  return e;
+}
+
+glm::dvec3 objectExtentMetres(const SdfObjectDesc& o) {
+  const glm::dvec3 e = objectLocalHalfExtent(o);
+  // worldFromLocal is the transpose of localFromWorld; a box's extent along world axis i
+  // is the sum of |worldFromLocal[i][j]| e[j].
+  const glm::dmat3 m = objectLocalFromWorld(o);
+  glm::dvec3 w(0.0);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) w[i] += std::abs(m[i][j]) * e[j];
+  return w * o.scale;
 }
 
 double objectBoundRadius(const SdfObjectDesc& o) {
@@ -92,51 +160,101 @@ double objectBoundRadius(const SdfObjectDesc& o) {
       r = 4.0 * std::sqrt(3.0);
       break;
   }
+  // The farthest copy's centre, then the copy's own sphere.
+  const double spread =
+      glm::length(o.repeatSpacingMetres * (glm::dvec3(o.repeatCount) - 1.0) * 0.5);
   // Smooth blends can grow a shape by up to a quarter of the blend radius.
-  return r * o.scale * 1.0001 + 0.25 * o.blendMetres + 1e-6;
+  return (r * o.scale + spread) * 1.0001 + 0.25 * o.blendMetres + 1e-6;
+}
+
+std::vector<SdfGroup> sdfGroups(const std::vector<SdfObjectDesc>& objects) {
+  std::vector<SdfGroup> groups;
+  double maxBlend = 0.0;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const SdfObjectDesc& o = objects[i];
+    const double r = objectBoundRadius(o);
+    if (i == 0 || o.op == SdfOp::Union) {
+      groups.push_back({int(i), int(i) + 1, o.position, r});
+      maxBlend = 0.0;
+      continue;
+    }
+    SdfGroup& g = groups.back();
+    g.end = int(i) + 1;
+    // Subtraction and intersection only remove material; a smooth union adds its
+    // member and may swell the rest by a quarter of its blend radius.
+    if (o.op != SdfOp::SmoothUnion) continue;
+    const double blendGrowth = 0.25 * o.blendMetres - 0.25 * maxBlend;
+    if (blendGrowth > 0.0) g.radius += blendGrowth, maxBlend = o.blendMetres;
+    // The smallest sphere holding both spheres.
+    const double dist = glm::length(o.position - g.centre);
+    if (dist + r <= g.radius) continue;
+    if (dist + g.radius <= r) {
+      g.centre = o.position, g.radius = r;
+      continue;
+    }
+    const double radius = 0.5 * (dist + g.radius + r);
+    g.centre += (o.position - g.centre) * ((radius - g.radius) / dist);
+    g.radius = radius;
+  }
+  return groups;
+}
+
+SdfSample sceneSample(const std::vector<SdfObjectDesc>& objects,
+                      const std::vector<SdfGroup>& groups, const glm::dvec3& p) {
+  SdfSample best;
+  for (const SdfGroup& g : groups) {
+    SdfSample acc{objectDistance(objects[size_t(g.first)], p), objects[size_t(g.first)].material};
+    for (int i = g.first + 1; i < g.end; ++i) {
+      const SdfObjectDesc& o = objects[size_t(i)];
+      const double d = objectDistance(o, p);
+      switch (o.op) {
+        case SdfOp::Union:  // opens a group; never inside one
+          break;
+        case SdfOp::Subtract:
+          acc.distance = sdf::opSubtract(acc.distance, d);
+          break;
+        case SdfOp::Intersect:
+          acc.distance = sdf::opIntersect(acc.distance, d);
+          break;
+        case SdfOp::SmoothUnion:
+          if (d < acc.distance) acc.material = o.material;
+          acc.distance = sdf::opSmoothUnion(acc.distance, d, o.blendMetres);
+          break;
+        case SdfOp::SmoothSubtract:
+          acc.distance = sdf::opSmoothSubtract(acc.distance, d, o.blendMetres);
+          break;
+        case SdfOp::SmoothIntersect:
+          acc.distance = sdf::opSmoothIntersect(acc.distance, d, o.blendMetres);
+          break;
+      }
+    }
+    if (acc.distance < best.distance) best = acc;
+  }
+  return best;
 }
 
 double sceneDistance(const std::vector<SdfObjectDesc>& objects, const glm::dvec3& p) {
-  double d = 1e30;
-  for (size_t i = 0; i < objects.size(); ++i) {
-    const SdfObjectDesc& o = objects[i];
-    const double di = objectDistance(o, p);
-    if (i == 0) {
-      d = di;
-      continue;
-    }
-    switch (o.op) {
-      case SdfOp::Union:
-        d = sdf::opUnion(d, di);
-        break;
-      case SdfOp::Subtract:
-        d = sdf::opSubtract(d, di);
-        break;
-      case SdfOp::Intersect:
-        d = sdf::opIntersect(d, di);
-        break;
-      case SdfOp::SmoothUnion:
-        d = sdf::opSmoothUnion(d, di, o.blendMetres);
-        break;
-      case SdfOp::SmoothSubtract:
-        d = sdf::opSmoothSubtract(d, di, o.blendMetres);
-        break;
-      case SdfOp::SmoothIntersect:
-        d = sdf::opSmoothIntersect(d, di, o.blendMetres);
-        break;
-    }
-  }
-  return d;
+  return sceneSample(objects, sdfGroups(objects), p).distance;
 }
 
-void placeObjectsOnGround(Scene& scene, const Heightfield& hf, const TerrainFrame& frame) {
+void placeOnGround(Scene& scene, const Heightfield& hf, const TerrainFrame& frame) {
+  // A group's members that are not on_ground themselves move with the group's first
+  // object, so that a shape and what is carved from it stay together.
+  double groupLift = 0.0;
   for (SdfObjectDesc& o : scene.objects) {
-    if (!o.onGround) continue;
+    const bool head = &o == &scene.objects.front() || o.op == SdfOp::Union;
+    if (head) groupLift = 0.0;
+    if (!o.onGround) {
+      if (!head) o.position.y += groupLift;
+      continue;
+    }
+    const double yBefore = o.position.y;
     // The lowest surface point: project many points of the bounding sphere onto the
     // surface (one gradient step lands exactly for an exact SDF), keep the lowest, then
     // refine it by descending along the surface.
     SdfObjectDesc local = o;
     local.position = glm::dvec3(0.0);
+    local.repeatCount = glm::ivec3(1);
     const double r = objectBoundRadius(local);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -176,8 +294,19 @@ void placeObjectsOnGround(Scene& scene, const Heightfield& hf, const TerrainFram
         step *= 0.5;
     }
     const double lowest = best.y;
-    o.position.y = surfaceHeight(hf, frame, o.position.x, o.position.z) - lowest;
+    double ground = 1e300;
+    const glm::dvec3 half = (glm::dvec3(o.repeatCount) - 1.0) * 0.5;
+    for (int i = 0; i < o.repeatCount.x; ++i)
+      for (int k = 0; k < o.repeatCount.z; ++k)
+        ground = std::min(
+            ground, surfaceHeight(hf, frame, o.position.x + (i - half.x) * o.repeatSpacingMetres.x,
+                                  o.position.z + (k - half.z) * o.repeatSpacingMetres.z));
+    // Copies stacked along y: the lowest copy rests on the ground.
+    o.position.y = ground - lowest + half.y * o.repeatSpacingMetres.y;
+    if (head) groupLift = o.position.y - yBefore;
   }
+  for (LightDesc& l : scene.lights)
+    if (l.onGround) l.position.y += surfaceHeight(hf, frame, l.position.x, l.position.z);
 }
 
 }  // namespace terra
