@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "gl_fixture.h"
 #include "render/accuracy.h"
@@ -270,4 +271,139 @@ TEST(SdfObjects, ObjectsShadowTheTerrain) {
   ASSERT_GE(shadowed, 0.0) << "the sample point must see the ground";
   std::printf("ground radiance: shadowed %.4f, open %.4f\n", shadowed, open);
   EXPECT_LT(shadowed, 0.6 * open);
+}
+
+TEST(SdfObjects, NoHolesNoFalseHitsAgainstTheCpuReference) {
+  // Primitives, a CSG group, a repeated object and two fractals on flat ground, against
+  // the fixed-step double reference of terramarch accuracy.
+  Scene s = flatScene(MarchMethod::Cone);
+  s.camera.position = {0.0, 19.0, 24.0};
+  s.camera.pitchDeg = -22.0;
+  s.camera.yawDeg = 0.0;
+  s.camera.fovYDeg = 50.0;
+  s.render.width = 160;
+  s.render.height = 96;
+  s.materials = {MaterialDesc{"white"}};
+  auto add = [&](SdfType type, glm::dvec3 p, SdfOp op = SdfOp::Union) -> SdfObjectDesc& {
+    SdfObjectDesc o;
+    o.type = type;
+    o.position = p;
+    o.op = op;
+    o.onGround = op == SdfOp::Union;
+    s.objects.push_back(o);
+    return s.objects.back();
+  };
+  add(SdfType::Sphere, {-12.0, 0.0, 0.0}).a = 3.0;
+  add(SdfType::Box, {-5.0, 0.0, 2.0}).size = {4.0, 4.0, 4.0};
+  add(SdfType::Sphere, {-5.0, 0.0, 2.0}, SdfOp::Subtract).a = 2.6;
+  SdfObjectDesc& torus = add(SdfType::Torus, {2.0, 0.0, -2.0});
+  torus.a = 2.5, torus.b = 0.7, torus.rotationDeg = {0.0, 60.0, 0.0};
+  add(SdfType::Menger, {9.0, 0.0, 0.0}).scale = 2.5;
+  add(SdfType::Mandelbulb, {15.0, 0.0, -4.0}).scale = 2.5;
+  SdfObjectDesc& columns = add(SdfType::Cylinder, {0.0, 0.0, -14.0});
+  columns.a = 0.6, columns.b = 5.0;
+  columns.repeatCount = {6, 1, 1}, columns.repeatSpacingMetres = {4.0, 0.0, 0.0};
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+  placeOnGround(s, asset.heightfield, asset.frame);
+  RenderOutput out = test::renderWith(s, asset);
+  const ObjectAccuracyReport r = measureObjectAccuracy(s, asset.heightfield, asset.frame, out.aux);
+  std::printf(
+      "objects: %ld reference hits, %ld holes, %ld false hits, %ld grazing, depth error "
+      "mean %.3f px, max %.2f px\n",
+      r.referenceHits, r.holes, r.falseHits, r.grazing, r.depthErrorMeanPixels,
+      r.depthErrorMaxPixels);
+  EXPECT_GT(r.referenceHits, 1500);  // 2183 when written: the objects are in view
+  EXPECT_EQ(r.holes, 0);
+  EXPECT_EQ(r.falseHits, 0);
+  // Silhouette rays stop within the tolerance short of the surface, which along a grazing
+  // ray is far: the mean is dominated by them.
+  EXPECT_LT(r.grazing, r.referenceHits / 8);
+  EXPECT_LT(r.depthErrorMeanPixels, 1.0);
+}
+
+namespace {
+
+// Flat ground seen from above, lit by one light and nothing else: no sun, a black sky.
+Scene lightOnlyScene() {
+  Scene s = flatScene(MarchMethod::Cone);
+  s.camera.position = {0.0, 60.0, 0.0};
+  s.camera.pitchDeg = -90.0;
+  s.camera.fovYDeg = 60.0;
+  s.sun.intensity = 0.0;
+  s.sky.intensity = 0.0;
+  s.terrain.albedo = glm::dvec3(0.5);
+  return s;
+}
+
+// The green radiance of the ground pixel nearest world (wx, wz) on the plane y = 10.
+double groundRadiance(const Scene& s, const RenderOutput& out, double wx, double wz) {
+  const CameraBasis cam = makeCamera(s.camera);
+  double best = 1e30, value = -1.0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+      const glm::dvec3 p = cam.position + d * ((10.0 - cam.position.y) / d.y);
+      const double dist = std::hypot(p.x - wx, p.z - wz);
+      if (dist < best) best = dist, value = double(out.radiance.at(x, y, 1));
+    }
+  return value;
+}
+
+}  // namespace
+
+TEST(Lights, PointLightFollowsTheInverseSquareLawAndItsRange) {
+  Scene s = lightOnlyScene();
+  LightDesc l;
+  l.position = {0.0, 18.0, 0.0};  // 8 m above the ground
+  l.intensity = 64.0;
+  l.rangeMetres = 40.0;
+  s.lights = {l};
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+  RenderOutput out = test::renderWith(s, asset);
+  // Below the light: E = I / d^2 * window, reflected by the dielectric's base
+  // albedo * (1 - specular albedo) / pi, plus its GGX lobe; at normal incidence the
+  // specular albedo is small, so bound the result between the base alone and 1.1 x it.
+  const double x2 = (8.0 * 8.0) / (40.0 * 40.0);
+  const double window = (1.0 - x2 * x2) * (1.0 - x2 * x2);
+  const double lambert = 0.5 / std::numbers::pi * 64.0 / 64.0 * window;
+  const double below = groundRadiance(s, out, 0.0, 0.0);
+  std::printf("below the light: %.4f (Lambert alone %.4f)\n", below, lambert);
+  EXPECT_GT(below, 0.9 * lambert);
+  EXPECT_LT(below, 1.1 * lambert);
+  // At 45 degrees off the axis, 8 m out: 1/2 the distance squared and cos 45 -> 0.35x.
+  const double side = groundRadiance(s, out, 8.0, 0.0);
+  const double x2Side = 2.0 * x2;
+  const double windowSide = (1.0 - x2Side * x2Side) * (1.0 - x2Side * x2Side);
+  EXPECT_NEAR(side / below, 0.3536 * windowSide / window, 0.05);
+  // Beyond the range (42 m out, 42.8 m away): nothing at all.
+  EXPECT_EQ(groundRadiance(s, out, 42.0, 0.0), 0.0);
+}
+
+TEST(Lights, SpotLightsEndAtTheirConeAndObjectsShadowThem) {
+  Scene s = lightOnlyScene();
+  LightDesc l;
+  l.type = LightType::Spot;
+  l.position = {0.0, 30.0, 0.0};  // 20 m above the ground, pointing down
+  l.intensity = 4000.0;
+  l.outerAngleDeg = 20.0;
+  l.innerAngleDeg = 15.0;
+  l.radiusMetres = 0.0;
+  s.lights = {l};
+  s.materials = {MaterialDesc{"white"}};
+  SdfObjectDesc ball;
+  ball.a = 1.0;
+  ball.position = {-2.0, 20.0, 0.0};  // floating halfway: a hard shadow at (-4, 0)
+  s.objects = {ball};
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+  RenderOutput out = test::renderWith(s, asset);
+  const double centre = groundRadiance(s, out, 0.0, 0.0);
+  const double inside = groundRadiance(s, out, 4.0, 0.0);     // 11 degrees
+  const double outside = groundRadiance(s, out, 0.0, 9.0);    // 24 degrees
+  const double shadowed = groundRadiance(s, out, -4.0, 0.0);  // behind the ball
+  std::printf("spot: centre %.4f, 11 deg %.4f, 24 deg %.4f, shadow %.4f\n", centre, inside, outside,
+              shadowed);
+  EXPECT_GT(centre, 0.5);
+  EXPECT_GT(inside, 0.8 * centre * std::pow(std::cos(std::atan(0.2)), 3));
+  EXPECT_EQ(outside, 0.0);
+  EXPECT_LT(shadowed, 0.02 * centre);
 }

@@ -184,3 +184,104 @@ TEST(Sdf, FractalEstimatesAreLipschitzAndNeverOverstep) {
               glm::length(step) * (1 + 1e-9));
   }
 }
+
+// --- Scenes of objects (src/sdf/sdf_scene.h): repetition, groups, bounds.
+
+#include "scene/scene.h"
+#include "sdf/sdf_scene.h"
+
+namespace {
+
+SdfObjectDesc makeObject(SdfType type, dvec3 position, SdfOp op = SdfOp::Union) {
+  SdfObjectDesc o;
+  o.type = type;
+  o.position = position;
+  o.op = op;
+  return o;
+}
+
+}  // namespace
+
+TEST(SdfScene, RepetitionEqualsTheNearestOfAllCopiesAndNeverExceedsIt) {
+  // A rotated box repeated 4 x 1 x 3: the evaluated distance (nearest cell and its
+  // neighbours) must equal the exact minimum over all twelve copies wherever that
+  // minimum is below half a spacing, and never exceed it anywhere.
+  SdfObjectDesc o = makeObject(SdfType::Box, {3.0, 1.0, -2.0});
+  o.size = {1.2, 2.0, 0.8};
+  o.rotationDeg = {30.0, 0.0, 0.0};
+  o.repeatCount = {4, 1, 3};
+  o.repeatSpacingMetres = {2.5, 0.0, 2.0};
+  const dvec3 extent = objectExtentMetres(o);
+  ASSERT_LT(2.0 * extent.x, o.repeatSpacingMetres.x);
+  ASSERT_LT(2.0 * extent.z, o.repeatSpacingMetres.z);
+  SdfObjectDesc single = o;
+  single.repeatCount = {1, 1, 1};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-8.0, 8.0);
+  double worstBelow = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const dvec3 p = o.position + dvec3(u(rng), u(rng) * 0.5, u(rng));
+    double exact = 1e30;
+    for (int ix = 0; ix < 4; ++ix)
+      for (int iz = 0; iz < 3; ++iz) {
+        single.position = o.position + dvec3((ix - 1.5) * 2.5, 0.0, (iz - 1.0) * 2.0);
+        exact = std::min(exact, objectDistance(single, p));
+      }
+    const double d = objectDistance(o, p);
+    ASSERT_LE(d, exact + 1e-9) << "oversteps at " << p.x << "," << p.y << "," << p.z;
+    if (exact < 1.0) worstBelow = std::max(worstBelow, std::abs(d - exact));
+  }
+  EXPECT_LT(worstBelow, 1e-9);
+  // Every copy lies within the object's bounding sphere.
+  EXPECT_GE(objectBoundRadius(o), glm::length(dvec3(1.5 * 2.5, 0.0, 2.0)) + 1.0);
+}
+
+TEST(SdfScene, AnOperatorActsOnItsOwnGroupOnly) {
+  // Group 0: a box with a sphere subtracted; group 1: a sphere the subtraction overlaps.
+  SdfObjectDesc box = makeObject(SdfType::Box, {0.0, 0.0, 0.0});
+  box.size = {2.0, 2.0, 2.0};
+  SdfObjectDesc bite = makeObject(SdfType::Sphere, {1.0, 0.0, 0.0}, SdfOp::Subtract);
+  bite.a = 0.8;
+  SdfObjectDesc other = makeObject(SdfType::Sphere, {1.6, 0.0, 0.0});
+  other.a = 0.5;
+  const std::vector<SdfObjectDesc> objects = {box, bite, other};
+  const std::vector<SdfGroup> groups = sdfGroups(objects);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].first, 0);
+  EXPECT_EQ(groups[0].end, 2);
+  EXPECT_EQ(groups[1].first, 2);
+  // Inside the bite, outside the other sphere: empty.
+  EXPECT_GT(sceneDistance(objects, {0.5, 0.0, 0.0}), 0.0);
+  // Inside the other sphere, and inside the bite: the bite does not carve it.
+  EXPECT_NEAR(sceneDistance(objects, {1.4, 0.0, 0.0}), -0.3, 1e-12);
+  // Inside the box, away from the bite: solid.
+  EXPECT_NEAR(sceneDistance(objects, {-0.5, 0.0, 0.0}), -0.5, 1e-12);
+}
+
+TEST(SdfScene, GroupBoundsHoldEveryInsidePoint) {
+  // A smooth union of two spheres (it swells by up to blend / 4 between them) and a
+  // torus: every point found inside the scene lies inside some group's sphere.
+  SdfObjectDesc a = makeObject(SdfType::Sphere, {0.0, 0.0, 0.0});
+  SdfObjectDesc b = makeObject(SdfType::Sphere, {2.2, 0.3, 0.0}, SdfOp::SmoothUnion);
+  b.a = 0.7;
+  b.blendMetres = 1.2;
+  SdfObjectDesc t = makeObject(SdfType::Torus, {-3.0, 0.0, 1.0});
+  t.a = 1.0;
+  t.b = 0.3;
+  t.rotationDeg = {0.0, 50.0, 0.0};
+  const std::vector<SdfObjectDesc> objects = {a, b, t};
+  const std::vector<SdfGroup> groups = sdfGroups(objects);
+  ASSERT_EQ(groups.size(), 2u);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  int inside = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const dvec3 p(u(rng), u(rng) * 0.5, u(rng) * 0.5);
+    if (sceneDistance(objects, p) > 0.0) continue;
+    ++inside;
+    bool held = false;
+    for (const SdfGroup& g : groups) held |= glm::length(p - g.centre) <= g.radius;
+    ASSERT_TRUE(held) << p.x << "," << p.y << "," << p.z;
+  }
+  EXPECT_GT(inside, 1000);
+}

@@ -185,7 +185,9 @@ SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
         break;
       }
       prevRadius = radius;
-      stepLength = d.x * omega;
+      // A relaxed step past the span's end could not be checked by the next one: the
+      // last step before it is a plain one.
+      stepLength = t + d.x * omega < tEnd ? d.x * omega : d.x;
       t += stepLength;
     }
   }

@@ -328,8 +328,32 @@ int cmdAccuracy(const Args& a) {
   Image errorImage;
   AccuracyReport report = measureAccuracy(scene, terrain.heightfield, terrain.frame, result.aux,
                                           imagePath.empty() ? nullptr : &errorImage);
+  json out = accuracyJson(report, result.stats, scene, terrain);
+  ObjectAccuracyReport objects;
+  if (!scene.objects.empty()) {
+    Image objectErrors;
+    objects = measureObjectAccuracy(scene, terrain.heightfield, terrain.frame, result.aux,
+                                    imagePath.empty() ? nullptr : &objectErrors);
+    // One error image: the objects' classification over the terrain's where they hit.
+    if (!imagePath.empty())
+      for (size_t i = 0; i < objectErrors.pixels.size(); i += 3)
+        if (result.aux.pixels[i / 3 * 4 + 3] >= 0.0f || objectErrors.pixels[i] > 0.0f)
+          for (size_t c = 0; c < 3; ++c) errorImage.pixels[i + c] = objectErrors.pixels[i + c];
+    out["objects"] = {{"pixels", objects.pixels},
+                      {"reference_hits", objects.referenceHits},
+                      {"gpu_hits", objects.gpuHits},
+                      {"holes", objects.holes},
+                      {"false_hits", objects.falseHits},
+                      {"grazing_ambiguous", objects.grazing},
+                      {"depth_error_max_metres", objects.depthErrorMaxMetres},
+                      {"depth_error_mean_metres", objects.depthErrorMeanMetres},
+                      {"depth_error_max_pixels", objects.depthErrorMaxPixels},
+                      {"depth_error_mean_pixels", objects.depthErrorMeanPixels},
+                      {"reference_step", "1/8 pixel footprint"},
+                      {"reference_ms", objects.referenceMs}};
+  }
   if (!imagePath.empty()) writePng8(imagePath, errorImage);
-  writeJsonAtomically(jsonPath, accuracyJson(report, result.stats, scene, terrain));
+  writeJsonAtomically(jsonPath, out);
   if (!a.quiet)
     std::printf(
         "terramarch: %s %s/%d: %ld holes, %ld false hits, depth error max %.4g texel (mean %.3g), "
@@ -337,6 +361,12 @@ int cmdAccuracy(const Args& a) {
         scene.name.c_str(), result.stats.method.c_str(), result.stats.steps, report.holes,
         report.falseHits, report.depthErrorMaxTexels, report.depthErrorMeanTexels,
         result.stats.stepsMean, result.stats.frameMs, jsonPath.c_str());
+  if (!a.quiet && !scene.objects.empty())
+    std::printf(
+        "terramarch: %s objects: %ld holes, %ld false hits, %ld grazing of %ld hits, depth "
+        "error max %.3g px (mean %.2g)\n",
+        scene.name.c_str(), objects.holes, objects.falseHits, objects.grazing,
+        objects.referenceHits, objects.depthErrorMaxPixels, objects.depthErrorMeanPixels);
   return kExitOk;
 }
 

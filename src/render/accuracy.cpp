@@ -1,12 +1,14 @@
 #include "render/accuracy.h"
 
 #include <algorithm>
+#include <chrono>
 #include <atomic>
 #include <cmath>
 #include <mutex>
 #include <thread>
 
 #include "core/error.h"
+#include "sdf/sdf_scene.h"
 #include "terrain/reference.h"
 
 namespace terra {
@@ -111,6 +113,159 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
   r.depthErrorMaxTexels = r.depthErrorMaxMetres / cell;
   r.depthErrorMeanTexels = r.depthErrorMeanMetres / cell;
   return r;
+}
+
+namespace {
+
+struct ObjectReferenceHit {
+  bool hit = false;
+  double t = 0.0;             // metres, the first sign change, bisected
+  double minDistance = 1e30;  // the least distance sampled before the hit (clearance)
+  double deepest = 0.0;       // the most negative distance sampled after it
+};
+
+ObjectReferenceHit objectReference(const std::vector<SdfObjectDesc>& objects,
+                                   const std::vector<SdfGroup>& groups, const glm::dvec3& o,
+                                   const glm::dvec3& d, double tMax, double footprintPerMetre) {
+  ObjectReferenceHit best;
+  for (const SdfGroup& g : groups) {
+    const glm::dvec3 oc = o - g.centre;
+    const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - g.radius * g.radius;
+    const double disc = b * b - c;
+    if (disc < 0.0) continue;
+    const double t0 = std::max(-b - std::sqrt(disc), 0.0);
+    const double t1 = std::min(-b + std::sqrt(disc), best.hit ? best.t : tMax);
+    double t = t0, prevT = t0;
+    double prevD = groupSample(objects, g, o + d * t).distance;
+    bool crossed = prevD <= 0.0;
+    double hitT = t0, deepest = std::min(prevD, 0.0), clearance = std::max(prevD, 0.0);
+    while (t < t1) {
+      t = std::min(t + std::max(1e-3, footprintPerMetre * t / 8.0), t1);
+      const double dist = groupSample(objects, g, o + d * t).distance;
+      if (!crossed && dist <= 0.0) {
+        double lo = prevT, hi = t;
+        for (int k = 0; k < 48; ++k) {
+          const double mid = 0.5 * (lo + hi);
+          (groupSample(objects, g, o + d * mid).distance > 0.0 ? lo : hi) = mid;
+        }
+        crossed = true;
+        hitT = hi;
+      }
+      if (crossed) {
+        deepest = std::min(deepest, dist);
+        // Deep enough to be robust: no need to walk the rest of the span.
+        if (-deepest > footprintPerMetre * hitT) break;
+      } else {
+        clearance = std::min(clearance, dist);
+      }
+      prevT = t;
+      prevD = dist;
+    }
+    if (crossed && (!best.hit || hitT < best.t)) {
+      best.hit = true;
+      best.t = hitT;
+      best.deepest = deepest;
+    }
+    best.minDistance = std::min(best.minDistance, clearance);
+  }
+  return best;
+}
+
+}  // namespace
+
+ObjectAccuracyReport measureObjectAccuracy(const Scene& scene, const Heightfield& hf,
+                                           const TerrainFrame& frame, const Image& aux,
+                                           Image* errorImage) {
+  const auto start = std::chrono::steady_clock::now();
+  const int W = aux.width, H = aux.height;
+  TM_CHECK(aux.channels == 4 && W > 0 && H > 0);
+  const CameraBasis cam = makeCamera(scene.camera);
+  const std::vector<SdfGroup> groups = sdfGroups(scene.objects);
+  // The pixel footprint per metre of distance, 2 tan(fovY / 2) / height.
+  const double footprintPerMetre = 2.0 * cam.tanHalfFovY / double(H);
+  if (errorImage) {
+    errorImage->width = W;
+    errorImage->height = H;
+    errorImage->channels = 3;
+    errorImage->pixels.assign(size_t(W) * H * 3, 0.0f);
+  }
+  std::mutex mu;
+  ObjectAccuracyReport total;
+  double sumM = 0.0, sumPx = 0.0;
+  long both = 0;
+  std::atomic<int> nextRow{0};
+  auto worker = [&] {
+    ObjectAccuracyReport r;
+    double sm = 0.0, sp = 0.0;
+    long nb = 0;
+    for (int y; (y = nextRow.fetch_add(1)) < H;) {
+      for (int x = 0; x < W; ++x) {
+        const glm::dvec3 d = primaryRayDirection(cam, x, y, W, H);
+        const RayHit terrain = intersectTerrainReference(hf, frame, cam.position, d);
+        const ObjectReferenceHit ref =
+            objectReference(scene.objects, groups, cam.position, d, terrain.hit ? terrain.t : 1e30,
+                            footprintPerMetre);
+        const float gpuT = aux.at(x, y, 3);
+        const bool gpuHit = gpuT >= 0.0f;
+        const double tAt = ref.hit ? ref.t : std::max(double(gpuT), 0.0);
+        const double tol = 1e-4 + 0.2 * footprintPerMetre * tAt;
+        ++r.pixels;
+        r.referenceHits += ref.hit;
+        r.gpuHits += gpuHit;
+        float* px = errorImage ? &errorImage->pixels[(size_t(y) * W + x) * 3] : nullptr;
+        // Where an object meets the ground the two surfaces lie within the tolerance of
+        // each other, and either may be seen first.
+        const bool atContact = ref.hit && terrain.hit && terrain.t - ref.t < 2.0 * tol;
+        if (ref.hit && !gpuHit) {
+          if (-ref.deepest > tol && !atContact) {
+            ++r.holes;
+            if (px) px[0] = 1.0f;
+          } else {
+            ++r.grazing;
+          }
+        } else if (!ref.hit && gpuHit) {
+          if (ref.minDistance > 2.0 * tol) {
+            ++r.falseHits;
+            if (px) px[0] = px[2] = 1.0f;
+          } else {
+            ++r.grazing;
+          }
+        } else if (ref.hit && gpuHit) {
+          const double err = std::abs(double(gpuT) - ref.t);
+          const double errPx = err / std::max(footprintPerMetre * ref.t, 1e-12);
+          r.depthErrorMaxMetres = std::max(r.depthErrorMaxMetres, err);
+          r.depthErrorMaxPixels = std::max(r.depthErrorMaxPixels, errPx);
+          sm += err;
+          sp += errPx;
+          ++nb;
+          if (px) px[0] = px[1] = px[2] = float(std::min(1.0, errPx / 0.1)) * 0.9f + 0.1f;
+        }
+      }
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    total.pixels += r.pixels;
+    total.referenceHits += r.referenceHits;
+    total.gpuHits += r.gpuHits;
+    total.holes += r.holes;
+    total.falseHits += r.falseHits;
+    total.grazing += r.grazing;
+    total.depthErrorMaxMetres = std::max(total.depthErrorMaxMetres, r.depthErrorMaxMetres);
+    total.depthErrorMaxPixels = std::max(total.depthErrorMaxPixels, r.depthErrorMaxPixels);
+    sumM += sm;
+    sumPx += sp;
+    both += nb;
+  };
+  const int n = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int i = 0; i < n; ++i) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (both > 0) {
+    total.depthErrorMeanMetres = sumM / double(both);
+    total.depthErrorMeanPixels = sumPx / double(both);
+  }
+  total.referenceMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return total;
 }
 
 }  // namespace terra

@@ -42,4 +42,32 @@ glm::dvec3 primaryRayDirection(const CameraBasis& cam, int x, int y, int width, 
 AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const TerrainFrame& frame,
                                const Image& aux, Image* errorImage = nullptr);
 
+// The SDF objects' primary hits against a CPU reference in double: inside each group's
+// bounding sphere, up to the exact terrain hit, a march in fixed steps of an eighth of
+// the pixel footprint (never trusting the distance bound, so an overstepping estimate
+// shows), with the first sign change refined by bisection. The tolerance is the
+// shader's, a fifth of the pixel footprint: a hole is a reference hit that dips deeper
+// than it and that the GPU missed; a false hit is a GPU hit on a ray whose reference
+// clearance stays above twice it. Rays between, and reference hits within twice it of
+// the terrain behind (where an object meets the ground), are ambiguous (grazing).
+struct ObjectAccuracyReport {
+  long pixels = 0;
+  long referenceHits = 0;
+  long gpuHits = 0;
+  long holes = 0;
+  long falseHits = 0;
+  long grazing = 0;
+  double depthErrorMaxMetres = 0.0;
+  double depthErrorMeanMetres = 0.0;
+  double depthErrorMaxPixels = 0.0;  // metres / the pixel footprint at that distance
+  double depthErrorMeanPixels = 0.0;
+  double referenceMs = 0.0;
+};
+
+// aux channel 3 is the GPU's object hit t or -1. errorImage as for measureAccuracy: holes
+// red, false hits magenta, depth error grey (white = 0.1 pixel or more).
+ObjectAccuracyReport measureObjectAccuracy(const Scene& scene, const Heightfield& hf,
+                                           const TerrainFrame& frame, const Image& aux,
+                                           Image* errorImage = nullptr);
+
 }  // namespace terra

@@ -199,36 +199,42 @@ std::vector<SdfGroup> sdfGroups(const std::vector<SdfObjectDesc>& objects) {
   return groups;
 }
 
+SdfSample groupSample(const std::vector<SdfObjectDesc>& objects, const SdfGroup& g,
+                      const glm::dvec3& p) {
+  SdfSample acc{objectDistance(objects[size_t(g.first)], p), objects[size_t(g.first)].material};
+  for (int i = g.first + 1; i < g.end; ++i) {
+    const SdfObjectDesc& o = objects[size_t(i)];
+    const double d = objectDistance(o, p);
+    switch (o.op) {
+      case SdfOp::Union:  // opens a group; never inside one
+        break;
+      case SdfOp::Subtract:
+        acc.distance = sdf::opSubtract(acc.distance, d);
+        break;
+      case SdfOp::Intersect:
+        acc.distance = sdf::opIntersect(acc.distance, d);
+        break;
+      case SdfOp::SmoothUnion:
+        if (d < acc.distance) acc.material = o.material;
+        acc.distance = sdf::opSmoothUnion(acc.distance, d, o.blendMetres);
+        break;
+      case SdfOp::SmoothSubtract:
+        acc.distance = sdf::opSmoothSubtract(acc.distance, d, o.blendMetres);
+        break;
+      case SdfOp::SmoothIntersect:
+        acc.distance = sdf::opSmoothIntersect(acc.distance, d, o.blendMetres);
+        break;
+    }
+  }
+  return acc;
+}
+
 SdfSample sceneSample(const std::vector<SdfObjectDesc>& objects,
                       const std::vector<SdfGroup>& groups, const glm::dvec3& p) {
   SdfSample best;
   for (const SdfGroup& g : groups) {
-    SdfSample acc{objectDistance(objects[size_t(g.first)], p), objects[size_t(g.first)].material};
-    for (int i = g.first + 1; i < g.end; ++i) {
-      const SdfObjectDesc& o = objects[size_t(i)];
-      const double d = objectDistance(o, p);
-      switch (o.op) {
-        case SdfOp::Union:  // opens a group; never inside one
-          break;
-        case SdfOp::Subtract:
-          acc.distance = sdf::opSubtract(acc.distance, d);
-          break;
-        case SdfOp::Intersect:
-          acc.distance = sdf::opIntersect(acc.distance, d);
-          break;
-        case SdfOp::SmoothUnion:
-          if (d < acc.distance) acc.material = o.material;
-          acc.distance = sdf::opSmoothUnion(acc.distance, d, o.blendMetres);
-          break;
-        case SdfOp::SmoothSubtract:
-          acc.distance = sdf::opSmoothSubtract(acc.distance, d, o.blendMetres);
-          break;
-        case SdfOp::SmoothIntersect:
-          acc.distance = sdf::opSmoothIntersect(acc.distance, d, o.blendMetres);
-          break;
-      }
-    }
-    if (acc.distance < best.distance) best = acc;
+    const SdfSample s = groupSample(objects, g, p);
+    if (s.distance < best.distance) best = s;
   }
   return best;
 }

@@ -44,6 +44,9 @@ struct SdfSample {
   double distance = 1e30;  // metres
   int material = 0;
 };
+// One group alone.
+SdfSample groupSample(const std::vector<SdfObjectDesc>& objects, const SdfGroup& group,
+                      const glm::dvec3& p);
 SdfSample sceneSample(const std::vector<SdfObjectDesc>& objects,
                       const std::vector<SdfGroup>& groups, const glm::dvec3& p);
 double sceneDistance(const std::vector<SdfObjectDesc>& objects, const glm::dvec3& p);
