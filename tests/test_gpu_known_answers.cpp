@@ -188,7 +188,8 @@ TEST(SkyOrientation, GpuSeesEachFaceWhereItShouldBe) {
 }
 
 TEST(SdfObjects, SphereHitDistanceIsAnalyticAndItShadowsTheGround) {
-  // A sphere of radius 10 resting on a flat plane at height 10, seen from the side.
+  // A sphere of radius 10 resting on a flat plane at height 10, seen from the side: every
+  // hit lies on it to within the shader's tolerance.
   Scene s = flatScene(MarchMethod::Cone);
   s.camera.position = {0.0, 25.0, 60.0};
   s.camera.yawDeg = 0.0;
@@ -221,7 +222,13 @@ TEST(SdfObjects, SphereHitDistanceIsAnalyticAndItShadowsTheGround) {
       if (disc > 4.0) {
         const double t = -b - std::sqrt(disc);
         ASSERT_GE(gpuT, 0.0f) << x << "," << y;
-        EXPECT_NEAR(gpuT, t, 2e-3 * t) << x << "," << y;  // the hit tolerance is ~1/5 pixel
+        // The march stops where the distance falls below the shader's tolerance, a fifth
+        // of the pixel footprint: the hit point lies within it of the sphere, never past
+        // the true hit. (Along a grazing ray that can be far short of it in t.)
+        const double tol = 1e-4 + 0.4 * double(gpuT) * cam.tanHalfFovY / s.render.height;
+        const glm::dvec3 p = cam.position + d * double(gpuT);
+        EXPECT_LE(std::abs(glm::length(p - centre) - 10.0), 1.01 * tol) << x << "," << y;
+        EXPECT_LE(double(gpuT), t * (1.0 + 1e-5)) << x << "," << y;
         ++hits;
       } else if (disc < -4.0) {
         EXPECT_LT(gpuT, 0.0f) << x << "," << y;

@@ -20,7 +20,8 @@ struct SdfObject {
 
 layout(std140, binding = 2) uniform Objects {
   ivec4 objectCount;       // x = objects, y = groups
-  vec4 groupBound[32];     // camera-relative centre, radius (metres) of each group's sphere
+  vec4 groupBoxMin[32];    // camera-relative box around each group (metres)
+  vec4 groupBoxMax[32];
   ivec4 groupRange[32];    // x = first object, y = one past the last
   SdfObject objects[32];
   vec4 materialAlbedo[16];    // rgb albedo / F0 / tint; w = roughness (metal) or index of refraction (glass)
@@ -99,23 +100,29 @@ vec2 groupSdf(int g, vec3 p, float limit) {
   return acc;
 }
 
+// Distance from p to group g's box (0 inside): a lower bound of the group's distance.
+float groupBoxDistance(int g, vec3 p) {
+  vec3 outside = max(max(groupBoxMin[g].xyz - p, p - groupBoxMax[g].xyz), vec3(0.0));
+  return length(outside);
+}
+
 // The union of the groups, exact below limit (and limit itself where nothing is
-// nearer). A group is evaluated only where its bounding sphere is nearer than the
+// nearer). A group is evaluated only where its box is nearer than the
 // distance so far: elsewhere it cannot be the minimum, and its (possibly costly)
 // distance is skipped.
 float sceneSdf(vec3 p, float limit) {
   float best = limit;
   for (int g = 0; g < objectCount.y; ++g) {
-    if (length(p - groupBound[g].xyz) - groupBound[g].w >= best) continue;
+    if (groupBoxDistance(g, p) >= best) continue;
     best = min(best, groupSdf(g, p, best).x);
   }
   return best;
 }
 
-// A lower bound of the distance from p to every object: the nearest group sphere.
+// A lower bound of the distance from p to every object: the nearest group box.
 float sdfBoundDistance(vec3 p) {
   float d = kBig;
-  for (int g = 0; g < objectCount.y; ++g) d = min(d, length(p - groupBound[g].xyz) - groupBound[g].w);
+  for (int g = 0; g < objectCount.y; ++g) d = min(d, groupBoxDistance(g, p));
   return d;
 }
 
@@ -124,14 +131,10 @@ float sdfBoundDistance(vec3 p) {
 // only steps, at silhouettes and in fractal detail, that the pixel cannot show.
 float sdfHitTolerance(float t) { return 1e-4 + 0.4 * t * camUp.w / viewport.y; }
 
-// The span of a ray inside group g's bounding sphere; empty (x > y) if it misses.
-vec2 groupSpan(int g, vec3 ro, vec3 rd) {
-  vec3 oc = ro - groupBound[g].xyz;
-  float rad = groupBound[g].w;
-  float b = dot(oc, rd), c = dot(oc, oc) - rad * rad, disc = b * b - c;
-  if (disc < 0.0) return vec2(kBig, -kBig);
-  float s = sqrt(disc);
-  return vec2(-b - s, -b + s);
+// The span of a ray inside group g's box grown by margin metres; empty (x > y) if it
+// misses. invRd = safeInverse(rd).
+vec2 groupSpan(int g, vec3 ro, vec3 invRd, float margin) {
+  return rayBox(ro, invRd, groupBoxMin[g].xyz - margin, groupBoxMax[g].xyz + margin);
 }
 
 struct SdfHit {
@@ -144,7 +147,7 @@ struct SdfHit {
 
 // The scene is the union of its groups, so a ray's first hit is the nearest of each
 // group's first hit: each group is traced alone, against its own distance only, and
-// only inside its bounding sphere and before the nearest hit so far.
+// only inside its box and before the nearest hit so far.
 //
 // Sphere tracing (Hart 1996) with over-relaxation (Keinert et al. 2014, "Enhanced
 // sphere tracing"): steps of omega * d while successive unbounding spheres overlap, and
@@ -160,8 +163,9 @@ SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
   h.group = 0;
   h.steps = 0;
   float tBest = tMax;
+  vec3 invRd = safeInverse(rd);
   for (int g = 0; g < objectCount.y; ++g) {
-    vec2 span = groupSpan(g, ro, rd);
+    vec2 span = groupSpan(g, ro, invRd, 0.0);
     float t = max(span.x, 0.0), tEnd = min(span.y, tBest);
     float omega = 1.6, prevRadius = 0.0, stepLength = 0.0;
     while (t < tEnd && h.steps < budget) {
@@ -232,13 +236,18 @@ vec3 sdfNormal(vec3 p, float t, int g) {
 // Soft shadow towards l from the objects (Quilez's improved penumbra estimate):
 // 1 = lit, 0 = umbra; k sets the penumbra's sharpness. The estimate is a minimum over
 // the ray of the scene's clearance, and the scene's is the least of its groups', so
-// each group is marched alone inside its bounding sphere, up to tMax.
+// each group is marched alone inside its box (grown by the penumbra's reach), up to tMax.
 float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
   const float tMin = 1e-3;
   float res = 1.0;
   int steps = 0;
+  vec3 invL = safeInverse(l);
   for (int g = 0; g < objectCount.y && res > 1e-3; ++g) {
-    vec2 span = groupSpan(g, ro, l);
+    // Only clearances below t / k darken: a ray that keeps farther than that from the
+    // group's box, up to the farthest t it could meet the box at, is not shadowed by it.
+    float tFar = length(0.5 * (groupBoxMin[g].xyz + groupBoxMax[g].xyz) - ro) +
+                 0.5 * length(groupBoxMax[g].xyz - groupBoxMin[g].xyz);
+    vec2 span = groupSpan(g, ro, invL, tFar / k);
     float t = max(span.x, tMin), tEnd = min(span.y, tMax), prev = 1e20;
     while (t < tEnd && steps < 128) {
       ++steps;

@@ -130,7 +130,11 @@ ObjectReferenceHit objectReference(const std::vector<SdfObjectDesc>& objects,
   ObjectReferenceHit best;
   for (const SdfGroup& g : groups) {
     const glm::dvec3 oc = o - g.centre;
-    const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - g.radius * g.radius;
+    // The GPU may stop up to its tolerance outside a surface that touches the bounding
+    // sphere: the clearance of such a ray is measured in a sphere grown by twice it.
+    const double radius =
+        g.radius + 2.0 * (1e-4 + 0.2 * footprintPerMetre * (glm::length(oc) + g.radius));
+    const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - radius * radius;
     const double disc = b * b - c;
     if (disc < 0.0) continue;
     const double t0 = std::max(-b - std::sqrt(disc), 0.0);

@@ -65,8 +65,8 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
   TM_CHECK(s.objects.size() <= kMaxSdfObjects);
   u.count = glm::ivec4(int(s.objects.size()), int(groups.size()), 0, 0);
   for (size_t g = 0; g < groups.size(); ++g) {
-    u.groupBound[g] =
-        glm::vec4(glm::vec3(groups[g].centre - cam.position), float(groups[g].radius));
+    u.groupBoxMin[g] = glm::vec4(glm::vec3(groups[g].boxMin - cam.position), 0.0f);
+    u.groupBoxMax[g] = glm::vec4(glm::vec3(groups[g].boxMax - cam.position), 0.0f);
     u.groupRange[g] = glm::ivec4(groups[g].first, groups[g].end, 0, 0);
   }
   for (size_t i = 0; i < s.objects.size(); ++i) {

@@ -72,7 +72,7 @@ struct FogDesc {
 //   cone: a = bottom radius, c = top radius, b = full height;
 //   hex_prism: a = distance from axis to a flat side, b = full length (along local z);
 //   menger (the cube [-1, 1]^3), mandelbulb (radius about 1.2), mandelbox (about
-//   [-4, 4]^3): sized by scale alone; iterations = levels or iterations.
+//   [-6, 6]^3): sized by scale alone; iterations = levels or iterations.
 inline constexpr size_t kMaxSdfObjects = 32;  // the shader's uniform array size
 
 enum class SdfType {

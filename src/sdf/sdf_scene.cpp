@@ -108,7 +108,7 @@ glm::dvec3 objectLocalHalfExtent(const SdfObjectDesc& o) {
       e = glm::dvec3(1.25);
       break;
     case SdfType::Mandelbox:
-      e = glm::dvec3(4.0);
+      e = glm::dvec3(6.0);
       break;
   }
   return e;
@@ -157,7 +157,7 @@ double objectBoundRadius(const SdfObjectDesc& o) {
       r = 1.25;
       break;
     case SdfType::Mandelbox:
-      r = 4.0 * std::sqrt(3.0);
+      r = 6.0 * std::sqrt(3.0);  // scale 2: the set fills [-6, 6]^3, 2 (s + 1) / (s - 1)
       break;
   }
   // The farthest copy's centre, then the copy's own sphere.
@@ -173,8 +173,12 @@ std::vector<SdfGroup> sdfGroups(const std::vector<SdfObjectDesc>& objects) {
   for (size_t i = 0; i < objects.size(); ++i) {
     const SdfObjectDesc& o = objects[i];
     const double r = objectBoundRadius(o);
+    // One copy's box, widened by the spread of the copies (and a hair for rounding).
+    const glm::dvec3 half = objectExtentMetres(o) +
+                            o.repeatSpacingMetres * (glm::dvec3(o.repeatCount) - 1.0) * 0.5 + 1e-6 +
+                            1e-4 * r;
     if (i == 0 || o.op == SdfOp::Union) {
-      groups.push_back({int(i), int(i) + 1, o.position, r});
+      groups.push_back({int(i), int(i) + 1, o.position, r, o.position - half, o.position + half});
       maxBlend = 0.0;
       continue;
     }
@@ -183,8 +187,13 @@ std::vector<SdfGroup> sdfGroups(const std::vector<SdfObjectDesc>& objects) {
     // Subtraction and intersection only remove material; a smooth union adds its
     // member and may swell the rest by a quarter of its blend radius.
     if (o.op != SdfOp::SmoothUnion) continue;
+    g.boxMin = glm::min(g.boxMin, o.position - half);
+    g.boxMax = glm::max(g.boxMax, o.position + half);
     const double blendGrowth = 0.25 * o.blendMetres - 0.25 * maxBlend;
-    if (blendGrowth > 0.0) g.radius += blendGrowth, maxBlend = o.blendMetres;
+    if (blendGrowth > 0.0) {
+      g.radius += blendGrowth, maxBlend = o.blendMetres;
+      g.boxMin -= blendGrowth, g.boxMax += blendGrowth;
+    }
     // The smallest sphere holding both spheres.
     const double dist = glm::length(o.position - g.centre);
     if (dist + r <= g.radius) continue;

@@ -35,6 +35,7 @@ struct SdfGroup {
   int first = 0, end = 0;  // object indices [first, end)
   glm::dvec3 centre{0.0};  // bounding sphere of the group's shape, metres
   double radius = 0.0;
+  glm::dvec3 boxMin{0.0}, boxMax{0.0};  // a tighter world-axis-aligned box around it
 };
 std::vector<SdfGroup> sdfGroups(const std::vector<SdfObjectDesc>& objects);
 
