@@ -28,7 +28,7 @@ float terrainAO(vec3 p, vec3 n) {
 #if defined(HAS_SDF)
 float sdfAO(vec3 p, vec3 n, float scaleMetres) {
   // Nothing within reach of the samples: no occlusion, and no object evaluated.
-  if (sdfBoundDistance(p) > scaleMetres) return 1.0;
+  if (sdfBoundDistance(p, scaleMetres) > scaleMetres) return 1.0;
   float shortfall = 0.0, weight = 0.0, w = 1.0;
   for (int i = 1; i <= 5; ++i) {
     float h = scaleMetres * float(i) / 5.0;

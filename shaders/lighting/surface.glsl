@@ -23,14 +23,40 @@ vec3 shadeSurface(Surface s, vec3 v) {
   vec3 base = s.albedo * (1.0 - max(specularAlbedo.r, max(specularAlbedo.g, specularAlbedo.b)));
   vec3 ambient = (base * skyIrradianceOverPi(s.n) + specularAlbedo * skySpecular(reflect(-v, s.n), s.roughness)) *
                  ambientOcclusion(s.p, s.n, s.onTerrain);
-  float cosSun = dot(s.n, sunDirection.xyz);
+  // The sun (i = -1) and every light in one loop, so that the shadow rays are compiled
+  // once: the terrain's hard shadow and the objects' soft one.
   vec3 direct = vec3(0.0);
-  if (cosSun > 0.0) {
-    float vis = sunVisibility(s.p, s.n, s.onTerrain ? 0.02 : 0.01);
-    direct = (base * (cosSun / kPi) + ggxSpecular(s.n, v, sunDirection.xyz, s.f0, s.roughness)) * sunRadiance.rgb * vis;
-  }
 #if defined(HAS_LIGHTS)
-  direct += shadeLights(s.p, s.n, v, base, s.f0, s.roughness);
+  int lights = lightCount.x;
+#else
+  int lights = 0;
 #endif
+  for (int i = -1; i < lights; ++i) {
+    vec3 l = sunDirection.xyz, radiance = sunRadiance.rgb;
+    float reach = kBig, k = 12.0;
+#if defined(HAS_SHADOWS)
+    bool terrainShadows = true;
+#else
+    bool terrainShadows = i >= 0;
+#endif
+#if defined(HAS_LIGHTS)
+    if (i >= 0) {
+      LightSample ls;
+      if (!sampleLight(i, s.p, ls)) continue;
+      l = ls.l;
+      radiance = ls.radiance;
+      // Stop a radius short of the emitter's surface: the penumbra estimate would
+      // darken towards an emissive shell around the light.
+      reach = max(ls.distance - 2.0 * lightIntensity[i].w, 0.0);
+      // The light's angular radius seen from p is radius / distance.
+      k = clamp(ls.distance / max(lightIntensity[i].w, 1e-3), 2.0, 64.0);
+    }
+#endif
+    float nl = dot(s.n, l);
+    if (nl <= 0.0) continue;
+    float vis = lightVisibility(s.p, s.n, l, reach, k, s.onTerrain ? 0.02 : 0.01, terrainShadows);
+    if (vis <= 0.0) continue;
+    direct += (base * (nl / kPi) + ggxSpecular(s.n, v, l, s.f0, s.roughness)) * radiance * vis;
+  }
   return direct + ambient;
 }

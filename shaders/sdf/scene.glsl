@@ -20,6 +20,7 @@ struct SdfObject {
 
 layout(std140, binding = 2) uniform Objects {
   ivec4 objectCount;       // x = objects, y = groups
+  vec4 sceneBoxMin, sceneBoxMax;  // camera-relative box around every group (metres)
   vec4 groupBoxMin[32];    // camera-relative box around each group (metres)
   vec4 groupBoxMax[32];
   ivec4 groupRange[32];    // x = first object, y = one past the last
@@ -119,8 +120,11 @@ float sceneSdf(vec3 p, float limit) {
   return best;
 }
 
-// A lower bound of the distance from p to every object: the nearest group box.
-float sdfBoundDistance(vec3 p) {
+// A lower bound of the distance from p to every object: the nearest group box, or kBig
+// when the box around them all is farther than reach.
+float sdfBoundDistance(vec3 p, float reach) {
+  vec3 outside = max(max(sceneBoxMin.xyz - p, p - sceneBoxMax.xyz), vec3(0.0));
+  if (length(outside) > reach) return kBig;
   float d = kBig;
   for (int g = 0; g < objectCount.y; ++g) d = min(d, groupBoxDistance(g, p));
   return d;
@@ -164,7 +168,10 @@ SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
   h.steps = 0;
   float tBest = tMax;
   vec3 invRd = safeInverse(rd);
-  for (int g = 0; g < objectCount.y; ++g) {
+  // One test for the whole scene first: most rays pass every object by.
+  vec2 sceneSpan = rayBox(ro, invRd, sceneBoxMin.xyz, sceneBoxMax.xyz);
+  int groups = sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax ? objectCount.y : 0;
+  for (int g = 0; g < groups; ++g) {
     vec2 span = groupSpan(g, ro, invRd, 0.0);
     float t = max(span.x, 0.0), tEnd = min(span.y, tBest);
     float omega = 1.6, prevRadius = 0.0, stepLength = 0.0;
@@ -242,7 +249,10 @@ float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
   float res = 1.0;
   int steps = 0;
   vec3 invL = safeInverse(l);
-  for (int g = 0; g < objectCount.y && res > 1e-3; ++g) {
+  float sceneFar = length(0.5 * (sceneBoxMin.xyz + sceneBoxMax.xyz) - ro) + 0.5 * length(sceneBoxMax.xyz - sceneBoxMin.xyz);
+  vec2 sceneSpan = rayBox(ro, invL, sceneBoxMin.xyz - sceneFar / k, sceneBoxMax.xyz + sceneFar / k);
+  int groups = sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax ? objectCount.y : 0;
+  for (int g = 0; g < groups && res > 1e-3; ++g) {
     // Only clearances below t / k darken: a ray that keeps farther than that from the
     // group's box, up to the farthest t it could meet the box at, is not shadowed by it.
     float tFar = length(0.5 * (groupBoxMin[g].xyz + groupBoxMax[g].xyz) - ro) +

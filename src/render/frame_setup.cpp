@@ -64,6 +64,10 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
   const std::vector<SdfGroup> groups = sdfGroups(s.objects);
   TM_CHECK(s.objects.size() <= kMaxSdfObjects);
   u.count = glm::ivec4(int(s.objects.size()), int(groups.size()), 0, 0);
+  glm::dvec3 lo(1e30), hi(-1e30);
+  for (const SdfGroup& g : groups) lo = glm::min(lo, g.boxMin), hi = glm::max(hi, g.boxMax);
+  u.sceneBoxMin = glm::vec4(glm::vec3(lo - cam.position), 0.0f);
+  u.sceneBoxMax = glm::vec4(glm::vec3(hi - cam.position), 0.0f);
   for (size_t g = 0; g < groups.size(); ++g) {
     u.groupBoxMin[g] = glm::vec4(glm::vec3(groups[g].boxMin - cam.position), 0.0f);
     u.groupBoxMax[g] = glm::vec4(glm::vec3(groups[g].boxMax - cam.position), 0.0f);

@@ -72,6 +72,7 @@ static_assert(sizeof(SdfObjectUniform) == 11 * 16);
 // The Objects block, std140: arrays of vec4/ivec4 have a 16-byte stride, as here.
 struct alignas(16) ObjectUniforms {
   glm::ivec4 count;                       // x = objects, y = groups
+  glm::vec4 sceneBoxMin, sceneBoxMax;     // camera-relative box around every group
   glm::vec4 groupBoxMin[kMaxSdfObjects];  // camera-relative box around each group (metres)
   glm::vec4 groupBoxMax[kMaxSdfObjects];  // w unused
   glm::ivec4 groupRange[kMaxSdfObjects];  // first object, one past the last
@@ -80,11 +81,11 @@ struct alignas(16) ObjectUniforms {
   glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb emission; w = type (0 diffuse, 1 metal,
                                                  // 2 emissive, 3 mirror, 4 glass)
 };
-static_assert(offsetof(ObjectUniforms, groupBoxMin) == 16);
-static_assert(offsetof(ObjectUniforms, groupRange) == 16 + 2 * 32 * 16);
-static_assert(offsetof(ObjectUniforms, objects) == 16 + 3 * 32 * 16);
-static_assert(offsetof(ObjectUniforms, materialAlbedo) == 16 + 3 * 32 * 16 + 32 * 176);
-static_assert(sizeof(ObjectUniforms) == 16 + 3 * 32 * 16 + 32 * 176 + 2 * 16 * 16);
+static_assert(offsetof(ObjectUniforms, groupBoxMin) == 48);
+static_assert(offsetof(ObjectUniforms, groupRange) == 48 + 2 * 32 * 16);
+static_assert(offsetof(ObjectUniforms, objects) == 48 + 3 * 32 * 16);
+static_assert(offsetof(ObjectUniforms, materialAlbedo) == 48 + 3 * 32 * 16 + 32 * 176);
+static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 2 * 16 * 16);
 
 // The Lights block (shaders/lighting/lights.glsl), std140.
 struct alignas(16) LightUniforms {
