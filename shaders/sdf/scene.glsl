@@ -241,7 +241,7 @@ vec3 sdfNormal(vec3 p, float t, int g) {
 }
 
 // Soft shadow towards l from the objects (Quilez's improved penumbra estimate):
-// 1 = lit, 0 = umbra; k sets the penumbra's sharpness. The estimate is a minimum over
+// 1 = lit, 0 = umbra (glass: its transmittance); k sets the penumbra's sharpness. The estimate is a minimum over
 // the ray of the scene's clearance, and the scene's is the least of its groups', so
 // each group is marched alone inside its box (grown by the penumbra's reach), up to tMax.
 float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
@@ -259,23 +259,36 @@ float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
                  0.5 * length(groupBoxMax[g].xyz - groupBoxMin[g].xyz);
     vec2 span = groupSpan(g, ro, invL, tFar / k);
     float t = max(span.x, tMin), tEnd = min(span.y, tMax), prev = 1e20;
+    float groupRes = 1.0;
     while (t < tEnd && steps < 128) {
       ++steps;
       // Clearances above 2t/k cannot darken the result (k h / t >= 2): there a cheap
       // lower bound will do, and it is still a safe step.
       float h = groupSdf(g, ro + l * t, max(2.0 * t / k, 1e-3)).x;
-      if (h < 1e-4) return 0.0;
       // Closest approach between the last two spheres, at tc along the ray, passing at
       // sqrt(h^2 - y^2). One at or behind the ray's start is the surface the ray
       // leaves, not an occluder.
       float y = h * h / (2.0 * prev);
       float tc = t - y;
-      if (tc > tMin) res = min(res, k * sqrt(max(h * h - y * y, 0.0)) / tc);
-      else res = min(res, k * h / t);
-      if (res < 1e-3) return 0.0;
+      if (tc > tMin) groupRes = min(groupRes, k * sqrt(max(h * h - y * y, 0.0)) / tc);
+      else groupRes = min(groupRes, k * h / t);
+      if (h < 1e-4 || groupRes < 1e-3) {
+        groupRes = 0.0;
+        break;
+      }
       prev = h;
       t += h;
     }
+    // Glass lets light through: its shadow is lightened by what two interfaces at normal
+    // incidence and its tint pass, (1 - F0)^2 * mean tint. (The light is not focused:
+    // no caustics.)
+    int material = objects[groupRange[g].x].info.z;
+    if (int(materialEmission[material].w + 0.5) == 4) {
+      float ior = materialAlbedo[material].w, f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
+      float transmittance = (1.0 - f0) * (1.0 - f0) * dot(materialAlbedo[material].rgb, vec3(1.0 / 3.0));
+      groupRes = mix(groupRes, 1.0, transmittance);
+    }
+    res = min(res, groupRes);
   }
   return clamp(res, 0.0, 1.0);
 }
