@@ -195,3 +195,48 @@ TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {
   EXPECT_EQ(errorOf(R"({"objects": 3})"),
             "scenes/x.json: objects: expected array of objects, got number");
 }
+
+TEST(Scene, LightsRepetitionAndTexturesRoundTripAndAreChecked) {
+  Scene a = parseScene(
+      R"({"materials": [{"name": "s", "texture": "rock", "texture_scale": 0.5}],
+          "objects": [{"type": "cylinder", "radius": 0.5, "height": 4,
+                       "repeat_count": [5, 1, 2], "repeat_spacing": [3, 0, 2]}],
+          "lights": [{"type": "spot", "position": [1, 2, 3], "direction": [0, -2, 0],
+                      "angle": 25, "inner_angle": 10, "intensity": 50, "colour": [1, 0.5, 0.2],
+                      "radius": 0.3, "range": 12},
+                     {"position": [0, 5, 0]}]})",
+      "a.json", ".");
+  Scene b = parseScene(sceneToJson(a), "b.json", ".");
+  ASSERT_EQ(b.lights.size(), 2u);
+  EXPECT_EQ(b.lights[0].type, LightType::Spot);
+  EXPECT_EQ(b.lights[0].direction, glm::dvec3(0, -1, 0));
+  EXPECT_DOUBLE_EQ(b.lights[0].outerAngleDeg, 25.0);
+  EXPECT_DOUBLE_EQ(b.lights[0].innerAngleDeg, 10.0);
+  EXPECT_DOUBLE_EQ(b.lights[0].effectiveRange(), 12.0);
+  EXPECT_EQ(b.lights[1].type, LightType::Point);
+  // The automatic range: where intensity / d^2 falls to 1e-3.
+  EXPECT_NEAR(b.lights[1].effectiveRange(), std::sqrt(100.0 / 1e-3), 1e-9);
+  EXPECT_EQ(b.objects[0].repeatCount, glm::ivec3(5, 1, 2));
+  EXPECT_EQ(b.objects[0].repeatSpacingMetres, glm::dvec3(3, 0, 2));
+  EXPECT_EQ(b.materials[0].texture, 1);
+  EXPECT_DOUBLE_EQ(b.materials[0].textureTileMetres, 0.5);
+  EXPECT_TRUE(usesMaterialTextures(b));
+
+  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "radius": 1, "repeat_count": [3, 1, 1],
+                                     "repeat_spacing": [1.5, 0, 0]}]})"),
+            "scenes/x.json: objects[0].repeat_spacing: copies would overlap: at least 2 m "
+            "needed along x, got 1.5");
+  EXPECT_EQ(errorOf(R"({"objects": [{"repeat_count": [2.5, 1, 1]}]})"),
+            "scenes/x.json: objects[0].repeat_count: expected whole numbers 1 … 1024, got 2.5");
+  EXPECT_EQ(errorOf(R"({"objects": [{"repeat_spacing": [-1, 0, 0]}]})"),
+            "scenes/x.json: objects[0].repeat_spacing: spacings must not be negative");
+  EXPECT_EQ(errorOf(R"({"lights": [{"type": "area"}]})"),
+            "scenes/x.json: lights[0].type: unknown value 'area', expected one of: point, spot");
+  EXPECT_EQ(errorOf(R"({"lights": [{"type": "spot", "direction": [0, 0, 0]}]})"),
+            "scenes/x.json: lights[0].direction: direction must not be zero");
+  EXPECT_EQ(errorOf(R"({"lights": [{"angle": 30, "inner_angle": 40}]})"),
+            "scenes/x.json: lights[0].inner_angle: value 40 is out of range [0, 30]");
+  EXPECT_EQ(errorOf(R"({"materials": [{"name": "m", "texture": "wood"}]})"),
+            "scenes/x.json: materials[0].texture: unknown value 'wood', expected one of: none, "
+            "rock, grass, snow");
+}

@@ -1,10 +1,31 @@
 // SDF objects' materials as Surfaces (lighting/surface.glsl): diffuse is a dielectric
-// (F0 = 0.04) of the material's albedo and roughness, metal reflects only, with its albedo
-// as F0. Emissive, mirror and glass materials are handled by the path itself
-// (render/terrain.frag).
+// (F0 = 0.04) of the material's albedo and roughness, optionally textured with one of the
+// terrain's material textures, triplanar in the object's own frame (so the texture stays
+// on the object as it turns) and filtered by the ray's footprint; metal reflects only,
+// with its albedo as F0. Emissive, mirror and glass materials are handled by the path
+// itself (render/terrain.frag).
 
-Surface objectSurface(vec3 p, vec3 n, int material) {
+// p, n: camera-relative hit and normal; group: the hit group, whose first object's frame
+// maps the texture; f: the pixel's footprint (zero for secondary rays: finest level).
+Surface objectSurface(vec3 p, vec3 n, int material, int group, Footprint f) {
   vec4 am = materialAlbedo[material];
   bool metal = int(materialEmission[material].w + 0.5) == 1;
-  return Surface(p, n, metal ? vec3(0.0) : am.rgb, metal ? am.rgb : vec3(0.04), max(am.w, 0.02), false);
+  vec3 albedo = metal ? vec3(0.0) : am.rgb;
+#if defined(HAS_MATERIAL_TEXTURES)
+  int texture = int(materialTexture[material].x + 0.5);
+  if (!metal && texture > 0) {
+    SdfObject o = objects[groupRange[group].x];
+    mat3 localFromWorld = transpose(mat3(o.rot0.xyz, o.rot1.xyz, o.rot2.xyz));
+    float perMetre = materialTexture[material].y;
+    vec3 q = localFromWorld * (p - o.positionScale.xyz) * perMetre;
+    vec3 w = pow(abs(localFromWorld * n), vec3(4.0));
+    w /= (w.x + w.y + w.z);
+    Footprint local = Footprint(localFromWorld * f.dPdx, localFromWorld * f.dPdy);
+    vec3 t = texture == 1   ? triplanarScaled(uRockTexture, q, w, local, perMetre) / kRockMean
+             : texture == 2 ? triplanarScaled(uGrassTexture, q, w, local, perMetre) / kGrassMean
+                            : triplanarScaled(uSnowTexture, q, w, local, perMetre) / kSnowMean;
+    albedo *= t;
+  }
+#endif
+  return Surface(p, n, albedo, metal ? am.rgb : vec3(0.04), max(am.w, 0.02), false);
 }

@@ -29,15 +29,23 @@ layout(binding = 5) uniform sampler2D uRockTexture;
 layout(binding = 6) uniform sampler2D uGrassTexture;
 layout(binding = 7) uniform sampler2D uSnowTexture;
 
+// The textures' mean albedos: dividing them out leaves the detail, and the palette or
+// a material sets the level.
+const vec3 kRockMean = vec3(0.24, 0.20, 0.17);
+const vec3 kGrassMean = vec3(0.11, 0.17, 0.04);
+const vec3 kSnowMean = vec3(0.84, 0.88, 0.92);
+
 // Triplanar mapping (weights |n|^4): no stretching on cliffs. Each projection is filtered
-// with its own analytic gradients.
-vec3 triplanar(sampler2D tex, vec3 q, vec3 w, Footprint f) {
-  float s = materialFrame.x;
+// with its own analytic gradients. q is in tiles; s converts the footprint's metres to
+// tiles.
+vec3 triplanarScaled(sampler2D tex, vec3 q, vec3 w, Footprint f, float s) {
   vec3 cx = textureGrad(tex, q.zy, f.dPdx.zy * s, f.dPdy.zy * s).rgb;
   vec3 cy = textureGrad(tex, q.xz, f.dPdx.xz * s, f.dPdy.xz * s).rgb;
   vec3 cz = textureGrad(tex, q.xy, f.dPdx.xy * s, f.dPdy.xy * s).rgb;
   return cx * w.x + cy * w.y + cz * w.z;
 }
+
+vec3 triplanar(sampler2D tex, vec3 q, vec3 w, Footprint f) { return triplanarScaled(tex, q, w, f, materialFrame.x); }
 #endif
 
 TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
@@ -67,9 +75,9 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   vec3 grassTex = triplanar(uGrassTexture, q, w, f);
   vec3 snowTex = triplanar(uSnowTexture, q, w, f);
   // The palette sets the large-scale colour, the textures the detail around it.
-  stone *= rockTex / vec3(0.24, 0.20, 0.17);
-  ground *= grassTex / vec3(0.11, 0.17, 0.04);
-  snow *= snowTex / vec3(0.84, 0.88, 0.92);
+  stone *= rockTex / kRockMean;
+  ground *= grassTex / kGrassMean;
+  snow *= snowTex / kSnowMean;
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
   m.roughness = mix(mix(0.8, 0.95, grassAmount), 0.55, snowAmount);

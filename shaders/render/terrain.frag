@@ -19,10 +19,10 @@
 #include "lighting/lights.glsl"
 #endif
 #include "lighting/surface.glsl"
+#include "lighting/terrain_shading.glsl"
 #if defined(HAS_SDF)
 #include "lighting/object_shading.glsl"
 #endif
-#include "lighting/terrain_shading.glsl"
 
 layout(location = 0) out vec4 outRadiance;
 #if defined(HAS_AUX_OUTPUT)
@@ -103,7 +103,8 @@ void main() {
         segment = type == 2 ? materialEmission[object.material].rgb
                             : skyRadiance(reflect(rd, n)) * materialAlbedo[object.material].rgb;
       } else {
-        surface = objectSurface(p, n, object.material);
+        surface = objectSurface(p, n, object.material, object.group,
+                                bounce == 0 ? hitFootprint(rd, object.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
         opaque = true;
       }
     } else

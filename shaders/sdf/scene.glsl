@@ -27,6 +27,7 @@ layout(std140, binding = 2) uniform Objects {
   SdfObject objects[32];
   vec4 materialAlbedo[16];    // rgb albedo / F0 / tint; w = roughness (metal) or index of refraction (glass)
   vec4 materialEmission[16];  // rgb, w = type: 0 diffuse, 1 metal, 2 emissive, 3 mirror, 4 glass
+  vec4 materialTexture[16];   // x = texture: 0 none, 1 rock, 2 grass, 3 snow; y = 1 / tile size (1/m)
 };
 
 // One copy of object o at offset d from its position. Where the distance to a local box

@@ -20,7 +20,7 @@ FeatureMask featuresFor(const Scene& s) {
   FeatureMask m = kFeatureAux;
   if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
-  if (!s.terrain.albedo) m |= kFeatureMaterialTextures;
+  if (usesMaterialTextures(s)) m |= kFeatureMaterialTextures;
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;

@@ -17,7 +17,8 @@ enum Feature : FeatureMask {
   kFeatureShadows = 1u << 0,  // sun shadow rays through the terrain intersector
   kFeatureFog = 1u << 1,      // analytic height-exponential fog
   kFeatureAux = 1u << 2,      // second output: hit distance and step count (stats, accuracy)
-  // Triplanar rock/grass/snow textures (off with terrain.albedo).
+  // Triplanar rock/grass/snow textures: the terrain palette (off with terrain.albedo) or a
+  // textured material.
   kFeatureMaterialTextures = 1u << 3,
   kFeatureSdf = 1u << 4,     // SDF objects: sphere tracing, object shading, their soft shadows
   kFeatureAo = 1u << 5,      // ambient occlusion: terrain horizon-based, objects by SDF samples

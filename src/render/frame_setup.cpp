@@ -96,6 +96,8 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
     u.materialAlbedo[i] =
         glm::vec4(glm::vec3(m.albedo), float(m.type == MaterialType::Glass ? m.ior : m.roughness));
     u.materialEmission[i] = glm::vec4(glm::vec3(m.emission), float(int(m.type)));
+    u.materialTexture[i] =
+        glm::vec4(float(m.texture), float(1.0 / m.textureTileMetres), 0.0f, 0.0f);
   }
   return u;
 }

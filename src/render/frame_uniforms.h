@@ -80,12 +80,14 @@ struct alignas(16) ObjectUniforms {
   glm::vec4 materialAlbedo[kMaxSdfMaterials];    // rgb albedo / F0; w = roughness or ior
   glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb emission; w = type (0 diffuse, 1 metal,
                                                  // 2 emissive, 3 mirror, 4 glass)
+  glm::vec4 materialTexture[kMaxSdfMaterials];   // x = texture (0 none, 1 rock, 2 grass, 3 snow),
+                                                 // y = 1 / tile size (1/m)
 };
 static_assert(offsetof(ObjectUniforms, groupBoxMin) == 48);
 static_assert(offsetof(ObjectUniforms, groupRange) == 48 + 2 * 32 * 16);
 static_assert(offsetof(ObjectUniforms, objects) == 48 + 3 * 32 * 16);
 static_assert(offsetof(ObjectUniforms, materialAlbedo) == 48 + 3 * 32 * 16 + 32 * 176);
-static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 2 * 16 * 16);
+static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 3 * 16 * 16);
 
 // The Lights block (shaders/lighting/lights.glsl), std140.
 struct alignas(16) LightUniforms {

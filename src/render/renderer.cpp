@@ -31,7 +31,7 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
   a.anisotropy = scene.render.anisotropy;
   for (size_t i = 0; i < 3; ++i) {
     a.materials[i] = Image();
-    if (scene.terrain.albedo) continue;  // a constant albedo needs no textures
+    if (!usesMaterialTextures(scene)) continue;  // a constant albedo needs no textures
     a.materials[i] = readImage(scene.terrain.materialTextures[i]);
     if (a.materials[i].channels < 3)
       throw InputError(scene.terrain.materialTextures[i],

@@ -55,16 +55,16 @@ struct TerrainAsset {
   std::optional<ConeMap> cones;
   double coneBakeMs = 0.0;
   bool coneFromCache = false;
-  int anisotropy = 1;  // maximum anisotropy of the material textures
-  std::array<Image, 3>
-      materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty with terrain.albedo
+  int anisotropy = 1;              // maximum anisotropy of the material textures
+  std::array<Image, 3> materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty unless
+                                   // usesMaterialTextures
 };
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone
 // method, loads or bakes its cone map. Throws InputError for a bad heightmap.
 // Also rests the scene's on_ground objects on that terrain.
 TerrainAsset loadTerrainAsset(Scene& scene);
-// (Re)loads only the material textures the scene names (none with terrain.albedo).
+// (Re)loads the material textures the scene needs (none unless usesMaterialTextures).
 void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
 
 class Renderer {

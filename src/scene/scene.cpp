@@ -253,6 +253,9 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
     m.roughness = r.number(k + ".roughness", m.roughness, 0.0, 1.0);
     m.emission = r.vec3(k + ".emission", m.emission);
     m.ior = r.number(k + ".ior", m.ior, 1.0, 4.0);
+    const std::string texture = r.choice(k + ".texture", "none", {"none", "rock", "grass", "snow"});
+    m.texture = texture == "rock" ? 1 : texture == "grass" ? 2 : texture == "snow" ? 3 : 0;
+    m.textureTileMetres = r.number(k + ".texture_scale", m.textureTileMetres, 1e-3, 1e6);
     s.materials.push_back(m);
   }
   if (s.materials.size() > 16)
@@ -421,6 +424,7 @@ std::string sceneToJson(const Scene& s) {
                                        "menger",  "mandelbulb", "mandelbox"};
   static const char* kOps[] = {"union",        "subtract",        "intersect",
                                "smooth_union", "smooth_subtract", "smooth_intersect"};
+  static const char* kTextures[] = {"none", "rock", "grass", "snow"};
   if (!s.materials.empty()) {
     j["materials"] = json::array();
     for (const MaterialDesc& m : s.materials)
@@ -429,7 +433,9 @@ std::string sceneToJson(const Scene& s) {
                                 {"albedo", v3(m.albedo)},
                                 {"roughness", m.roughness},
                                 {"emission", v3(m.emission)},
-                                {"ior", m.ior}});
+                                {"ior", m.ior},
+                                {"texture", kTextures[m.texture]},
+                                {"texture_scale", m.textureTileMetres}});
   }
   if (!s.objects.empty()) {
     j["objects"] = json::array();
@@ -472,6 +478,12 @@ std::string sceneToJson(const Scene& s) {
                              {"inner_angle", l.innerAngleDeg}});
   }
   return j.dump(2) + "\n";
+}
+
+bool usesMaterialTextures(const Scene& s) {
+  if (!s.terrain.albedo) return true;
+  return std::any_of(s.materials.begin(), s.materials.end(),
+                     [](const MaterialDesc& m) { return m.texture != 0; });
 }
 
 double LightDesc::effectiveRange() const {

@@ -137,6 +137,10 @@ struct MaterialDesc {
   double roughness = 0.5;    // perceptual, 0-1 (metal)
   glm::dvec3 emission{0.0};  // radiance (emissive)
   double ior = 1.5;          // glass: index of refraction
+  // Diffuse: one of the terrain's material textures (0 none, 1 rock, 2 grass, 3 snow),
+  // mapped triplanar in the object's own frame, tileMetres per repeat.
+  int texture = 0;
+  double textureTileMetres = 2.0;
 };
 
 struct RenderDesc {
@@ -152,6 +156,11 @@ struct RenderDesc {
   int maxDepth = 4;    // reflection/refraction bounces
   bool ao = true;      // ambient occlusion
 };
+
+struct Scene;
+// Whether the terrain's rock/grass/snow textures are needed: by the terrain's palette or
+// by a textured material.
+bool usesMaterialTextures(const Scene& scene);
 
 struct Scene {
   std::string file;  // the scene file, as given
