@@ -34,6 +34,27 @@ Scene flatScene(MarchMethod m) {
   return s;
 }
 
+// The pixel whose centre ray meets the plane y = 10 nearest world (wx, wz).
+glm::ivec2 pixelNearestGround(const Scene& s, double wx, double wz) {
+  const CameraBasis cam = makeCamera(s.camera);
+  double best = 1e30;
+  glm::ivec2 pixel(0);
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+      const glm::dvec3 p = cam.position + d * ((10.0 - cam.position.y) / d.y);
+      const double dist = std::hypot(p.x - wx, p.z - wz);
+      if (dist < best) best = dist, pixel = {x, y};
+    }
+  return pixel;
+}
+
+// The green radiance there.
+double groundRadiance(const Scene& s, const RenderOutput& out, double wx, double wz) {
+  const glm::ivec2 px = pixelNearestGround(s, wx, wz);
+  return double(out.radiance.at(px.x, px.y, 1));
+}
+
 }  // namespace
 
 class FlatPlane : public ::testing::TestWithParam<MarchMethod> {};
@@ -254,21 +275,10 @@ TEST(SdfObjects, ObjectsShadowTheTerrain) {
   RenderOutput out = test::renderWith(s, asset);
   // Camera looks straight down (yaw 0: screen up is north, right is east). The box hides
   // part of its own shadow; compare the shadowed ground just beside it with open ground.
-  const CameraBasis cam = makeCamera(s.camera);
   // Radiance of the ground pixel nearest world (wx, wz), or -1 where an object covers it.
   auto groundAt = [&](double wx, double wz) {
-    double best = 1e30, value = -1.0;
-    for (int y = 0; y < s.render.height; ++y)
-      for (int x = 0; x < s.render.width; ++x) {
-        const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
-        const glm::dvec3 p = cam.position + d * ((10.0 - cam.position.y) / d.y);
-        const double dist = std::hypot(p.x - wx, p.z - wz);
-        if (dist < best) {
-          best = dist;
-          value = out.aux.at(x, y, 3) < 0.0f ? double(out.radiance.at(x, y, 1)) : -1.0;
-        }
-      }
-    return value;
+    const glm::ivec2 px = pixelNearestGround(s, wx, wz);
+    return out.aux.at(px.x, px.y, 3) < 0.0f ? double(out.radiance.at(px.x, px.y, 1)) : -1.0;
   };
   // The camera is above the box's centre line in x = 0, so the ground under the box's
   // near edge is seen past its west side (the ray clears it by 0.8 m, beyond the hit
@@ -340,20 +350,6 @@ Scene lightOnlyScene() {
   s.sky.intensity = 0.0;
   s.terrain.albedo = glm::dvec3(0.5);
   return s;
-}
-
-// The green radiance of the ground pixel nearest world (wx, wz) on the plane y = 10.
-double groundRadiance(const Scene& s, const RenderOutput& out, double wx, double wz) {
-  const CameraBasis cam = makeCamera(s.camera);
-  double best = 1e30, value = -1.0;
-  for (int y = 0; y < s.render.height; ++y)
-    for (int x = 0; x < s.render.width; ++x) {
-      const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
-      const glm::dvec3 p = cam.position + d * ((10.0 - cam.position.y) / d.y);
-      const double dist = std::hypot(p.x - wx, p.z - wz);
-      if (dist < best) best = dist, value = double(out.radiance.at(x, y, 1));
-    }
-  return value;
 }
 
 }  // namespace
