@@ -410,3 +410,42 @@ TEST(Lights, SpotLightsEndAtTheirConeAndObjectsShadowThem) {
   EXPECT_EQ(outside, 0.0);
   EXPECT_LT(shadowed, 0.02 * centre);
 }
+
+TEST(SdfObjects, GlassOfIndexOneIsInvisible) {
+  // A floating untinted glass sphere of ior 1 bends nothing and casts no shadow: through
+  // it the ground looks as it does without it (away from the rim, where Fresnel
+  // reflection takes over, and but for the rare sample that reflects).
+  Scene s = flatScene(MarchMethod::Cone);
+  s.render.ao = false;
+  // Plain ground: seen through glass it is a secondary ray, whose textures are read at
+  // the finest level rather than filtered for the pixel.
+  s.terrain.albedo = glm::dvec3(0.4);
+  s.camera.position = {0.0, 40.0, 40.0};
+  s.camera.yawDeg = 0.0;
+  s.camera.pitchDeg = -45.0;
+  MaterialDesc glass{"glass", MaterialType::Glass, glm::dvec3(1.0)};
+  glass.ior = 1.0;
+  s.materials = {glass};
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+  const RenderOutput without = test::renderWith(s, asset);
+  SdfObjectDesc ball;
+  ball.a = 8.0;
+  ball.position = {0.0, 22.0, 0.0};
+  s.objects = {ball};
+  const RenderOutput with = test::renderWith(s, asset);
+  const CameraBasis cam = makeCamera(s.camera);
+  int inside = 0, same = 0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+      const glm::dvec3 oc = cam.position - ball.position;
+      const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - 64.0);
+      if (disc < 0.25 * 64.0) continue;  // within 30 degrees of grazing: Fresnel's
+      ++inside;
+      const float a = without.radiance.at(x, y, 1), c = with.radiance.at(x, y, 1);
+      same += std::abs(a - c) <= 0.02f * a + 1e-4f;
+    }
+  std::printf("glass ior 1: %d of %d pixels through the sphere unchanged\n", same, inside);
+  EXPECT_GT(inside, 200);
+  EXPECT_GE(same, int(0.95 * inside));
+}

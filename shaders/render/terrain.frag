@@ -88,8 +88,11 @@ void main() {
         // Through the object: in, across the inside, and out (total internal reflection
         // at the exit leaves along the reflected direction).
         vec3 inside = refract(rd, n, 1.0 / ior);
-        SdfHit exit = traceSdfInside(p - n * bias, inside, 160, object.group);
-        vec3 q = p - n * bias + inside * exit.t;
+        // The march stops up to its tolerance outside the surface: start the inside
+        // trace that far plus the bias below it.
+        vec3 entry = p - n * (max(groupSdf(object.group, p, kBig).x, 0.0) + bias);
+        SdfHit exit = traceSdfInside(entry, inside, 160, object.group);
+        vec3 q = entry + inside * exit.t;
         vec3 nq = sdfNormal(q, object.t + exit.t, object.group);
         vec3 outDir = refract(inside, -nq, ior);
         if (dot(outDir, outDir) < 1e-8) outDir = reflect(inside, -nq);
