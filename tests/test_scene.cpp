@@ -198,7 +198,7 @@ TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {
 
 TEST(Scene, LightsRepetitionAndTexturesRoundTripAndAreChecked) {
   Scene a = parseScene(
-      R"({"materials": [{"name": "s", "texture": "rock", "texture_scale": 0.5}],
+      R"({"sun": {"shadow_softness": 0}, "materials": [{"name": "s", "texture": "rock", "texture_scale": 0.5}],
           "objects": [{"type": "cylinder", "radius": 0.5, "height": 4,
                        "repeat_count": [5, 1, 2], "repeat_spacing": [3, 0, 2]}],
           "lights": [{"type": "spot", "position": [1, 2, 3], "direction": [0, -2, 0],
@@ -207,6 +207,7 @@ TEST(Scene, LightsRepetitionAndTexturesRoundTripAndAreChecked) {
                      {"position": [0, 5, 0]}]})",
       "a.json", ".");
   Scene b = parseScene(sceneToJson(a), "b.json", ".");
+  EXPECT_EQ(b.sun.shadowAngularRadiusDeg, 0.0);
   ASSERT_EQ(b.lights.size(), 2u);
   EXPECT_EQ(b.lights[0].type, LightType::Spot);
   EXPECT_EQ(b.lights[0].direction, glm::dvec3(0, -1, 0));

@@ -18,4 +18,5 @@ layout(std140, binding = 0) uniform Frame {
   vec4 fogColour;    // rgb in-scattered radiance
   vec4 terrainAlbedo; // rgb constant albedo; w = 1 when the scene fixes it (else slope/height palette)
   vec4 materialFrame; // x = 1 / texture tile size, 1/m; yzw = camera world position modulo 256 tiles, metres
+  vec4 shadowParams;  // x = sharpness k of the sun's soft object shadows, 1 / tan(angular radius)
 };

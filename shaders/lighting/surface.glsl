@@ -33,7 +33,7 @@ vec3 shadeSurface(Surface s, vec3 v) {
 #endif
   for (int i = -1; i < lights; ++i) {
     vec3 l = sunDirection.xyz, radiance = sunRadiance.rgb;
-    float reach = kBig, k = 12.0;
+    float reach = kBig, k = shadowParams.x;
 #if defined(HAS_SHADOWS)
     bool terrainShadows = true;
 #else

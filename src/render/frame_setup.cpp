@@ -54,6 +54,10 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const double tile = s.terrain.textureScaleMetres, period = 256.0 * tile;
   const glm::dvec3 eyeMod = glm::mod(eye, glm::dvec3(period));
   u.materialFrame = glm::vec4(float(1.0 / tile), float(eyeMod.x), float(eyeMod.y), float(eyeMod.z));
+  // A point-like sun (radius 0) gives hard shadows: k large enough that the penumbra is
+  // below a pixel.
+  const double tanRadius = std::tan(glm::radians(s.sun.shadowAngularRadiusDeg));
+  u.shadowParams = glm::vec4(float(tanRadius > 1e-4 ? 1.0 / tanRadius : 1e4), 0.0f, 0.0f, 0.0f);
   u.terrainAlbedo =
       s.terrain.albedo ? glm::vec4(glm::vec3(*s.terrain.albedo), 1.0f) : glm::vec4(0.0f);
   return u;

@@ -25,6 +25,8 @@ struct alignas(16) FrameUniforms {
   glm::vec4 fogColour;     // rgb radiance
   glm::vec4 terrainAlbedo;  // rgb constant albedo; w = 1 when the scene fixes it
   glm::vec4 materialFrame;  // 1 / tile size (1/m); camera position modulo 256 tiles (metres)
+  glm::vec4 shadowParams;   // x = sharpness k of the sun's soft object shadows (1 / tan of
+                            // its angular radius); yzw unused
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -36,7 +38,8 @@ static_assert(offsetof(FrameUniforms, sunDirection) == 10 * 16);
 static_assert(offsetof(FrameUniforms, fogColour) == 13 * 16);
 static_assert(offsetof(FrameUniforms, terrainAlbedo) == 14 * 16);
 static_assert(offsetof(FrameUniforms, materialFrame) == 15 * 16);
-static_assert(sizeof(FrameUniforms) == 16 * 16);
+static_assert(offsetof(FrameUniforms, shadowParams) == 16 * 16);
+static_assert(sizeof(FrameUniforms) == 17 * 16);
 
 // The Sky block (shaders/sky/cubemap.glsl), std140: an array of vec4 has a 16-byte
 // stride, as here.

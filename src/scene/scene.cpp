@@ -173,6 +173,8 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   s.sun.colour = r.vec3("sun.colour", s.sun.colour);
   s.sun.intensity = r.number("sun.intensity", s.sun.intensity, 0.0, 1e6);
   s.sun.shadows = r.boolean("sun.shadows", s.sun.shadows);
+  s.sun.shadowAngularRadiusDeg =
+      r.number("sun.shadow_softness", s.sun.shadowAngularRadiusDeg, 0.0, 45.0);
 
   r.section("sky");
   SkyDesc& sky = s.sky;
@@ -383,7 +385,8 @@ std::string sceneToJson(const Scene& s) {
   j["sun"] = {{"direction", v3(s.sun.direction)},
               {"colour", v3(s.sun.colour)},
               {"intensity", s.sun.intensity},
-              {"shadows", s.sun.shadows}};
+              {"shadows", s.sun.shadows},
+              {"shadow_softness", s.sun.shadowAngularRadiusDeg}};
   json& k = j["sky"];
   const SkyDesc& sky = s.sky;
   k["type"] = sky.type == SkyType::Cubemap    ? "cubemap"

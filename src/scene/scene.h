@@ -41,6 +41,9 @@ struct SunDesc {
   glm::dvec3 colour{1.0, 0.95, 0.85};    // linear RGB
   double intensity = 3.0;                // irradiance scale (radiance units)
   bool shadows = true;
+  // Angular radius whose penumbra the objects' soft shadows imitate, degrees (0 = hard).
+  // Wider than the real sun's 0.27 by default, for a softer look.
+  double shadowAngularRadiusDeg = 4.8;
 };
 
 enum class SkyType { Procedural, Gradient, Cubemap };
