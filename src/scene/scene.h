@@ -154,7 +154,7 @@ struct RenderDesc {
   int steps = 0;          // iteration budget; 0 means the method's default
   double exposure = 0.0;  // stops
   std::string toneMap = "aces";
-  int tileSize = 128;  // pixels
+  int tileSize = 512;  // pixels; smaller tiles leave llvmpipe threads idle at each finish
   int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
   int maxDepth = 4;    // reflection/refraction bounces
   bool ao = true;      // ambient occlusion
