@@ -1,7 +1,8 @@
 // The scene's SDF objects: uniform block, distance, sphere tracing, normals and soft
 // shadows. Objects combine in groups: a union object opens one, and each following
-// object acts on it by its operator (subtraction, intersection, smooth variants); the distance functions are those of
-// sdf/primitives.glsl, shared with the CPU reference (src/sdf/sdf_scene.cpp).
+// object acts on it by its operator (subtraction, intersection, smooth variants). The
+// distance functions are those of sdf/primitives.glsl, shared with the CPU reference
+// (src/sdf/sdf_scene.cpp).
 #define real float
 #include "sdf/primitives.glsl"
 #undef real
@@ -77,9 +78,10 @@ float objectDistance(int i, vec3 p, float limit) {
 }
 
 // Group g: its first object, acted on by each of the others' operators in turn.
-// x = distance, y = material. Exact below limit, a lower bound above it: every operator
-// is monotone in its first operand, and so are union and intersection in the second,
-// which may therefore be bounded too; a subtrahend must be exact.
+// x = distance, y = material. Exact below limit (to within a smooth union's blend), a
+// lower bound above it: every operator is monotone in its first operand, and so are
+// union and intersection in the second, which may therefore be bounded too; a
+// subtrahend must be exact.
 vec2 groupSdf(int g, vec3 p, float limit) {
   ivec2 range = groupRange[g].xy;
   vec2 acc = vec2(kBig, 0.0);
