@@ -285,3 +285,29 @@ TEST(SdfScene, GroupBoundsHoldEveryInsidePoint) {
   }
   EXPECT_GT(inside, 1000);
 }
+
+TEST(SdfScene, EveryTypesBoundsHoldItsInterior) {
+  // For each type, random points in a cube twice the bound's size: every one inside the
+  // shape lies inside its local box (objectLocalHalfExtent) and its bounding sphere. (The
+  // Mandelbox's old box, [-4, 4]^3, cut the set, which fills [-6, 6]^3.)
+  std::mt19937 rng(11);
+  for (int t = 0; t <= int(SdfType::Mandelbox); ++t) {
+    SdfObjectDesc o = makeObject(SdfType(t), {0.0, 0.0, 0.0});
+    o.a = 1.0, o.b = 2.0, o.c = 0.4, o.size = {1.5, 0.8, 2.2};
+    if (o.type == SdfType::RoundBox) o.a = 0.2;
+    if (o.type == SdfType::Torus) o.b = 0.3;
+    const dvec3 e = objectLocalHalfExtent(o);
+    const double r = objectBoundRadius(o);
+    std::uniform_real_distribution<double> u(-2.0 * r, 2.0 * r);
+    int inside = 0;
+    for (int i = 0; i < 200000; ++i) {
+      const dvec3 p(u(rng), u(rng), u(rng));
+      if (objectDistance(o, p) > 0.0) continue;
+      ++inside;
+      ASSERT_TRUE(std::abs(p.x) <= e.x && std::abs(p.y) <= e.y && std::abs(p.z) <= e.z)
+          << "type " << t << " at " << p.x << "," << p.y << "," << p.z;
+      ASSERT_LE(glm::length(p), r) << "type " << t;
+    }
+    EXPECT_GT(inside, 50) << "type " << t;
+  }
+}

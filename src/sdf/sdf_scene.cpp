@@ -108,7 +108,7 @@ glm::dvec3 objectLocalHalfExtent(const SdfObjectDesc& o) {
       e = glm::dvec3(1.25);
       break;
     case SdfType::Mandelbox:
-      e = glm::dvec3(6.0);
+      e = glm::dvec3(6.0 * 1.002);  // and the estimate's thin shell beyond it
       break;
   }
   return e;
@@ -157,7 +157,7 @@ double objectBoundRadius(const SdfObjectDesc& o) {
       r = 1.25;
       break;
     case SdfType::Mandelbox:
-      r = 6.0 * std::sqrt(3.0);  // scale 2: the set fills [-6, 6]^3, 2 (s + 1) / (s - 1)
+      r = 6.0 * 1.002 * std::sqrt(3.0);  // scale 2: the set fills [-6, 6]^3, 2 (s + 1) / (s - 1)
       break;
   }
   // The farthest copy's centre, then the copy's own sphere.
