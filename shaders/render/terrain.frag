@@ -48,56 +48,81 @@ void main() {
   vec3 rdDx = dFdx(rd), rdDy = dFdy(rd);
 
   // An iterative bounce loop: mirrors reflect, glass reflects or refracts (by Fresnel,
-  // one branch per sample), anything else ends the path. march.w bounds the depth.
+  // one branch per sample), anything else ends the path. march.w bounds the bounces; a
+  // refraction takes two iterations, in and out of the glass, so that the normal is
+  // computed at one call site (GLSL inlines every call, and each copy of the scene's
+  // distance costs time in every pixel).
   vec3 radiance = vec3(0.0), throughput = vec3(1.0);
-  TerrainHit primary;
+  TerrainHit primary = terrainMiss(0);
   float primaryObjectT = -1.0;
-  for (int bounce = 0; bounce <= march.w; ++bounce) {
-    TerrainHit hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
-    if (bounce == 0) primary = hit;
+  int insideGroup = -1;  // the glass group the path is crossing, or -1
+  int insideMaterial = 0;
+  int bounce = 0;
+  for (int iteration = 0; iteration <= 2 * march.w + 1 && bounce <= march.w; ++iteration) {
     vec3 segment = vec3(0.0);
     float tSegment;
     Surface surface;
     bool opaque = false;
+    TerrainHit hit = terrainMiss(0);
 #if defined(HAS_SDF)
-    SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
-    if (bounce == 0 && object.hit) primaryObjectT = object.t;
-    if (object.hit) {
+    SdfHit object;
+    bool exiting = insideGroup >= 0;
+    if (exiting) {
+      // Across the inside of the glass to where the ray leaves it.
+      object = traceSdfInside(ro, rd, 160, insideGroup);
+      object.group = insideGroup;
+      object.material = insideMaterial;
+    } else {
+      hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+      object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
+    }
+#else
+    hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+#endif
+    if (iteration == 0) primary = hit;
+#if defined(HAS_SDF)
+    if (iteration == 0 && object.hit) primaryObjectT = object.t;
+    if (object.hit || exiting) {
       vec3 p = ro + rd * object.t;
       vec3 n = sdfNormal(p, object.t, object.group);
+      float bias = 2e-3 + 2e-5 * length(p);
+      float ior = materialAlbedo[object.material].w;
+      if (exiting) {
+        // Out of the glass (total internal reflection leaves along the reflected
+        // direction, to be traced inside again).
+        vec3 outDir = refract(rd, -n, ior);
+        if (dot(outDir, outDir) < 1e-8) {
+          ro = p - n * bias;
+          rd = reflect(rd, -n);
+          ++bounce;
+          continue;
+        }
+        ro = p + n * bias;
+        rd = normalize(outDir);
+        insideGroup = -1;
+        ++bounce;
+        continue;
+      }
       int type = int(materialEmission[object.material].w + 0.5);
       if ((type == 3 || type == 4) && bounce < march.w) {
         // Fog over the segment so far, then continue along the new direction.
         radiance += throughput * fogInscattered(ro, rd, object.t);
         throughput *= fogTransmittance(ro, rd, object.t) * materialAlbedo[object.material].rgb;
-        float bias = 2e-3 + 2e-5 * length(p);
-        if (type == 3) {
-          ro = p + n * bias;
-          rd = reflect(rd, n);
-          continue;
-        }
-        float ior = materialAlbedo[object.material].w;
         float cosi = clamp(-dot(rd, n), 0.0, 1.0);
         float f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
         float fresnel = f0 + (1.0 - f0) * pow(1.0 - cosi, 5.0);
-        if (hash13(vec3(gl_FragCoord.xy, float(march.y * 8 + bounce))) < fresnel) {
+        if (type == 3 || hash13(vec3(gl_FragCoord.xy, float(march.y * 8 + bounce))) < fresnel) {
           ro = p + n * bias;
           rd = reflect(rd, n);
+          ++bounce;
           continue;
         }
-        // Through the object: in, across the inside, and out (total internal reflection
-        // at the exit leaves along the reflected direction).
-        vec3 inside = refract(rd, n, 1.0 / ior);
-        // The march stops up to its tolerance outside the surface: start the inside
-        // trace that far plus the bias below it.
-        vec3 entry = p - n * (max(groupSdf(object.group, p, kBig).x, 0.0) + bias);
-        SdfHit exit = traceSdfInside(entry, inside, 160, object.group);
-        vec3 q = entry + inside * exit.t;
-        vec3 nq = sdfNormal(q, object.t + exit.t, object.group);
-        vec3 outDir = refract(inside, -nq, ior);
-        if (dot(outDir, outDir) < 1e-8) outDir = reflect(inside, -nq);
-        ro = q + nq * bias;
-        rd = normalize(outDir);
+        // Into the glass. The march stops up to its tolerance outside the surface:
+        // start the inside trace that far plus the bias below it.
+        rd = refract(rd, n, 1.0 / ior);
+        ro = p - n * (sdfHitTolerance(object.t) + bias);
+        insideGroup = object.group;
+        insideMaterial = object.material;
         continue;
       }
       tSegment = object.t;
@@ -107,7 +132,7 @@ void main() {
                             : skyRadiance(reflect(rd, n)) * materialAlbedo[object.material].rgb;
       } else {
         surface = objectSurface(p, n, object.material, object.group,
-                                bounce == 0 ? hitFootprint(rd, object.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
+                                iteration == 0 ? hitFootprint(rd, object.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
         opaque = true;
       }
     } else
@@ -117,11 +142,11 @@ void main() {
       vec3 n = terrainShadingNormal(hit.cell, hit.uv);
       // Secondary rays have no screen footprint here: their textures are read at the
       // finest level.
-      surface = terrainSurface(p, n, bounce == 0 ? hitFootprint(rd, hit.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
+      surface = terrainSurface(p, n, iteration == 0 ? hitFootprint(rd, hit.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
       opaque = true;
       tSegment = hit.t;
     } else {
-      segment = bounce == 0 ? skyBackground(rd, rdDx, rdDy) : skyRadiance(rd);
+      segment = iteration == 0 ? skyBackground(rd, rdDx, rdDy) : skyRadiance(rd);
       tSegment = 1e6;
     }
     // One call site: the shading (its shadow rays, AO and lights) is compiled once.
