@@ -65,16 +65,13 @@ void main() {
     bool opaque = false;
     TerrainHit hit = terrainMiss(0);
 #if defined(HAS_SDF)
-    SdfHit object;
+    // Inside glass, only across it to where the ray leaves; else terrain, then objects.
     bool exiting = insideGroup >= 0;
+    if (!exiting) hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+    SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, exiting ? 160 : 192, insideGroup);
     if (exiting) {
-      // Across the inside of the glass to where the ray leaves it.
-      object = traceSdfInside(ro, rd, 160, insideGroup);
       object.group = insideGroup;
       object.material = insideMaterial;
-    } else {
-      hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
-      object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, 192);
     }
 #else
     hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);

@@ -162,24 +162,32 @@ struct SdfHit {
 // The hit tolerance grows with distance, about a fifth of a pixel, so far objects cost
 // no more steps than the pixel footprint warrants. budget bounds the steps of all
 // groups together.
-SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
+//
+// With insideGroup >= 0 the ray starts inside that group (glass) and is traced, in plain
+// steps of the negated distance, to where it leaves; t is then the exit, hit or not.
+// One function for both, so that the shader inlines the scene's distance once for them.
+SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget, int insideGroup) {
   SdfHit h;
   h.hit = false;
   h.t = kBig;
   h.material = 0;
   h.group = 0;
   h.steps = 0;
-  float tBest = tMax;
+  bool inside = insideGroup >= 0;
+  float tBest = tMax, tLast = 0.0;
   vec3 invRd = safeInverse(rd);
   // One test for the whole scene first: most rays pass every object by.
   vec2 sceneSpan = rayBox(ro, invRd, sceneBoxMin.xyz, sceneBoxMax.xyz);
-  int groups = sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax ? objectCount.y : 0;
-  for (int g = 0; g < groups; ++g) {
-    vec2 span = groupSpan(g, ro, invRd, 0.0);
+  bool near = sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax;
+  int first = inside ? insideGroup : 0;
+  int end = inside ? insideGroup + 1 : (near ? objectCount.y : 0);
+  for (int g = first; g < end; ++g) {
+    vec2 span = inside ? vec2(0.0, kBig) : groupSpan(g, ro, invRd, 0.0);
     float t = max(span.x, 0.0), tEnd = min(span.y, tBest);
-    float omega = 1.6, prevRadius = 0.0, stepLength = 0.0;
+    float omega = inside ? 1.0 : 1.6, prevRadius = 0.0, stepLength = 0.0;
     while (t < tEnd && h.steps < budget) {
       vec2 d = groupSdf(g, ro + rd * t, kBig);
+      if (inside) d.x = -d.x;
       float radius = abs(d.x);
       ++h.steps;
       // The relaxed step overshot: this sphere and the last do not overlap. Go back to
@@ -190,7 +198,7 @@ SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
         omega = 1.0;
         continue;
       }
-      float eps = sdfHitTolerance(t);
+      float eps = inside ? 1e-4 + 1e-5 * t : sdfHitTolerance(t);
       if (d.x < eps) {
         h.hit = true;
         h.t = tBest = t;
@@ -204,30 +212,9 @@ SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget) {
       stepLength = t + d.x * omega < tEnd ? d.x * omega : d.x;
       t += stepLength;
     }
+    tLast = t;
   }
-  return h;
-}
-
-// From inside an object to where the ray leaves it: tracing the negated distance.
-// Only the group entered is traced: nothing else can be inside it.
-SdfHit traceSdfInside(vec3 ro, vec3 rd, int budget, int group) {
-  SdfHit h;
-  h.hit = false;
-  h.t = 0.0;
-  h.material = 0;
-  h.group = 0;
-  h.steps = 0;
-  float t = 0.0;
-  for (int i = 0; i < budget; ++i) {
-    float d = -groupSdf(group, ro + rd * t, kBig).x;
-    h.steps = i + 1;
-    if (d < 1e-4 + 1e-5 * t) {
-      h.hit = true;
-      break;
-    }
-    t += d;
-  }
-  h.t = t;
+  if (inside && !h.hit) h.t = tLast;
   return h;
 }
 
