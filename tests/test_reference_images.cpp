@@ -1,5 +1,6 @@
 // Reference images: each scenes/tests/*.json as it is, and each showcase
-// scenes/showcase/NAME.json at 240x135 and 4 spp (as showcase_NAME), compared with
+// scenes/showcase/NAME.json and the hero (scenes/hero.json) at 240x135 and 4 spp (as
+// showcase_NAME, showcase_hero), compared with
 // tests/references/NAME.png under its own tolerance (tests/references/tolerances.json).
 // Regenerate after an intended change with: tools/update-references.sh
 #include <gtest/gtest.h>
@@ -32,6 +33,7 @@ std::vector<std::string> testScenes() {
   for (const auto& e : fs::directory_iterator(test::sourcePath("scenes/showcase")))
     if (e.path().extension() == ".json")
       names.push_back(kShowcasePrefix + e.path().stem().string());
+  names.push_back(kShowcasePrefix + std::string("hero"));  // scenes/hero.json
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -64,9 +66,11 @@ class ReferenceImage : public ::testing::TestWithParam<std::string> {};
 TEST_P(ReferenceImage, MatchesWithinTolerance) {
   const std::string name = GetParam();
   const bool showcase = name.rfind(kShowcasePrefix, 0) == 0;
-  const std::string scenePath =
-      showcase ? test::sourcePath("scenes/showcase/" + name.substr(9) + ".json")
-               : test::sourcePath("scenes/tests/" + name + ".json");
+  const std::string stem = showcase ? name.substr(9) : name;
+  const std::string scenePath = !showcase ? test::sourcePath("scenes/tests/" + name + ".json")
+                                : stem == "hero"
+                                    ? test::sourcePath("scenes/hero.json")
+                                    : test::sourcePath("scenes/showcase/" + stem + ".json");
   Scene scene = loadScene(scenePath, showcase ? kShowcaseSets : std::vector<std::string>{});
   for (const std::string& p : {scene.terrain.heightmap, scene.sky.cubemap})
     if (!p.empty() && !fs::exists(p) && p.find("shared/assets") != std::string::npos)
