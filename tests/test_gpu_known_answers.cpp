@@ -449,3 +449,47 @@ TEST(SdfObjects, GlassOfIndexOneIsInvisible) {
   EXPECT_GT(inside, 200);
   EXPECT_GE(same, int(0.95 * inside));
 }
+
+TEST(SdfObjects, SunShadowSoftnessSetsThePenumbra) {
+  // A floating slab 20 m above flat ground, the sun at 63 degrees: its shadow's far edge,
+  // seen past it from straight above, is sharp with sun.shadow_softness 0 and a metres-wide
+  // penumbra with 10 degrees.
+  auto edgeWidth = [](double softnessDeg) {
+    Scene s = flatScene(MarchMethod::Cone);
+    s.render.width = 192;
+    s.render.height = 128;
+    s.render.ao = false;
+    s.terrain.albedo = glm::dvec3(0.5);
+    s.camera.position = {0.0, 60.0, 0.0};
+    s.camera.pitchDeg = -90.0;
+    s.camera.fovYDeg = 60.0;
+    s.sun.direction = glm::normalize(glm::dvec3(0.5, 1.0, 0.0));
+    s.sun.shadowAngularRadiusDeg = softnessDeg;
+    s.materials = {MaterialDesc{"white"}};
+    SdfObjectDesc slab;
+    slab.type = SdfType::Box;
+    slab.size = {10.0, 1.0, 10.0};
+    slab.position = {0.0, 30.0, 0.0};  // its shadow: x in [-15, -5] on the ground at y = 10
+    s.objects = {slab};
+    TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+    const RenderOutput out = test::renderWith(s, asset);
+    std::vector<double> xs, profile;
+    for (double x = -24.0; x <= -9.0; x += 0.25) xs.push_back(x);
+    for (double x : xs) profile.push_back(groundRadiance(s, out, x, 0.0));
+    const double lit = *std::max_element(profile.begin(), profile.end());
+    const double dark = *std::min_element(profile.begin(), profile.end());
+    // Where the profile crosses 25% and 75% of the way from umbra to open ground.
+    double at25 = 0.0, at75 = 0.0;
+    for (size_t i = 0; i < xs.size(); ++i) {
+      const double f = (profile[i] - dark) / std::max(lit - dark, 1e-9);
+      if (f >= 0.75) at75 = xs[i];
+      if (f >= 0.25) at25 = xs[i];
+    }
+    std::printf("softness %.0f deg: lit %.4f, umbra %.4f, 25-75%% edge width %.2f m\n", softnessDeg,
+                lit, dark, at25 - at75);
+    EXPECT_LT(dark, 0.5 * lit);  // the umbra keeps the sky light
+    return at25 - at75;
+  };
+  EXPECT_LE(edgeWidth(0.0), 1.0);
+  EXPECT_GE(edgeWidth(10.0), 1.5);  // 2.5 m when written
+}
