@@ -38,6 +38,7 @@ endif()
 add_library(terramarch_core STATIC
   src/core/error.cpp
   src/core/image_io.cpp
+  src/core/parallel.cpp
   src/core/hash.cpp
   src/core/progress.cpp
   src/core/tonemap.cpp

@@ -168,9 +168,7 @@ TEST(SkyOrientation, GpuSeesEachFaceWhereItShouldBe) {
   sky.cube.size = 16;
   for (int f = 0; f < 6; ++f) {
     Image& img = sky.cube.faces[size_t(f)];
-    img.width = img.height = 16;
-    img.channels = 3;
-    img.pixels.resize(16 * 16 * 3);
+    img = makeImage(16, 16, 3);
     for (int y = 0; y < 16; ++y)
       for (int x = 0; x < 16; ++x)
         for (int c = 0; c < 3; ++c)

@@ -19,11 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 Image ramp(int w, int h, int ch) {
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.channels = ch;
-  img.pixels.resize(size_t(w) * h * ch);
+  Image img = makeImage(w, h, ch);
   for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(i % 251) / 250.0f;
   return img;
 }

@@ -21,9 +21,7 @@ Cubemap fromFunction(int size, const std::function<glm::dvec3(const glm::dvec3&)
   c.size = size;
   for (int face = 0; face < 6; ++face) {
     Image& img = c.faces[size_t(face)];
-    img.width = img.height = size;
-    img.channels = 3;
-    img.pixels.resize(size_t(size) * size * 3);
+    img = makeImage(size, size, 3);
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {
         glm::dvec3 d =
@@ -42,9 +40,7 @@ Cubemap colouredCube(int size) {
   c.size = size;
   for (int face = 0; face < 6; ++face) {
     Image& img = c.faces[size_t(face)];
-    img.width = img.height = size;
-    img.channels = 3;
-    img.pixels.resize(size_t(size) * size * 3);
+    img = makeImage(size, size, 3);
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {
         glm::vec3 col = kFaceColour[face];
@@ -142,11 +138,7 @@ TEST(Cubemap, AllLayoutsGiveTheSameCube) {
   expectSameCube(loadCubemap(dir.file("png")), ref, 0.01f);
 
   auto canvas = [&](int w, int h) {
-    Image img;
-    img.width = w * s;
-    img.height = h * s;
-    img.channels = 3;
-    img.pixels.assign(size_t(img.width) * img.height * 3, 0.0f);
+    Image img = makeImage(w * s, h * s, 3);
     return img;
   };
   auto paste = [&](Image& dst, const Image& face, int cx, int cy, bool rot) {
@@ -225,11 +217,7 @@ TEST(Cubemap, EquirectConvertsToTheSameDirections) {
   // Panorama of colour = direction; after conversion the cube must return each
   // direction's own value.
   const int w = 512, h = 256;
-  Image eq;
-  eq.width = w;
-  eq.height = h;
-  eq.channels = 3;
-  eq.pixels.resize(size_t(w) * h * 3);
+  Image eq = makeImage(w, h, 3);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       double u = (x + 0.5) / w, v = (y + 0.5) / h;
@@ -255,10 +243,7 @@ TEST(Cubemap, BadInputsNameTheFile) {
   test::TempDir dir;
   EXPECT_THROW(loadCubemap(dir.file("none")), InputError);
   std::filesystem::create_directories(dir.path() / "partial");
-  Image face;
-  face.width = face.height = 4;
-  face.channels = 3;
-  face.pixels.assign(48, 0.5f);
+  Image face = makeImage(4, 4, 3, 0.5f);
   writeExr(dir.file("partial/px.exr"), face, {});
   try {
     loadCubemap(dir.file("partial"));

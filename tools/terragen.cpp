@@ -108,10 +108,7 @@ double tileFbm(Noise& n, double x, double y, int basePeriod, int octaves, double
 // Material albedo textures (sRGB PNG), tileable, for triplanar use on the terrain.
 Image materialTexture(const std::string& kind, int size, uint32_t seed) {
   Noise a(seed), b(seed + 7), c(seed + 13);
-  Image img;
-  img.width = img.height = size;
-  img.channels = 3;
-  img.pixels.resize(size_t(size) * size * 3);
+  Image img = makeImage(size, size, 3);
   const int P = 8;  // lattice cells across the tile at the lowest octave
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
@@ -267,11 +264,7 @@ int main(int argc, char** argv) {
   auto [mn2, mx2] = std::minmax_element(h.begin(), h.end());
   const double lo2 = *mn2, span2 = std::max(*mx2 - *mn2, 1e-12);
 
-  Image img;
-  img.width = width;
-  img.height = height;
-  img.channels = 1;
-  img.pixels.resize(h.size());
+  Image img = makeImage(width, height, 1);
   for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float((h[i] - lo2) / span2);
   try {
     if (imageExtension(out) != "png") throw InputError(out, "terragen writes .png (16-bit)");

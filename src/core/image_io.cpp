@@ -85,11 +85,7 @@ Image readImage(const std::string& path, ImageFileInfo* info) {
   const ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw InputError(path, "image has zero size");
-  Image img;
-  img.width = spec.width;
-  img.height = spec.height;
-  img.channels = spec.nchannels;
-  img.pixels.resize(size_t(img.width) * img.height * img.channels);
+  Image img = makeImage(spec.width, spec.height, spec.nchannels);
   if (!in->read_image(0, 0, 0, img.channels, TypeDesc::FLOAT, img.pixels.data())) {
     std::string err = in->geterror();
     throw InputError(path, "corrupt image" + decoderMessage(err, capture.restore()));
@@ -115,7 +111,13 @@ std::string temporaryPathFor(const std::string& path) {
   std::random_device rd;
   char tag[32];
   std::snprintf(tag, sizeof tag, ".tmp%d-%08x", int(getpid()), unsigned(rd()));
-  fs::path tmp = p.parent_path() / ("." + p.stem().string() + tag + p.extension().string());
+  // Appended piece by piece: GCC 12 misreports "." + std::string&& as an overlapping
+  // copy (-Wrestrict).
+  std::string name = ".";
+  name += p.stem().string();
+  name += tag;
+  name += p.extension().string();
+  fs::path tmp = p.parent_path() / name;
   return tmp.string();
 }
 

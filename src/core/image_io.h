@@ -20,6 +20,12 @@ struct Image {
   float at(int x, int y, int c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
 };
 
+// A width x height image of the given channels, every sample fill.
+inline Image makeImage(int width, int height, int channels, float fill = 0.0f) {
+  return Image{width, height, channels,
+               std::vector<float>(size_t(width) * size_t(height) * size_t(channels), fill)};
+}
+
 // What a file holds before conversion to float: needed to tell a 16-bit heightmap
 // (value/65535) from a float one (raw value).
 struct ImageFileInfo {

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "sdf/sdf_scene.h"
 #include "terrain/reference.h"
 
@@ -23,18 +22,40 @@ glm::dvec3 primaryRayDirection(const CameraBasis& cam, int x, int y, int width, 
   return glm::dvec3(glm::normalize(f + r * (ndcX * tx) + u * (ndcY * ty)));
 }
 
+namespace {
+
+// Counts one pixel where the reference and the GPU disagree: a hole (marked red) or a
+// false hit (magenta) when the disagreement is beyond doubt, ambiguous otherwise. True
+// when both hit, for the caller to compare depths.
+bool classifyPixel(HitCounts& c, bool refHit, bool gpuHit, bool robustHit, bool robustMiss,
+                   float* px) {
+  ++c.pixels;
+  c.referenceHits += refHit;
+  c.gpuHits += gpuHit;
+  if (refHit && !gpuHit) {
+    if (!robustHit) return ++c.grazing, false;
+    ++c.holes;
+    if (px) px[0] = 1.0f;
+    return false;
+  }
+  if (!refHit && gpuHit) {
+    if (!robustMiss) return ++c.grazing, false;
+    ++c.falseHits;
+    if (px) px[0] = px[2] = 1.0f;
+    return false;
+  }
+  return refHit && gpuHit;
+}
+
+}  // namespace
+
 AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const TerrainFrame& frame,
                                const Image& aux, Image* errorImage) {
   const int W = aux.width, H = aux.height;
   TM_CHECK(aux.channels == 4 && W > 0 && H > 0);
   const CameraBasis cam = makeCamera(scene.camera);
   const double cell = std::min(frame.cellMetres.x, frame.cellMetres.y);
-  if (errorImage) {
-    errorImage->width = W;
-    errorImage->height = H;
-    errorImage->channels = 3;
-    errorImage->pixels.assign(size_t(W) * H * 3, 0.0f);
-  }
+  if (errorImage) *errorImage = makeImage(W, H, 3);
   struct Partial {
     AccuracyReport r;
     double sumM = 0, sumRel = 0;
@@ -42,69 +63,40 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
   };
   std::mutex mu;
   Partial total;
-  std::atomic<int> nextRow{0};
-  auto worker = [&] {
+  parallelRows(H, [&](int y) {
     Partial p;
-    for (int y; (y = nextRow.fetch_add(1)) < H;) {
-      for (int x = 0; x < W; ++x) {
-        const glm::dvec3 d = primaryRayDirection(cam, x, y, W, H);
-        const glm::dvec3 o = cam.position;
-        const float gpuT = aux.at(x, y, 0);
-        const bool gpuHit = gpuT >= 0.0f;
-        RayHit ref = intersectTerrainReference(hf, frame, o, d);
-        const double eps = 1e-4 + 1e-5 * (ref.hit ? ref.t : std::max(double(gpuT), 0.0));
-        const bool robustHit =
-            ref.hit && intersectTerrainReference(hf, frame, o + glm::dvec3(0, eps, 0), d).hit;
-        const bool robustMiss =
-            !ref.hit && !intersectTerrainReference(hf, frame, o - glm::dvec3(0, eps, 0), d).hit;
-        ++p.r.pixels;
-        if (ref.hit) ++p.r.referenceHits;
-        if (gpuHit) ++p.r.gpuHits;
-        float* px = errorImage ? &errorImage->pixels[(size_t(y) * W + x) * 3] : nullptr;
-        if (ref.hit && !gpuHit) {
-          if (robustHit) {
-            ++p.r.holes;
-            if (px) px[0] = 1.0f;
-          } else {
-            ++p.r.grazing;
-          }
-        } else if (!ref.hit && gpuHit) {
-          if (robustMiss) {
-            ++p.r.falseHits;
-            if (px) px[0] = px[2] = 1.0f;
-          } else {
-            ++p.r.grazing;
-          }
-        } else if (ref.hit && gpuHit) {
-          const double err = std::abs(double(gpuT) - ref.t);
-          const double rel = err / std::max(ref.t, 1e-9);
-          p.r.depthErrorMaxMetres = std::max(p.r.depthErrorMaxMetres, err);
-          p.r.depthErrorMaxRelative = std::max(p.r.depthErrorMaxRelative, rel);
-          p.sumM += err;
-          p.sumRel += rel;
-          ++p.both;
-          if (px) px[0] = px[1] = px[2] = float(std::min(1.0, err / cell / 0.05)) * 0.9f + 0.1f;
-        }
+    for (int x = 0; x < W; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, W, H);
+      const glm::dvec3 o = cam.position;
+      const float gpuT = aux.at(x, y, 0);
+      const bool gpuHit = gpuT >= 0.0f;
+      RayHit ref = intersectTerrainReference(hf, frame, o, d);
+      const double eps = 1e-4 + 1e-5 * (ref.hit ? ref.t : std::max(double(gpuT), 0.0));
+      const bool robustHit =
+          ref.hit && intersectTerrainReference(hf, frame, o + glm::dvec3(0, eps, 0), d).hit;
+      const bool robustMiss =
+          !ref.hit && !intersectTerrainReference(hf, frame, o - glm::dvec3(0, eps, 0), d).hit;
+      float* px = errorImage ? &errorImage->pixels[(size_t(y) * W + x) * 3] : nullptr;
+      if (classifyPixel(p.r, ref.hit, gpuHit, robustHit, robustMiss, px)) {
+        const double err = std::abs(double(gpuT) - ref.t);
+        const double rel = err / std::max(ref.t, 1e-9);
+        p.r.depthErrorMaxMetres = std::max(p.r.depthErrorMaxMetres, err);
+        p.r.depthErrorMaxRelative = std::max(p.r.depthErrorMaxRelative, rel);
+        p.sumM += err;
+        p.sumRel += rel;
+        ++p.both;
+        if (px) px[0] = px[1] = px[2] = float(std::min(1.0, err / cell / 0.05)) * 0.9f + 0.1f;
       }
     }
     std::lock_guard<std::mutex> lock(mu);
     AccuracyReport& t = total.r;
-    t.pixels += p.r.pixels;
-    t.referenceHits += p.r.referenceHits;
-    t.gpuHits += p.r.gpuHits;
-    t.holes += p.r.holes;
-    t.falseHits += p.r.falseHits;
-    t.grazing += p.r.grazing;
+    t += p.r;
     t.depthErrorMaxMetres = std::max(t.depthErrorMaxMetres, p.r.depthErrorMaxMetres);
     t.depthErrorMaxRelative = std::max(t.depthErrorMaxRelative, p.r.depthErrorMaxRelative);
     total.sumM += p.sumM;
     total.sumRel += p.sumRel;
     total.both += p.both;
-  };
-  const int n = int(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int i = 0; i < n; ++i) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
+  });
   AccuracyReport r = total.r;
   if (total.both > 0) {
     r.depthErrorMeanMetres = total.sumM / double(total.both);
@@ -187,82 +179,50 @@ ObjectAccuracyReport measureObjectAccuracy(const Scene& scene, const Heightfield
   const std::vector<SdfGroup> groups = sdfGroups(scene.objects);
   // The pixel footprint per metre of distance, 2 tan(fovY / 2) / height.
   const double footprintPerMetre = 2.0 * cam.tanHalfFovY / double(H);
-  if (errorImage) {
-    errorImage->width = W;
-    errorImage->height = H;
-    errorImage->channels = 3;
-    errorImage->pixels.assign(size_t(W) * H * 3, 0.0f);
-  }
+  if (errorImage) *errorImage = makeImage(W, H, 3);
   std::mutex mu;
   ObjectAccuracyReport total;
   double sumM = 0.0, sumPx = 0.0;
   long both = 0;
-  std::atomic<int> nextRow{0};
-  auto worker = [&] {
+  parallelRows(H, [&](int y) {
     ObjectAccuracyReport r;
     double sm = 0.0, sp = 0.0;
     long nb = 0;
-    for (int y; (y = nextRow.fetch_add(1)) < H;) {
-      for (int x = 0; x < W; ++x) {
-        const glm::dvec3 d = primaryRayDirection(cam, x, y, W, H);
-        const RayHit terrain = intersectTerrainReference(hf, frame, cam.position, d);
-        const ObjectReferenceHit ref =
-            objectReference(scene.objects, groups, cam.position, d, terrain.hit ? terrain.t : 1e30,
-                            footprintPerMetre);
-        const float gpuT = aux.at(x, y, 3);
-        const bool gpuHit = gpuT >= 0.0f;
-        const double tAt = ref.hit ? ref.t : std::max(double(gpuT), 0.0);
-        const double tol = 1e-4 + 0.2 * footprintPerMetre * tAt;
-        ++r.pixels;
-        r.referenceHits += ref.hit;
-        r.gpuHits += gpuHit;
-        float* px = errorImage ? &errorImage->pixels[(size_t(y) * W + x) * 3] : nullptr;
-        // Where an object meets the ground the two surfaces lie within the tolerance of
-        // each other, and either may be seen first.
-        const bool atContact = ref.hit && terrain.hit && terrain.t - ref.t < 2.0 * tol;
-        if (ref.hit && !gpuHit) {
-          if (-ref.deepest > tol && !atContact) {
-            ++r.holes;
-            if (px) px[0] = 1.0f;
-          } else {
-            ++r.grazing;
-          }
-        } else if (!ref.hit && gpuHit) {
-          if (ref.minDistance > 2.0 * tol) {
-            ++r.falseHits;
-            if (px) px[0] = px[2] = 1.0f;
-          } else {
-            ++r.grazing;
-          }
-        } else if (ref.hit && gpuHit) {
-          const double err = std::abs(double(gpuT) - ref.t);
-          const double errPx = err / std::max(footprintPerMetre * ref.t, 1e-12);
-          r.depthErrorMaxMetres = std::max(r.depthErrorMaxMetres, err);
-          r.depthErrorMaxPixels = std::max(r.depthErrorMaxPixels, errPx);
-          sm += err;
-          sp += errPx;
-          ++nb;
-          if (px) px[0] = px[1] = px[2] = float(std::min(1.0, errPx / 0.1)) * 0.9f + 0.1f;
-        }
+    for (int x = 0; x < W; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, W, H);
+      const RayHit terrain = intersectTerrainReference(hf, frame, cam.position, d);
+      const ObjectReferenceHit ref =
+          objectReference(scene.objects, groups, cam.position, d, terrain.hit ? terrain.t : 1e30,
+                          footprintPerMetre);
+      const float gpuT = aux.at(x, y, 3);
+      const bool gpuHit = gpuT >= 0.0f;
+      const double tAt = ref.hit ? ref.t : std::max(double(gpuT), 0.0);
+      const double tol = 1e-4 + 0.2 * footprintPerMetre * tAt;
+      float* px = errorImage ? &errorImage->pixels[(size_t(y) * W + x) * 3] : nullptr;
+      // Where an object meets the ground the two surfaces lie within the tolerance of
+      // each other, and either may be seen first.
+      const bool atContact = ref.hit && terrain.hit && terrain.t - ref.t < 2.0 * tol;
+      const bool robustHit = -ref.deepest > tol && !atContact;
+      const bool robustMiss = ref.minDistance > 2.0 * tol;
+      if (classifyPixel(r, ref.hit, gpuHit, robustHit, robustMiss, px)) {
+        const double err = std::abs(double(gpuT) - ref.t);
+        const double errPx = err / std::max(footprintPerMetre * ref.t, 1e-12);
+        r.depthErrorMaxMetres = std::max(r.depthErrorMaxMetres, err);
+        r.depthErrorMaxPixels = std::max(r.depthErrorMaxPixels, errPx);
+        sm += err;
+        sp += errPx;
+        ++nb;
+        if (px) px[0] = px[1] = px[2] = float(std::min(1.0, errPx / 0.1)) * 0.9f + 0.1f;
       }
     }
     std::lock_guard<std::mutex> lock(mu);
-    total.pixels += r.pixels;
-    total.referenceHits += r.referenceHits;
-    total.gpuHits += r.gpuHits;
-    total.holes += r.holes;
-    total.falseHits += r.falseHits;
-    total.grazing += r.grazing;
+    total += r;
     total.depthErrorMaxMetres = std::max(total.depthErrorMaxMetres, r.depthErrorMaxMetres);
     total.depthErrorMaxPixels = std::max(total.depthErrorMaxPixels, r.depthErrorMaxPixels);
     sumM += sm;
     sumPx += sp;
     both += nb;
-  };
-  const int n = int(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int i = 0; i < n; ++i) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
+  });
   if (both > 0) {
     total.depthErrorMeanMetres = sumM / double(both);
     total.depthErrorMeanPixels = sumPx / double(both);

@@ -17,13 +17,22 @@
 
 namespace terra {
 
-struct AccuracyReport {
+// The pixel counts both comparisons share.
+struct HitCounts {
   long pixels = 0;
   long referenceHits = 0;
   long gpuHits = 0;
   long holes = 0;
   long falseHits = 0;
   long grazing = 0;  // ambiguous within the tolerance
+  HitCounts& operator+=(const HitCounts& o) {
+    pixels += o.pixels, referenceHits += o.referenceHits, gpuHits += o.gpuHits;
+    holes += o.holes, falseHits += o.falseHits, grazing += o.grazing;
+    return *this;
+  }
+};
+
+struct AccuracyReport : HitCounts {
   double depthErrorMaxMetres = 0.0;
   double depthErrorMeanMetres = 0.0;
   double depthErrorMaxTexels = 0.0;  // metres / smaller cell side
@@ -50,13 +59,7 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
 // than it and that the GPU missed; a false hit is a GPU hit on a ray whose reference
 // clearance stays above twice it. Rays between, and reference hits within twice it of
 // the terrain behind (where an object meets the ground), are ambiguous (grazing).
-struct ObjectAccuracyReport {
-  long pixels = 0;
-  long referenceHits = 0;
-  long gpuHits = 0;
-  long holes = 0;
-  long falseHits = 0;
-  long grazing = 0;
+struct ObjectAccuracyReport : HitCounts {
   double depthErrorMaxMetres = 0.0;
   double depthErrorMeanMetres = 0.0;
   double depthErrorMaxPixels = 0.0;  // metres / the pixel footprint at that distance

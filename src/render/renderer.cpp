@@ -532,10 +532,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
     glNamedFramebufferReadBuffer(m.fbo, GLenum(GL_COLOR_ATTACHMENT0 + attachment));
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, rgba.data());
-    img.width = W;
-    img.height = H;
-    img.channels = channels;
-    img.pixels.resize(size_t(W) * H * channels);
+    img = makeImage(W, H, channels);
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x)
         for (int c = 0; c < channels; ++c)

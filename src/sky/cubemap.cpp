@@ -1,17 +1,16 @@
 #include "sky/cubemap.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <numbers>
-#include <thread>
 
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/parallel.h"
 #include "core/tonemap.h"
 
 namespace fs = std::filesystem;
@@ -22,23 +21,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-void parallelRows(int rows, const std::function<void(int)>& fn) {
-  std::atomic<int> next{0};
-  const int n = int(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int i = 0; i < n; ++i)
-    pool.emplace_back([&] {
-      for (int r; (r = next.fetch_add(1)) < rows;) fn(r);
-    });
-  for (auto& t : pool) t.join();
-}
-
 Image blankFace(int size) {
-  Image f;
-  f.width = f.height = size;
-  f.channels = 3;
-  f.pixels.assign(size_t(size) * size * 3, 0.0f);
-  return f;
+  return makeImage(size, size, 3);
 }
 
 // RGB copy of a sub-rectangle, optionally rotated by 180 degrees.
