@@ -132,9 +132,9 @@ ObjectReferenceHit objectReference(const std::vector<SdfObjectDesc>& objects,
     const double t0 = std::max(-b - std::sqrt(disc), 0.0);
     const double t1 = std::min(-b + std::sqrt(disc), best.hit ? best.t : tMax);
     double t = t0, prevT = t0;
-    double prevD = groupSample(objects, g, o + d * t).distance;
-    bool crossed = prevD <= 0.0;
-    double hitT = t0, deepest = std::min(prevD, 0.0), clearance = std::max(prevD, 0.0);
+    const double startD = groupSample(objects, g, o + d * t).distance;
+    bool crossed = startD <= 0.0;
+    double hitT = t0, deepest = std::min(startD, 0.0), clearance = std::max(startD, 0.0);
     while (t < t1) {
       t = std::min(t + std::max(1e-3, footprintPerMetre * t / 8.0), t1);
       const double dist = groupSample(objects, g, o + d * t).distance;
@@ -155,7 +155,6 @@ ObjectReferenceHit objectReference(const std::vector<SdfObjectDesc>& objects,
         clearance = std::min(clearance, dist);
       }
       prevT = t;
-      prevD = dist;
     }
     if (crossed && (!best.hit || hitT < best.t)) {
       best.hit = true;

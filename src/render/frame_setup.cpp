@@ -118,10 +118,10 @@ LightUniforms makeLightUniforms(const Scene& s, const CameraBasis& cam) {
       const double cosOuter = std::cos(glm::radians(l.outerAngleDeg));
       const double cosInner = std::cos(glm::radians(l.innerAngleDeg));
       const double scale = 1.0 / std::max(cosInner - cosOuter, 1e-4);
-      u.spotDirection[i] = glm::vec4(glm::vec3(l.direction), float(cosOuter));
+      u.spotDirection[i] = glm::vec4(glm::vec3(l.direction), 0.0f);
       u.spotScaleOffset[i] = glm::vec4(float(scale), float(-cosOuter * scale), 0.0f, 0.0f);
     } else {
-      u.spotDirection[i] = glm::vec4(0.0f, -1.0f, 0.0f, -2.0f);
+      u.spotDirection[i] = glm::vec4(0.0f, -1.0f, 0.0f, 0.0f);
       u.spotScaleOffset[i] = glm::vec4(0.0f, 1.0f, 0.0f, 0.0f);
     }
   }

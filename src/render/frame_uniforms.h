@@ -94,10 +94,10 @@ static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 3 * 16 * 1
 
 // The Lights block (shaders/lighting/lights.glsl), std140.
 struct alignas(16) LightUniforms {
-  glm::ivec4 count;                     // x = number of lights
-  glm::vec4 positionRange[kMaxLights];  // camera-relative position (metres); w = range (metres)
-  glm::vec4 intensity[kMaxLights];      // rgb = colour x intensity; w = emitter radius (metres)
-  glm::vec4 spotDirection[kMaxLights];  // unit axis; w = cos of the outer angle (-2: a point light)
+  glm::ivec4 count;                       // x = number of lights
+  glm::vec4 positionRange[kMaxLights];    // camera-relative position (metres); w = range (metres)
+  glm::vec4 intensity[kMaxLights];        // rgb = colour x intensity; w = emitter radius (metres)
+  glm::vec4 spotDirection[kMaxLights];    // unit axis; w unused
   glm::vec4 spotScaleOffset[kMaxLights];  // cone fall-off: x = 1 / (cos inner - cos outer),
                                           // y = -cos outer * x
 };
