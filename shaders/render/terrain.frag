@@ -63,18 +63,15 @@ void main() {
     float tSegment;
     Surface surface;
     bool opaque = false;
-    TerrainHit hit = terrainMiss(0);
-#if defined(HAS_SDF)
     // Inside glass, only across it to where the ray leaves; else terrain, then objects.
     bool exiting = insideGroup >= 0;
-    if (!exiting) hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+    TerrainHit hit = exiting ? terrainMiss(0) : marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+#if defined(HAS_SDF)
     SdfHit object = traceSdf(ro, rd, hit.hit ? hit.t : kBig, exiting ? 160 : 192, insideGroup);
     if (exiting) {
       object.group = insideGroup;
       object.material = insideMaterial;
     }
-#else
-    hit = marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
 #endif
     if (iteration == 0) primary = hit;
 #if defined(HAS_SDF)
