@@ -35,7 +35,11 @@ if(TERRAMARCH_WERROR)
 endif()
 
 # --- Core: no GL headers here, so it builds and tests without a context.
+# Layers, lowest first; each includes only from its own and lower ones (checked by the
+# test "Layers.IncludesPointDown"): core; scene; terrain, sky, sdf; gl (shader text
+# only here, no GL headers); render. The fronts (cli, viewer, bench) sit on top.
 add_library(terramarch_core STATIC
+  src/core/atomic_file.cpp
   src/core/error.cpp
   src/core/image_io.cpp
   src/core/parallel.cpp
@@ -43,20 +47,25 @@ add_library(terramarch_core STATIC
   src/core/progress.cpp
   src/core/tonemap.cpp
   src/scene/scene.cpp
+  src/scene/scene_reader.cpp
+  src/scene/scene_writer.cpp
   src/scene/json_reader.cpp
-  src/scene/camera_controller.cpp
   src/terrain/heightfield.cpp
   src/terrain/cone_map.cpp
   src/terrain/reference.cpp
   src/sky/cubemap.cpp
-  src/sdf/sdf_scene.cpp
   src/sky/dfg.cpp
   src/sky/sky_asset.cpp
+  src/sky/specular_cache.cpp
+  src/sdf/sdf_scene.cpp
+  src/gl/shader_source.cpp
   src/render/features.cpp
-  src/render/shader_source.cpp
   src/render/camera.cpp
   src/render/frame_setup.cpp
   src/render/accuracy.cpp
+  src/render/render_stats.cpp
+  src/render/terrain_asset.cpp
+  src/render/prepare_scene.cpp
 )
 target_include_directories(terramarch_core PUBLIC src)
 target_compile_options(terramarch_core PRIVATE ${TERRAMARCH_WARNINGS})
@@ -73,6 +82,7 @@ add_library(terramarch_render STATIC
   src/gl/program.cpp
   src/gl/debug.cpp
   src/render/renderer.cpp
+  src/render/session.cpp
 )
 target_include_directories(terramarch_render PRIVATE ${EGL_INCLUDE_DIR})
 target_compile_options(terramarch_render PRIVATE ${TERRAMARCH_WARNINGS})
@@ -105,8 +115,14 @@ find_package(glfw3 REQUIRED)
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # libimgui.a leaves stb_truetype/stb_rect_pack to libstb
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
-add_executable(terramarch-view src/viewer/main.cpp)
+# The viewer's window-free parts (camera controller, script interpreter), unit-tested
+# in test_core; GLFW's header only, for its key codes.
+add_library(terramarch_viewer_core STATIC src/viewer/camera_controller.cpp src/viewer/script.cpp)
+target_compile_options(terramarch_viewer_core PRIVATE ${TERRAMARCH_WARNINGS})
+target_link_libraries(terramarch_viewer_core PUBLIC terramarch_core)
+
+add_executable(terramarch-view src/viewer/main.cpp src/viewer/viewer.cpp)
 target_compile_options(terramarch-view PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch-view PRIVATE GLFW_INCLUDE_NONE)
 target_include_directories(terramarch-view SYSTEM PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
-target_link_libraries(terramarch-view PRIVATE terramarch_render ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
+target_link_libraries(terramarch-view PRIVATE terramarch_render terramarch_viewer_core ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw ${CMAKE_DL_LIBS})

@@ -8,15 +8,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "gl/context.h"
 #include "render/accuracy.h"
-#include "render/renderer.h"
+#include "render/session.h"
+#include "scene/enums.h"
 #include "scene/scene.h"
 
 using namespace terra;
@@ -77,7 +78,6 @@ int main(int argc, char** argv) {
                                        {MarchMethod::Linear, 4096}};
   try {
     auto context = createHeadlessContext(GLBackend::OSMesa);
-    Renderer renderer(*context);
     std::vector<Result> results;
     std::printf("renderer: %s; %dx%d, 1 spp, median of %d\n\n", context->renderer().c_str(), width,
                 height, reps);
@@ -95,13 +95,12 @@ int main(int argc, char** argv) {
         continue;
       }
       Scene coneScene = base;
-      coneScene.render.method = MarchMethod::Cone;
-      TerrainAsset asset = loadTerrainAsset(coneScene);  // with cones; the others ignore them
-      SkyAsset sky = loadSkyAsset(base);
-      renderer.setTerrain(asset);
-      renderer.setSky(sky, base);
+      coneScene.render.method = MarchMethod::Cone;  // loads the cones; the others ignore them
+      Session session(loadSceneAssets(coneScene), *context);
+      Renderer& renderer = session.renderer();
+      const TerrainAsset& asset = session.terrain();
       for (const Config& c : configs) {
-        Scene s = base;
+        Scene s = session.scene();
         s.render.method = c.method;
         s.render.steps = c.steps;
         std::vector<double> times;
@@ -170,7 +169,7 @@ int main(int argc, char** argv) {
                      {"depth_error_mean_texels", r.acc.depthErrorMeanTexels}});
       }
     }
-    if (!jsonPath.empty()) std::ofstream(jsonPath) << j.dump(2) << "\n";
+    if (!jsonPath.empty()) writeFileAtomically(jsonPath, j.dump(2) + "\n");
   } catch (const InputError& e) {
     std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
     return kExitInput;

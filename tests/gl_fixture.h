@@ -7,6 +7,8 @@
 
 #include "gl/context.h"
 #include "render/renderer.h"
+#include "render/session.h"
+#include "scene/enums.h"
 #include "scene/scene.h"
 
 namespace terra::test {
@@ -42,12 +44,7 @@ inline RenderOutput renderWithSky(const Scene& scene, const TerrainAsset& asset,
 
 // Loads the scene's sky (prefiltered chains are cached on disk by content) and renders.
 inline RenderOutput renderWith(const Scene& scene, const TerrainAsset& asset) {
-  Renderer& r = sharedRenderer();
-  Scene s = scene;
-  SkyAsset sky = loadSkyAsset(s);
-  r.setTerrain(asset);
-  r.setSky(sky, s);
-  return r.render(s);
+  return renderWithSky(scene, asset, loadSkyAsset(scene));
 }
 
 }  // namespace terra::test

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "scene/camera_controller.h"
+#include "viewer/camera_controller.h"
 #include "terrain/heightfield.h"
 #include "test_util.h"
 

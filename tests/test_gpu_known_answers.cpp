@@ -218,7 +218,7 @@ TEST(SdfObjects, SphereHitDistanceIsAnalyticAndItShadowsTheGround) {
   s.materials = {MaterialDesc{"white"}};
   SdfObjectDesc ball;
   ball.type = SdfType::Sphere;
-  ball.a = 10.0;
+  ball.radiusMetres = 10.0;
   ball.position = {0.0, 0.0, 0.0};
   ball.onGround = true;
   s.objects = {ball};
@@ -308,15 +308,15 @@ TEST(SdfObjects, NoHolesNoFalseHitsAgainstTheCpuReference) {
     s.objects.push_back(o);
     return s.objects.back();
   };
-  add(SdfType::Sphere, {-12.0, 0.0, 0.0}).a = 3.0;
+  add(SdfType::Sphere, {-12.0, 0.0, 0.0}).radiusMetres = 3.0;
   add(SdfType::Box, {-5.0, 0.0, 2.0}).size = {4.0, 4.0, 4.0};
-  add(SdfType::Sphere, {-5.0, 0.0, 2.0}, SdfOp::Subtract).a = 2.6;
+  add(SdfType::Sphere, {-5.0, 0.0, 2.0}, SdfOp::Subtract).radiusMetres = 2.6;
   SdfObjectDesc& torus = add(SdfType::Torus, {2.0, 0.0, -2.0});
-  torus.a = 2.5, torus.b = 0.7, torus.rotationDeg = {0.0, 60.0, 0.0};
+  torus.radiusMetres = 2.5, torus.tubeMetres = 0.7, torus.rotationDeg = {0.0, 60.0, 0.0};
   add(SdfType::Menger, {9.0, 0.0, 0.0}).scale = 2.5;
   add(SdfType::Mandelbulb, {15.0, 0.0, -4.0}).scale = 2.5;
   SdfObjectDesc& columns = add(SdfType::Cylinder, {0.0, 0.0, -14.0});
-  columns.a = 0.6, columns.b = 5.0;
+  columns.radiusMetres = 0.6, columns.heightMetres = 5.0;
   columns.repeatCount = {6, 1, 1}, columns.repeatSpacingMetres = {4.0, 0.0, 0.0};
   TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
   placeOnGround(s, asset.heightfield, asset.frame);
@@ -392,7 +392,7 @@ TEST(Lights, SpotLightsEndAtTheirConeAndObjectsShadowThem) {
   s.lights = {l};
   s.materials = {MaterialDesc{"white"}};
   SdfObjectDesc ball;
-  ball.a = 1.0;
+  ball.radiusMetres = 1.0;
   ball.position = {-2.0, 20.0, 0.0};  // floating halfway: a hard shadow at (-4, 0)
   s.objects = {ball};
   TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
@@ -427,7 +427,7 @@ TEST(SdfObjects, GlassOfIndexOneIsInvisible) {
   TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
   const RenderOutput without = test::renderWith(s, asset);
   SdfObjectDesc ball;
-  ball.a = 8.0;
+  ball.radiusMetres = 8.0;
   ball.position = {0.0, 22.0, 0.0};
   s.objects = {ball};
   const RenderOutput with = test::renderWith(s, asset);

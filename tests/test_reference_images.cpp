@@ -71,14 +71,15 @@ TEST_P(ReferenceImage, MatchesWithinTolerance) {
                                 : stem == "hero"
                                     ? test::sourcePath("scenes/hero.json")
                                     : test::sourcePath("scenes/showcase/" + stem + ".json");
-  Scene scene = loadScene(scenePath, showcase ? kShowcaseSets : std::vector<std::string>{});
-  for (const std::string& p : {scene.terrain.heightmap, scene.sky.cubemap})
+  const Scene authored =
+      loadScene(scenePath, showcase ? kShowcaseSets : std::vector<std::string>{});
+  for (const std::string& p : {authored.terrain.heightmap, authored.sky.cubemap})
     if (!p.empty() && !fs::exists(p) && p.find("shared/assets") != std::string::npos)
       GTEST_SKIP() << "shared asset missing: " << p;
-  TerrainAsset asset = loadTerrainAsset(scene);
-  RenderOutput out = test::renderWith(scene, asset);
-  Image display = toDisplay(out.radiance, float(scene.render.exposure),
-                            scene.render.toneMap == "aces" ? ToneMap::Aces : ToneMap::Linear);
+  const LoadedScene loaded = loadSceneAssets(authored);
+  const Scene& scene = loaded.scene;
+  RenderOutput out = test::renderWithSky(scene, loaded.terrain, loaded.sky);
+  Image display = toDisplay(out.radiance, float(scene.render.exposure), scene.render.toneMap);
   const std::string refPath = test::sourcePath("tests/references/" + name + ".png");
   ASSERT_TRUE(fs::exists(refPath))
       << "no reference " << refPath << "; run tools/update-references.sh";

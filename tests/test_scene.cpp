@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "scene/enums.h"
 #include "scene/scene.h"
+#include "sdf/sdf_scene.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -16,6 +18,16 @@ namespace {
 std::string errorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {
     parseScene(text, "scenes/x.json", "scenes", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Checks past the reader's: those that need the objects' shapes (sdf/sdf_scene.h).
+std::string validationErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    validateObjects(parseScene(text, "scenes/x.json", "scenes", sets));
   } catch (const InputError& e) {
     return e.what();
   }
@@ -160,10 +172,10 @@ TEST(Scene, SerialisedSceneParsesBackToTheSame) {
   ASSERT_EQ(d.materials.size(), 2u);
   EXPECT_EQ(d.materials[0].type, MaterialType::Glass);
   EXPECT_DOUBLE_EQ(d.materials[0].ior, 1.33);
-  EXPECT_DOUBLE_EQ(d.objects[0].a, 3.0);
-  EXPECT_DOUBLE_EQ(d.objects[0].b, 0.5);
+  EXPECT_DOUBLE_EQ(d.objects[0].radiusMetres, 3.0);
+  EXPECT_DOUBLE_EQ(d.objects[0].tubeMetres, 0.5);
   EXPECT_EQ(d.objects[0].rotationDeg, glm::dvec3(10, 20, 30));
-  EXPECT_DOUBLE_EQ(d.objects[1].a, 0.2);
+  EXPECT_DOUBLE_EQ(d.objects[1].roundingMetres, 0.2);
   EXPECT_EQ(d.objects[1].op, SdfOp::SmoothUnion);
   EXPECT_EQ(d.objects[1].material, 1);
   EXPECT_EQ(d.objects[2].type, SdfType::Menger);
@@ -178,7 +190,7 @@ TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {
                        "a.json", ".");
   ASSERT_EQ(s.objects.size(), 2u);
   EXPECT_EQ(s.objects[0].type, SdfType::Torus);
-  EXPECT_DOUBLE_EQ(s.objects[0].b, 0.5);
+  EXPECT_DOUBLE_EQ(s.objects[0].tubeMetres, 0.5);
   EXPECT_TRUE(s.objects[0].onGround);
   EXPECT_EQ(s.objects[1].op, SdfOp::SmoothSubtract);
   EXPECT_EQ(s.materials[size_t(s.objects[0].material)].type, MaterialType::Metal);
@@ -219,14 +231,15 @@ TEST(Scene, LightsRepetitionAndTexturesRoundTripAndAreChecked) {
   EXPECT_NEAR(b.lights[1].effectiveRange(), std::sqrt(100.0 / 1e-3), 1e-9);
   EXPECT_EQ(b.objects[0].repeatCount, glm::ivec3(5, 1, 2));
   EXPECT_EQ(b.objects[0].repeatSpacingMetres, glm::dvec3(3, 0, 2));
-  EXPECT_EQ(b.materials[0].texture, 1);
+  EXPECT_EQ(b.materials[0].texture, MaterialTexture::Rock);
   EXPECT_DOUBLE_EQ(b.materials[0].textureTileMetres, 0.5);
   EXPECT_TRUE(usesMaterialTextures(b));
 
-  EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "radius": 1, "repeat_count": [3, 1, 1],
+  EXPECT_EQ(
+      validationErrorOf(R"({"objects": [{"type": "sphere", "radius": 1, "repeat_count": [3, 1, 1],
                                      "repeat_spacing": [1.5, 0, 0]}]})"),
-            "scenes/x.json: objects[0].repeat_spacing: copies would overlap: at least 2 m "
-            "needed along x, got 1.5");
+      "scenes/x.json: objects[0].repeat_spacing: copies would overlap: at least 2 m "
+      "needed along x, got 1.5");
   EXPECT_EQ(errorOf(R"({"objects": [{"repeat_count": [2.5, 1, 1]}]})"),
             "scenes/x.json: objects[0].repeat_count: expected whole numbers 1 … 1024, got 2.5");
   EXPECT_EQ(errorOf(R"({"objects": [{"repeat_spacing": [-1, 0, 0]}]})"),

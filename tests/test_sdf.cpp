@@ -241,9 +241,9 @@ TEST(SdfScene, AnOperatorActsOnItsOwnGroupOnly) {
   SdfObjectDesc box = makeObject(SdfType::Box, {0.0, 0.0, 0.0});
   box.size = {2.0, 2.0, 2.0};
   SdfObjectDesc bite = makeObject(SdfType::Sphere, {1.0, 0.0, 0.0}, SdfOp::Subtract);
-  bite.a = 0.8;
+  bite.radiusMetres = 0.8;
   SdfObjectDesc other = makeObject(SdfType::Sphere, {1.6, 0.0, 0.0});
-  other.a = 0.5;
+  other.radiusMetres = 0.5;
   const std::vector<SdfObjectDesc> objects = {box, bite, other};
   const std::vector<SdfGroup> groups = sdfGroups(objects);
   ASSERT_EQ(groups.size(), 2u);
@@ -263,11 +263,11 @@ TEST(SdfScene, GroupBoundsHoldEveryInsidePoint) {
   // torus: every point found inside the scene lies inside some group's sphere.
   SdfObjectDesc a = makeObject(SdfType::Sphere, {0.0, 0.0, 0.0});
   SdfObjectDesc b = makeObject(SdfType::Sphere, {2.2, 0.3, 0.0}, SdfOp::SmoothUnion);
-  b.a = 0.7;
+  b.radiusMetres = 0.7;
   b.blendMetres = 1.2;
   SdfObjectDesc t = makeObject(SdfType::Torus, {-3.0, 0.0, 1.0});
-  t.a = 1.0;
-  t.b = 0.3;
+  t.radiusMetres = 1.0;
+  t.tubeMetres = 0.3;
   t.rotationDeg = {0.0, 50.0, 0.0};
   const std::vector<SdfObjectDesc> objects = {a, b, t};
   const std::vector<SdfGroup> groups = sdfGroups(objects);
@@ -293,9 +293,8 @@ TEST(SdfScene, EveryTypesBoundsHoldItsInterior) {
   std::mt19937 rng(11);
   for (int t = 0; t <= int(SdfType::Mandelbox); ++t) {
     SdfObjectDesc o = makeObject(SdfType(t), {0.0, 0.0, 0.0});
-    o.a = 1.0, o.b = 2.0, o.c = 0.4, o.size = {1.5, 0.8, 2.2};
-    if (o.type == SdfType::RoundBox) o.a = 0.2;
-    if (o.type == SdfType::Torus) o.b = 0.3;
+    o.radiusMetres = 1.0, o.heightMetres = 2.0, o.topRadiusMetres = 0.4, o.size = {1.5, 0.8, 2.2};
+    o.roundingMetres = 0.2, o.tubeMetres = 0.3;
     const dvec3 e = objectLocalHalfExtent(o);
     const double r = objectBoundRadius(o);
     std::uniform_real_distribution<double> u(-2.0 * r, 2.0 * r);

@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "render/features.h"
-#include "render/shader_source.h"
+#include "gl/shader_source.h"
 #include "test_util.h"
 
 using namespace terra;

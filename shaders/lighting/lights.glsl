@@ -4,12 +4,15 @@
 // angles. lighting/surface.glsl shades them with the sun, in one loop, through the
 // visibility of lighting/shadows.glsl.
 
-layout(std140, binding = 3) uniform Lights {
-  ivec4 lightCount;                 // x = number of lights
-  vec4 lightPositionRange[8];       // camera-relative position (metres); w = range (metres)
-  vec4 lightIntensity[8];           // rgb = colour x intensity; w = emitter radius (metres)
-  vec4 lightSpotDirection[8];       // unit axis
-  vec4 lightSpotScaleOffset[8];     // x, y: cone fall-off = clamp(cos * x + y, 0, 1)^2
+#include "common/ids.glsl"
+
+// Fields documented in struct LightUniforms (src/render/frame_uniforms.h).
+layout(std140, binding = kBindingLights) uniform Lights {
+  ivec4 lightCount;
+  vec4 lightPositionRange[kMaxLights];
+  vec4 lightIntensity[kMaxLights];
+  vec4 lightSpotDirection[kMaxLights];
+  vec4 lightSpotScaleOffset[kMaxLights];
 };
 
 // Light i as seen from p: its unit direction l, distance and the radiance it brings

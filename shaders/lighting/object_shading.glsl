@@ -9,20 +9,20 @@
 // maps the texture; f: the pixel's footprint (zero for secondary rays: finest level).
 Surface objectSurface(vec3 p, vec3 n, int material, int group, Footprint f) {
   vec4 am = materialAlbedo[material];
-  bool metal = int(materialEmission[material].w + 0.5) == 1;
+  bool metal = materialIds[material].x == kMaterialMetal;
   vec3 albedo = metal ? vec3(0.0) : am.rgb;
 #if defined(HAS_MATERIAL_TEXTURES)
-  int texture = int(materialTexture[material].x + 0.5);
-  if (!metal && texture > 0) {
+  int texture = materialIds[material].y;
+  if (!metal && texture != kTextureNone) {
     SdfObject o = objects[groupRange[group].x];
     mat3 localFromWorld = transpose(mat3(o.rot0.xyz, o.rot1.xyz, o.rot2.xyz));
-    float perMetre = materialTexture[material].y;
+    float perMetre = materialTexture[material].x;
     vec3 q = localFromWorld * (p - o.positionScale.xyz) * perMetre;
     vec3 w = pow(abs(localFromWorld * n), vec3(4.0));
     w /= (w.x + w.y + w.z);
     Footprint local = Footprint(localFromWorld * f.dPdx, localFromWorld * f.dPdy);
-    vec3 t = texture == 1   ? triplanarScaled(uRockTexture, q, w, local, perMetre) / kRockMean
-             : texture == 2 ? triplanarScaled(uGrassTexture, q, w, local, perMetre) / kGrassMean
+    vec3 t = texture == kTextureRock    ? triplanarScaled(uRockTexture, q, w, local, perMetre) / kRockMean
+             : texture == kTextureGrass ? triplanarScaled(uGrassTexture, q, w, local, perMetre) / kGrassMean
                             : triplanarScaled(uSnowTexture, q, w, local, perMetre) / kSnowMean;
     albedo *= t;
   }

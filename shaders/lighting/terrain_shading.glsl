@@ -25,9 +25,9 @@ Footprint hitFootprint(vec3 rd, float t, vec3 n, vec3 rdDx, vec3 rdDy) {
 
 #if defined(HAS_MATERIAL_TEXTURES)
 // sRGB albedo textures with mipmaps: trilinear, 16x anisotropic, repeating.
-layout(binding = 5) uniform sampler2D uRockTexture;
-layout(binding = 6) uniform sampler2D uGrassTexture;
-layout(binding = 7) uniform sampler2D uSnowTexture;
+layout(binding = kUnitRock) uniform sampler2D uRockTexture;
+layout(binding = kUnitRock + 1) uniform sampler2D uGrassTexture;
+layout(binding = kUnitRock + 2) uniform sampler2D uSnowTexture;
 
 // The textures' mean albedos: dividing them out leaves the detail, and the palette or
 // a material sets the level.

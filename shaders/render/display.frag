@@ -3,7 +3,8 @@
 // (ACES fit, Narkowicz 2015) and sRGB-encoded, the same formulas as the headless
 // path's CPU display transform (src/core/tonemap.cpp). Bilinear upscale from the
 // render resolution to the window.
-layout(binding = 0) uniform sampler2D uAccum;
+#include "common/ids.glsl"
+layout(binding = kUnitDisplayInput) uniform sampler2D uAccum;
 layout(location = 0) uniform float uInvSamples;
 layout(location = 1) uniform float uExposureScale;
 layout(location = 2) uniform int uToneMap;   // 0 = ACES, 1 = linear

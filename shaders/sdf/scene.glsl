@@ -7,28 +7,33 @@
 #include "sdf/primitives.glsl"
 #undef real
 
+#include "common/ids.glsl"
+
+// Fields documented in structs SdfObjectUniform and ObjectUniforms
+// (src/render/frame_uniforms.h).
 struct SdfObject {
-  vec4 positionScale;     // camera-relative position; w = scale
-  vec4 rot0, rot1, rot2;  // rows of localFromWorld
-  vec4 params;            // a, b, c, fractal iterations
-  vec4 halfSize;          // box half extents
-  ivec4 info;             // type, op, material
-  vec4 extra;             // blend radius, bounding radius
-  vec4 repeatSpacing;     // metres per copy along x, y, z
-  vec4 repeatCount;       // copies along x, y, z; w = 1 if repeated at all
-  vec4 localBound;        // half extents of a local box holding one copy
+  vec4 positionScale;
+  vec4 rot0, rot1, rot2;  // localFromWorld[0..2]
+  vec4 shape;
+  vec4 halfSize;
+  ivec4 ids;
+  vec4 blendBound;
+  vec4 repeatSpacing;
+  vec4 repeatCount;
+  vec4 localBound;
 };
 
-layout(std140, binding = 2) uniform Objects {
-  ivec4 objectCount;       // x = objects, y = groups
-  vec4 sceneBoxMin, sceneBoxMax;  // camera-relative box around every group (metres)
-  vec4 groupBoxMin[32];    // camera-relative box around each group (metres)
-  vec4 groupBoxMax[32];
-  ivec4 groupRange[32];    // x = first object, y = one past the last
-  SdfObject objects[32];
-  vec4 materialAlbedo[16];    // rgb albedo / F0 / tint; w = roughness (metal) or index of refraction (glass)
-  vec4 materialEmission[16];  // rgb, w = type: 0 diffuse, 1 metal, 2 emissive, 3 mirror, 4 glass
-  vec4 materialTexture[16];   // x = texture: 0 none, 1 rock, 2 grass, 3 snow; y = 1 / tile size (1/m)
+layout(std140, binding = kBindingObjects) uniform Objects {
+  ivec4 objectCount;
+  vec4 sceneBoxMin, sceneBoxMax;
+  vec4 groupBoxMin[kMaxSdfObjects];
+  vec4 groupBoxMax[kMaxSdfObjects];
+  ivec4 groupRange[kMaxSdfObjects];
+  SdfObject objects[kMaxSdfObjects];
+  vec4 materialAlbedo[kMaxSdfMaterials];
+  vec4 materialEmission[kMaxSdfMaterials];
+  ivec4 materialIds[kMaxSdfMaterials];
+  vec4 materialTexture[kMaxSdfMaterials];
 };
 
 // One copy of object o at offset d from its position. Where the distance to a local box
@@ -38,20 +43,21 @@ float copyDistance(SdfObject o, vec3 d, float limit) {
   vec3 q = vec3(dot(o.rot0.xyz, d), dot(o.rot1.xyz, d), dot(o.rot2.xyz, d)) / o.positionScale.w;
   float boxBound = sdBox(q, o.localBound.xyz) * o.positionScale.w;
   if (boxBound >= limit) return boxBound;
-  float a = o.params.x, b = o.params.y, c = o.params.z;
+  float a = o.shape.x, b = o.shape.y, c = o.shape.z;
+  int iterations = int(o.shape.w);
   float r;
-  int type = o.info.x;
-  if (type == 0) r = sdSphere(q, a);
-  else if (type == 1) r = sdBox(q, o.halfSize.xyz);
-  else if (type == 2) r = sdRoundBox(q, o.halfSize.xyz, a);
-  else if (type == 3) r = sdTorus(q, vec2(a, b));
-  else if (type == 4) r = sdCapsule(q, 0.5 * b, a);
-  else if (type == 5) r = sdCylinder(q, 0.5 * b, a);
-  else if (type == 6) r = sdCappedCone(q, 0.5 * b, a, c);
-  else if (type == 7) r = sdHexPrism(q, vec2(a, 0.5 * b));
-  else if (type == 8) r = sdMenger(q, int(o.params.w));
-  else if (type == 9) r = sdMandelbulb(q, int(o.params.w));
-  else r = sdMandelbox(q, int(o.params.w));
+  int type = o.ids.x;
+  if (type == kSdfSphere) r = sdSphere(q, a);
+  else if (type == kSdfBox) r = sdBox(q, o.halfSize.xyz);
+  else if (type == kSdfRoundBox) r = sdRoundBox(q, o.halfSize.xyz, a);
+  else if (type == kSdfTorus) r = sdTorus(q, vec2(a, b));
+  else if (type == kSdfCapsule) r = sdCapsule(q, 0.5 * b, a);
+  else if (type == kSdfCylinder) r = sdCylinder(q, 0.5 * b, a);
+  else if (type == kSdfCone) r = sdCappedCone(q, 0.5 * b, a, c);
+  else if (type == kSdfHexPrism) r = sdHexPrism(q, vec2(a, 0.5 * b));
+  else if (type == kSdfMenger) r = sdMenger(q, iterations);
+  else if (type == kSdfMandelbulb) r = sdMandelbulb(q, iterations);
+  else r = sdMandelbox(q, iterations);
   return r * o.positionScale.w;
 }
 
@@ -86,19 +92,19 @@ vec2 groupSdf(int g, vec3 p, float limit) {
   ivec2 range = groupRange[g].xy;
   vec2 acc = vec2(kBig, 0.0);
   for (int i = range.x; i < range.y; ++i) {
-    int op = i == range.x ? 0 : objects[i].info.y;
+    int op = i == range.x ? kOpUnion : objects[i].ids.y;
     // A plain subtraction changes nothing where the distance so far is above minus the
     // distance to the member's bounding sphere (a lower bound of its own distance).
-    float bound = length(p - objects[i].positionScale.xyz) - objects[i].extra.y;
-    if (op == 1 && acc.x >= -bound) continue;
-    float k = objects[i].extra.x;
-    float d = objectDistance(i, p, op == 1 || op == 4 ? kBig : limit + k);
-    float mat = float(objects[i].info.z);
-    if (op == 0) acc = vec2(d, mat);
-    else if (op == 1) acc.x = opSubtract(acc.x, d);
-    else if (op == 2) acc.x = opIntersect(acc.x, d);
-    else if (op == 3) acc = vec2(opSmoothUnion(acc.x, d, k), d < acc.x ? mat : acc.y);
-    else if (op == 4) acc.x = opSmoothSubtract(acc.x, d, k);
+    float bound = length(p - objects[i].positionScale.xyz) - objects[i].blendBound.y;
+    if (op == kOpSubtract && acc.x >= -bound) continue;
+    float k = objects[i].blendBound.x;
+    float d = objectDistance(i, p, op == kOpSubtract || op == kOpSmoothSubtract ? kBig : limit + k);
+    float mat = float(objects[i].ids.z);
+    if (op == kOpUnion) acc = vec2(d, mat);
+    else if (op == kOpSubtract) acc.x = opSubtract(acc.x, d);
+    else if (op == kOpIntersect) acc.x = opIntersect(acc.x, d);
+    else if (op == kOpSmoothUnion) acc = vec2(opSmoothUnion(acc.x, d, k), d < acc.x ? mat : acc.y);
+    else if (op == kOpSmoothSubtract) acc.x = opSmoothSubtract(acc.x, d, k);
     else acc.x = opSmoothIntersect(acc.x, d, k);
   }
   return acc;
@@ -144,13 +150,7 @@ vec2 groupSpan(int g, vec3 ro, vec3 invRd, float margin) {
   return rayBox(ro, invRd, groupBoxMin[g].xyz - margin, groupBoxMax[g].xyz + margin);
 }
 
-struct SdfHit {
-  bool hit;
-  float t;
-  int material;
-  int group;
-  int steps;
-};
+#include "sdf/hit.glsl"
 
 // The scene is the union of its groups, so a ray's first hit is the nearest of each
 // group's first hit: each group is traced alone, against its own distance only, and
@@ -166,7 +166,7 @@ struct SdfHit {
 // With insideGroup >= 0 the ray starts inside that group (glass) and is traced, in plain
 // steps of the negated distance, to where it leaves; t is then the exit, hit or not.
 // One function for both, so that the shader inlines the scene's distance once for them.
-SdfHit traceSdf(vec3 ro, vec3 rd, float tMax, int budget, int insideGroup) {
+SdfHit traceObjects(vec3 ro, vec3 rd, float tMax, int budget, int insideGroup) {
   SdfHit h;
   h.hit = false;
   h.t = kBig;
@@ -272,8 +272,8 @@ float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
     // Glass lets light through: its shadow is lightened by what two interfaces at normal
     // incidence and its tint pass, (1 - F0)^2 * mean tint. (The light is not focused:
     // no caustics.)
-    int material = objects[groupRange[g].x].info.z;
-    if (int(materialEmission[material].w + 0.5) == 4) {
+    int material = objects[groupRange[g].x].ids.z;
+    if (materialIds[material].x == kMaterialGlass) {
       float ior = materialAlbedo[material].w, f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
       float transmittance = (1.0 - f0) * (1.0 - f0) * dot(materialAlbedo[material].rgb, vec3(1.0 / 3.0));
       groupRes = mix(groupRes, 1.0, transmittance);

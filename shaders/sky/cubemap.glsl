@@ -3,15 +3,18 @@
 // light from its SH9 irradiance, specular light from the GGX-prefiltered chain with the
 // split-sum DFG table (Karis 2013).
 
-layout(std140, binding = 1) uniform Sky {
-  vec4 skySH[9];     // rgb: irradiance/pi coefficients, sky frame
-  vec4 skyParams;    // x = intensity; y = 1 to draw the sun disc; z = specular mip count
-  vec4 skyRotation;  // x = cos, y = sin of the sky's rotation about +y
+#include "common/ids.glsl"
+
+// Fields documented in struct SkyUniforms (src/render/frame_uniforms.h).
+layout(std140, binding = kBindingSky) uniform Sky {
+  vec4 skySH[9];
+  vec4 skyParams;
+  vec4 skyRotation;
 };
 
-layout(binding = 2) uniform samplerCube uSky;          // trilinear, seamless (see setSky on anisotropy)
-layout(binding = 3) uniform samplerCube uSkySpecular;  // mip m = roughness m / (count - 1)
-layout(binding = 4) uniform sampler2D uDfg;            // (n.v, roughness) -> (A, B)
+layout(binding = kUnitSkyCube) uniform samplerCube uSky;          // trilinear, seamless (see setSky on anisotropy)
+layout(binding = kUnitSkySpecular) uniform samplerCube uSkySpecular;  // mip m = roughness m / (count - 1)
+layout(binding = kUnitDfg) uniform sampler2D uDfg;            // (n.v, roughness) -> (A, B)
 
 vec3 sampleSky(vec3 c, float lod) { return textureLod(uSky, c, lod).rgb; }
 vec3 sampleSkySpecular(vec3 c, float lod) { return textureLod(uSkySpecular, c, lod).rgb; }

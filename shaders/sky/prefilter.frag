@@ -5,9 +5,10 @@
 // level whose texel covers the sample's share of the lobe, which removes the noise of
 // plain importance sampling with few samples. Works in cube space (the lobe is
 // symmetric, so the world/cube handedness flip commutes with it). N = V = R.
+#include "common/ids.glsl"
 #include "common/math.glsl"
 
-layout(binding = 0) uniform samplerCube uSource;
+layout(binding = kUnitPrefilterInput) uniform samplerCube uSource;
 layout(location = 0) uniform int uFace;
 layout(location = 1) uniform float uRoughness;
 layout(location = 2) uniform float uSourceSize;  // texels along a face edge, mip 0

@@ -6,8 +6,8 @@
 #include "terrain/surface.glsl"
 #undef real
 
-layout(binding = 0) uniform sampler2D uHeights;  // samples, row z = texture row
-layout(binding = 1) uniform sampler2D uCones;    // per cell: (cone ratio, apex height), sample units
+layout(binding = kUnitHeights) uniform sampler2D uHeights;  // samples, row z = texture row
+layout(binding = kUnitCones) uniform sampler2D uCones;    // per cell: (cone ratio, apex height), sample units
 
 ivec2 cellAt(vec2 xz) {
   vec2 g = floor((xz - terrainGrid.xy) / terrainGrid.zw);

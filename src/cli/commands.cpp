@@ -1,16 +1,14 @@
 #include "cli/commands.h"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/progress.h"
@@ -19,6 +17,8 @@
 #include "render/accuracy.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "render/session.h"
+#include "scene/enums.h"
 #include "scene/scene.h"
 #include "terrain/cone_map.h"
 
@@ -137,26 +137,8 @@ GLBackend backendFrom(const Args& a) {
   return b;
 }
 
-void writeJsonAtomically(const std::string& path, const json& j) {
-  fs::path parent = fs::path(path).parent_path();
-  std::error_code ec;
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(path, "output folder '" + parent.string() + "' does not exist");
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path, "cannot write file");
-    out << j.dump(2) << "\n";
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw InputError(path, "cannot write file");
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path, "cannot write file: " + ec.message());
-  }
+void writeJson(const std::string& path, const json& j) {
+  writeFileAtomically(path, j.dump(2) + "\n");
 }
 
 json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const Scene& scene) {
@@ -209,28 +191,6 @@ ImageMetadata exrMetadata(const Scene& scene) {
   return meta;
 }
 
-// Everything a headless command renders with: the scene and its assets, read before
-// any GL context exists (so bad input exits 2 without touching GL), then the context
-// and a renderer holding the uploaded assets.
-struct HeadlessSession {
-  Scene scene;
-  SkyAsset sky;
-  TerrainAsset terrain;
-  std::unique_ptr<GLContext> context;
-  std::unique_ptr<Renderer> renderer;
-
-  HeadlessSession(const std::string& scenePath, const std::vector<std::string>& sets,
-                  GLBackend backend)
-      : scene(loadScene(scenePath, sets)),
-        sky(loadSkyAsset(scene)),
-        terrain(loadTerrainAsset(scene)) {
-    context = createHeadlessContext(backend);
-    renderer = std::make_unique<Renderer>(*context);
-    renderer->setTerrain(terrain);
-    renderer->setSky(sky, scene);
-  }
-};
-
 int cmdRender(const Args& a) {
   auto wall0 = std::chrono::steady_clock::now();
   if (a.positional.size() != 1)
@@ -242,11 +202,11 @@ int cmdRender(const Args& a) {
   const std::string statsPath = opt(a, "--stats");
   const GLBackend backend = backendFrom(a);
 
-  HeadlessSession session(a.positional[0], a.sets, backend);
-  Scene& scene = session.scene;
-  const SkyAsset& sky = session.sky;
-  const TerrainAsset& terrain = session.terrain;
-  Renderer& renderer = *session.renderer;
+  Session session(a.positional[0], a.sets, backend);
+  const Scene& scene = session.scene();
+  const SkyAsset& sky = session.sky();
+  const TerrainAsset& terrain = session.terrain();
+  Renderer& renderer = session.renderer();
   std::optional<ProgressBar> bar;
   RenderOutput result = renderer.render(scene, [&](int, int total) {
     if (!bar) bar.emplace("rendering", total, !a.quiet);
@@ -255,8 +215,7 @@ int cmdRender(const Args& a) {
   if (bar) bar->finish();
 
   if (ext == "png") {
-    Image display = toDisplay(result.radiance, float(scene.render.exposure),
-                              scene.render.toneMap == "aces" ? ToneMap::Aces : ToneMap::Linear);
+    Image display = toDisplay(result.radiance, float(scene.render.exposure), scene.render.toneMap);
     writePng8(out, display);
   } else {
     writeExr(out, result.radiance, exrMetadata(scene),
@@ -272,7 +231,7 @@ int cmdRender(const Args& a) {
     stats["sky_prefilter_ms"] = result.stats.skyPrefilterMs;
     stats["sky_prefilter_from_cache"] = result.stats.skyPrefilterFromCache;
     stats["sun_direction"] = {scene.sun.direction.x, scene.sun.direction.y, scene.sun.direction.z};
-    writeJsonAtomically(statsPath, stats);
+    writeJson(statsPath, stats);
   }
   if (!a.quiet)
     std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n",
@@ -321,10 +280,10 @@ int cmdAccuracy(const Args& a) {
   // Only the centre ray of each pixel is compared: one sample is enough.
   std::vector<std::string> sets = a.sets;
   sets.push_back("render.spp=1");
-  HeadlessSession session(a.positional[0], sets, backend);
-  const Scene& scene = session.scene;
-  const TerrainAsset& terrain = session.terrain;
-  RenderOutput result = session.renderer->render(scene);
+  Session session(a.positional[0], sets, backend);
+  const Scene& scene = session.scene();
+  const TerrainAsset& terrain = session.terrain();
+  RenderOutput result = session.renderer().render(scene);
   Image errorImage;
   AccuracyReport report = measureAccuracy(scene, terrain.heightfield, terrain.frame, result.aux,
                                           imagePath.empty() ? nullptr : &errorImage);
@@ -353,7 +312,7 @@ int cmdAccuracy(const Args& a) {
                       {"reference_ms", objects.referenceMs}};
   }
   if (!imagePath.empty()) writePng8(imagePath, errorImage);
-  writeJsonAtomically(jsonPath, out);
+  writeJson(jsonPath, out);
   if (!a.quiet)
     std::printf(
         "terramarch: %s %s/%d: %ld holes, %ld false hits, depth error max %.4g texel (mean %.3g), "

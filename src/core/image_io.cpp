@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <random>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace fs = std::filesystem;
@@ -104,50 +104,6 @@ Image readImage(const std::string& path, ImageFileInfo* info) {
 
 namespace {
 
-// A temporary name beside the destination, with the same extension so that OIIO
-// picks the same encoder.
-std::string temporaryPathFor(const std::string& path) {
-  fs::path p(path);
-  std::random_device rd;
-  char tag[32];
-  std::snprintf(tag, sizeof tag, ".tmp%d-%08x", int(getpid()), unsigned(rd()));
-  // Appended piece by piece: GCC 12 misreports "." + std::string&& as an overlapping
-  // copy (-Wrestrict).
-  std::string name = ".";
-  name += p.stem().string();
-  name += tag;
-  name += p.extension().string();
-  fs::path tmp = p.parent_path() / name;
-  return tmp.string();
-}
-
-void checkDestination(const std::string& path) {
-  fs::path parent = fs::path(path).parent_path();
-  std::error_code ec;
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(path, "output folder '" + parent.string() + "' does not exist");
-  if (fs::is_directory(path, ec)) throw InputError(path, "output path is a folder");
-}
-
-template <typename WriteFn>
-void writeAtomically(const std::string& path, WriteFn&& write) {
-  checkDestination(path);
-  const std::string tmp = temporaryPathFor(path);
-  try {
-    write(tmp);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path, "cannot write output: " + ec.message());
-  }
-}
-
 void writeWithSpec(const std::string& tmp, const std::string& finalPath, const ImageSpec& spec,
                    TypeDesc srcType, const void* data) {
   auto out = ImageOutput::create(imageExtension(finalPath));
@@ -173,7 +129,7 @@ void writePng8(const std::string& path, const Image& display) {
   }
   ImageSpec spec(display.width, display.height, display.channels, TypeDesc::UINT8);
   spec.attribute("Software", "terramarch");
-  writeAtomically(path, [&](const std::string& tmp) {
+  writeFileAtomically(path, [&](const std::string& tmp) {
     writeWithSpec(tmp, path, spec, TypeDesc::UINT8, bytes.data());
   });
 }
@@ -188,7 +144,7 @@ void writePng16(const std::string& path, const Image& values) {
   }
   ImageSpec spec(values.width, values.height, values.channels, TypeDesc::UINT16);
   spec.attribute("Software", "terramarch");
-  writeAtomically(path, [&](const std::string& tmp) {
+  writeFileAtomically(path, [&](const std::string& tmp) {
     writeWithSpec(tmp, path, spec, TypeDesc::UINT16, words.data());
   });
 }
@@ -205,7 +161,7 @@ void writeExr(const std::string& path, const Image& linear, const ImageMetadata&
     spec.attribute(k, TypeDesc(TypeDesc::FLOAT, int(v.size())), v.data());
   if (meta.hasWorldToCamera)
     spec.attribute("worldToCamera", TypeDesc::TypeMatrix44, meta.worldToCamera.data());
-  writeAtomically(path, [&](const std::string& tmp) {
+  writeFileAtomically(path, [&](const std::string& tmp) {
     writeWithSpec(tmp, path, spec, TypeDesc::FLOAT, linear.pixels.data());
   });
 }

@@ -4,7 +4,7 @@
 
 #include "core/error.h"
 #include "gl/gl.h"
-#include "render/shader_source.h"
+#include "gl/shader_source.h"
 
 namespace terra {
 
@@ -48,14 +48,13 @@ ProgramCache::~ProgramCache() {
 }
 
 unsigned ProgramCache::get(const std::string& vertexPath, const std::string& fragmentPath,
-                           FeatureMask mask) {
-  auto key = std::make_tuple(vertexPath, fragmentPath, mask);
+                           const std::vector<std::string>& defines) {
+  auto key = std::make_tuple(vertexPath, fragmentPath, defines);
   if (auto it = programs_.find(key); it != programs_.end()) {
     lastCompileMs_ = 0.0;
     return it->second;
   }
   auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> defines = featureDefines(mask);
   const ShaderSource vs = resolveShader(shaderRoot(), vertexPath, defines);
   const ShaderSource fs = resolveShader(shaderRoot(), fragmentPath, defines);
   GLuint v = compileStage(GL_VERTEX_SHADER, vs);

@@ -8,16 +8,20 @@ struct FeatureName {
   const char* define;
 };
 constexpr FeatureName kNames[] = {
-    {kFeatureShadows, "HAS_SHADOWS"}, {kFeatureFog, "HAS_FOG"},
-    {kFeatureAux, "HAS_AUX_OUTPUT"},  {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
-    {kFeatureSdf, "HAS_SDF"},         {kFeatureAo, "HAS_AO"},
-    {kFeatureLights, "HAS_LIGHTS"},   {kMethodCone, "METHOD_CONE"},
-    {kMethodPom, "METHOD_POM"},       {kMethodLinear, "METHOD_LINEAR"},
+    {kFeatureShadows, "HAS_SHADOWS"},
+    {kFeatureFog, "HAS_FOG"},
+    {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
+    {kFeatureSdf, "HAS_SDF"},
+    {kFeatureAo, "HAS_AO"},
+    {kFeatureLights, "HAS_LIGHTS"},
+    {kMethodCone, "METHOD_CONE"},
+    {kMethodPom, "METHOD_POM"},
+    {kMethodLinear, "METHOD_LINEAR"},
 };
 }  // namespace
 
 FeatureMask featuresFor(const Scene& s) {
-  FeatureMask m = kFeatureAux;
+  FeatureMask m = 0;
   if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
   if (usesMaterialTextures(s)) m |= kFeatureMaterialTextures;

@@ -16,7 +16,6 @@ using FeatureMask = uint32_t;
 enum Feature : FeatureMask {
   kFeatureShadows = 1u << 0,  // sun shadow rays through the terrain intersector
   kFeatureFog = 1u << 1,      // analytic height-exponential fog
-  kFeatureAux = 1u << 2,      // second output: hit distance and step count (stats, accuracy)
   // Triplanar rock/grass/snow textures: the terrain palette (off with terrain.albedo) or a
   // textured material.
   kFeatureMaterialTextures = 1u << 3,

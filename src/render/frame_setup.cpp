@@ -84,13 +84,10 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
     const glm::dmat3 r = objectLocalFromWorld(o);
     for (int row = 0; row < 3; ++row)
       g.localFromWorld[row] = glm::vec4(float(r[0][row]), float(r[1][row]), float(r[2][row]), 0.0f);
-    double a = o.a;
-    if (o.type == SdfType::RoundBox)
-      a = std::min(o.a, 0.5 * std::min({o.size.x, o.size.y, o.size.z}));
-    g.params = glm::vec4(float(a), float(o.b), float(o.c), float(fractalIterations(o)));
+    g.shape = glm::vec4(shaderShapeParams(o));
     g.halfSize = glm::vec4(glm::vec3(o.size * 0.5), 0.0f);
-    g.info = glm::ivec4(int(o.type), int(o.op), o.material, 0);
-    g.extra = glm::vec4(float(o.blendMetres), float(objectBoundRadius(o)), 0.0f, 0.0f);
+    g.ids = glm::ivec4(int(o.type), int(o.op), o.material, 0);
+    g.blendBound = glm::vec4(float(o.blendMetres), float(objectBoundRadius(o)), 0.0f, 0.0f);
     g.repeatSpacing = glm::vec4(glm::vec3(o.repeatSpacingMetres), 0.0f);
     g.repeatCount = glm::vec4(glm::vec3(o.repeatCount), o.repeated() ? 1.0f : 0.0f);
     g.localBound = glm::vec4(glm::vec3(objectLocalHalfExtent(o)), 0.0f);
@@ -99,9 +96,9 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
     const MaterialDesc& m = s.materials[i];
     u.materialAlbedo[i] =
         glm::vec4(glm::vec3(m.albedo), float(m.type == MaterialType::Glass ? m.ior : m.roughness));
-    u.materialEmission[i] = glm::vec4(glm::vec3(m.emission), float(int(m.type)));
-    u.materialTexture[i] =
-        glm::vec4(float(m.texture), float(1.0 / m.textureTileMetres), 0.0f, 0.0f);
+    u.materialEmission[i] = glm::vec4(glm::vec3(m.emission), 0.0f);
+    u.materialIds[i] = glm::ivec4(int(m.type), int(m.texture), 0, 0);
+    u.materialTexture[i] = glm::vec4(float(1.0 / m.textureTileMetres), 0.0f, 0.0f, 0.0f);
   }
   return u;
 }

@@ -1,32 +1,42 @@
-// C++ side of the Frame uniform block (shaders/common/frame.glsl). std140: each member
-// is a 16-byte vec4/ivec4, so offsets are 16 * index in both languages; the asserts
-// below pin them so that a reordering on one side fails to compile.
+// The uniform blocks, C++ side, and the one place each field is documented: Frame
+// (shaders/common/frame.glsl), Sky (sky/cubemap.glsl), Objects (sdf/scene.glsl) and
+// Lights (lighting/lights.glsl). std140: every member is a 16-byte vec4/ivec4 or an
+// array of them (16-byte stride), so offsets are multiples of 16 in both languages; the
+// asserts pin them, and the renderer checks each block's size against the driver's when
+// it first uses a program. All positions are camera-relative metres. Components marked
+// "padding" are not read.
 #pragma once
 
 #include <cstddef>
 #include <glm/glm.hpp>
+
+#include "core/ids.h"
 
 namespace terra {
 
 struct alignas(16) FrameUniforms {
   glm::vec4 camRight;      // xyz unit; w = tan(fovY/2) * aspect
   glm::vec4 camUp;         // xyz unit; w = tan(fovY/2)
-  glm::vec4 camForward;    // xyz unit; w = camera world height, metres
-  glm::vec4 viewport;      // image size, pixels; sub-pixel jitter
-  glm::vec4 terrainMin;    // camera-relative box min, metres; w = height of sample value 0
-  glm::vec4 terrainMax;    // camera-relative box max, metres; w = metres per unit sample value
-  glm::vec4 terrainGrid;   // x,z of sample (0,0), camera-relative metres; cell size x,z, metres
-  glm::vec4 terrainCone;   // x = metres horizontal per (ratio * metre vertical); y = cone map bound
-  glm::ivec4 terrainSize;  // samples x,z; cells x,z
-  glm::ivec4 march;        // primary budget, sample index, shadow budget, unused
-  glm::vec4 sunDirection;  // xyz unit towards the sun; w = cos(angular radius)
-  glm::vec4 sunRadiance;   // rgb irradiance; w = disc radiance per unit irradiance, 1/sr
-  glm::vec4 fogParams;     // density at camera height, 1/m; height falloff, 1/m
-  glm::vec4 fogColour;     // rgb radiance
-  glm::vec4 terrainAlbedo;  // rgb constant albedo; w = 1 when the scene fixes it
-  glm::vec4 materialFrame;  // 1 / tile size (1/m); camera position modulo 256 tiles (metres)
-  glm::vec4 shadowParams;   // x = sharpness k of the sun's soft object shadows (1 / tan of
-                            // its angular radius); yzw unused
+  glm::vec4 camForward;    // xyz unit; w padding
+  glm::vec4 viewport;      // xy = image size, pixels; zw = sub-pixel jitter in [0, 1)
+  glm::vec4 terrainMin;    // xyz = bounding box min; w = height of sample value 0
+  glm::vec4 terrainMax;    // xyz = bounding box max; w = metres per unit sample value
+  glm::vec4 terrainGrid;   // xy = x,z of sample (0,0); zw = cell size along x,z, metres
+  glm::vec4 terrainCone;   // x = metres horizontal per (cone ratio * metre vertical); yzw padding
+  glm::ivec4 terrainSize;  // xy = samples along x,z; zw = cells along x,z
+  glm::ivec4 march;        // x = primary step budget; y = sample index; z = secondary
+                           // (shadow, bounce) step budget; w = max bounces
+  glm::vec4 sunDirection;  // xyz unit, towards the sun; w = cos(angular radius)
+  glm::vec4 sunRadiance;   // rgb = irradiance at normal incidence; w = disc radiance per
+                           // unit irradiance, 1/sr
+  glm::vec4 fogParams;     // x = density at camera height, 1/m; y = height falloff, 1/m; zw padding
+  glm::vec4 fogColour;     // rgb in-scattered radiance; w padding
+  glm::vec4 terrainAlbedo;  // rgb constant albedo; w = 1 when the scene fixes it (else the
+                            // slope/height palette)
+  glm::vec4 materialFrame;  // x = 1 / texture tile size, 1/m; yzw = camera world position
+                            // modulo 256 tiles, metres
+  glm::vec4 shadowParams;   // x = sharpness k of the sun's soft object shadows,
+                            // 1 / tan(angular radius); yzw padding
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -41,68 +51,66 @@ static_assert(offsetof(FrameUniforms, materialFrame) == 15 * 16);
 static_assert(offsetof(FrameUniforms, shadowParams) == 16 * 16);
 static_assert(sizeof(FrameUniforms) == 17 * 16);
 
-// The Sky block (shaders/sky/cubemap.glsl), std140: an array of vec4 has a 16-byte
-// stride, as here.
 struct alignas(16) SkyUniforms {
-  glm::vec4 sh[9];     // rgb: irradiance/pi coefficients in the sky's frame
-  glm::vec4 params;    // intensity, draw sun disc (0/1), specular mip count, unused
-  glm::vec4 rotation;  // cos, sin of the sky's rotation about +y
+  glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding
+  glm::vec4 params;    // x = intensity; y = 1 to draw the sun disc; z = specular mip count;
+                       // w padding
+  glm::vec4 rotation;  // x = cos, y = sin of the sky's rotation about +y; zw padding
 };
 static_assert(offsetof(SkyUniforms, params) == 9 * 16);
 static_assert(offsetof(SkyUniforms, rotation) == 10 * 16);
 static_assert(sizeof(SkyUniforms) == 11 * 16);
 
-}  // namespace terra
+inline constexpr int kMaxSdfMaterials = ids::kMaxSdfMaterials;
 
-namespace terra {
-
-inline constexpr int kMaxSdfMaterials = 16;
-
-// One SDF object (shaders/sdf/scene.glsl), std140, eleven vec4s.
+// One SDF object, eleven vec4s.
 struct alignas(16) SdfObjectUniform {
-  glm::vec4 positionScale;      // xyz camera-relative position, metres; w = scale
+  glm::vec4 positionScale;      // xyz = position; w = scale
   glm::vec4 localFromWorld[3];  // rows of the rotation taking world directions to local
-  glm::vec4 params;             // type-specific a, b, c (see SdfObjectDesc), fractal iterations
-  glm::vec4 halfSize;           // box and round box: half extents; w unused
-  glm::ivec4 info;              // type, op, material, unused
-  glm::vec4 extra;              // blend radius, bounding radius (world metres), unused, unused
-  glm::vec4 repeatSpacing;      // metres between copies along x, y, z; w unused
+  glm::vec4 shape;              // (a, b, c, iterations): see shaderShapeParams (sdf_scene.h)
+  glm::vec4 halfSize;           // box and round box: half extents, local metres; w padding
+  glm::ivec4 ids;               // x = type (ids::kSdf*), y = op (ids::kOp*), z = material;
+                                // w padding
+  glm::vec4 blendBound;         // x = blend radius of a smooth op, metres; y = radius of a
+                                // sphere about the position holding every copy, metres;
+                                // zw padding
+  glm::vec4 repeatSpacing;      // metres between copies along x, y, z; w padding
   glm::vec4 repeatCount;        // copies along x, y, z; w = 1 if repeated at all
-  glm::vec4 localBound;         // half extents of a local box holding one copy; w unused
+  glm::vec4 localBound;         // half extents of a local box holding one copy; w padding
 };
 static_assert(sizeof(SdfObjectUniform) == 11 * 16);
 
-// The Objects block, std140: arrays of vec4/ivec4 have a 16-byte stride, as here.
 struct alignas(16) ObjectUniforms {
-  glm::ivec4 count;                       // x = objects, y = groups
-  glm::vec4 sceneBoxMin, sceneBoxMax;     // camera-relative box around every group
-  glm::vec4 groupBoxMin[kMaxSdfObjects];  // camera-relative box around each group (metres)
-  glm::vec4 groupBoxMax[kMaxSdfObjects];  // w unused
-  glm::ivec4 groupRange[kMaxSdfObjects];  // first object, one past the last
-  SdfObjectUniform objects[kMaxSdfObjects];
-  glm::vec4 materialAlbedo[kMaxSdfMaterials];    // rgb albedo / F0; w = roughness or ior
-  glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb emission; w = type (0 diffuse, 1 metal,
-                                                 // 2 emissive, 3 mirror, 4 glass)
-  glm::vec4 materialTexture[kMaxSdfMaterials];   // x = texture (0 none, 1 rock, 2 grass, 3 snow),
-                                                 // y = 1 / tile size (1/m)
+  glm::ivec4 count;                            // x = objects, y = groups; zw padding
+  glm::vec4 sceneBoxMin, sceneBoxMax;          // box around every group; w padding
+  glm::vec4 groupBoxMin[ids::kMaxSdfObjects];  // box around each group; w padding
+  glm::vec4 groupBoxMax[ids::kMaxSdfObjects];
+  glm::ivec4 groupRange[ids::kMaxSdfObjects];  // x = first object, y = one past the last
+  SdfObjectUniform objects[ids::kMaxSdfObjects];
+  glm::vec4 materialAlbedo[kMaxSdfMaterials];    // rgb = albedo, metal F0 or glass tint;
+                                                 // w = roughness, or glass's index of refraction
+  glm::vec4 materialEmission[kMaxSdfMaterials];  // rgb = emitted radiance; w padding
+  glm::ivec4 materialIds[kMaxSdfMaterials];      // x = type (ids::kMaterial*), y = texture
+                                                 // (ids::kTexture*); zw padding
+  glm::vec4 materialTexture[kMaxSdfMaterials];   // x = texture tiles per metre, 1/m; yzw padding
 };
 static_assert(offsetof(ObjectUniforms, groupBoxMin) == 48);
 static_assert(offsetof(ObjectUniforms, groupRange) == 48 + 2 * 32 * 16);
 static_assert(offsetof(ObjectUniforms, objects) == 48 + 3 * 32 * 16);
 static_assert(offsetof(ObjectUniforms, materialAlbedo) == 48 + 3 * 32 * 16 + 32 * 176);
-static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 3 * 16 * 16);
+static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 4 * 16 * 16);
 
-// The Lights block (shaders/lighting/lights.glsl), std140.
 struct alignas(16) LightUniforms {
-  glm::ivec4 count;                       // x = number of lights
-  glm::vec4 positionRange[kMaxLights];    // camera-relative position (metres); w = range (metres)
-  glm::vec4 intensity[kMaxLights];        // rgb = colour x intensity; w = emitter radius (metres)
-  glm::vec4 spotDirection[kMaxLights];    // unit axis; w unused
-  glm::vec4 spotScaleOffset[kMaxLights];  // cone fall-off: x = 1 / (cos inner - cos outer),
-                                          // y = -cos outer * x
+  glm::ivec4 count;                            // x = number of lights; yzw padding
+  glm::vec4 positionRange[ids::kMaxLights];    // xyz = position; w = range, metres
+  glm::vec4 intensity[ids::kMaxLights];        // rgb = colour x intensity; w = emitter radius, m
+  glm::vec4 spotDirection[ids::kMaxLights];    // xyz = unit axis; w padding
+  glm::vec4 spotScaleOffset[ids::kMaxLights];  // cone fall-off clamp(cos * x + y, 0, 1)^2:
+                                               // x = 1 / (cos inner - cos outer),
+                                               // y = -cos outer * x; zw padding
 };
 static_assert(offsetof(LightUniforms, positionRange) == 16);
-static_assert(offsetof(LightUniforms, spotScaleOffset) == 16 + 3 * kMaxLights * 16);
-static_assert(sizeof(LightUniforms) == 16 + 4 * kMaxLights * 16);
+static_assert(offsetof(LightUniforms, spotScaleOffset) == 16 + 3 * ids::kMaxLights * 16);
+static_assert(sizeof(LightUniforms) == 16 + 4 * ids::kMaxLights * 16);
 
 }  // namespace terra

@@ -103,10 +103,15 @@ bool JsonReader::fromCommandLine(const std::string& path) const {
   return origins_.count(path) != 0;
 }
 
+std::string keyLocation(const std::string& file, const std::map<std::string, std::string>& origins,
+                        const std::string& path) {
+  auto it = origins.find(path);
+  if (it != origins.end()) return it->second + ": " + path;
+  return file + ": " + path;
+}
+
 std::string JsonReader::location(const std::string& path) const {
-  auto it = origins_.find(path);
-  if (it != origins_.end()) return it->second + ": " + path;
-  return file_ + ": " + path;
+  return keyLocation(file_, origins_, path);
 }
 
 void JsonReader::fail(const std::string& path, const std::string& what) const {

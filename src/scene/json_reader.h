@@ -62,6 +62,10 @@ class JsonReader {
 };
 
 std::string jsonTypeName(const nlohmann::json& v);
+// Where a key's value came from, as errors name it: "--set key: key" for a key set on
+// the command line (origins maps it to "--set key"), else "FILE: key".
+std::string keyLocation(const std::string& file, const std::map<std::string, std::string>& origins,
+                        const std::string& path);
 // A number as error messages show it: shortest round-trip form.
 std::string formatNumber(double v);
 

@@ -5,15 +5,22 @@
 
 #include <array>
 #include <glm/glm.hpp>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "core/ids.h"
+#include "core/tonemap.h"
+
 namespace terra {
 
+// Every enum of the scene format has one name table, in scene/enums.h, which the parser,
+// the scene writer and the viewer share. Enums that the shaders see take their values
+// from core/ids.h (shaders/common/ids.glsl).
+
 enum class MarchMethod { Cone, Pom, Linear };
-const char* methodName(MarchMethod m);
 int defaultSteps(MarchMethod m);
 
 struct CameraDesc {
@@ -70,28 +77,35 @@ struct FogDesc {
 };
 
 // SDF objects (shaders/sdf/primitives.glsl). Parameters by type, in metres before scale:
-//   sphere: a = radius; box: size = full extents; round_box: size, a = edge radius;
-//   torus: a = ring radius, b = tube radius; capsule/cylinder: a = radius, b = full height;
-//   cone: a = bottom radius, c = top radius, b = full height;
-//   hex_prism: a = distance from axis to a flat side, b = full length (along local z);
-//   menger (the cube [-1, 1]^3), mandelbulb (radius about 1.2), mandelbox (about
-//   [-6, 6]^3): sized by scale alone; iterations = levels or iterations.
-inline constexpr size_t kMaxSdfObjects = 32;  // the shader's uniform array size
+//   sphere: radius; box: size = full extents; round_box: size, rounding = edge radius;
+//   torus: radius = ring radius, tube = tube radius; capsule/cylinder: radius, height =
+//   full height; cone: radius = bottom radius, topRadius, height = full height;
+//   hex_prism: radius = distance from axis to a flat side, height = full length (along
+//   local z); menger (the cube [-1, 1]^3), mandelbulb (radius about 1.2), mandelbox
+//   (about [-6, 6]^3): sized by scale alone; iterations = levels or iterations.
+inline constexpr size_t kMaxSdfObjects = size_t(ids::kMaxSdfObjects);  // uniform array size
 
 enum class SdfType {
-  Sphere,
-  Box,
-  RoundBox,
-  Torus,
-  Capsule,
-  Cylinder,
-  Cone,
-  HexPrism,
-  Menger,
-  Mandelbulb,
-  Mandelbox
+  Sphere = ids::kSdfSphere,
+  Box = ids::kSdfBox,
+  RoundBox = ids::kSdfRoundBox,
+  Torus = ids::kSdfTorus,
+  Capsule = ids::kSdfCapsule,
+  Cylinder = ids::kSdfCylinder,
+  Cone = ids::kSdfCone,
+  HexPrism = ids::kSdfHexPrism,
+  Menger = ids::kSdfMenger,
+  Mandelbulb = ids::kSdfMandelbulb,
+  Mandelbox = ids::kSdfMandelbox,
 };
-enum class SdfOp { Union, Subtract, Intersect, SmoothUnion, SmoothSubtract, SmoothIntersect };
+enum class SdfOp {
+  Union = ids::kOpUnion,
+  Subtract = ids::kOpSubtract,
+  Intersect = ids::kOpIntersect,
+  SmoothUnion = ids::kOpSmoothUnion,
+  SmoothSubtract = ids::kOpSmoothSubtract,
+  SmoothIntersect = ids::kOpSmoothIntersect,
+};
 
 struct SdfObjectDesc {
   SdfType type = SdfType::Sphere;
@@ -100,11 +114,15 @@ struct SdfObjectDesc {
   glm::dvec3 position{0.0};     // metres, world; y is replaced when onGround
   glm::dvec3 rotationDeg{0.0};  // yaw (about y), pitch (about x), roll (about z), degrees
   double scale = 1.0;
-  glm::dvec3 size{1.0};              // box and round box: full extents, metres
-  double a = 1.0, b = 1.0, c = 0.0;  // type-specific, see above
-  int iterations = 0;                // fractals: 0 = the type's default
-  int material = 0;                  // index into Scene::materials
-  bool onGround = false;             // rest the lowest point on the terrain at x, z
+  glm::dvec3 size{1.0};          // box and round box: full extents, metres
+  double radiusMetres = 1.0;     // sphere, torus ring, capsule, cylinder, cone base, hex prism
+  double heightMetres = 2.0;     // capsule, cylinder, cone, hex prism: full length
+  double topRadiusMetres = 0.0;  // cone
+  double tubeMetres = 0.25;      // torus: the tube's radius
+  double roundingMetres = 0.1;   // round box: the edges' radius
+  int iterations = 0;            // fractals: 0 = the type's default
+  int material = 0;              // index into Scene::materials
+  bool onGround = false;         // rest the lowest point on the terrain at x, z
   // Finite domain repetition along the world axes: count copies per axis, spacing apart
   // (metres), centred on position. A count of 1 leaves that axis alone.
   glm::ivec3 repeatCount{1};
@@ -114,7 +132,7 @@ struct SdfObjectDesc {
 
 // Point and spot lights (lighting/lights.glsl). Radiant intensity falls off as 1/d^2,
 // windowed to reach zero at range (Karis 2013), so that a light costs nothing beyond it.
-inline constexpr size_t kMaxLights = 8;  // the shader's uniform array size
+inline constexpr size_t kMaxLights = size_t(ids::kMaxLights);  // uniform array size
 enum class LightType { Point, Spot };
 
 struct LightDesc {
@@ -131,7 +149,21 @@ struct LightDesc {
   double effectiveRange() const;
 };
 
-enum class MaterialType { Diffuse, Metal, Emissive, Mirror, Glass };
+inline constexpr size_t kMaxMaterials = size_t(ids::kMaxSdfMaterials);  // uniform array size
+enum class MaterialType {
+  Diffuse = ids::kMaterialDiffuse,
+  Metal = ids::kMaterialMetal,
+  Emissive = ids::kMaterialEmissive,
+  Mirror = ids::kMaterialMirror,
+  Glass = ids::kMaterialGlass,
+};
+// One of the terrain's material textures, mapped onto an object.
+enum class MaterialTexture {
+  None = ids::kTextureNone,
+  Rock = ids::kTextureRock,
+  Grass = ids::kTextureGrass,
+  Snow = ids::kTextureSnow,
+};
 
 struct MaterialDesc {
   std::string name;
@@ -140,9 +172,9 @@ struct MaterialDesc {
   double roughness = 0.5;    // perceptual, 0-1 (metal)
   glm::dvec3 emission{0.0};  // radiance (emissive)
   double ior = 1.5;          // glass: index of refraction
-  // Diffuse: one of the terrain's material textures (0 none, 1 rock, 2 grass, 3 snow),
-  // mapped triplanar in the object's own frame, tileMetres per repeat.
-  int texture = 0;
+  // Diffuse: one of the terrain's material textures, mapped triplanar in the object's
+  // own frame, textureTileMetres per repeat.
+  MaterialTexture texture = MaterialTexture::None;
   double textureTileMetres = 2.0;
 };
 
@@ -153,7 +185,7 @@ struct RenderDesc {
   MarchMethod method = MarchMethod::Cone;
   int steps = 0;          // iteration budget; 0 means the method's default
   double exposure = 0.0;  // stops
-  std::string toneMap = "aces";
+  ToneMap toneMap = ToneMap::Aces;
   int tileSize = 512;  // pixels; smaller tiles leave llvmpipe threads idle at each finish
   int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
   int maxDepth = 4;    // reflection/refraction bounces
@@ -167,6 +199,9 @@ bool usesMaterialTextures(const Scene& scene);
 
 struct Scene {
   std::string file;  // the scene file, as given
+  // Key paths set on the command line, and how ("--set key"): errors found after parsing
+  // name the --set rather than the file (keyLocation).
+  std::map<std::string, std::string> keyOrigins;
   std::string name;
   CameraDesc camera;
   TerrainDesc terrain;
@@ -179,6 +214,8 @@ struct Scene {
   std::vector<LightDesc> lights;
 
   int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
+  // "FILE: key" or "--set key: key", as the parser's own errors name a key.
+  std::string keyLocation(const std::string& key) const;
 };
 
 // The scene as JSON that parseScene reads back to the same Scene (paths absolute):

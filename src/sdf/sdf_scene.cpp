@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "core/error.h"
+#include "scene/json_reader.h"
 #include "sdf/sdf.h"
 
 namespace terra {
@@ -23,25 +25,35 @@ glm::dmat3 objectLocalFromWorld(const SdfObjectDesc& o) {
   return glm::transpose(ry * rx * rz);
 }
 
+double roundBoxRounding(const SdfObjectDesc& o) {
+  return std::min(o.roundingMetres, 0.5 * std::min({o.size.x, o.size.y, o.size.z}));
+}
+
+glm::dvec4 shaderShapeParams(const SdfObjectDesc& o) {
+  double a = o.radiusMetres, b = o.heightMetres;
+  if (o.type == SdfType::Torus) b = o.tubeMetres;
+  if (o.type == SdfType::RoundBox) a = roundBoxRounding(o);
+  return {a, b, o.topRadiusMetres, double(fractalIterations(o))};
+}
+
 static double localDistance(const SdfObjectDesc& o, const glm::dvec3& q) {
   switch (o.type) {
     case SdfType::Sphere:
-      return sdf::sdSphere(q, o.a);
+      return sdf::sdSphere(q, o.radiusMetres);
     case SdfType::Box:
       return sdf::sdBox(q, o.size * 0.5);
     case SdfType::RoundBox:
-      return sdf::sdRoundBox(q, o.size * 0.5,
-                             std::min(o.a, 0.5 * std::min({o.size.x, o.size.y, o.size.z})));
+      return sdf::sdRoundBox(q, o.size * 0.5, roundBoxRounding(o));
     case SdfType::Torus:
-      return sdf::sdTorus(q, {o.a, o.b});
+      return sdf::sdTorus(q, {o.radiusMetres, o.tubeMetres});
     case SdfType::Capsule:
-      return sdf::sdCapsule(q, 0.5 * o.b, o.a);
+      return sdf::sdCapsule(q, 0.5 * o.heightMetres, o.radiusMetres);
     case SdfType::Cylinder:
-      return sdf::sdCylinder(q, 0.5 * o.b, o.a);
+      return sdf::sdCylinder(q, 0.5 * o.heightMetres, o.radiusMetres);
     case SdfType::Cone:
-      return sdf::sdCappedCone(q, 0.5 * o.b, o.a, o.c);
+      return sdf::sdCappedCone(q, 0.5 * o.heightMetres, o.radiusMetres, o.topRadiusMetres);
     case SdfType::HexPrism:
-      return sdf::sdHexPrism(q, {o.a, 0.5 * o.b});
+      return sdf::sdHexPrism(q, {o.radiusMetres, 0.5 * o.heightMetres});
     case SdfType::Menger:
       return sdf::sdMenger(q, fractalIterations(o));
     case SdfType::Mandelbulb:
@@ -80,26 +92,28 @@ glm::dvec3 objectLocalHalfExtent(const SdfObjectDesc& o) {
   glm::dvec3 e(1.0);
   switch (o.type) {
     case SdfType::Sphere:
-      e = glm::dvec3(o.a);
+      e = glm::dvec3(o.radiusMetres);
       break;
     case SdfType::Box:
     case SdfType::RoundBox:
       e = o.size * 0.5;
       break;
     case SdfType::Torus:
-      e = glm::dvec3(o.a + o.b, o.b, o.a + o.b);
+      e = glm::dvec3(o.radiusMetres + o.tubeMetres, o.tubeMetres, o.radiusMetres + o.tubeMetres);
       break;
     case SdfType::Capsule:
-      e = glm::dvec3(o.a, 0.5 * o.b + o.a, o.a);
+      e = glm::dvec3(o.radiusMetres, 0.5 * o.heightMetres + o.radiusMetres, o.radiusMetres);
       break;
     case SdfType::Cylinder:
-      e = glm::dvec3(o.a, 0.5 * o.b, o.a);
+      e = glm::dvec3(o.radiusMetres, 0.5 * o.heightMetres, o.radiusMetres);
       break;
     case SdfType::Cone:
-      e = glm::dvec3(std::max(o.a, o.c), 0.5 * o.b, std::max(o.a, o.c));
+      e = glm::dvec3(std::max(o.radiusMetres, o.topRadiusMetres), 0.5 * o.heightMetres,
+                     std::max(o.radiusMetres, o.topRadiusMetres));
       break;
     case SdfType::HexPrism:
-      e = glm::dvec3(o.a / std::cos(3.14159265358979 / 6.0), o.a, 0.5 * o.b);
+      e = glm::dvec3(o.radiusMetres / std::cos(3.14159265358979 / 6.0), o.radiusMetres,
+                     0.5 * o.heightMetres);
       break;
     case SdfType::Menger:
       e = glm::dvec3(1.0);
@@ -129,26 +143,26 @@ double objectBoundRadius(const SdfObjectDesc& o) {
   double r = 0.0;
   switch (o.type) {
     case SdfType::Sphere:
-      r = o.a;
+      r = o.radiusMetres;
       break;
     case SdfType::Box:
     case SdfType::RoundBox:
       r = glm::length(o.size * 0.5);
       break;
     case SdfType::Torus:
-      r = o.a + o.b;
+      r = o.radiusMetres + o.tubeMetres;
       break;
     case SdfType::Capsule:
-      r = 0.5 * o.b + o.a;
+      r = 0.5 * o.heightMetres + o.radiusMetres;
       break;
     case SdfType::Cylinder:
-      r = std::hypot(o.a, 0.5 * o.b);
+      r = std::hypot(o.radiusMetres, 0.5 * o.heightMetres);
       break;
     case SdfType::Cone:
-      r = std::hypot(std::max(o.a, o.c), 0.5 * o.b);
+      r = std::hypot(std::max(o.radiusMetres, o.topRadiusMetres), 0.5 * o.heightMetres);
       break;
     case SdfType::HexPrism:
-      r = std::hypot(o.a / std::cos(3.14159265358979 / 6.0), 0.5 * o.b);
+      r = std::hypot(o.radiusMetres / std::cos(3.14159265358979 / 6.0), 0.5 * o.heightMetres);
       break;
     case SdfType::Menger:
       r = std::sqrt(3.0);
@@ -250,6 +264,21 @@ SdfSample sceneSample(const std::vector<SdfObjectDesc>& objects,
 
 double sceneDistance(const std::vector<SdfObjectDesc>& objects, const glm::dvec3& p) {
   return sceneSample(objects, sdfGroups(objects), p).distance;
+}
+
+void validateObjects(const Scene& scene) {
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SdfObjectDesc& o = scene.objects[i];
+    if (!o.repeated()) continue;
+    const glm::dvec3 extent = objectExtentMetres(o);
+    static const char* kAxes = "xyz";
+    for (int a = 0; a < 3; ++a)
+      if (o.repeatCount[a] > 1 && o.repeatSpacingMetres[a] < 2.0 * extent[a])
+        throw InputError(scene.keyLocation("objects[" + std::to_string(i) + "].repeat_spacing"),
+                         std::string("copies would overlap: at least ") +
+                             formatNumber(2.0 * extent[a]) + " m needed along " + kAxes[a] +
+                             ", got " + formatNumber(o.repeatSpacingMetres[a]));
+  }
 }
 
 void placeOnGround(Scene& scene, const Heightfield& hf, const TerrainFrame& frame) {

@@ -12,6 +12,14 @@ namespace terra {
 // Levels (Menger) or iterations of a fractal object: its own, or the type's default.
 int fractalIterations(const SdfObjectDesc& o);
 
+// A round box's edge radius, as its shape uses it: at most half its smallest extent.
+double roundBoxRounding(const SdfObjectDesc& o);
+
+// What the shader's copyDistance (shaders/sdf/scene.glsl) reads as (a, b, c, iterations)
+// for each type: radius (torus: ring radius; round box: rounding), height (torus: tube
+// radius), top radius, and the fractal's iterations.
+glm::dvec4 shaderShapeParams(const SdfObjectDesc& o);
+
 // Local-from-world rotation of an object (the inverse of yaw * pitch * roll).
 glm::dmat3 objectLocalFromWorld(const SdfObjectDesc& o);
 
@@ -51,6 +59,12 @@ SdfSample groupSample(const std::vector<SdfObjectDesc>& objects, const SdfGroup&
 SdfSample sceneSample(const std::vector<SdfObjectDesc>& objects,
                       const std::vector<SdfGroup>& groups, const glm::dvec3& p);
 double sceneDistance(const std::vector<SdfObjectDesc>& objects, const glm::dvec3& p);
+
+// Checks that need the shapes' extents, so that the scene reader cannot make them:
+// repetition whose copies would overlap (each copy is evaluated with its nearest
+// neighbours only, which is exact when no copy reaches into a neighbour's cell). Throws
+// InputError naming the file or --set and the key.
+void validateObjects(const Scene& scene);
 
 // Moves every on_ground object vertically so that its lowest point touches the surface
 // at its x, z (a repeated object: the lowest ground under any copy, so that none

@@ -17,7 +17,7 @@ glm::dvec3 worldFromSkyFrame(const Scene& s, const glm::dvec3& d) {
   return {c * d.x - sn * d.z, d.y, sn * d.x + c * d.z};
 }
 
-SkyAsset loadSkyAsset(Scene& scene) {
+SkyAsset loadSkyAsset(const Scene& scene) {
   auto t0 = std::chrono::steady_clock::now();
   SkyAsset a;
   const SkyDesc& sky = scene.sky;
@@ -45,8 +45,7 @@ SkyAsset loadSkyAsset(Scene& scene) {
     }
     a.drawSunDisc = sky.sunDisc.value_or(true);
   }
-  if (scene.sun.autoDirection)
-    scene.sun.direction = worldFromSkyFrame(scene, findSunDirection(a.cube));
+  if (scene.sun.autoDirection) a.foundSunDirection = findSunDirection(a.cube);
   // SH9 holds only bands 0-2: a 32-pixel copy of the sky gives the same coefficients to
   // a few parts in a thousand at a fraction of the cost of the full faces.
   a.sh = projectSH9(downsampleCubemap(a.cube, 32));

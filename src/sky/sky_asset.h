@@ -3,6 +3,7 @@
 // never changes the shader: every kind is the same cubemap to the GPU.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "scene/scene.h"
@@ -15,13 +16,16 @@ struct SkyAsset {
   SH9 sh;  // projected in the sky's own frame (before sky.rotation)
   bool drawSunDisc = true;
   std::string source;  // file or "procedural"/"gradient"
+  // The brightest region's direction in the sky's frame, when the scene's sun is "auto"
+  // (prepareScene turns it into the world sun direction).
+  std::optional<glm::dvec3> foundSunDirection;
   uint64_t hash = 0;
   double loadMs = 0.0;
 };
 
-// Throws InputError naming the file for a missing or unreadable sky. When the scene's
-// sun.direction is "auto", sets it from the brightest region of the sky.
-SkyAsset loadSkyAsset(Scene& scene);
+// Throws InputError naming the file for a missing or unreadable sky, or for an "auto"
+// sun without an image sky to find it in. Changes nothing in the scene.
+SkyAsset loadSkyAsset(const Scene& scene);
 
 // A world direction expressed in the sky's frame (undoing sky.rotation about +y).
 glm::dvec3 skyFrameFromWorld(const Scene& scene, const glm::dvec3& d);

@@ -6,11 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
-#include <unistd.h>
 
+#include "core/atomic_file.h"
 #include "core/hash.h"
 
 namespace fs = std::filesystem;
@@ -182,15 +183,6 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
   return cm;
 }
 
-std::string cacheDirectory() {
-  if (const char* d = std::getenv("TERRAMARCH_CACHE_DIR"); d && *d) return d;
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
-    return (fs::path(x) / "terramarch").string();
-  if (const char* home = std::getenv("HOME"); home && *home)
-    return (fs::path(home) / ".cache" / "terramarch").string();
-  return (fs::temp_directory_path() / "terramarch-cache").string();
-}
-
 static bool readCache(const std::string& path, const Heightfield& hf, ConeMap& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
@@ -209,25 +201,13 @@ static bool readCache(const std::string& path, const Heightfield& hf, ConeMap& o
 }
 
 static void writeCache(const std::string& path, const Heightfield& hf, const ConeMap& cm) {
-  std::error_code ec;
-  fs::create_directories(fs::path(path).parent_path(), ec);
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) return;  // a cache we cannot write is only slower, never wrong
-    uint32_t header[4] = {kConeMagic, kConeVersion, uint32_t(cm.width), uint32_t(cm.height)};
-    out.write(reinterpret_cast<const char*>(header), sizeof header);
-    out.write(reinterpret_cast<const char*>(&hf.contentHash), sizeof hf.contentHash);
-    out.write(reinterpret_cast<const char*>(cm.data.data()),
-              std::streamsize(cm.data.size() * sizeof(float)));
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      return;
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) fs::remove(tmp, ec);
+  const uint32_t header[4] = {kConeMagic, kConeVersion, uint32_t(cm.width), uint32_t(cm.height)};
+  const size_t dataBytes = cm.data.size() * sizeof(float);
+  std::vector<char> bytes(sizeof header + sizeof hf.contentHash + dataBytes);
+  std::memcpy(bytes.data(), header, sizeof header);
+  std::memcpy(bytes.data() + sizeof header, &hf.contentHash, sizeof hf.contentHash);
+  std::memcpy(bytes.data() + sizeof header + sizeof hf.contentHash, cm.data.data(), dataBytes);
+  writeCacheFile(path, bytes.data(), bytes.size());
 }
 
 ConeMapLoad loadOrBakeConeMap(const Heightfield& hf) {

@@ -50,9 +50,8 @@ struct ConeMapLoad {
   std::string cachePath;
 };
 
-// The cache lives in $TERRAMARCH_CACHE_DIR, else $XDG_CACHE_HOME/terramarch, else
-// ~/.cache/terramarch, keyed by the heightfield's content hash and the bake version.
-std::string cacheDirectory();
+// The cache lives in cacheDirectory() (core/atomic_file.h), keyed by the heightfield's
+// content hash and the bake version.
 ConeMapLoad loadOrBakeConeMap(const Heightfield& hf);
 
 }  // namespace terra

@@ -1,4 +1,4 @@
-#include "render/shader_source.h"
+#include "gl/shader_source.h"
 
 #include <cstdlib>
 #include <filesystem>

@@ -1,4 +1,4 @@
-#include "scene/camera_controller.h"
+#include "viewer/camera_controller.h"
 
 #include <algorithm>
 #include <cmath>

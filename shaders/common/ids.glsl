@@ -1,0 +1,68 @@
+// Every number that C++ and GLSL must agree on, written once: SDF types and operators,
+// material types, material textures, uniform-block and texture binding points, and the
+// uniform arrays' capacities. Compiled as GLSL (TM_ID = const int) by every shader that
+// includes it, and as C++ (TM_ID = inline constexpr int) by src/core/ids.h, whose enums
+// take their values from here and whose name tables are checked against the counts.
+// Keep it in the common subset of the two languages: integer constants only.
+#ifndef TM_ID
+#define TM_ID const int
+#endif
+
+// SDF primitive types (objects[].type); the distance functions are in sdf/primitives.glsl.
+TM_ID kSdfSphere = 0;
+TM_ID kSdfBox = 1;
+TM_ID kSdfRoundBox = 2;
+TM_ID kSdfTorus = 3;
+TM_ID kSdfCapsule = 4;
+TM_ID kSdfCylinder = 5;
+TM_ID kSdfCone = 6;
+TM_ID kSdfHexPrism = 7;
+TM_ID kSdfMenger = 8;
+TM_ID kSdfMandelbulb = 9;
+TM_ID kSdfMandelbox = 10;
+TM_ID kSdfTypeCount = 11;
+
+// SDF operators (objects[].op): how an object acts on the group that a union opened.
+TM_ID kOpUnion = 0;
+TM_ID kOpSubtract = 1;
+TM_ID kOpIntersect = 2;
+TM_ID kOpSmoothUnion = 3;
+TM_ID kOpSmoothSubtract = 4;
+TM_ID kOpSmoothIntersect = 5;
+TM_ID kOpCount = 6;
+
+// Material types (materials[].type).
+TM_ID kMaterialDiffuse = 0;
+TM_ID kMaterialMetal = 1;
+TM_ID kMaterialEmissive = 2;
+TM_ID kMaterialMirror = 3;
+TM_ID kMaterialGlass = 4;
+TM_ID kMaterialTypeCount = 5;
+
+// Material textures (materials[].texture): none, or one of the terrain's three.
+TM_ID kTextureNone = 0;
+TM_ID kTextureRock = 1;
+TM_ID kTextureGrass = 2;
+TM_ID kTextureSnow = 3;
+TM_ID kTextureCount = 4;
+
+// Uniform block binding points.
+TM_ID kBindingFrame = 0;
+TM_ID kBindingSky = 1;
+TM_ID kBindingObjects = 2;
+TM_ID kBindingLights = 3;
+
+// Texture units.
+TM_ID kUnitHeights = 0;
+TM_ID kUnitCones = 1;
+TM_ID kUnitSkyCube = 2;
+TM_ID kUnitSkySpecular = 3;
+TM_ID kUnitDfg = 4;
+TM_ID kUnitRock = 5;  // then grass and snow: kUnitRock + kTextureGrass - kTextureRock, ...
+TM_ID kUnitDisplayInput = 0;  // display.frag's one input
+TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input
+
+// Capacities of the uniform arrays.
+TM_ID kMaxSdfObjects = 32;
+TM_ID kMaxSdfMaterials = 16;
+TM_ID kMaxLights = 8;

@@ -1,0 +1,80 @@
+#include "render/session.h"
+
+#include "render/prepare_scene.h"
+#include "sdf/sdf_scene.h"
+
+namespace terra {
+
+LoadedScene loadSceneAssets(Scene authored) {
+  validateObjects(authored);
+  LoadedScene l;
+  l.sky = loadSkyAsset(authored);
+  l.terrain = loadTerrainAsset(authored);
+  l.scene = authored;
+  prepareScene(l.scene, l.sky, l.terrain);
+  l.authored = std::move(authored);
+  return l;
+}
+
+LoadedScene loadSceneAssets(const std::string& path, const std::vector<std::string>& sets) {
+  return loadSceneAssets(loadScene(path, sets));
+}
+
+Session::Session(const std::string& scenePath, const std::vector<std::string>& sets,
+                 GLBackend backend)
+    : loaded_(loadSceneAssets(scenePath, sets)) {
+  ownedContext_ = createHeadlessContext(backend);
+  context_ = ownedContext_.get();
+  renderer_ = std::make_unique<Renderer>(*context_);
+  renderer_->setTerrain(loaded_.terrain);
+  renderer_->setSky(loaded_.sky, loaded_.scene);
+}
+
+Session::Session(LoadedScene loaded, GLContext& context)
+    : loaded_(std::move(loaded)), context_(&context) {
+  renderer_ = std::make_unique<Renderer>(*context_);
+  renderer_->setTerrain(loaded_.terrain);
+  renderer_->setSky(loaded_.sky, loaded_.scene);
+}
+
+// The renderer's GL objects go before the context that owns them.
+Session::~Session() {
+  renderer_.reset();
+}
+
+void Session::swapHeightmap(const std::string& path) {
+  Scene s = loaded_.scene;
+  s.terrain.heightmap = path;
+  TerrainAsset t = loadTerrainAsset(s);
+  s.objects = loaded_.authored.objects;
+  s.lights = loaded_.authored.lights;
+  placeOnGround(s, t.heightfield, t.frame);
+  loaded_.scene = std::move(s);
+  loaded_.authored.terrain.heightmap = path;
+  loaded_.terrain = std::move(t);
+  renderer_->setTerrain(loaded_.terrain);
+}
+
+void Session::reloadTerrain() {
+  swapHeightmap(loaded_.scene.terrain.heightmap);
+}
+
+void Session::swapSky(const std::string& path) {
+  Scene s = loaded_.scene;
+  s.sky.type = SkyType::Cubemap;
+  s.sky.cubemap = path;
+  s.sky.faces = {};
+  SkyAsset sky = loadSkyAsset(s);
+  resolveAutoSun(s, sky);
+  renderer_->setSky(sky, s);
+  loaded_.scene = std::move(s);
+  loaded_.sky = std::move(sky);
+}
+
+void Session::reloadSky() {
+  SkyAsset sky = loadSkyAsset(loaded_.scene);
+  renderer_->setSky(sky, loaded_.scene);
+  loaded_.sky = std::move(sky);
+}
+
+}  // namespace terra

@@ -1,0 +1,34 @@
+#include "render/terrain_asset.h"
+
+#include "core/error.h"
+
+namespace terra {
+
+void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
+  a.anisotropy = scene.render.anisotropy;
+  for (size_t i = 0; i < 3; ++i) {
+    a.materials[i] = Image();
+    if (!usesMaterialTextures(scene)) continue;  // a constant albedo needs no textures
+    a.materials[i] = readImage(scene.terrain.materialTextures[i]);
+    if (a.materials[i].channels < 3)
+      throw InputError(scene.terrain.materialTextures[i],
+                       "material texture must have RGB channels");
+  }
+}
+
+TerrainAsset loadTerrainAsset(const Scene& scene) {
+  TerrainAsset a;
+  a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
+                                                  : loadHeightfield(scene.terrain.heightmap);
+  a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
+  loadTerrainMaterials(scene, a);
+  if (scene.render.method == MarchMethod::Cone) {
+    ConeMapLoad load = loadOrBakeConeMap(a.heightfield);
+    a.cones = std::move(load.map);
+    a.coneBakeMs = load.bakeSeconds * 1000.0;
+    a.coneFromCache = load.fromCache;
+  }
+  return a;
+}
+
+}  // namespace terra

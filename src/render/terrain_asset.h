@@ -1,0 +1,35 @@
+// A scene's terrain, loaded on the CPU and ready for Renderer::setTerrain: the
+// heightfield and where it sits, its cone map when the method needs one, and the
+// material textures when the scene uses them. No GL: bad input fails here, before any
+// context exists. Loading changes nothing in the scene; placing objects on the ground
+// is prepareScene's (render/prepare_scene.h).
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "core/image_io.h"
+#include "scene/scene.h"
+#include "terrain/cone_map.h"
+#include "terrain/heightfield.h"
+
+namespace terra {
+
+struct TerrainAsset {
+  Heightfield heightfield;
+  TerrainFrame frame;
+  std::optional<ConeMap> cones;
+  double coneBakeMs = 0.0;
+  bool coneFromCache = false;
+  int anisotropy = 1;              // maximum anisotropy of the material textures
+  std::array<Image, 3> materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty unless
+                                   // usesMaterialTextures
+};
+
+// Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone
+// method, loads or bakes its cone map. Throws InputError for a bad heightmap or texture.
+TerrainAsset loadTerrainAsset(const Scene& scene);
+// (Re)loads the material textures the scene needs (none unless usesMaterialTextures).
+void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
+
+}  // namespace terra

@@ -1,0 +1,333 @@
+// The scene file's reader: one function per section, each reading and checking its
+// keys through JsonReader (typed values, ranges, key-path errors). The set of keys that
+// the readers ask for is the set of valid keys; finish() reports any other.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scene/enums.h"
+#include "scene/json_reader.h"
+#include "scene/scene.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace terra {
+
+namespace {
+
+// Applies one "a.b.c=value" to the document, creating objects on the way.
+void applyOverride(json& doc, const std::string& assignment,
+                   std::map<std::string, std::string>& origins) {
+  const std::string where = "--set " + assignment;
+  size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment, "expected key.path=value");
+  std::string path = assignment.substr(0, eq);
+  std::string text = assignment.substr(eq + 1);
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;  // bare words are strings: --set terrain.heightmap=foo.png
+  }
+  json* node = &doc;
+  size_t start = 0;
+  while (true) {
+    size_t dot = path.find('.', start);
+    std::string key =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw InputError(where, "empty key in '" + path + "'");
+    if (!node->is_object())
+      throw InputError(where, "'" + path.substr(0, start - 1) + "' is not an object");
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      break;
+    }
+    node = &(*node)[key];
+    if (node->is_null()) *node = json::object();
+    start = dot + 1;
+  }
+  origins[path] = "--set";
+}
+
+std::string resolvePath(const JsonReader& r, const std::string& key, const std::string& value,
+                        const std::string& baseDir) {
+  if (value.empty()) return value;
+  fs::path p(value);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  // A path typed on the command line is relative to where the user is; one in a
+  // scene file is relative to the scene file.
+  if (r.fromCommandLine(key)) return p.lexically_normal().string();
+  return (fs::path(baseDir) / p).lexically_normal().string();
+}
+
+glm::dvec3 normalised(JsonReader& r, const std::string& key, glm::dvec3 v) {
+  double len = glm::length(v);
+  if (!(len > 1e-12)) r.fail(key, "direction must not be zero");
+  return v / len;
+}
+
+// Everything a section reader needs beside the reader itself.
+struct ReadContext {
+  JsonReader& r;
+  const std::string& baseDir;
+  std::string path(const std::string& key) {
+    return resolvePath(r, key, r.string(key, ""), baseDir);
+  }
+};
+
+void readCamera(JsonReader& r, CameraDesc& c) {
+  r.section("camera");
+  c.position = r.vec3("camera.position", c.position);
+  c.yawDeg = r.number("camera.yaw", c.yawDeg, -3600.0, 3600.0);
+  c.pitchDeg = r.number("camera.pitch", c.pitchDeg, -90.0, 90.0);
+  c.hasLookAt = r.has("camera.look_at");
+  c.lookAt = r.vec3("camera.look_at", c.lookAt);
+  if (c.hasLookAt && glm::length(c.lookAt - c.position) < 1e-9)
+    r.fail("camera.look_at", "must differ from camera.position");
+  c.fovYDeg = r.number("camera.fov", c.fovYDeg, 1.0, 170.0);
+}
+
+void readTerrain(ReadContext& ctx, TerrainDesc& t) {
+  JsonReader& r = ctx.r;
+  r.section("terrain");
+  t.heightmap = ctx.path("terrain.heightmap");
+  t.sizeMetres = r.vec2("terrain.size", t.sizeMetres);
+  if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0))
+    r.fail("terrain.size", "both extents must be positive");
+  t.centreMetres = r.vec2("terrain.centre", t.centreMetres);
+  t.heightRangeMetres = r.vec2("terrain.height_range", t.heightRangeMetres);
+  if (r.has("terrain.albedo"))
+    t.albedo = r.vec3("terrain.albedo", {});
+  else
+    r.vec3("terrain.albedo", {});
+  t.textureScaleMetres = r.number("terrain.texture_scale", t.textureScaleMetres, 1e-3, 1e6);
+  static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
+                                         "terrain.snow_texture"};
+  static const char* kMaterialFiles[3] = {"rock.png", "grass.png", "snow.png"};
+  for (int i = 0; i < 3; ++i) {
+    const std::string given = ctx.path(kMaterialKeys[i]);
+    t.materialTextures[size_t(i)] =
+        given.empty() ? (fs::path(materialTextureDir()) / kMaterialFiles[i]).string() : given;
+  }
+  if (t.heightRangeMetres.y < t.heightRangeMetres.x)
+    r.fail("terrain.height_range", "expected [min, max] with min <= max");
+}
+
+void readSun(JsonReader& r, SunDesc& sun) {
+  r.section("sun");
+  if (auto word = r.stringIfString("sun.direction")) {
+    if (*word != "auto")
+      r.fail("sun.direction", "expected [x, y, z] or \"auto\", got '" + *word + "'");
+    sun.autoDirection = true;
+  } else {
+    sun.direction = normalised(r, "sun.direction", r.vec3("sun.direction", sun.direction));
+  }
+  sun.colour = r.vec3("sun.colour", sun.colour);
+  sun.intensity = r.number("sun.intensity", sun.intensity, 0.0, 1e6);
+  sun.shadows = r.boolean("sun.shadows", sun.shadows);
+  sun.shadowAngularRadiusDeg =
+      r.number("sun.shadow_softness", sun.shadowAngularRadiusDeg, 0.0, 45.0);
+}
+
+void readSky(ReadContext& ctx, SkyDesc& sky) {
+  JsonReader& r = ctx.r;
+  r.section("sky");
+  sky.cubemap = ctx.path("sky.cubemap");
+  std::vector<std::string> faces = r.strings("sky.faces", 6);
+  for (size_t i = 0; i < faces.size(); ++i)
+    sky.faces[i] = resolvePath(r, "sky.faces", faces[i], ctx.baseDir);
+  if (!sky.cubemap.empty() && !faces.empty())
+    r.fail("sky.faces", "give sky.cubemap or sky.faces, not both");
+  const bool hasCube = !sky.cubemap.empty() || !faces.empty();
+  sky.type = readEnum(r, "sky.type", hasCube ? SkyType::Cubemap : SkyType::Procedural);
+  if (hasCube && sky.type != SkyType::Cubemap) {
+    // A cubemap swapped in from the command line replaces the file's sky type; in the
+    // file itself the two keys contradict each other.
+    const bool cubeFromCli = r.fromCommandLine("sky.cubemap") || r.fromCommandLine("sky.faces");
+    if (!cubeFromCli || r.fromCommandLine("sky.type"))
+      r.fail("sky.type",
+             std::string("'") + enumName(sky.type) + "' contradicts sky.cubemap/sky.faces");
+    sky.type = SkyType::Cubemap;
+  }
+  if (sky.type == SkyType::Cubemap && !hasCube)
+    r.fail("sky.type", "'cubemap' needs sky.cubemap or sky.faces");
+  sky.rotationDeg = r.number("sky.rotation", sky.rotationDeg, -3600.0, 3600.0);
+  sky.maxFaceSize = r.integer("sky.max_face_size", sky.maxFaceSize, 4, 8192);
+  sky.resolution = r.integer("sky.resolution", sky.resolution, 4, 2048);
+  sky.turbidity = r.number("sky.turbidity", sky.turbidity, 0.0, 64.0);
+  if (r.has("sky.sun_disc"))
+    sky.sunDisc = r.boolean("sky.sun_disc", true);
+  else
+    r.boolean("sky.sun_disc", true);
+  sky.zenith = r.vec3("sky.zenith", sky.zenith);
+  sky.horizon = r.vec3("sky.horizon", sky.horizon);
+  sky.ground = r.vec3("sky.ground", sky.ground);
+  sky.intensity = r.number("sky.intensity", sky.intensity, 0.0, 1e6);
+}
+
+void readFog(JsonReader& r, FogDesc& fog) {
+  r.section("fog");
+  fog.densityPerMetre = r.number("fog.density", fog.densityPerMetre, 0.0, 1.0);
+  fog.heightFalloffMetres = r.number("fog.height_falloff", fog.heightFalloffMetres, 1e-3, 1e7);
+  fog.colour = r.vec3("fog.colour", fog.colour);
+}
+
+void readRender(JsonReader& r, RenderDesc& rd) {
+  r.section("render");
+  rd.width = r.integer("render.width", rd.width, 1, 16384);
+  rd.height = r.integer("render.height", rd.height, 1, 16384);
+  rd.spp = r.integer("render.spp", rd.spp, 1, 4096);
+  rd.method = readEnum(r, "render.method", rd.method);
+  rd.steps = r.integer("render.steps", rd.steps, 0, 1 << 20);
+  rd.exposure = r.number("render.exposure", rd.exposure, -32.0, 32.0);
+  rd.toneMap = readEnum(r, "render.tonemap", rd.toneMap);
+  rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
+  rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
+  rd.maxDepth = r.integer("render.max_depth", rd.maxDepth, 0, 16);
+  rd.ao = r.boolean("render.ao", rd.ao);
+}
+
+void readMaterials(JsonReader& r, std::vector<MaterialDesc>& materials) {
+  const size_t n = r.objectArray("materials");
+  for (size_t i = 0; i < n; ++i) {
+    const std::string k = "materials[" + std::to_string(i) + "]";
+    MaterialDesc m;
+    m.name = r.string(k + ".name", "");
+    if (m.name.empty()) r.fail(k + ".name", "every material needs a name");
+    for (const auto& other : materials)
+      if (other.name == m.name) r.fail(k + ".name", "material '" + m.name + "' is defined twice");
+    m.type = readEnum(r, k + ".type", m.type);
+    m.albedo = r.vec3(k + ".albedo", m.albedo);
+    m.roughness = r.number(k + ".roughness", m.roughness, 0.0, 1.0);
+    m.emission = r.vec3(k + ".emission", m.emission);
+    m.ior = r.number(k + ".ior", m.ior, 1.0, 4.0);
+    m.texture = readEnum(r, k + ".texture", m.texture);
+    m.textureTileMetres = r.number(k + ".texture_scale", m.textureTileMetres, 1e-3, 1e6);
+    materials.push_back(m);
+  }
+  if (materials.size() > kMaxMaterials)
+    r.fail("materials", "at most " + std::to_string(kMaxMaterials) + " materials, got " +
+                            std::to_string(materials.size()));
+}
+
+// Objects after the materials: each names one. Checks that need the shapes' extents
+// (repetition that would overlap) are the SDF module's, in validateObjects.
+void readObjects(JsonReader& r, std::vector<SdfObjectDesc>& objects,
+                 std::vector<MaterialDesc>& materials) {
+  const size_t n = r.objectArray("objects");
+  if (n > kMaxSdfObjects)
+    r.fail("objects",
+           "at most " + std::to_string(kMaxSdfObjects) + " objects, got " + std::to_string(n));
+  if (n > 0 && materials.empty()) materials.push_back(MaterialDesc{"default"});
+  for (size_t i = 0; i < n; ++i) {
+    const std::string k = "objects[" + std::to_string(i) + "]";
+    SdfObjectDesc o;
+    o.type = readEnum(r, k + ".type", o.type);
+    o.op = readEnum(r, k + ".op", o.op);
+    o.blendMetres = r.number(k + ".blend", o.blendMetres, 0.0, 1e6);
+    o.position = r.vec3(k + ".position", o.position);
+    o.rotationDeg = r.vec3(k + ".rotation", o.rotationDeg);
+    o.scale = r.number(k + ".scale", o.scale, 1e-6, 1e6);
+    o.size = r.vec3(k + ".size", o.size);
+    if (!(o.size.x > 0 && o.size.y > 0 && o.size.z > 0))
+      r.fail(k + ".size", "extents must be positive");
+    o.radiusMetres = r.number(k + ".radius", o.radiusMetres, 0.0, 1e7);
+    o.heightMetres = r.number(k + ".height", o.heightMetres, 0.0, 1e7);
+    o.topRadiusMetres = r.number(k + ".top_radius", o.topRadiusMetres, 0.0, 1e7);
+    o.tubeMetres = r.number(k + ".tube", o.tubeMetres, 0.0, 1e7);
+    o.roundingMetres = r.number(k + ".rounding", o.roundingMetres, 0.0, 1e7);
+    o.iterations = r.integer(k + ".iterations", o.iterations, 0, 64);
+    o.onGround = r.boolean(k + ".on_ground", o.onGround);
+    const glm::dvec3 count = r.vec3(k + ".repeat_count", glm::dvec3(1.0));
+    for (int a = 0; a < 3; ++a)
+      if (!(count[a] >= 1.0 && count[a] <= 1024.0 && count[a] == std::floor(count[a])))
+        r.fail(k + ".repeat_count",
+               "expected whole numbers 1 … 1024, got " + formatNumber(count[a]));
+    o.repeatCount = glm::ivec3(count);
+    o.repeatSpacingMetres = r.vec3(k + ".repeat_spacing", o.repeatSpacingMetres);
+    if (!(glm::all(glm::greaterThanEqual(o.repeatSpacingMetres, glm::dvec3(0.0)))))
+      r.fail(k + ".repeat_spacing", "spacings must not be negative");
+    const std::string mat = r.string(k + ".material", materials.front().name);
+    auto it = std::find_if(materials.begin(), materials.end(),
+                           [&](const MaterialDesc& m) { return m.name == mat; });
+    if (it == materials.end()) r.fail(k + ".material", "no material named '" + mat + "'");
+    o.material = int(it - materials.begin());
+    objects.push_back(o);
+  }
+}
+
+void readLights(JsonReader& r, std::vector<LightDesc>& lights) {
+  const size_t n = r.objectArray("lights");
+  if (n > kMaxLights)
+    r.fail("lights", "at most " + std::to_string(kMaxLights) + " lights, got " + std::to_string(n));
+  for (size_t i = 0; i < n; ++i) {
+    const std::string k = "lights[" + std::to_string(i) + "]";
+    LightDesc l;
+    l.type = readEnum(r, k + ".type", l.type);
+    l.position = r.vec3(k + ".position", l.position);
+    l.colour = r.vec3(k + ".colour", l.colour);
+    if (!(l.colour.x >= 0 && l.colour.y >= 0 && l.colour.z >= 0))
+      r.fail(k + ".colour", "components must not be negative");
+    l.intensity = r.number(k + ".intensity", l.intensity, 0.0, 1e9);
+    l.rangeMetres = r.number(k + ".range", l.rangeMetres, 0.0, 1e6);
+    l.radiusMetres = r.number(k + ".radius", l.radiusMetres, 0.0, 1e4);
+    l.onGround = r.boolean(k + ".on_ground", l.onGround);
+    l.direction = normalised(r, k + ".direction", r.vec3(k + ".direction", l.direction));
+    l.outerAngleDeg = r.number(k + ".angle", l.outerAngleDeg, 0.1, 89.9);
+    l.innerAngleDeg = r.number(k + ".inner_angle", std::min(l.innerAngleDeg, l.outerAngleDeg), 0.0,
+                               l.outerAngleDeg);
+    lights.push_back(l);
+  }
+}
+
+json parseDocument(const std::string& text, const std::string& fileLabel) {
+  json doc;
+  try {
+    doc = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    std::string msg = e.what();
+    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3,
+    // column 5: ..."
+    size_t pos = msg.find("parse error");
+    throw InputError(fileLabel,
+                     "malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+  }
+  if (!doc.is_object())
+    throw InputError(fileLabel, "expected a JSON object at top level, got " + jsonTypeName(doc));
+  return doc;
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
+                 const std::vector<std::string>& sets, std::set<std::string>* knownKeys) {
+  json doc = parseDocument(text, fileLabel);
+  std::map<std::string, std::string> origins;
+  for (const auto& s : sets) applyOverride(doc, s, origins);
+  for (auto& [path, origin] : origins) origin = "--set " + path;
+
+  JsonReader r(doc, fileLabel, origins);
+  ReadContext ctx{r, baseDir};
+  Scene s;
+  s.file = fileLabel;
+  s.keyOrigins = origins;
+  s.name = r.string("name", fs::path(fileLabel).stem().string());
+  readCamera(r, s.camera);
+  readTerrain(ctx, s.terrain);
+  readSun(r, s.sun);
+  readSky(ctx, s.sky);
+  readFog(r, s.fog);
+  readRender(r, s.render);
+  readMaterials(r, s.materials);
+  readObjects(r, s.objects, s.materials);
+  readLights(r, s.lights);
+  r.finish();
+  if (knownKeys) *knownKeys = r.knownKeys();
+  return s;
+}
+
+}  // namespace terra

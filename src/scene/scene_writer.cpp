@@ -1,0 +1,161 @@
+// The scene as JSON: what the viewer writes when it saves a shot. parseScene reads it
+// back to the same Scene (paths absolute, positions as placed).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "scene/enums.h"
+#include "scene/scene.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace terra {
+
+namespace {
+
+json v3(const glm::dvec3& v) {
+  return json::array({v.x, v.y, v.z});
+}
+json v2(const glm::dvec2& v) {
+  return json::array({v.x, v.y});
+}
+std::string absPath(const std::string& p) {
+  return p.empty() ? p : fs::absolute(p).lexically_normal().string();
+}
+
+json cameraJson(const CameraDesc& c) {
+  json j = {{"position", v3(c.position)}, {"fov", c.fovYDeg}};
+  if (c.hasLookAt) {
+    j["look_at"] = v3(c.lookAt);
+  } else {
+    j["yaw"] = c.yawDeg;
+    j["pitch"] = c.pitchDeg;
+  }
+  return j;
+}
+
+json terrainJson(const TerrainDesc& t) {
+  json j;
+  if (!t.heightmap.empty()) j["heightmap"] = absPath(t.heightmap);
+  j["size"] = v2(t.sizeMetres);
+  j["centre"] = v2(t.centreMetres);
+  j["height_range"] = v2(t.heightRangeMetres);
+  if (t.albedo) j["albedo"] = v3(*t.albedo);
+  j["texture_scale"] = t.textureScaleMetres;
+  j["rock_texture"] = absPath(t.materialTextures[0]);
+  j["grass_texture"] = absPath(t.materialTextures[1]);
+  j["snow_texture"] = absPath(t.materialTextures[2]);
+  return j;
+}
+
+json sunJson(const SunDesc& s) {
+  return {{"direction", v3(s.direction)},
+          {"colour", v3(s.colour)},
+          {"intensity", s.intensity},
+          {"shadows", s.shadows},
+          {"shadow_softness", s.shadowAngularRadiusDeg}};
+}
+
+json skyJson(const SkyDesc& sky) {
+  json k;
+  k["type"] = enumName(sky.type);
+  if (!sky.cubemap.empty()) k["cubemap"] = absPath(sky.cubemap);
+  if (!sky.faces[0].empty()) {
+    k["faces"] = json::array();
+    for (const auto& f : sky.faces) k["faces"].push_back(absPath(f));
+  }
+  k["rotation"] = sky.rotationDeg;
+  k["max_face_size"] = sky.maxFaceSize;
+  k["resolution"] = sky.resolution;
+  k["turbidity"] = sky.turbidity;
+  if (sky.sunDisc) k["sun_disc"] = *sky.sunDisc;
+  k["zenith"] = v3(sky.zenith);
+  k["horizon"] = v3(sky.horizon);
+  k["ground"] = v3(sky.ground);
+  k["intensity"] = sky.intensity;
+  return k;
+}
+
+json renderJson(const RenderDesc& r) {
+  return {{"width", r.width},
+          {"height", r.height},
+          {"spp", r.spp},
+          {"method", enumName(r.method)},
+          {"steps", r.steps},
+          {"exposure", r.exposure},
+          {"tonemap", enumName(r.toneMap)},
+          {"tile", r.tileSize},
+          {"anisotropy", r.anisotropy},
+          {"max_depth", r.maxDepth},
+          {"ao", r.ao}};
+}
+
+json materialJson(const MaterialDesc& m) {
+  return {{"name", m.name},
+          {"type", enumName(m.type)},
+          {"albedo", v3(m.albedo)},
+          {"roughness", m.roughness},
+          {"emission", v3(m.emission)},
+          {"ior", m.ior},
+          {"texture", enumName(m.texture)},
+          {"texture_scale", m.textureTileMetres}};
+}
+
+// Positions are written as placed: on_ground has already been applied.
+json objectJson(const SdfObjectDesc& o, const std::vector<MaterialDesc>& materials) {
+  return {{"type", enumName(o.type)},
+          {"op", enumName(o.op)},
+          {"blend", o.blendMetres},
+          {"position", v3(o.position)},
+          {"rotation", v3(o.rotationDeg)},
+          {"scale", o.scale},
+          {"size", v3(o.size)},
+          {"radius", o.radiusMetres},
+          {"height", o.heightMetres},
+          {"top_radius", o.topRadiusMetres},
+          {"tube", o.tubeMetres},
+          {"rounding", o.roundingMetres},
+          {"iterations", o.iterations},
+          {"material", materials[size_t(o.material)].name},
+          {"repeat_count", {o.repeatCount.x, o.repeatCount.y, o.repeatCount.z}},
+          {"repeat_spacing", v3(o.repeatSpacingMetres)}};
+}
+
+// Positions are written as placed: on_ground has already been applied.
+json lightJson(const LightDesc& l) {
+  return {{"type", enumName(l.type)},      {"position", v3(l.position)},
+          {"colour", v3(l.colour)},        {"intensity", l.intensity},
+          {"range", l.rangeMetres},        {"radius", l.radiusMetres},
+          {"direction", v3(l.direction)},  {"angle", l.outerAngleDeg},
+          {"inner_angle", l.innerAngleDeg}};
+}
+
+}  // namespace
+
+std::string sceneToJson(const Scene& s) {
+  json j;
+  j["name"] = s.name;
+  j["camera"] = cameraJson(s.camera);
+  j["terrain"] = terrainJson(s.terrain);
+  j["sun"] = sunJson(s.sun);
+  j["sky"] = skyJson(s.sky);
+  j["fog"] = {{"density", s.fog.densityPerMetre},
+              {"height_falloff", s.fog.heightFalloffMetres},
+              {"colour", v3(s.fog.colour)}};
+  j["render"] = renderJson(s.render);
+  if (!s.materials.empty()) {
+    j["materials"] = json::array();
+    for (const MaterialDesc& m : s.materials) j["materials"].push_back(materialJson(m));
+  }
+  if (!s.objects.empty()) {
+    j["objects"] = json::array();
+    for (const SdfObjectDesc& o : s.objects) j["objects"].push_back(objectJson(o, s.materials));
+  }
+  if (!s.lights.empty()) {
+    j["lights"] = json::array();
+    for (const LightDesc& l : s.lights) j["lights"].push_back(lightJson(l));
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace terra

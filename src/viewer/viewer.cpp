@@ -1,0 +1,514 @@
+#include "viewer/viewer.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "gl/gl.h"  // after GLFW: glad must win the GL declarations (GLFW_INCLUDE_NONE)
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "scene/enums.h"
+#include "terrain/heightfield.h"
+
+namespace fs = std::filesystem;
+
+namespace terra {
+
+namespace {
+
+// The images and folders beside path: what [ ] and , . cycle through.
+std::vector<std::string> siblings(const std::string& path, bool folders) {
+  std::vector<std::string> out;
+  if (path.empty()) return out;
+  fs::path dir = fs::path(path).parent_path();
+  std::error_code ec;
+  if (dir.empty()) dir = ".";
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string ext = imageExtension(e.path().string());
+    const bool image = ext == "png" || ext == "tif" || ext == "tiff" || ext == "exr" ||
+                       ext == "hdr" || ext == "jpg";
+    if ((folders && e.is_directory()) || (!e.is_directory() && image))
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::string> skySiblings(const std::string& path) {
+  std::vector<std::string> out = siblings(path, true);
+  for (const auto& f : siblings(path, false)) out.push_back(f);
+  return out;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+class Viewer::WindowContext final : public GLContext {
+ public:
+  GLBackend backend() const override { return GLBackend::Window; }
+  std::string platform() const override { return "GLFW window"; }
+};
+
+Viewer::Viewer(const ViewerOptions& options) : options_(options) {
+  // Everything the user gave is read before a window exists, so bad input exits 2.
+  pending_ = loadSceneAssets(options.scenePath);
+  if (!options.scriptPath.empty()) script_ = loadScript(options.scriptPath);
+
+  if (!glfwInit()) throw InternalError("cannot initialise GLFW (no display?)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  window_ = glfwCreateWindow(options.width, options.height,
+                             ("terramarch - " + pending_.scene.name).c_str(), nullptr, nullptr);
+  if (!window_) {
+    glfwTerminate();
+    throw InternalError("cannot create a GL 4.5 core window");
+  }
+  glfwMakeContextCurrent(window_);
+  glfwSwapInterval(0);
+  loadGLForCurrentContext(reinterpret_cast<void* (*)(const char*)>(glfwGetProcAddress));
+  context_ = std::make_unique<WindowContext>();
+  session_ = std::make_unique<Session>(std::move(pending_), *context_);
+  displayPrograms_ = std::make_unique<ProgramCache>();
+  displayProgram_ = displayPrograms_->get("render/fullscreen.vert", "render/display.frag");
+  glCreateVertexArrays(1, &vao_);
+  camera_ = CameraController(session_->scene().camera, [this](double x, double z) {
+    return surfaceHeight(session_->terrain().heightfield, session_->terrain().frame, x, z);
+  });
+  if (options.walk) camera_.setMode(CameraController::Mode::Walk);
+  targetFps_ = float(options.targetFps);
+  heightmaps_ = siblings(session_->scene().terrain.heightmap, false);
+  skies_ = skySiblings(session_->scene().sky.cubemap);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui_ImplGlfw_InitForOpenGL(window_, true);
+  ImGui_ImplOpenGL3_Init("#version 450 core");
+  installCallbacks();
+}
+
+Viewer::~Viewer() {
+  if (ImGui::GetCurrentContext()) {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+  // GL objects before the window that holds their context.
+  if (vao_) glDeleteVertexArrays(1, &vao_);
+  displayPrograms_.reset();
+  session_.reset();
+  if (window_) glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+Viewer& Viewer::of(GLFWwindow* window) {
+  return *static_cast<Viewer*>(glfwGetWindowUserPointer(window));
+}
+
+void Viewer::installCallbacks() {
+  glfwSetWindowUserPointer(window_, this);
+  glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) {
+    if (ImGui::GetIO().WantCaptureKeyboard) return;
+    if (action == GLFW_PRESS) of(w).scriptKey(key, true);
+    if (action == GLFW_RELEASE) of(w).scriptKey(key, false);
+  });
+  glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
+    Viewer& v = of(w);
+    if (!v.captured_) return;
+    if (v.haveMouse_) v.scriptMouse(x - v.lastX_, y - v.lastY_);
+    v.lastX_ = x;
+    v.lastY_ = y;
+    v.haveMouse_ = true;
+  });
+  glfwSetDropCallback(window_, [](GLFWwindow* w, int count, const char** paths) {
+    if (count > 0) of(w).dropped(paths[0]);
+  });
+}
+
+void Viewer::scriptKey(int key, bool down) {
+  keys_[key] = down;
+  if (down) keyPressed(key);
+}
+
+void Viewer::scriptMouse(double dx, double dy) {
+  mouseDx_ += dx;
+  mouseDy_ += dy;
+}
+
+void Viewer::scriptSky(const std::string& path) {
+  loadSky(path);
+}
+
+void Viewer::scriptHeightmap(const std::string& path) {
+  loadHeightmap(path);
+}
+
+void Viewer::scriptWalk(bool walk) {
+  camera_.setMode(walk ? CameraController::Mode::Walk : CameraController::Mode::Fly);
+}
+
+void Viewer::scriptScreenshot(const std::string& path) {
+  renderFrame();
+  display();
+  glFinish();
+  screenshot(path);
+}
+
+void Viewer::scriptSave(const std::string& path) {
+  saveScene(path);
+}
+
+void Viewer::loadHeightmap(const std::string& path) {
+  try {
+    session_->swapHeightmap(path);
+    heightmaps_ = siblings(path, false);
+    message_.clear();
+    moved_ = true;
+  } catch (const InputError& e) {
+    message_ = e.what();  // the old terrain stays
+    std::fprintf(stderr, "terramarch-view: %s\n", message_.c_str());
+  }
+}
+
+void Viewer::loadSky(const std::string& path) {
+  try {
+    session_->swapSky(path);
+    skies_ = skySiblings(path);
+    message_.clear();
+    moved_ = true;
+  } catch (const InputError& e) {
+    message_ = e.what();  // the old sky stays
+    std::fprintf(stderr, "terramarch-view: %s\n", message_.c_str());
+  }
+}
+
+void Viewer::cycle(const std::vector<std::string>& list, const std::string& current, int step,
+                   bool isSky) {
+  if (list.empty()) return;
+  auto it = std::find(list.begin(), list.end(), current);
+  int i = it == list.end() ? 0 : int(it - list.begin());
+  i = (i + step + int(list.size())) % int(list.size());
+  if (isSky)
+    loadSky(list[size_t(i)]);
+  else
+    loadHeightmap(list[size_t(i)]);
+}
+
+void Viewer::dropped(const std::string& path) {
+  // Folders, HDR panoramas and colour images are skies; greyscale images heightmaps.
+  std::error_code ec;
+  const std::string ext = imageExtension(path);
+  if (fs::is_directory(path, ec) || ext == "hdr") return loadSky(path);
+  try {
+    ImageFileInfo info;
+    readImage(path, &info);
+    if (info.channels >= 3 && !(info.bitsPerSample == 16 && info.channels == 1))
+      return loadSky(path);
+  } catch (const InputError& e) {
+    message_ = e.what();
+    return;
+  }
+  loadHeightmap(path);
+}
+
+void Viewer::saveScene(const std::string& path) {
+  Scene s = session_->scene();
+  s.camera = camera_.desc(s.camera.fovYDeg);
+  int w, h;
+  glfwGetFramebufferSize(window_, &w, &h);
+  s.render.width = w;
+  s.render.height = h;
+  s.render.spp = std::max(samples_, 1);
+  try {
+    writeFileAtomically(path, sceneToJson(s));
+    std::printf("terramarch-view: saved the shot as %s\n", path.c_str());
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+void Viewer::screenshot(const std::string& path) {
+  int w, h;
+  glfwGetFramebufferSize(window_, &w, &h);
+  std::vector<unsigned char> px(size_t(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+  Image img = makeImage(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        img.pixels[(size_t(y) * w + x) * 3 + c] =
+            float(px[(size_t(h - 1 - y) * w + x) * 4 + c]) / 255.0f;
+  try {
+    writePng8(path, img);
+    std::printf("terramarch-view: wrote %s (%dx%d)\n", path.c_str(), w, h);
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+MoveInput Viewer::input() const {
+  auto held = [&](int k) {
+    auto it = keys_.find(k);
+    return it != keys_.end() && it->second;
+  };
+  MoveInput in;
+  in.forward = (held(GLFW_KEY_W) ? 1.0 : 0.0) - (held(GLFW_KEY_S) ? 1.0 : 0.0);
+  in.right = (held(GLFW_KEY_D) ? 1.0 : 0.0) - (held(GLFW_KEY_A) ? 1.0 : 0.0);
+  in.up = (held(GLFW_KEY_SPACE) ? 1.0 : 0.0) - (held(GLFW_KEY_C) ? 1.0 : 0.0);
+  in.run = held(GLFW_KEY_LEFT_SHIFT) || held(GLFW_KEY_RIGHT_SHIFT);
+  in.slow = held(GLFW_KEY_LEFT_CONTROL) || held(GLFW_KEY_RIGHT_CONTROL);
+  const double sensitivity = 0.12;  // degrees per pixel
+  in.yawDeltaDeg = mouseDx_ * sensitivity;
+  in.pitchDeltaDeg = -mouseDy_ * sensitivity;
+  return in;
+}
+
+void Viewer::keyPressed(int key) {
+  const Scene& scene = session_->scene();
+  switch (key) {
+    case GLFW_KEY_F:
+      camera_.toggleMode();
+      moved_ = true;
+      break;
+    case GLFW_KEY_TAB:
+      captured_ = !captured_;
+      glfwSetInputMode(window_, GLFW_CURSOR, captured_ ? GLFW_CURSOR_DISABLED : GLFW_CURSOR_NORMAL);
+      haveMouse_ = false;
+      break;
+    case GLFW_KEY_H:
+      showPanel_ = !showPanel_;
+      break;
+    case GLFW_KEY_RIGHT_BRACKET:
+      cycle(heightmaps_, scene.terrain.heightmap, +1, false);
+      break;
+    case GLFW_KEY_LEFT_BRACKET:
+      cycle(heightmaps_, scene.terrain.heightmap, -1, false);
+      break;
+    case GLFW_KEY_PERIOD:
+      cycle(skies_, scene.sky.cubemap, +1, true);
+      break;
+    case GLFW_KEY_COMMA:
+      cycle(skies_, scene.sky.cubemap, -1, true);
+      break;
+    case GLFW_KEY_F12:
+      screenshot("terramarch-shot-" + std::to_string(frame_) + ".png");
+      break;
+    case GLFW_KEY_F5:
+      saveScene("terramarch-shot-" + std::to_string(frame_) + ".json");
+      break;
+    case GLFW_KEY_ESCAPE:
+      glfwSetWindowShouldClose(window_, 1);
+      break;
+    default:
+      break;
+  }
+}
+
+// The HUD: always on screen, top right.
+void Viewer::hud() {
+  int w, h;
+  glfwGetFramebufferSize(window_, &w, &h);
+  ImGui::SetNextWindowPos(ImVec2(float(w) - 8.0f, 8.0f), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+  ImGui::SetNextWindowBgAlpha(0.45f);
+  ImGui::Begin("hud", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing |
+                   ImGuiWindowFlags_NoNav);
+  const glm::dvec3 p = camera_.position();
+  const Scene& scene = session_->scene();
+  ImGui::Text("%.1f fps (%.0f ms)  scale %.2f  %dx%d  %d spp", fps_, lastFrameMs_, scale_, renderW_,
+              renderH_, samples_);
+  ImGui::Text("camera %.1f %.1f %.1f  yaw %.1f  pitch %.1f  %s", p.x, p.y, p.z, camera_.yawDeg(),
+              camera_.pitchDeg(), camera_.mode() == CameraController::Mode::Walk ? "walk" : "fly");
+  ImGui::Text("method %s, %d steps", enumName(scene.render.method), scene.steps());
+  ImGui::End();
+}
+
+void Viewer::panel() {
+  if (!showPanel_) return;
+  Scene& scene = session_->scene();
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::Begin("terramarch");
+  int method = int(scene.render.method);
+  static const std::string kMethods = enumComboItems<MarchMethod>();
+  if (ImGui::Combo("method", &method, kMethods.c_str())) {
+    scene.render.method = MarchMethod(method);
+    if (scene.render.method == MarchMethod::Cone && !session_->terrain().cones) {
+      try {
+        session_->reloadTerrain();
+      } catch (const InputError& e) {
+        message_ = e.what();
+      }
+    }
+    moved_ = true;
+  }
+  if (ImGui::SliderInt("steps", &scene.render.steps, 0, 2048)) moved_ = true;
+  float az = float(glm::degrees(std::atan2(scene.sun.direction.x, -scene.sun.direction.z)));
+  float el = float(glm::degrees(std::asin(std::clamp(scene.sun.direction.y, -1.0, 1.0))));
+  bool sunChanged = ImGui::SliderFloat("sun azimuth", &az, -180.0f, 180.0f);
+  sunChanged |= ImGui::SliderFloat("sun elevation", &el, -10.0f, 90.0f);
+  if (sunChanged) {
+    const double a = glm::radians(double(az)), e = glm::radians(double(el));
+    scene.sun.direction = {std::sin(a) * std::cos(e), std::sin(e), -std::cos(a) * std::cos(e)};
+    if (scene.sky.type == SkyType::Procedural) session_->reloadSky();
+    moved_ = true;
+  }
+  float fog = float(scene.fog.densityPerMetre * 1e4);
+  if (ImGui::SliderFloat("fog (1e-4/m)", &fog, 0.0f, 5.0f)) {
+    scene.fog.densityPerMetre = double(fog) * 1e-4;
+    moved_ = true;
+  }
+  float exposure = float(scene.render.exposure);
+  if (ImGui::SliderFloat("exposure", &exposure, -4.0f, 4.0f)) scene.render.exposure = exposure;
+  ImGui::SliderFloat("target fps", &targetFps_, 5.0f, 60.0f);
+  if (ImGui::CollapsingHeader("heightmaps ([ ])"))
+    for (const auto& h : heightmaps_)
+      if (ImGui::Selectable(fs::path(h).filename().string().c_str(), h == scene.terrain.heightmap))
+        loadHeightmap(h);
+  if (ImGui::CollapsingHeader("skies (, .)"))
+    for (const auto& k : skies_)
+      if (ImGui::Selectable(fs::path(k).filename().string().c_str(), k == scene.sky.cubemap))
+        loadSky(k);
+  if (!message_.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", message_.c_str());
+  ImGui::TextDisabled(
+      "WASD move, mouse look (Tab captures), Shift run, Ctrl slow, Space/C up/down,\n"
+      "F fly/walk, [ ] heightmaps, , . skies, F12 screenshot, F5 save scene, H panel");
+  ImGui::End();
+}
+
+// Renders one frame: a new sample of the current view, or a fresh low-resolution
+// image while moving.
+void Viewer::renderFrame() {
+  int w, h;
+  glfwGetFramebufferSize(window_, &w, &h);
+  if (w <= 0 || h <= 0) return;
+  Scene& scene = session_->scene();
+  scene.camera = camera_.desc(scene.camera.fovYDeg);
+  if (moved_) {
+    samples_ = 0;
+  } else if (samples_ >= maxSamples_) {
+    return;
+  }
+  // Moving: resolution that holds the target rate; still: refine at full resolution.
+  const double useScale = moved_ ? scale_ : 1.0;
+  renderW_ = std::max(16, int(w * useScale));
+  renderH_ = std::max(9, int(h * useScale));
+  session_->renderer().renderSample(scene, renderW_, renderH_, samples_);
+  if (session_->renderer().lastCompileMs() > 0.0 && frame_ > 0) ++compilesAfterStart_;
+  ++samples_;
+}
+
+void Viewer::display() {
+  int w, h;
+  glfwGetFramebufferSize(window_, &w, &h);
+  const Scene& scene = session_->scene();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, w, h);
+  glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
+  glUseProgram(displayProgram_);
+  glBindVertexArray(vao_);
+  glBindTextureUnit(ids::kUnitDisplayInput, session_->renderer().radianceTexture());
+  glProgramUniform1f(displayProgram_, 0, 1.0f / float(std::max(samples_, 1)));
+  glProgramUniform1f(displayProgram_, 1, float(std::exp2(scene.render.exposure)));
+  glProgramUniform1i(displayProgram_, 2, scene.render.toneMap == ToneMap::Aces ? 0 : 1);
+  glProgramUniform2f(displayProgram_, 3, float(w), float(h));
+  glProgramUniform2f(displayProgram_, 4, 1.0f, 1.0f);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+void Viewer::writeStats(const std::string& path) const {
+  std::vector<double> sorted = movingFrameMs_;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  const glm::dvec3 p = camera_.position();
+  const TerrainAsset& terrain = session_->terrain();
+  nlohmann::json j = {
+      {"frames", frame_},
+      {"camera_position", {p.x, p.y, p.z}},
+      {"camera_yaw", camera_.yawDeg()},
+      {"camera_pitch", camera_.pitchDeg()},
+      {"mode", camera_.mode() == CameraController::Mode::Walk ? "walk" : "fly"},
+      {"ground_height", surfaceHeight(terrain.heightfield, terrain.frame, p.x, p.z)},
+      {"moving_frame_ms_median", median},
+      {"moving_fps_median", median > 0 ? 1000.0 / median : 0.0},
+      {"resolution_scale", scale_},
+      {"samples", samples_},
+      {"heightmap", session_->scene().terrain.heightmap},
+      {"sky", session_->sky().source},
+      {"program_compiles_after_start", compilesAfterStart_},
+      {"last_error", message_}};
+  writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+int Viewer::run() {
+  const bool scripted = !script_.empty() || options_.frames >= 0;
+  size_t nextEvent = 0;
+  double scriptTime = 0.0;
+  auto last = std::chrono::steady_clock::now();
+  while (!glfwWindowShouldClose(window_)) {
+    glfwPollEvents();
+    auto now = std::chrono::steady_clock::now();
+    double dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    // Scripted runs advance a fixed 1/30 s per frame so that they are reproducible.
+    if (scripted) dt = 1.0 / 30.0;
+    scriptTime += dt;
+    if (!playScript(script_, nextEvent, scriptTime, *this)) break;
+
+    if (camera_.update(input(), dt)) moved_ = true;
+    mouseDx_ = mouseDy_ = 0.0;
+
+    auto r0 = std::chrono::steady_clock::now();
+    const bool wasMoving = moved_;
+    renderFrame();
+    display();
+    glFinish();
+    lastFrameMs_ = msSince(r0);
+    if (wasMoving) {
+      movingFrameMs_.push_back(lastFrameMs_);
+      // Hold the target rate: pixel count scales with scale^2. Aim 15% above the
+      // target so that the median frame, not just the mean, makes it.
+      const double want = 1000.0 / (double(targetFps_) * 1.15);
+      scale_ = std::clamp(scale_ * std::sqrt(want / std::max(lastFrameMs_, 1.0)), 0.15, 1.0);
+    }
+    moved_ = false;
+    fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(lastFrameMs_, 0.1));
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    hud();
+    panel();
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    glfwSwapBuffers(window_);
+    ++frame_;
+    if (options_.frames >= 0 && frame_ >= options_.frames) break;
+  }
+  if (!options_.screenshotPath.empty()) {
+    display();
+    glFinish();
+    screenshot(options_.screenshotPath);
+  }
+  if (!options_.statsPath.empty()) writeStats(options_.statsPath);
+  return kExitOk;
+}
+
+}  // namespace terra

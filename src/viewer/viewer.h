@@ -1,0 +1,105 @@
+// terramarch-view's window: a GLFW window (GL 4.5 core) showing a Session's renderer,
+// driven by the first-person camera (viewer/camera_controller.h), with adaptive
+// resolution while moving and progressive accumulation when still, live swaps of
+// heightmaps and skies, a Dear ImGui panel and HUD, screenshots, scene saving and
+// scripted runs (viewer/script.h). GLFW's callbacks reach the instance through the
+// window's user pointer.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gl/context.h"
+#include "gl/program.h"
+#include "render/session.h"
+#include "viewer/camera_controller.h"
+#include "viewer/script.h"
+
+struct GLFWwindow;
+
+namespace terra {
+
+struct ViewerOptions {
+  std::string scenePath;
+  int width = 960, height = 540;  // window size, pixels
+  std::string scriptPath;         // viewer/script.h; empty for none
+  int frames = -1;                // stop after this many frames; -1 runs until closed
+  std::string screenshotPath;     // a PNG of the last frame
+  std::string statsPath;          // a JSON of the session's figures
+  bool walk = false;              // start in walk mode
+  double targetFps = 20.0;        // the rate the resolution adapts to while moving
+};
+
+class Viewer final : public ScriptTarget {
+ public:
+  // Loads the scene and the script (InputError, before any window), then opens the
+  // window (InternalError without a display or GL 4.5).
+  explicit Viewer(const ViewerOptions& options);
+  ~Viewer() override;
+  Viewer(const Viewer&) = delete;
+  Viewer& operator=(const Viewer&) = delete;
+
+  // The frame loop, until the window closes, the frames run out or the script quits;
+  // then the screenshot and stats. Returns the exit status.
+  int run();
+
+  // ScriptTarget
+  void scriptKey(int glfwKey, bool down) override;
+  void scriptMouse(double dx, double dy) override;
+  void scriptSky(const std::string& path) override;
+  void scriptHeightmap(const std::string& path) override;
+  void scriptWalk(bool walk) override;
+  void scriptScreenshot(const std::string& path) override;
+  void scriptSave(const std::string& path) override;
+
+ private:
+  class WindowContext;
+
+  static Viewer& of(GLFWwindow* window);
+  void installCallbacks();
+  void loadHeightmap(const std::string& path);
+  void loadSky(const std::string& path);
+  void cycle(const std::vector<std::string>& list, const std::string& current, int step,
+             bool isSky);
+  void dropped(const std::string& path);
+  void keyPressed(int key);
+  MoveInput input() const;
+  void renderFrame();
+  void display();
+  void hud();
+  void panel();
+  void screenshot(const std::string& path);
+  void saveScene(const std::string& path);
+  void writeStats(const std::string& path) const;
+
+  ViewerOptions options_;
+  std::vector<ScriptEvent> script_;
+  LoadedScene pending_;  // the loaded scene until the window's context exists
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<WindowContext> context_;
+  std::unique_ptr<Session> session_;
+  CameraController camera_;
+  unsigned displayProgram_ = 0, vao_ = 0;
+  std::unique_ptr<ProgramCache> displayPrograms_;
+
+  bool captured_ = false, showPanel_ = true;
+  std::map<int, bool> keys_;  // GLFW key -> held
+  double mouseDx_ = 0.0, mouseDy_ = 0.0, lastX_ = 0.0, lastY_ = 0.0;
+  bool haveMouse_ = false;
+  bool moved_ = true;  // restart the accumulation
+  int samples_ = 0;    // accumulated at the current view
+  int maxSamples_ = 64;
+  double scale_ = 1.0;  // render resolution / window resolution
+  float targetFps_ = 20.0f;
+  double lastFrameMs_ = 0.0, fps_ = 0.0;
+  int renderW_ = 0, renderH_ = 0;
+  std::string message_;  // the last load error, shown in the panel
+  int frame_ = 0;
+  int compilesAfterStart_ = 0;
+  std::vector<double> movingFrameMs_;
+  std::vector<std::string> heightmaps_, skies_;
+};
+
+}  // namespace terra

@@ -1,0 +1,227 @@
+// The code's structure, as tests: the layers include only downwards and only GL-facing
+// files include GL; every enum of the scene format round-trips through its one name
+// table and the scene writer; the CPU preparation step and the atomic writer do what
+// their headers promise.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "render/prepare_scene.h"
+#include "render/terrain_asset.h"
+#include "scene/enums.h"
+#include "scene/scene.h"
+#include "sdf/sdf_scene.h"
+#include "test_util.h"
+
+using namespace terra;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(Layers, IncludesPointDown) {
+  // What each folder of src/ may include from the others: the layers of
+  // docs/architecture.md. A folder always includes from itself.
+  const std::map<std::string, std::set<std::string>> allowed = {
+      {"core", {}},
+      {"scene", {"core"}},
+      {"terrain", {"core", "scene"}},
+      {"sky", {"core", "scene"}},
+      {"sdf", {"core", "scene", "terrain"}},
+      {"gl", {"core"}},
+      {"render", {"core", "scene", "terrain", "sky", "sdf", "gl"}},
+      {"cli", {"core", "scene", "terrain", "sky", "sdf", "gl", "render"}},
+      {"viewer", {"core", "scene", "terrain", "sky", "sdf", "gl", "render"}},
+  };
+  const std::regex include(R"re(^\s*#\s*include\s+"([a-z_]+)/[^"]+")re");
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("src"))) {
+    if (!e.is_regular_file()) continue;
+    const std::string layer = e.path().parent_path().filename().string();
+    ASSERT_TRUE(allowed.count(layer)) << "a folder the layer table does not know: " << layer;
+    std::istringstream in(readText(e.path()));
+    std::string line;
+    while (std::getline(in, line)) {
+      std::smatch m;
+      if (!std::regex_search(line, m, include)) continue;
+      const std::string to = m[1].str();
+      if (to == layer || !allowed.count(to)) continue;  // own folder, or a path like ../../shaders
+      EXPECT_TRUE(allowed.at(layer).count(to))
+          << e.path().string() << " includes from " << to << ": " << line;
+    }
+    ++files;
+  }
+  EXPECT_GT(files, 50);
+}
+
+TEST(Layers, OnlyGlFacingCodeIncludesGl) {
+  // GL declarations (glad, GLFW, OSMesa, EGL) only in src/gl, the renderer and the
+  // viewer's window; the rest builds and is tested without a GL header in sight.
+  const std::regex glInclude(
+      R"re(^\s*#\s*include\s+[<"](gl/gl\.h|gl/objects\.h|glad/|GLFW/|GL/osmesa|EGL/))re");
+  const std::set<std::string> glFacing = {"src/render/renderer.cpp", "src/viewer/viewer.cpp",
+                                          "src/viewer/script.cpp"};
+  for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("src"))) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), test::sourcePath("")).string();
+    if (rel.rfind("src/gl/", 0) == 0 || glFacing.count(rel)) continue;
+    std::istringstream in(readText(e.path()));
+    std::string line;
+    while (std::getline(in, line))
+      EXPECT_FALSE(std::regex_search(line, glInclude)) << rel << ": " << line;
+  }
+}
+
+namespace {
+
+// Every value of E written into the scene at key by set(scene, value), written out by
+// sceneToJson and parsed back, comes back as itself.
+template <typename E, typename Set, typename Get>
+void expectRoundTrip(const std::string& base, Set set, Get get) {
+  for (size_t i = 0; i < EnumNames<E>::names.size(); ++i) {
+    const E value = E(i);
+    EXPECT_STREQ(enumName(value), EnumNames<E>::names[i]);
+    EXPECT_EQ(enumFromName<E>(enumName(value)), value);
+    Scene s = parseScene(base, "a.json", ".");
+    set(s, value);
+    Scene back = parseScene(sceneToJson(s), "b.json", ".");
+    EXPECT_EQ(get(back), value) << enumName(value);
+  }
+  EXPECT_FALSE(enumFromName<E>("no such value").has_value());
+}
+
+}  // namespace
+
+TEST(Enums, EverySceneEnumRoundTripsThroughItsNameTable) {
+  const std::string withObjects =
+      R"({"materials": [{"name": "m"}], "objects": [{"type": "sphere"}, {"type": "box"}],
+          "lights": [{"position": [0, 5, 0]}]})";
+  expectRoundTrip<MarchMethod>(
+      "{}", [](Scene& s, MarchMethod v) { s.render.method = v; },
+      [](const Scene& s) { return s.render.method; });
+  expectRoundTrip<ToneMap>(
+      "{}", [](Scene& s, ToneMap v) { s.render.toneMap = v; },
+      [](const Scene& s) { return s.render.toneMap; });
+  expectRoundTrip<SkyType>(
+      "{}",
+      [](Scene& s, SkyType v) {
+        s.sky.type = v;
+        if (v == SkyType::Cubemap) s.sky.cubemap = "/nowhere/sky";  // a cube needs a source
+      },
+      [](const Scene& s) { return s.sky.type; });
+  expectRoundTrip<MaterialType>(
+      withObjects, [](Scene& s, MaterialType v) { s.materials[0].type = v; },
+      [](const Scene& s) { return s.materials[0].type; });
+  expectRoundTrip<MaterialTexture>(
+      withObjects, [](Scene& s, MaterialTexture v) { s.materials[0].texture = v; },
+      [](const Scene& s) { return s.materials[0].texture; });
+  expectRoundTrip<SdfType>(
+      withObjects, [](Scene& s, SdfType v) { s.objects[0].type = v; },
+      [](const Scene& s) { return s.objects[0].type; });
+  expectRoundTrip<SdfOp>(
+      withObjects,
+      [](Scene& s, SdfOp v) { s.objects[1].op = v; },  // the second object: the first opens
+      [](const Scene& s) { return s.objects[1].op; });
+  expectRoundTrip<LightType>(
+      withObjects, [](Scene& s, LightType v) { s.lights[0].type = v; },
+      [](const Scene& s) { return s.lights[0].type; });
+}
+
+TEST(Enums, SharedValuesComeFromTheIdFile) {
+  // The enums the shaders see have the values of shaders/common/ids.glsl, and their
+  // tables have one name per value.
+  EXPECT_EQ(int(SdfType::Mandelbox), ids::kSdfMandelbox);
+  EXPECT_EQ(EnumNames<SdfType>::names.size(), size_t(ids::kSdfTypeCount));
+  EXPECT_EQ(int(SdfOp::SmoothIntersect), ids::kOpSmoothIntersect);
+  EXPECT_EQ(EnumNames<SdfOp>::names.size(), size_t(ids::kOpCount));
+  EXPECT_EQ(int(MaterialType::Glass), ids::kMaterialGlass);
+  EXPECT_EQ(EnumNames<MaterialType>::names.size(), size_t(ids::kMaterialTypeCount));
+  EXPECT_EQ(int(MaterialTexture::Snow), ids::kTextureSnow);
+  EXPECT_EQ(kMaxSdfObjects, size_t(ids::kMaxSdfObjects));
+  // The GLSL side reads the same file: no shader spells an SDF type as a number.
+  const std::string scene = readText(test::sourcePath("shaders/sdf/scene.glsl"));
+  EXPECT_EQ(scene.find("type == 0"), std::string::npos);
+  EXPECT_NE(scene.find("kSdfMandelbulb"), std::string::npos);
+}
+
+TEST(PrepareScene, LoadingChangesNothingAndPreparingPlacesObjects) {
+  // A flat plane at 120 m (no heightmap: height_range.x), a sphere on the ground and an
+  // on-ground light 2 m above it.
+  Scene s = parseScene(
+      R"({"terrain": {"height_range": [120, 500]}, "render": {"method": "pom"},
+          "objects": [{"type": "sphere", "radius": 3, "position": [10, 0, -4], "on_ground": true}],
+          "lights": [{"position": [0, 2, 0], "on_ground": true}]})",
+      "a.json", ".");
+  const Scene authored = s;
+  TerrainAsset terrain = loadTerrainAsset(s);
+  EXPECT_EQ(terrain.heightfield.width, 2);
+  EXPECT_FALSE(terrain.cones.has_value()) << "pom needs no cone map";
+  EXPECT_EQ(s.objects[0].position, authored.objects[0].position) << "loading moved an object";
+  SkyAsset sky;
+  prepareScene(s, sky, terrain);
+  EXPECT_NEAR(s.objects[0].position.y, 123.0, 1e-9);
+  EXPECT_NEAR(s.lights[0].position.y, 122.0, 1e-9);
+}
+
+TEST(PrepareScene, AnAutoSunTakesTheSkysDirection) {
+  Scene s = parseScene(R"({"sun": {"direction": "auto"}, "sky": {"rotation": 90}})", "a.json", ".");
+  SkyAsset sky;
+  sky.foundSunDirection = glm::dvec3(0.0, 0.6, 0.8);
+  resolveAutoSun(s, sky);
+  // The sky's frame turned by 90 degrees about +y: its +z is the world's -x... or +x,
+  // as worldFromSkyFrame says; the height is kept.
+  EXPECT_NEAR(s.sun.direction.y, 0.6, 1e-12);
+  EXPECT_NEAR(glm::length(s.sun.direction), 1.0, 1e-12);
+  EXPECT_EQ(s.sun.direction, worldFromSkyFrame(s, *sky.foundSunDirection));
+  EXPECT_GT(std::abs(s.sun.direction.x), 0.79);
+}
+
+TEST(AtomicFile, AFailedWriteLeavesTheOldFileAndNoTemporary) {
+  test::TempDir dir;
+  const std::string path = dir.file("out.json");
+  writeFileAtomically(path, std::string("old\n"));
+  EXPECT_THROW(writeFileAtomically(path,
+                                   [](const std::string& tmp) {
+                                     std::ofstream(tmp) << "half";
+                                     throw InputError("x", "failed half way");
+                                   }),
+               InputError);
+  EXPECT_EQ(readText(path), "old\n");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) entries += e.is_regular_file();
+  EXPECT_EQ(entries, 1) << "the temporary file was left behind";
+  EXPECT_THROW(writeFileAtomically(dir.file("no/such/folder/x.json"), std::string("x")),
+               InputError);
+  EXPECT_THROW(writeFileAtomically(dir.path().string(), std::string("x")), InputError);
+  writeFileAtomically(path, std::string("new\n"));
+  EXPECT_EQ(readText(path), "new\n");
+}
+
+TEST(AtomicFile, CacheFilesRoundTripAndRefuseAShortRead) {
+  test::TempDir dir;
+  const std::string path = dir.file("deep/er/cache.bin");
+  const std::vector<float> data = {1.0f, 2.0f, 3.0f};
+  ASSERT_TRUE(writeCacheFile(path, data.data(), data.size() * sizeof(float)));
+  std::vector<float> back(3);
+  ASSERT_TRUE(readCacheFile(path, back.data(), back.size() * sizeof(float)));
+  EXPECT_EQ(back, data);
+  std::vector<float> longer(4);
+  EXPECT_FALSE(readCacheFile(path, longer.data(), longer.size() * sizeof(float)));
+  std::vector<float> shorter(2);
+  EXPECT_FALSE(readCacheFile(path, shorter.data(), shorter.size() * sizeof(float)));
+}
