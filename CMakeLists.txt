@@ -52,6 +52,7 @@ add_library(terramarch_core STATIC
   src/scene/json_reader.cpp
   src/terrain/heightfield.cpp
   src/terrain/cone_map.cpp
+  src/terrain/max_mip.cpp
   src/terrain/reference.cpp
   src/sky/cubemap.cpp
   src/sky/dfg.cpp

@@ -114,13 +114,14 @@ int main(int argc, char** argv) {
         std::sort(times.begin(), times.end());
         Result res;
         res.shot = label;
-        res.config = {c.method, s.steps()};
+        res.config = {c.method, first.stats.steps};
         res.medianMs = times[times.size() / 2];
         res.stepsMean = first.stats.stepsMean;
         res.acc = measureAccuracy(s, asset.heightfield, asset.frame, first.aux);
         std::printf("| %s | %s | %d | %.1f | %.1f | %ld | %ld | %.4g | %.3g |\n", label.c_str(),
-                    methodName(c.method), s.steps(), res.medianMs, res.stepsMean, res.acc.holes,
-                    res.acc.falseHits, res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
+                    methodName(c.method), res.config.steps, res.medianMs, res.stepsMean,
+                    res.acc.holes, res.acc.falseHits, res.acc.depthErrorMaxTexels,
+                    res.acc.depthErrorMeanTexels);
         std::fflush(stdout);
         results.push_back(res);
       }

@@ -25,6 +25,7 @@ inline TerrainAsset makeAsset(const Heightfield& hf, const TerrainDesc& desc) {
   a.heightfield = hf;
   a.frame = TerrainFrame::from(desc, hf);
   a.cones = bakeConeMap(hf);
+  a.maxMip = buildMaxMip(hf);
   Scene withDesc;
   withDesc.terrain = desc;
   withDesc.terrain.materialTextures = {materialTextureDir() + "/rock.png",

@@ -1,6 +1,6 @@
 // The shader against the exact CPU reference on random cameras over generated
-// heightmaps: the default method has no holes and no false hits, and its depth error
-// is a small fraction of a texel.
+// heightmaps: the exact methods (cone, maxmip) have no holes and no false hits, and
+// their depth error is a small fraction of a texel.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -16,6 +16,7 @@ namespace {
 struct Case {
   uint32_t seed;
   int w, h;
+  MarchMethod method;
 };
 
 Scene randomView(std::mt19937& rng, const TerrainDesc& terrain, MarchMethod m) {
@@ -39,16 +40,16 @@ Scene randomView(std::mt19937& rng, const TerrainDesc& terrain, MarchMethod m) {
   return s;
 }
 
-// Renders `views` random views of the map with the cone method and expects each to
+// Renders `views` random views of the map with an exact method and expects each to
 // match the exact reference: no holes, no false hits, depth within 0.05 texel, no ray
 // out of budget, no NaN. Returns the number of reference hits seen.
 long expectExactOnRandomViews(const Heightfield& hf, const TerrainDesc& terrain, uint32_t seed,
-                              int views) {
+                              int views, MarchMethod method) {
   TerrainAsset asset = test::makeAsset(hf, terrain);
   std::mt19937 rng(seed);
   long hits = 0;
   for (int view = 0; view < views; ++view) {
-    Scene s = randomView(rng, terrain, MarchMethod::Cone);
+    Scene s = randomView(rng, terrain, method);
     RenderOutput out = test::renderWith(s, asset);
     AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
     EXPECT_EQ(r.holes, 0) << "view " << view;
@@ -63,20 +64,26 @@ long expectExactOnRandomViews(const Heightfield& hf, const TerrainDesc& terrain,
 
 }  // namespace
 
-class ConeVsReference : public ::testing::TestWithParam<Case> {};
+class ExactVsReference : public ::testing::TestWithParam<Case> {};
 
-TEST_P(ConeVsReference, NoHolesNoFalseHitsSubTexelDepth) {
+TEST_P(ExactVsReference, NoHolesNoFalseHitsSubTexelDepth) {
   const Case c = GetParam();
   Heightfield hf = test::randomHeightfield(c.w, c.h, c.seed, 6);
   TerrainDesc terrain;
   terrain.sizeMetres = {double(c.w - 1) * 4.0, double(c.h - 1) * 4.0};
   terrain.heightRangeMetres = {0.0, 300.0};
-  EXPECT_GT(expectExactOnRandomViews(hf, terrain, c.seed * 7 + 1, 6), 1000);
+  EXPECT_GT(expectExactOnRandomViews(hf, terrain, c.seed * 7 + 1, 6, c.method), 1000);
 }
 
-INSTANTIATE_TEST_SUITE_P(Heightmaps, ConeVsReference,
-                         ::testing::Values(Case{1, 129, 129}, Case{2, 200, 77}, Case{3, 257, 257}),
-                         [](const auto& info) { return "seed" + std::to_string(info.param.seed); });
+INSTANTIATE_TEST_SUITE_P(
+    Heightmaps, ExactVsReference,
+    ::testing::Values(Case{1, 129, 129, MarchMethod::Cone}, Case{2, 200, 77, MarchMethod::Cone},
+                      Case{3, 257, 257, MarchMethod::Cone}, Case{1, 129, 129, MarchMethod::MaxMip},
+                      Case{2, 200, 77, MarchMethod::MaxMip},
+                      Case{3, 257, 257, MarchMethod::MaxMip}),
+    [](const auto& info) {
+      return std::string(methodName(info.param.method)) + "_seed" + std::to_string(info.param.seed);
+    });
 
 // Heightmaps built to break marchers: white noise at the sample rate, isolated
 // one-sample needles, vertical walls (unit steps between neighbours) and a checkerboard.
@@ -122,22 +129,28 @@ std::string adversaryName(Adversary a) {
   return "unknown";
 }
 
-class ConeVsReferenceAdversarial : public ::testing::TestWithParam<Adversary> {};
+class ExactVsReferenceAdversarial
+    : public ::testing::TestWithParam<std::tuple<Adversary, MarchMethod>> {};
 
-TEST_P(ConeVsReferenceAdversarial, NoHolesNoFalseHits) {
-  Heightfield hf = adversarialHeightfield(GetParam(), 97);
+TEST_P(ExactVsReferenceAdversarial, NoHolesNoFalseHits) {
+  const auto [adversary, method] = GetParam();
+  Heightfield hf = adversarialHeightfield(adversary, 97);
   TerrainDesc terrain;
   terrain.sizeMetres = {384.0, 384.0};
   terrain.heightRangeMetres = {0.0, 60.0};
-  const long hits = expectExactOnRandomViews(hf, terrain, 77 + uint32_t(GetParam()), 4);
-  std::printf("%s: %ld reference hits over 4 views\n", adversaryName(GetParam()).c_str(), hits);
+  const long hits = expectExactOnRandomViews(hf, terrain, 77 + uint32_t(adversary), 4, method);
+  std::printf("%s: %ld reference hits over 4 views\n", adversaryName(adversary).c_str(), hits);
   EXPECT_GT(hits, 2000);
 }
 
-INSTANTIATE_TEST_SUITE_P(Maps, ConeVsReferenceAdversarial,
-                         ::testing::Values(Adversary::WhiteNoise, Adversary::Needles,
-                                           Adversary::Walls, Adversary::Checker),
-                         [](const auto& info) { return adversaryName(info.param); });
+INSTANTIATE_TEST_SUITE_P(
+    Maps, ExactVsReferenceAdversarial,
+    ::testing::Combine(::testing::Values(Adversary::WhiteNoise, Adversary::Needles,
+                                         Adversary::Walls, Adversary::Checker),
+                       ::testing::Values(MarchMethod::Cone, MarchMethod::MaxMip)),
+    [](const auto& info) {
+      return adversaryName(std::get<0>(info.param)) + "_" + methodName(std::get<1>(info.param));
+    });
 
 TEST(LinearVsReference, FineFixedStepsFindTheSameSurface) {
   // The baseline with a generous budget agrees with the reference except at grazing

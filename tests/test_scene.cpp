@@ -75,7 +75,8 @@ TEST(Scene, RangesAreChecked) {
             "scenes/x.json: render.width: value 0 is out of range [1, 16384]");
   EXPECT_EQ(
       errorOf(R"({"render": {"method": "magic"}})"),
-      "scenes/x.json: render.method: unknown value 'magic', expected one of: cone, pom, linear");
+      "scenes/x.json: render.method: unknown value 'magic', expected one of: cone, pom, linear, "
+      "maxmip");
   EXPECT_EQ(errorOf(R"({"sun": {"direction": [0, 0, 0]}})"),
             "scenes/x.json: sun.direction: direction must not be zero");
   EXPECT_EQ(errorOf(R"({"terrain": {"height_range": [5, 1]}})"),

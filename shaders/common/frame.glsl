@@ -20,4 +20,5 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 terrainAlbedo;
   vec4 materialFrame;
   vec4 shadowParams;
+  ivec4 terrainLevels;
 };

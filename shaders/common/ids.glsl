@@ -58,7 +58,8 @@ TM_ID kUnitCones = 1;
 TM_ID kUnitSkyCube = 2;
 TM_ID kUnitSkySpecular = 3;
 TM_ID kUnitDfg = 4;
-TM_ID kUnitRock = 5;  // then grass and snow: kUnitRock + kTextureGrass - kTextureRock, ...
+TM_ID kUnitRock = 5;  // then grass (6) and snow (7)
+TM_ID kUnitMaxMip = 8;
 TM_ID kUnitDisplayInput = 0;  // display.frag's one input
 TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input
 

@@ -6,7 +6,11 @@
 // with distance from the eye, where float positions are coarser, and ends at reach.
 float lightVisibility(vec3 p, vec3 n, vec3 l, float reach, float k, float minBias, bool terrainShadows) {
   vec3 o = p + n * (minBias + 2e-5 * length(p));
-  if (terrainShadows && marchTerrain(o, l, reach, march.z).hit) return 0.0;
+  if (terrainShadows) {
+    // A shadow ray that ran out of steps found no way through: it must not leak light.
+    TerrainHit blocker = marchTerrain(o, l, reach, march.z);
+    if (blocker.hit || blocker.exhausted) return 0.0;
+  }
 #if defined(HAS_SDF)
   return sdfSoftShadow(o, l, k, reach);
 #else

@@ -89,5 +89,5 @@ void main() {
   }
   outRadiance = vec4(radiance, 1.0);
   outAux = vec4(primary.hit ? primary.t : -1.0, float(primary.steps),
-                (!primary.hit && primary.steps >= march.x) ? 1.0 : 0.0, primaryObjectT);
+                primary.exhausted ? 1.0 : 0.0, primaryObjectT);
 }

@@ -8,6 +8,7 @@
 
 layout(binding = kUnitHeights) uniform sampler2D uHeights;  // samples, row z = texture row
 layout(binding = kUnitCones) uniform sampler2D uCones;    // per cell: (cone ratio, apex height), sample units
+layout(binding = kUnitMaxMip) uniform sampler2D uMaxMip;  // level L, node n: highest corner of cells n * 2^L ... (n + 1) * 2^L - 1, sample units
 
 ivec2 cellAt(vec2 xz) {
   vec2 g = floor((xz - terrainGrid.xy) / terrainGrid.zw);

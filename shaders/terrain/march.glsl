@@ -2,7 +2,12 @@
 //  METHOD_CONE   cone stepping over a conservative cone map (see src/terrain/cone_map.h;
 //                Policarpo & Oliveira, GPU Gems 3 ch. 18; Bán et al., "Robust Cone Step
 //                Mapping", EGSR 2024), with every surface-candidate cell solved exactly by
-//                the patch quadratic of surface.glsl: no refinement error, no holes.
+//                the patch quadratic of surface.glsl: no refinement error, no holes. Where
+//                the cones are flat (beside sheer walls) it can crawl a cell a step, so
+//                after half its budget it hands the rest of the ray to the max-mip
+//                traversal, whose steps grow with log N.
+//  METHOD_MAXMIP hierarchical traversal of the maximum mipmap (src/terrain/max_mip.h;
+//                Tevs, Ihrke & Seidel, I3D 2008), leaf cells solved exactly as above.
 //  METHOD_POM    linear search with a step count adapted to the view angle and a secant
 //                refinement (Tatarchuk, "Practical Parallax Occlusion Mapping", 2006).
 //  METHOD_LINEAR fixed-step march with bisection refinement: the naive baseline.
@@ -11,15 +16,17 @@
 
 struct TerrainHit {
   bool hit;
-  float t;      // metres along rd
-  int steps;    // loop iterations spent
+  bool exhausted;  // no hit because the budget ran out: the answer is unknown
+  float t;         // metres along rd
+  int steps;       // loop iterations spent
   ivec2 cell;
-  vec2 uv;      // cell-local position of the hit
+  vec2 uv;         // cell-local position of the hit
 };
 
 TerrainHit terrainMiss(int steps) {
   TerrainHit h;
   h.hit = false;
+  h.exhausted = false;
   h.t = kBig;
   h.steps = steps;
   h.cell = ivec2(0);
@@ -27,9 +34,16 @@ TerrainHit terrainMiss(int steps) {
   return h;
 }
 
+TerrainHit terrainOutOfSteps(int steps) {
+  TerrainHit h = terrainMiss(steps);
+  h.exhausted = true;
+  return h;
+}
+
 TerrainHit terrainHitAt(float t, vec3 ro, vec3 rd, int steps) {
   TerrainHit h;
   h.hit = true;
+  h.exhausted = false;
   h.t = t;
   h.steps = steps;
   vec2 xz = ro.xz + rd.xz * t;
@@ -38,16 +52,107 @@ TerrainHit terrainHitAt(float t, vec3 ro, vec3 rd, int steps) {
   return h;
 }
 
-#if defined(METHOD_CONE)
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget) {
+// throughFloor: the ray leaves the terrain's box through its floor at tEnd. The surface
+// lies above the floor everywhere, so such a ray has crossed it by tEnd: a segment that
+// ends there is known to end below the surface, whatever the float evaluation of the
+// last cell says. (Far from the camera, camera-relative heights carry an ulp of a
+// millimetre or more, as much as the box's pad, and a flat map seen from 10 km lost
+// hits to that rounding.)
+#if defined(METHOD_CONE) || defined(METHOD_MAXMIP)
+// Where the ray enters cell c (min corner cellMin) at t, in the cell's own coordinates:
+// clamped to the cell, since rounding the camera-relative position can put it a
+// fraction of a millimetre outside, and a patch extrapolated past its edge is not the
+// surface (on a 600:1 slope, 0.1 mm out is 6 cm too high: a false hit beside a spike).
+vec2 cellEntryUv(vec2 cellMin, vec3 ro, vec3 rd, float t) {
+  return clamp((ro.xz + rd.xz * t - cellMin) / terrainGrid.zw, 0.0, 1.0);
+}
+
+// The ray from t, at most to tSegmentEnd, inside cell c: the first point on or below
+// its bilinear patch, exactly, or patchMiss(). The segment also ends where the ray
+// leaves the cell in the cell's own coordinates, so the patch is never evaluated past
+// the cell's edges; what lies beyond is the next cell's to test.
+float cellFirstHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float tSegmentEnd) {
+  vec2 uv0 = cellEntryUv(cellMin, ro, rd, t);
+  vec2 duvds = rd.xz / terrainGrid.zw;
+  vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
+  vec2 sSide = (exitSide - uv0) * safeInverse(duvds);
+  float sLen = clamp(min(sSide.x, sSide.y), 0.0, max(tSegmentEnd - t, 0.0));
+  return patchFirstHit(cellCorners(c), uv0, duvds, ro.y + rd.y * t, rd.y, sLen);
+}
+
+TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, int steps) {
+  TerrainHit r = terrainHitAt(t + s, ro, rd, steps);
+  r.cell = c;
+  r.uv = clamp(cellEntryUv(cellMin, ro, rd, t) + rd.xz / terrainGrid.zw * s, 0.0, 1.0);
+  return r;
+}
+
+// Max-mip traversal of [tStart, tEnd], counting steps on from stepsSoFar up to budget.
+// A node is skipped when the ray passes above its highest point over the node's whole
+// xz square (the ray is straight, so its lowest point there is at one end); otherwise
+// the ray descends into the child it is in, down to a leaf cell, which is solved
+// exactly. After each step across a node's border the ray climbs as far as that
+// border is also its ancestors' (Tevs et al. 2008) and the ray is above the ancestor. Node indices are integers, stepped
+// across the exit side, so rounding never puts the ray back in the node it left.
+TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFar, int budget, bool throughFloor) {
   vec2 invRd = safeInverse(rd.xz);
   ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
   vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
-  vec2 duvds = rd.xz / terrainGrid.zw;
+  int top = terrainLevels.x;
+  int level = top;
+  float t = tStart;
+  ivec2 node = cellAt(ro.xz + rd.xz * t) >> level;
+  for (int i = stepsSoFar; i < budget; ++i) {
+    vec2 nodeSize = terrainGrid.zw * float(1 << level);
+    vec2 nodeMin = terrainGrid.xy + vec2(node) * nodeSize;
+    vec2 tSide = (nodeMin + exitSide * nodeSize - ro.xz) * invRd;
+    float tNodeExit = min(min(tSide.x, tSide.y), tEnd);
+    float yLow = min(ro.y + rd.y * t, ro.y + rd.y * tNodeExit);
+    float hMax = texelFetch(uMaxMip, node, level).r * terrainMax.w + terrainMin.w;
+    if (yLow <= hMax) {
+      if (level > 0) {
+        --level;
+        node = clamp(cellAt(ro.xz + rd.xz * t) >> level, node * 2, node * 2 + 1);
+        continue;
+      }
+      float s = cellFirstHit(node, nodeMin, ro, rd, t, tNodeExit);
+      if (s >= 0.0) return cellHit(node, nodeMin, ro, rd, t, s, i + 1);
+    }
+    if (tNodeExit >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+    t = tNodeExit;
+    ivec2 next = node + (tSide.x <= tSide.y ? ivec2(stepDir.x, 0) : ivec2(0, stepDir.y));
+    if (any(lessThan(next, ivec2(0))) || any(greaterThanEqual(next << level, terrainSize.zw)))
+      return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+    // Climb only into a parent whose top the ray is above where it enters: below it, the
+    // parent could not be skipped, and climbing would cost a step to come down again
+    // (white noise under its own maxima thrashed so). Staying low is never wrong.
+    float y = ro.y + rd.y * t;
+    while (level < top && (next >> 1) != (node >> 1) &&
+           y > texelFetch(uMaxMip, next >> 1, level + 1).r * terrainMax.w + terrainMin.w) {
+      node >>= 1;
+      next >>= 1;
+      ++level;
+    }
+    node = next;
+  }
+  return terrainOutOfSteps(budget);
+}
+#endif
+
+#if defined(METHOD_MAXMIP)
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
+  return maxMipRange(ro, rd, tStart, tEnd, 0, budget, throughFloor);
+}
+#elif defined(METHOD_CONE)
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
+  vec2 invRd = safeInverse(rd.xz);
+  ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
+  vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
   float horiz = length(rd.xz);
   float t = tStart;
   ivec2 c = cellAt(ro.xz + rd.xz * t);
-  for (int i = 0; i < budget; ++i) {
+  int coneBudget = budget / 2;
+  for (int i = 0; i < coneBudget; ++i) {
     vec2 cellMin = terrainGrid.xy + vec2(c) * terrainGrid.zw;
     vec2 tSide = (cellMin + exitSide * terrainGrid.zw - ro.xz) * invRd;
     float tCellExit = min(min(tSide.x, tSide.y), tEnd);
@@ -63,34 +168,26 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
       float s = denom > 0.0 ? 0.999 * ratio * (p.y - apexY) / denom : kBig;
       if (t + s >= tCellExit) {
         t += s;
-        if (t >= tEnd) return terrainMiss(i + 1);
+        if (t >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
         c = cellAt(ro.xz + rd.xz * t);
         continue;
       }
     }
 
-    vec4 h = cellCorners(c);
     float yExit = ro.y + rd.y * tCellExit;
-    if (min(p.y, yExit) <= maxOf(h)) {
-      vec2 uv0 = (p.xz - cellMin) / terrainGrid.zw;
-      float s = patchFirstHit(h, uv0, duvds, p.y, rd.y, max(tCellExit - t, 0.0));
-      if (s >= 0.0) {
-        TerrainHit r;
-        r.hit = true;
-        r.t = t + s;
-        r.steps = i + 1;
-        r.cell = c;
-        r.uv = clamp(uv0 + duvds * s, 0.0, 1.0);
-        return r;
-      }
+    if (min(p.y, yExit) <= maxOf(cellCorners(c))) {
+      float s = cellFirstHit(c, cellMin, ro, rd, t, tCellExit);
+      if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
     }
-    if (tCellExit >= tEnd) return terrainMiss(i + 1);
+    if (tCellExit >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
     t = tCellExit;
     if (tSide.x <= tSide.y) c.x += stepDir.x;
     else c.y += stepDir.y;
-    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw))) return terrainMiss(i + 1);
+    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
+      return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
   }
-  return terrainMiss(budget);
+  // The cones crawl here (flat cones beside a wall): the hierarchy takes the rest.
+  return maxMipRange(ro, rd, t, tEnd, coneBudget, budget, throughFloor);
 }
 #else
 // Height of the ray above the surface at t (negative below).
@@ -99,7 +196,7 @@ float rayClearance(vec3 ro, vec3 rd, float t) {
   return p.y - terrainHeightAt(p.xz);
 }
 
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget) {
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
 #if defined(METHOD_POM)
   // More samples at grazing angles, where the ray crosses more relief per unit height.
   int n = max(8, int(mix(float(budget), float(budget) * 0.125, abs(rd.y))));
@@ -134,15 +231,19 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
     tPrev = t;
     fPrev = f;
   }
-  return terrainMiss(n);
+  // The fixed steps sampled the whole span: a miss, not a budget that ran out.
+  return throughFloor ? terrainHitAt(tEnd, ro, rd, n) : terrainMiss(n);
 }
 #endif
 
 // The first point at or below the surface with t in [0, tMax].
 TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget) {
-  vec2 tb = rayBox(ro, safeInverse(rd), terrainMin.xyz, terrainMax.xyz);
+  vec3 invRd = safeInverse(rd);
+  vec2 tb = rayBox(ro, invRd, terrainMin.xyz, terrainMax.xyz);
   float t0 = max(tb.x, 0.0);
   float t1 = min(tb.y, tMax);
   if (!(t0 <= t1)) return terrainMiss(0);
-  return marchTerrainRange(ro, rd, t0, t1, budget);
+  // The floor's slab is the nearest exit, and the ray gets there.
+  bool throughFloor = rd.y < 0.0 && tb.y <= tMax && (terrainMin.y - ro.y) * invRd.y <= tb.y;
+  return marchTerrainRange(ro, rd, t0, t1, budget, throughFloor);
 }

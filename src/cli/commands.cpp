@@ -46,7 +46,7 @@ render options:
   -o, --output FILE      PNG (8-bit sRGB, tone mapped) or EXR (linear float)
   --width W --height H   image size in pixels (render.width, render.height)
   --spp N                samples per pixel (render.spp)
-  --method M             cone | pom | linear (render.method)
+  --method M             cone | maxmip | pom | linear (render.method)
   --steps N              march iteration budget (render.steps; 0 = method default)
   --set key.path=value   override any scene key; repeatable; same checks as the file
   --stats FILE.json      write timings, step counts and the feature set

@@ -72,13 +72,25 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
       const bool gpuHit = gpuT >= 0.0f;
       RayHit ref = intersectTerrainReference(hf, frame, o, d);
       const double eps = 1e-4 + 1e-5 * (ref.hit ? ref.t : std::max(double(gpuT), 0.0));
-      const bool robustHit =
-          ref.hit && intersectTerrainReference(hf, frame, o + glm::dvec3(0, eps, 0), d).hit;
-      const bool robustMiss =
-          !ref.hit && !intersectTerrainReference(hf, frame, o - glm::dvec3(0, eps, 0), d).hit;
+      // Two unit directions across the ray.
+      const glm::dvec3 across =
+          glm::normalize(std::abs(d.y) < 0.9 ? glm::cross(d, glm::dvec3(0, 1, 0))
+                                             : glm::cross(d, glm::dvec3(1, 0, 0)));
+      const glm::dvec3 shifts[4] = {across, -across, glm::cross(across, d), -glm::cross(across, d)};
+      int shiftedHits = 0;
+      double tLo = ref.hit ? ref.t : 1e300, tHi = ref.hit ? ref.t : -1e300;
+      for (const glm::dvec3& s : shifts) {
+        const RayHit h = intersectTerrainReference(hf, frame, o + s * eps, d);
+        if (!h.hit) continue;
+        ++shiftedHits;
+        tLo = std::min(tLo, h.t);
+        tHi = std::max(tHi, h.t);
+      }
+      const bool robustHit = ref.hit && shiftedHits == 4;
+      const bool robustMiss = !ref.hit && shiftedHits == 0;
       float* px = errorImage ? &errorImage->pixels[(size_t(y) * W + x) * 3] : nullptr;
       if (classifyPixel(p.r, ref.hit, gpuHit, robustHit, robustMiss, px)) {
-        const double err = std::abs(double(gpuT) - ref.t);
+        const double err = std::max({tLo - double(gpuT), double(gpuT) - tHi, 0.0});
         const double rel = err / std::max(ref.t, 1e-9);
         p.r.depthErrorMaxMetres = std::max(p.r.depthErrorMaxMetres, err);
         p.r.depthErrorMaxRelative = std::max(p.r.depthErrorMaxRelative, rel);

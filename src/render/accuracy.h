@@ -1,11 +1,16 @@
 // Per-pixel accuracy of a GPU terrain march against the exact CPU reference
 // (terrain/reference.h), for the primary rays of a scene's camera.
 //
-// Classification uses a hit tolerance that grows with distance, eps(t) = 1e-4 m +
-// 1e-5 * t: a pixel is a hole when the reference still hits with the ray raised by
-// eps (a robust hit) but the GPU missed, and a false hit when the reference still misses
-// with the ray lowered by eps but the GPU hit. Rays that only graze within eps are
-// ambiguous in float and counted separately.
+// Classification allows for float, whose rounding of camera-relative positions grows
+// with distance: eps(t) = 1e-4 m + 1e-5 * t. Each pixel's ray is traced again shifted
+// by eps four ways across itself (its "neighbourhood": it contains a shift of eps along
+// any surface normal's part across the ray, so a sheer wall's edge or a needle's tip,
+// where a vertical margin is worth nothing, gets the same margin as flat ground). A pixel
+// is a hole when the reference hits with every shifted ray but the GPU missed, and a
+// false hit when every shifted ray misses but the GPU hit; a disagreement within the
+// neighbourhood is ambiguous and counted apart. Depth error is the distance from the
+// GPU's t to the span of the neighbourhood's hit distances, so grazing a tip by a
+// millimetre and hitting the ground behind it is no error, while a wrong depth still is.
 #pragma once
 
 #include <string>
@@ -24,7 +29,7 @@ struct HitCounts {
   long gpuHits = 0;
   long holes = 0;
   long falseHits = 0;
-  long grazing = 0;  // ambiguous within the tolerance
+  long grazing = 0;  // ambiguous within the tolerance (JSON: grazing_ambiguous)
   HitCounts& operator+=(const HitCounts& o) {
     pixels += o.pixels, referenceHits += o.referenceHits, gpuHits += o.gpuHits;
     holes += o.holes, falseHits += o.falseHits, grazing += o.grazing;

@@ -17,6 +17,7 @@ constexpr FeatureName kNames[] = {
     {kMethodCone, "METHOD_CONE"},
     {kMethodPom, "METHOD_POM"},
     {kMethodLinear, "METHOD_LINEAR"},
+    {kMethodMaxMip, "METHOD_MAXMIP"},
 };
 }  // namespace
 
@@ -37,6 +38,9 @@ FeatureMask featuresFor(const Scene& s) {
       break;
     case MarchMethod::Linear:
       m |= kMethodLinear;
+      break;
+    case MarchMethod::MaxMip:
+      m |= kMethodMaxMip;
       break;
   }
   return m;

@@ -25,6 +25,7 @@ enum Feature : FeatureMask {
   kMethodCone = 1u << 8,
   kMethodPom = 1u << 9,
   kMethodLinear = 1u << 10,
+  kMethodMaxMip = 1u << 11,
 };
 
 FeatureMask featuresFor(const Scene& scene);

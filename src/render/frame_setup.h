@@ -17,6 +17,14 @@ inline constexpr double kSunAngularRadiusDeg = 0.27;  // degrees, the sun's appa
 // low-discrepancy sequence (Roberts 2018), so any prefix of samples is well spread.
 glm::dvec2 sampleJitter(int k);
 
+// The terrain march's step budget: render.steps when given, else the method's default:
+// pom 256 and linear 1024 (they trade steps for error); for the exact methods, enough
+// to finish any ray on any map. The max-mip traversal spends one step per node it
+// enters, and a straight ray enters at most 2 (cells x + cells z) + 2 (levels + 1)
+// nodes over all the levels together; cone marches up to as many again before it hands
+// over (march.glsl).
+int marchBudget(const Scene& scene, const Heightfield& hf);
+
 FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,
                                 const Heightfield& hf, const TerrainFrame& frame, int width,
                                 int height, int sampleIndex);

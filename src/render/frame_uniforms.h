@@ -31,12 +31,13 @@ struct alignas(16) FrameUniforms {
                            // unit irradiance, 1/sr
   glm::vec4 fogParams;     // x = density at camera height, 1/m; y = height falloff, 1/m; zw padding
   glm::vec4 fogColour;     // rgb in-scattered radiance; w padding
-  glm::vec4 terrainAlbedo;  // rgb constant albedo; w = 1 when the scene fixes it (else the
-                            // slope/height palette)
-  glm::vec4 materialFrame;  // x = 1 / texture tile size, 1/m; yzw = camera world position
-                            // modulo 256 tiles, metres
-  glm::vec4 shadowParams;   // x = sharpness k of the sun's soft object shadows,
-                            // 1 / tan(angular radius); yzw padding
+  glm::vec4 terrainAlbedo;   // rgb constant albedo; w = 1 when the scene fixes it (else the
+                             // slope/height palette)
+  glm::vec4 materialFrame;   // x = 1 / texture tile size, 1/m; yzw = camera world position
+                             // modulo 256 tiles, metres
+  glm::vec4 shadowParams;    // x = sharpness k of the sun's soft object shadows,
+                             // 1 / tan(angular radius); yzw padding
+  glm::ivec4 terrainLevels;  // x = top level of the max-mip pyramid (its 1x1 node); yzw padding
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -49,7 +50,8 @@ static_assert(offsetof(FrameUniforms, fogColour) == 13 * 16);
 static_assert(offsetof(FrameUniforms, terrainAlbedo) == 14 * 16);
 static_assert(offsetof(FrameUniforms, materialFrame) == 15 * 16);
 static_assert(offsetof(FrameUniforms, shadowParams) == 16 * 16);
-static_assert(sizeof(FrameUniforms) == 17 * 16);
+static_assert(offsetof(FrameUniforms, terrainLevels) == 17 * 16);
+static_assert(sizeof(FrameUniforms) == 18 * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

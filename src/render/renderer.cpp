@@ -65,7 +65,8 @@ struct Renderer::Impl {
   GLContext& context;
   ProgramCache programs;
   std::map<FeatureMask, TerrainProgram> terrainPrograms;
-  gl::Texture heights, cones;
+  gl::Texture heights, cones, maxMip;
+  bool haveMaxMip = false;
   gl::Texture materials[3];
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
@@ -138,6 +139,7 @@ struct Renderer::Impl {
     glBindBufferBase(GL_UNIFORM_BUFFER, ids::kBindingLights, lightUbo.get());
     glBindTextureUnit(ids::kUnitHeights, heights.get());
     glBindTextureUnit(ids::kUnitCones, cones.get());
+    glBindTextureUnit(ids::kUnitMaxMip, maxMip.get());
     glBindTextureUnit(ids::kUnitSkyCube, skyCube.get());
     glBindTextureUnit(ids::kUnitSkySpecular, skySpecular.get());
     glBindTextureUnit(ids::kUnitDfg, dfgLut.get());
@@ -252,6 +254,24 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   }
   glTextureParameteri(cones, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(cones, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+  // The max-mip pyramid: one mip level per pyramid level, fetched exactly.
+  m.maxMip = gl::Texture::create(GL_TEXTURE_2D);
+  const GLuint maxMip = m.maxMip.get();
+  m.haveMaxMip = t.maxMip.has_value();
+  if (t.maxMip) {
+    const auto& levels = t.maxMip->levels;
+    glTextureStorage2D(maxMip, GLsizei(levels.size()), GL_R32F, levels[0].width, levels[0].height);
+    for (size_t l = 0; l < levels.size(); ++l)
+      glTextureSubImage2D(maxMip, GLint(l), 0, 0, levels[l].width, levels[l].height, GL_RED,
+                          GL_FLOAT, levels[l].values.data());
+  } else {
+    glTextureStorage2D(maxMip, 1, GL_R32F, 1, 1);
+    const float above = 3e38f;  // never skip: every ray descends (unused without the method)
+    glTextureSubImage2D(maxMip, 0, 0, 0, 1, 1, GL_RED, GL_FLOAT, &above);
+  }
+  glTextureParameteri(maxMip, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+  glTextureParameteri(maxMip, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   // Material textures: sRGB, full mip chain, trilinear, anisotropic up to
   // render.anisotropy. On llvmpipe any anisotropy above 1 costs about 25x in texturing
   // (a 480x270 frame: 0.44 s trilinear, 9.4-11 s at 2x-16x), so 1 is the default there.
@@ -422,6 +442,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   const FeatureMask mask = featuresFor(scene);
   TM_CHECK_MSG(!(mask & kFeatureMaterialTextures) || m.materials[0],
                "the scene uses material textures that the terrain asset did not load");
+  TM_CHECK_MSG(!(mask & (kMethodCone | kMethodMaxMip)) || m.haveMaxMip,
+               "the cone and maxmip methods need the terrain asset's max-mip pyramid");
   const TerrainProgram& prog = m.terrainProgram(mask);
 
   RenderOutput out;
@@ -433,7 +455,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   st.glRenderer = m.context.renderer();
   st.glPlatform = m.context.platform();
   st.method = enumName(scene.render.method);
-  st.steps = scene.steps();
+  st.steps = marchBudget(scene, m.terrain->heightfield);
   st.compileMs = m.lastCompileMs;
   st.uploadMs = m.uploadMs;
   st.skyPrefilterMs = m.prefilterMs;

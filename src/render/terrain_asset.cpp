@@ -1,5 +1,7 @@
 #include "render/terrain_asset.h"
 
+#include <chrono>
+
 #include "core/error.h"
 
 namespace terra {
@@ -27,6 +29,12 @@ TerrainAsset loadTerrainAsset(const Scene& scene) {
     a.cones = std::move(load.map);
     a.coneBakeMs = load.bakeSeconds * 1000.0;
     a.coneFromCache = load.fromCache;
+  }
+  if (scene.render.method == MarchMethod::Cone || scene.render.method == MarchMethod::MaxMip) {
+    auto t0 = std::chrono::steady_clock::now();
+    a.maxMip = buildMaxMip(a.heightfield);
+    a.maxMipBuildMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   return a;
 }

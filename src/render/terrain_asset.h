@@ -12,6 +12,7 @@
 #include "scene/scene.h"
 #include "terrain/cone_map.h"
 #include "terrain/heightfield.h"
+#include "terrain/max_mip.h"
 
 namespace terra {
 
@@ -21,13 +22,16 @@ struct TerrainAsset {
   std::optional<ConeMap> cones;
   double coneBakeMs = 0.0;
   bool coneFromCache = false;
+  std::optional<MaxMip> maxMip;  // for maxmip, and for cone's hand-over where cones crawl
+  double maxMipBuildMs = 0.0;
   int anisotropy = 1;              // maximum anisotropy of the material textures
   std::array<Image, 3> materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty unless
                                    // usesMaterialTextures
 };
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone
-// method, loads or bakes its cone map. Throws InputError for a bad heightmap or texture.
+// method, loads or bakes its cone map; for cone and maxmip, builds the max-mip pyramid. Throws
+// InputError for a bad heightmap or texture.
 TerrainAsset loadTerrainAsset(const Scene& scene);
 // (Re)loads the material textures the scene needs (none unless usesMaterialTextures).
 void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);

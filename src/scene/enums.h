@@ -21,7 +21,7 @@ struct EnumNames;
 
 template <>
 struct EnumNames<MarchMethod> {
-  static constexpr std::array<const char*, 3> names = {"cone", "pom", "linear"};
+  static constexpr std::array<const char*, 4> names = {"cone", "pom", "linear", "maxmip"};
 };
 template <>
 struct EnumNames<SkyType> {

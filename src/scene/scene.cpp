@@ -14,18 +14,6 @@ namespace fs = std::filesystem;
 
 namespace terra {
 
-int defaultSteps(MarchMethod m) {
-  switch (m) {
-    case MarchMethod::Cone:
-      return 512;
-    case MarchMethod::Pom:
-      return 256;
-    case MarchMethod::Linear:
-      return 1024;
-  }
-  return 256;
-}
-
 std::string materialTextureDir() {
   if (const char* d = std::getenv("TERRAMARCH_TEXTURE_DIR"); d && *d)
     return (fs::path(d) / "materials").string();

@@ -20,8 +20,7 @@ namespace terra {
 // the scene writer and the viewer share. Enums that the shaders see take their values
 // from core/ids.h (shaders/common/ids.glsl).
 
-enum class MarchMethod { Cone, Pom, Linear };
-int defaultSteps(MarchMethod m);
+enum class MarchMethod { Cone, Pom, Linear, MaxMip };
 
 struct CameraDesc {
   glm::dvec3 position{0.0, 300.0, 0.0};  // metres, world space (y up)
@@ -183,7 +182,7 @@ struct RenderDesc {
   int height = 540;
   int spp = 4;
   MarchMethod method = MarchMethod::Cone;
-  int steps = 0;          // iteration budget; 0 means the method's default
+  int steps = 0;  // iteration budget; 0 means the method's default (marchBudget, frame_setup.h)
   double exposure = 0.0;  // stops
   ToneMap toneMap = ToneMap::Aces;
   int tileSize = 512;  // pixels; smaller tiles leave llvmpipe threads idle at each finish
@@ -213,7 +212,6 @@ struct Scene {
   std::vector<SdfObjectDesc> objects;
   std::vector<LightDesc> lights;
 
-  int steps() const { return render.steps > 0 ? render.steps : defaultSteps(render.method); }
   // "FILE: key" or "--set key: key", as the parser's own errors name a key.
   std::string keyLocation(const std::string& key) const;
 };

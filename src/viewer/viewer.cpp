@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "render/frame_setup.h"
 #include "scene/enums.h"
 #include "terrain/heightfield.h"
 
@@ -336,7 +337,8 @@ void Viewer::hud() {
               renderH_, samples_);
   ImGui::Text("camera %.1f %.1f %.1f  yaw %.1f  pitch %.1f  %s", p.x, p.y, p.z, camera_.yawDeg(),
               camera_.pitchDeg(), camera_.mode() == CameraController::Mode::Walk ? "walk" : "fly");
-  ImGui::Text("method %s, %d steps", enumName(scene.render.method), scene.steps());
+  ImGui::Text("method %s, %d steps", enumName(scene.render.method),
+              marchBudget(scene, session_->terrain().heightfield));
   ImGui::End();
 }
 
