@@ -41,6 +41,7 @@ endif()
 add_library(terramarch_core STATIC
   src/core/atomic_file.cpp
   src/core/error.cpp
+  src/core/input_file.cpp
   src/core/image_io.cpp
   src/core/parallel.cpp
   src/core/hash.cpp

@@ -1,14 +1,23 @@
-// terramarch-bench: run time against error for each terrain march method, side by side
-// in one process on one GL context. For every shot and every (method, budget) it
-// renders the primary rays (1 spp, shading and shadows included) several times, takes
-// the median glFinish-bracketed frame time, and measures holes and depth error against
-// the exact CPU reference.
+// terramarch-bench: run time against error for every terrain march method over a range
+// of budgets, side by side in one process on one GL context. For every shot and every
+// (method, budget) it renders the primary rays (1 spp, shading and shadows included)
+// several times, takes the median glFinish-bracketed frame time, and measures holes,
+// false hits and depth error against the exact CPU reference (render/accuracy.h).
 //
-//   build/terramarch-bench [--width 480] [--height 270] [--reps 5] [--json out/bench.json]
+//   build/terramarch-bench [--width 320] [--height 180] [--reps 3] [--json out/bench.json]
+//                          [--csv out/bench.csv] [--quick]
+//
+// --csv writes one row per (shot, method, budget) and, beside it, FILE-summary.csv: one
+// row per (method, budget) over all shots (time summed, holes per megapixel over all
+// pixels, depth error the worst), with the Pareto front of time against both errors
+// marked. tools/plot-bench.sh draws that summary. --quick runs one shot and a few
+// configurations (the test suite's check that the pipeline works).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,44 +36,104 @@ namespace {
 
 struct Config {
   MarchMethod method;
-  int steps;
+  int steps;  // 0: the method's default budget
 };
 
 struct Result {
   std::string shot;
   Config config;
+  int budget = 0;  // the budget the render used
   double medianMs = 0.0;
   double stepsMean = 0.0;
+  int stepsMax = 0;
+  long exhausted = 0;
+  long pixels = 0;
   AccuracyReport acc;
   bool exact() const {
     return acc.holes == 0 && acc.falseHits == 0 && acc.depthErrorMaxTexels <= 0.05;
   }
 };
 
+// One (method, budget) over all shots.
+struct Summary {
+  Config config;
+  double totalMs = 0.0;
+  long pixels = 0, holes = 0, falseHits = 0, exhausted = 0;
+  double depthErrorMax = 0.0;
+  int stepsMax = 0;
+  bool pareto = false;
+  double holesPerMegapixel() const { return 1e6 * double(holes) / double(std::max(pixels, 1L)); }
+};
+
+// Marks the summaries that no other beats on time, holes and depth error together.
+void markPareto(std::vector<Summary>& all) {
+  for (Summary& a : all) {
+    a.pareto = true;
+    for (const Summary& b : all) {
+      if (&a == &b) continue;
+      const bool noWorse = b.totalMs <= a.totalMs &&
+                           b.holesPerMegapixel() <= a.holesPerMegapixel() &&
+                           b.depthErrorMax <= a.depthErrorMax;
+      const bool better = b.totalMs < a.totalMs || b.holesPerMegapixel() < a.holesPerMegapixel() ||
+                          b.depthErrorMax < a.depthErrorMax;
+      if (noWorse && better) a.pareto = false;
+    }
+  }
+}
+
+std::string csvLine(const std::vector<std::string>& cells) {
+  std::string out;
+  for (const auto& c : cells) out += (out.empty() ? "" : ",") + c;
+  return out + "\n";
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int width = 480, height = 270, reps = 5;
-  std::string jsonPath;
+  int width = 320, height = 180, reps = 3;
+  bool quick = false;
+  std::string jsonPath, csvPath;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (a == "--width")
-      width = std::stoi(next());
-    else if (a == "--height")
-      height = std::stoi(next());
-    else if (a == "--reps")
-      reps = std::max(1, std::stoi(next()));
-    else if (a == "--json")
-      jsonPath = next();
-    else {
+    auto next = [&] {
+      if (i + 1 >= argc) throw InputError(a, "option needs a value");
+      return std::string(argv[++i]);
+    };
+    try {
+      if (a == "--width")
+        width = std::stoi(next());
+      else if (a == "--height")
+        height = std::stoi(next());
+      else if (a == "--reps")
+        reps = std::max(1, std::stoi(next()));
+      else if (a == "--json")
+        jsonPath = next();
+      else if (a == "--csv")
+        csvPath = next();
+      else if (a == "--quick")
+        quick = true;
+      else
+        throw InputError(a, "unknown option");
+    } catch (const std::logic_error&) {
+      std::fprintf(stderr, "terramarch-bench: %s: expected a number\n", a.c_str());
+      return kExitInput;
+    } catch (const InputError& e) {
       std::fprintf(stderr,
-                   "usage: terramarch-bench [--width W] [--height H] [--reps N] [--json FILE]\n");
+                   "terramarch-bench: %s\nusage: terramarch-bench [--width W] [--height H] "
+                   "[--reps N] [--json FILE] [--csv FILE] [--quick]\n",
+                   e.what());
       return kExitInput;
     }
   }
   const std::string root = TERRAMARCH_SOURCE_DIR;
-  const std::vector<std::pair<std::string, std::string>> shots = {
+  std::vector<std::pair<std::string, std::string>> shots = {
       {"horizon (grazing)", "scenes/tests/hills_grazing.json"},
       {"top-down", "scenes/tests/alpine_topdown.json"},
       {"cliff close up", "scenes/tests/alpine_cliff.json"},
@@ -72,31 +141,40 @@ int main(int argc, char** argv) {
       {"real DEM: Puget Sound", "scenes/tests/puget_sound.json"},
       {"real DEM: St Helens", "scenes/tests/st_helens_closeup.json"},
   };
-  const std::vector<Config> configs = {{MarchMethod::Cone, 0},     {MarchMethod::Pom, 64},
-                                       {MarchMethod::Pom, 256},    {MarchMethod::Pom, 1024},
-                                       {MarchMethod::Linear, 256}, {MarchMethod::Linear, 1024},
-                                       {MarchMethod::Linear, 4096}};
+  std::vector<Config> configs = {
+      {MarchMethod::Cone, 0},     {MarchMethod::Cone, 32},     {MarchMethod::Cone, 16},
+      {MarchMethod::Cone, 8},     {MarchMethod::MaxMip, 0},    {MarchMethod::MaxMip, 48},
+      {MarchMethod::MaxMip, 24},  {MarchMethod::Pom, 16},      {MarchMethod::Pom, 64},
+      {MarchMethod::Pom, 256},    {MarchMethod::Pom, 1024},    {MarchMethod::Linear, 64},
+      {MarchMethod::Linear, 256}, {MarchMethod::Linear, 1024}, {MarchMethod::Linear, 4096}};
+  if (quick) {
+    shots.resize(1);
+    configs = {{MarchMethod::Cone, 0},
+               {MarchMethod::MaxMip, 0},
+               {MarchMethod::Pom, 16},
+               {MarchMethod::Linear, 64}};
+  }
   try {
+    if (!csvPath.empty()) checkOutputPath(csvPath);
+    if (!jsonPath.empty()) checkOutputPath(jsonPath);
     auto context = createHeadlessContext(GLBackend::OSMesa);
     std::vector<Result> results;
     std::printf("renderer: %s; %dx%d, 1 spp, median of %d\n\n", context->renderer().c_str(), width,
                 height, reps);
     std::printf(
-        "| shot | method | steps | median ms | steps/ray | holes | false hits | max err (texel) | "
-        "mean err (texel) |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+        "| shot | method | steps | median ms | steps/ray | steps max | holes | false hits | max "
+        "err (texel) | mean err (texel) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& [label, rel] : shots) {
       const std::string path = root + "/" + rel;
       Scene base = loadScene(path, {"render.width=" + std::to_string(width),
                                     "render.height=" + std::to_string(height), "render.spp=1"});
       if (!base.terrain.heightmap.empty() && !fs::exists(base.terrain.heightmap)) {
-        std::printf("| %s | skipped: %s missing | | | | | | | |\n", label.c_str(),
+        std::printf("| %s | skipped: %s missing | | | | | | | | |\n", label.c_str(),
                     base.terrain.heightmap.c_str());
         continue;
       }
-      Scene coneScene = base;
-      coneScene.render.method = MarchMethod::Cone;  // loads the cones; the others ignore them
-      Session session(loadSceneAssets(coneScene), *context);
+      Session session(loadSceneAssets(base, TerrainAccel::all()), *context);
       Renderer& renderer = session.renderer();
       const TerrainAsset& asset = session.terrain();
       for (const Config& c : configs) {
@@ -114,63 +192,94 @@ int main(int argc, char** argv) {
         std::sort(times.begin(), times.end());
         Result res;
         res.shot = label;
-        res.config = {c.method, first.stats.steps};
+        res.config = c;
+        res.budget = first.stats.steps;
         res.medianMs = times[times.size() / 2];
         res.stepsMean = first.stats.stepsMean;
+        res.stepsMax = first.stats.stepsMax;
+        res.exhausted = first.stats.budgetExhausted;
+        res.pixels = long(width) * height;
         res.acc = measureAccuracy(s, asset.heightfield, asset.frame, first.aux);
-        std::printf("| %s | %s | %d | %.1f | %.1f | %ld | %ld | %.4g | %.3g |\n", label.c_str(),
-                    methodName(c.method), res.config.steps, res.medianMs, res.stepsMean,
-                    res.acc.holes, res.acc.falseHits, res.acc.depthErrorMaxTexels,
-                    res.acc.depthErrorMeanTexels);
+        std::printf("| %s | %s | %d%s | %.1f | %.1f | %d | %ld | %ld | %.4g | %.3g |\n",
+                    label.c_str(), methodName(c.method), res.budget, c.steps ? "" : " (default)",
+                    res.medianMs, res.stepsMean, res.stepsMax, res.acc.holes, res.acc.falseHits,
+                    res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
         std::fflush(stdout);
         results.push_back(res);
       }
     }
-    // Speed-up of cone at equal accuracy: against the cheapest config of each other method
-    // that is as exact (0 holes, 0 false hits, max error <= 0.05 texel); where none is,
-    // against its most expensive config, which bounds the speed-up from below.
+
+    std::vector<Summary> summaries;
+    for (const Config& c : configs) {
+      Summary sm;
+      sm.config = c;
+      for (const Result& r : results) {
+        if (r.config.method != c.method || r.config.steps != c.steps) continue;
+        sm.totalMs += r.medianMs;
+        sm.pixels += r.pixels;
+        sm.holes += r.acc.holes;
+        sm.falseHits += r.acc.falseHits;
+        sm.exhausted += r.exhausted;
+        sm.depthErrorMax = std::max(sm.depthErrorMax, r.acc.depthErrorMaxTexels);
+        sm.stepsMax = std::max(sm.stepsMax, r.stepsMax);
+      }
+      summaries.push_back(sm);
+    }
+    markPareto(summaries);
     std::printf(
-        "\n| shot | cone ms | pom: ms (config) | cone speed-up vs pom | linear: ms (config) | cone "
-        "speed-up vs linear |\n");
-    std::printf("|---|---|---|---|---|---|\n");
-    nlohmann::json j = nlohmann::json::array();
-    for (const auto& [label, rel] : shots) {
-      const Result* cone = nullptr;
+        "\nAll shots together (time summed over the shots' medians; * = on the Pareto front of "
+        "time, holes and depth error):\n\n| method | steps | total ms | holes per Mpix | false "
+        "hits | max err (texel) | steps max | out of budget | |\n|---|---|---|---|---|---|---|---|"
+        "---|\n");
+    for (const Summary& sm : summaries)
+      std::printf("| %s | %s | %.1f | %.0f | %ld | %.4g | %d | %ld | %s |\n",
+                  methodName(sm.config.method),
+                  sm.config.steps ? std::to_string(sm.config.steps).c_str() : "default", sm.totalMs,
+                  sm.holesPerMegapixel(), sm.falseHits, sm.depthErrorMax, sm.stepsMax, sm.exhausted,
+                  sm.pareto ? "*" : "");
+
+    if (!csvPath.empty()) {
+      std::string csv =
+          csvLine({"shot", "method", "steps", "budget", "median_ms", "steps_mean", "steps_max",
+                   "budget_exhausted", "holes", "holes_per_mpix", "false_hits",
+                   "depth_error_max_texels", "depth_error_mean_texels"});
+      for (const Result& r : results)
+        csv += csvLine(
+            {"\"" + r.shot + "\"", methodName(r.config.method), std::to_string(r.config.steps),
+             std::to_string(r.budget), num(r.medianMs), num(r.stepsMean),
+             std::to_string(r.stepsMax), std::to_string(r.exhausted), std::to_string(r.acc.holes),
+             num(1e6 * double(r.acc.holes) / double(r.pixels)), std::to_string(r.acc.falseHits),
+             num(r.acc.depthErrorMaxTexels), num(r.acc.depthErrorMeanTexels)});
+      std::string summary =
+          csvLine({"method", "steps", "total_ms", "holes_per_mpix", "false_hits",
+                   "depth_error_max_texels", "steps_max", "budget_exhausted", "pareto"});
+      for (const Summary& sm : summaries)
+        summary += csvLine(
+            {methodName(sm.config.method), std::to_string(sm.config.steps), num(sm.totalMs),
+             num(sm.holesPerMegapixel()), std::to_string(sm.falseHits), num(sm.depthErrorMax),
+             std::to_string(sm.stepsMax), std::to_string(sm.exhausted), sm.pareto ? "1" : "0"});
+      const fs::path p(csvPath);
+      const std::string summaryPath =
+          (p.parent_path() / (p.stem().string() + "-summary" + p.extension().string())).string();
+      writeFileAtomically(csvPath, csv);
+      writeFileAtomically(summaryPath, summary);
+    }
+    if (!jsonPath.empty()) {
+      nlohmann::json j = nlohmann::json::array();
       for (const auto& r : results)
-        if (r.shot == label && r.config.method == MarchMethod::Cone) cone = &r;
-      if (!cone) continue;
-      auto pick = [&](MarchMethod m, std::string& note) -> const Result* {
-        const Result* best = nullptr;
-        const Result* last = nullptr;
-        for (const auto& r : results) {
-          if (r.shot != label || r.config.method != m) continue;
-          last = &r;
-          if (r.exact() && (!best || r.medianMs < best->medianMs)) best = &r;
-        }
-        note = best ? "equal accuracy" : "never exact; lower bound";
-        return best ? best : last;
-      };
-      std::string pomNote, linNote;
-      const Result* pom = pick(MarchMethod::Pom, pomNote);
-      const Result* lin = pick(MarchMethod::Linear, linNote);
-      std::printf("| %s | %.1f | %.1f (%d steps, %s) | %.1fx | %.1f (%d steps, %s) | %.1fx |\n",
-                  label.c_str(), cone->medianMs, pom->medianMs, pom->config.steps, pomNote.c_str(),
-                  pom->medianMs / cone->medianMs, lin->medianMs, lin->config.steps, linNote.c_str(),
-                  lin->medianMs / cone->medianMs);
-      for (const auto& r : results) {
-        if (r.shot != label) continue;
         j.push_back({{"shot", r.shot},
                      {"method", methodName(r.config.method)},
-                     {"steps", r.config.steps},
+                     {"steps", r.budget},
                      {"median_ms", r.medianMs},
                      {"steps_mean", r.stepsMean},
+                     {"steps_max", r.stepsMax},
+                     {"budget_exhausted", r.exhausted},
                      {"holes", r.acc.holes},
                      {"false_hits", r.acc.falseHits},
                      {"depth_error_max_texels", r.acc.depthErrorMaxTexels},
                      {"depth_error_mean_texels", r.acc.depthErrorMeanTexels}});
-      }
+      writeFileAtomically(jsonPath, j.dump(2) + "\n");
     }
-    if (!jsonPath.empty()) writeFileAtomically(jsonPath, j.dump(2) + "\n");
   } catch (const InputError& e) {
     std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
     return kExitInput;

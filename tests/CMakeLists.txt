@@ -33,3 +33,8 @@ target_link_libraries(test_viewer PRIVATE terramarch_core GTest::gtest_main)
 target_compile_definitions(test_viewer PRIVATE ${TEST_DEFS} TERRAMARCH_VIEWER="$<TARGET_FILE:terramarch-view>")
 add_dependencies(test_viewer terramarch-view terramarch)
 gtest_discover_tests(test_viewer DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS viewer TIMEOUT 300)
+
+# The bench's CSV, Pareto front and gnuplot plot, end to end (skips without gnuplot).
+add_test(NAME Bench.PlotIsProduced
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_plot_test.sh $<TARGET_FILE:terramarch-bench> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Bench.PlotIsProduced PROPERTIES SKIP_RETURN_CODE 77 LABELS bench TIMEOUT 300)

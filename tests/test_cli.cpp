@@ -216,3 +216,52 @@ TEST_F(Cli, AccuracyReportsHolesAndDepthError) {
   EXPECT_TRUE(fs::exists(img));
   EXPECT_EQ(runCli("accuracy " + scene_).status, 2);  // --json is required
 }
+
+// A catalogue of hostile inputs, each: exit 2, one line naming the file, key or value, and
+// no output written. (Devices that never end, symlink loops, overflowing numbers, values
+// out of their documented range, outputs that cannot be written.)
+TEST_F(Cli, HostileInputsAreRefusedByName) {
+  fs::create_symlink(dir_.file("loop_b"), dir_.file("loop_a"));
+  fs::create_symlink(dir_.file("loop_a"), dir_.file("loop_b"));
+  fs::create_directories(dir_.file("folder.json"));
+  std::ofstream(dir_.file("overflow.json")) << R"({"render": {"exposure": 1e309}})";
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"render /dev/zero", "/dev/zero: is not a regular file"},
+      {"render " + scene_ + " --set terrain.heightmap=/dev/urandom",
+       "/dev/urandom: is not a regular file"},
+      {"render " + scene_ + " --set sky.cubemap=/dev/zero", "/dev/zero: is not a regular file"},
+      {"render " + dir_.file("loop_a"), "loop_a: too many levels of symbolic links"},
+      {"render " + dir_.file("folder.json"), "folder.json: is a folder, expected a scene file"},
+      {"render " + dir_.file("overflow.json"), "overflow.json: malformed JSON: number overflow"},
+      {"render " + scene_ + " --set render.exposure=1e309",
+       "--set render.exposure=1e309: number out of range"},
+      {"render " + scene_ + " --set sky.zenith=[1e308,0,0]",
+       "sky.zenith: element 0: value 1e+308 is out of range [0, 1e+06]"},
+      {"render " + scene_ + " --set fog.colour=[0,1e308,0]", "fog.colour: element 1"},
+      {"render " + scene_ + " --set sun.colour=[0,0,1e308]", "sun.colour: element 2"},
+      {"render " + scene_ + " --set terrain.height_range=[0,1e308]", "terrain.height_range"},
+      {"render " + scene_ + " --set terrain.size=[1e308,1e308]", "terrain.size"},
+      {"render " + scene_ + " --stats " + dir_.path().string(), "output path is a folder"},
+      {"render " + scene_ + " --stats " + dir_.file("no/such/folder/s.json"), "output folder"},
+  };
+  for (const Case& c : cases) expectInputError(c.args, c.needle);
+  // A path of 100k characters is named, shortened: the message stays one short line.
+  const std::string longPath = "/" + std::string(100000, 'x') + ".json";
+  CliRun r = runCli("render " + longPath + " -o " + dir_.file("out.png"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_LT(r.err.size(), 2000u) << "the path was echoed whole";
+  EXPECT_NE(r.err.find("scene file"), std::string::npos) << r.err.substr(r.err.size() - 200);
+}
+
+TEST_F(Cli, AStatsPathThatCannotBeWrittenLeavesTheImageAlone) {
+  const std::string out = dir_.file("out.png");
+  ASSERT_EQ(runCli("render " + scene_ + " -o " + out + " -q").status, 0);
+  const auto mtime = fs::last_write_time(out);
+  CliRun r = runCli("render " + scene_ + " -o " + out + " --stats " + dir_.path().string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(fs::last_write_time(out), mtime) << "the PNG was replaced before the stats failed";
+}

@@ -2,12 +2,13 @@
 //  METHOD_CONE   cone stepping over a conservative cone map (see src/terrain/cone_map.h;
 //                Policarpo & Oliveira, GPU Gems 3 ch. 18; Bán et al., "Robust Cone Step
 //                Mapping", EGSR 2024), with every surface-candidate cell solved exactly by
-//                the patch quadratic of surface.glsl: no refinement error, no holes. Where
-//                the cones are flat (beside sheer walls) it can crawl a cell a step, so
-//                after half its budget it hands the rest of the ray to the max-mip
-//                traversal, whose steps grow with log N.
+//                the patch quadratic of surface.glsl: no refinement error, no holes. Each
+//                step leaves the cell it is in, so a budget of the cells a ray can cross
+//                finishes any ray; where the cones are flat (beside sheer walls) it can
+//                crawl a cell a step.
 //  METHOD_MAXMIP hierarchical traversal of the maximum mipmap (src/terrain/max_mip.h;
-//                Tevs, Ihrke & Seidel, I3D 2008), leaf cells solved exactly as above.
+//                Tevs, Ihrke & Seidel, I3D 2008), leaf cells solved exactly as above; no
+//                bake, and its steps grow with log N beside walls where cone's grow with N.
 //  METHOD_POM    linear search with a step count adapted to the view angle and a secant
 //                refinement (Tatarchuk, "Practical Parallax Occlusion Mapping", 2006).
 //  METHOD_LINEAR fixed-step march with bisection refinement: the naive baseline.
@@ -71,11 +72,13 @@ vec2 cellEntryUv(vec2 cellMin, vec3 ro, vec3 rd, float t) {
 // its bilinear patch, exactly, or patchMiss(). The segment also ends where the ray
 // leaves the cell in the cell's own coordinates, so the patch is never evaluated past
 // the cell's edges; what lies beyond is the next cell's to test.
-float cellFirstHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float tSegmentEnd) {
+// exitSide: the cell-local coordinates of the sides the ray leaves by (0 or 1 per axis);
+// sPerUv: metres along the ray per unit of u and v, terrainGrid.zw * safeInverse(rd.xz).
+float cellFirstHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, vec2 exitSide, vec2 sPerUv, float t,
+                   float tSegmentEnd) {
   vec2 uv0 = cellEntryUv(cellMin, ro, rd, t);
   vec2 duvds = rd.xz / terrainGrid.zw;
-  vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
-  vec2 sSide = (exitSide - uv0) * safeInverse(duvds);
+  vec2 sSide = (exitSide - uv0) * sPerUv;
   float sLen = clamp(min(sSide.x, sSide.y), 0.0, max(tSegmentEnd - t, 0.0));
   return patchFirstHit(cellCorners(c), uv0, duvds, ro.y + rd.y * t, rd.y, sLen);
 }
@@ -86,7 +89,9 @@ TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, in
   r.uv = clamp(cellEntryUv(cellMin, ro, rd, t) + rd.xz / terrainGrid.zw * s, 0.0, 1.0);
   return r;
 }
+#endif
 
+#if defined(METHOD_MAXMIP)
 // Max-mip traversal of [tStart, tEnd], counting steps on from stepsSoFar up to budget.
 // A node is skipped when the ray passes above its highest point over the node's whole
 // xz square (the ray is straight, so its lowest point there is at one end); otherwise
@@ -115,7 +120,7 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFa
         node = clamp(cellAt(ro.xz + rd.xz * t) >> level, node * 2, node * 2 + 1);
         continue;
       }
-      float s = cellFirstHit(node, nodeMin, ro, rd, t, tNodeExit);
+      float s = cellFirstHit(node, nodeMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tNodeExit);
       if (s >= 0.0) return cellHit(node, nodeMin, ro, rd, t, s, i + 1);
     }
     if (tNodeExit >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
@@ -137,9 +142,7 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFa
   }
   return terrainOutOfSteps(budget);
 }
-#endif
 
-#if defined(METHOD_MAXMIP)
 TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
   return maxMipRange(ro, rd, tStart, tEnd, 0, budget, throughFloor);
 }
@@ -151,8 +154,7 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
   float horiz = length(rd.xz);
   float t = tStart;
   ivec2 c = cellAt(ro.xz + rd.xz * t);
-  int coneBudget = budget / 2;
-  for (int i = 0; i < coneBudget; ++i) {
+  for (int i = 0; i < budget; ++i) {
     vec2 cellMin = terrainGrid.xy + vec2(c) * terrainGrid.zw;
     vec2 tSide = (cellMin + exitSide * terrainGrid.zw - ro.xz) * invRd;
     float tCellExit = min(min(tSide.x, tSide.y), tEnd);
@@ -176,7 +178,7 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
 
     float yExit = ro.y + rd.y * tCellExit;
     if (min(p.y, yExit) <= maxOf(cellCorners(c))) {
-      float s = cellFirstHit(c, cellMin, ro, rd, t, tCellExit);
+      float s = cellFirstHit(c, cellMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tCellExit);
       if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
     }
     if (tCellExit >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
@@ -186,8 +188,7 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
     if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
       return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
   }
-  // The cones crawl here (flat cones beside a wall): the hierarchy takes the rest.
-  return maxMipRange(ro, rd, t, tEnd, coneBudget, budget, throughFloor);
+  return terrainOutOfSteps(budget);
 }
 #else
 // Height of the ray above the surface at t (negative below).

@@ -201,6 +201,9 @@ int cmdRender(const Args& a) {
   if (ext != "png" && ext != "exr") throw UsageError(out, "output must end in .png or .exr");
   const std::string statsPath = opt(a, "--stats");
   const GLBackend backend = backendFrom(a);
+  // Every output can be written, or nothing is rendered (and nothing is replaced).
+  checkOutputPath(out);
+  if (!statsPath.empty()) checkOutputPath(statsPath);
 
   Session session(a.positional[0], a.sets, backend);
   const Scene& scene = session.scene();
@@ -277,6 +280,8 @@ int cmdAccuracy(const Args& a) {
   if (!imagePath.empty() && imageExtension(imagePath) != "png")
     throw UsageError(imagePath, "error image must end in .png");
   const GLBackend backend = backendFrom(a);
+  checkOutputPath(jsonPath);
+  if (!imagePath.empty()) checkOutputPath(imagePath);
   // Only the centre ray of each pixel is compared: one sample is enough.
   std::vector<std::string> sets = a.sets;
   sets.push_back("render.spp=1");

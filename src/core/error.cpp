@@ -1,13 +1,17 @@
 #include "core/error.h"
 
+#include "core/input_file.h"
+
 #include <cstdio>
 #include <cstdlib>
 
 namespace terra {
 
 static std::string joinLocation(std::string_view location, std::string_view what) {
-  std::string s =
-      location.empty() ? std::string(what) : std::string(location) + ": " + std::string(what);
+  // Paths and values may be anything a user typed (a 200 MB path): cut in the middle.
+  const std::string where = shortenForMessage(std::string(location), 400);
+  const std::string says = shortenForMessage(std::string(what), 600);
+  std::string s = where.empty() ? says : where + ": " + says;
   // One line, always: the CLI promises a one-line error.
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace fs = std::filesystem;
 OIIO_NAMESPACE_USING
@@ -74,8 +75,7 @@ std::string decoderMessage(std::string oiio, const std::string& captured) {
 
 Image readImage(const std::string& path, ImageFileInfo* info) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
-  if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, expected an image file");
+  checkInputFile(path, "image file", kMaxImageFileBytes, "no such file");
   StderrCapture capture;
   auto in = ImageInput::open(path);
   if (!in) {

@@ -38,7 +38,7 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
     case MarchMethod::MaxMip:
       return hierarchy;
     case MarchMethod::Cone:
-      return 2 * hierarchy;
+      return 2 * (hf.cellsX() + hf.cellsZ()) + 16;
   }
   return 256;
 }

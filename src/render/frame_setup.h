@@ -19,10 +19,11 @@ glm::dvec2 sampleJitter(int k);
 
 // The terrain march's step budget: render.steps when given, else the method's default:
 // pom 256 and linear 1024 (they trade steps for error); for the exact methods, enough
-// to finish any ray on any map. The max-mip traversal spends one step per node it
-// enters, and a straight ray enters at most 2 (cells x + cells z) + 2 (levels + 1)
-// nodes over all the levels together; cone marches up to as many again before it hands
-// over (march.glsl).
+// to finish any ray on any map. A cone step always leaves the cell it starts in, and a
+// straight ray crosses at most cells x + cells z + 1 cells (twice that, for a step
+// that rounding puts back on a border); the max-mip traversal spends one step per node
+// it enters, and a straight ray enters at most 2 (cells x + cells z) + 2 (levels + 1)
+// nodes over all the levels together.
 int marchBudget(const Scene& scene, const Heightfield& hf);
 
 FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,

@@ -442,8 +442,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   const FeatureMask mask = featuresFor(scene);
   TM_CHECK_MSG(!(mask & kFeatureMaterialTextures) || m.materials[0],
                "the scene uses material textures that the terrain asset did not load");
-  TM_CHECK_MSG(!(mask & (kMethodCone | kMethodMaxMip)) || m.haveMaxMip,
-               "the cone and maxmip methods need the terrain asset's max-mip pyramid");
+  TM_CHECK_MSG(!(mask & kMethodMaxMip) || m.haveMaxMip,
+               "the maxmip method needs the terrain asset's max-mip pyramid");
   const TerrainProgram& prog = m.terrainProgram(mask);
 
   RenderOutput out;

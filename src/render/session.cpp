@@ -5,11 +5,12 @@
 
 namespace terra {
 
-LoadedScene loadSceneAssets(Scene authored) {
+LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel) {
   validateObjects(authored);
   LoadedScene l;
   l.sky = loadSkyAsset(authored);
-  l.terrain = loadTerrainAsset(authored);
+  l.terrain =
+      loadTerrainAsset(authored, accel.value_or(TerrainAccel::forMethod(authored.render.method)));
   l.scene = authored;
   prepareScene(l.scene, l.sky, l.terrain);
   l.authored = std::move(authored);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,9 @@ struct LoadedScene {
 
 // Parses path with the --set overrides, validates, loads the assets and prepares.
 LoadedScene loadSceneAssets(const std::string& path, const std::vector<std::string>& sets = {});
-// The same for a scene already parsed.
-LoadedScene loadSceneAssets(Scene authored);
+// The same for a scene already parsed, with the terrain's acceleration data as accel
+// asks (by default what its method needs).
+LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel = std::nullopt);
 
 // A loaded scene and a renderer with its assets uploaded. Not movable: the renderer
 // points into the terrain asset held here.

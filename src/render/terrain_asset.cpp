@@ -18,19 +18,19 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
   }
 }
 
-TerrainAsset loadTerrainAsset(const Scene& scene) {
+TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel) {
   TerrainAsset a;
   a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
                                                   : loadHeightfield(scene.terrain.heightmap);
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
   loadTerrainMaterials(scene, a);
-  if (scene.render.method == MarchMethod::Cone) {
+  if (accel.cones) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);
     a.cones = std::move(load.map);
     a.coneBakeMs = load.bakeSeconds * 1000.0;
     a.coneFromCache = load.fromCache;
   }
-  if (scene.render.method == MarchMethod::Cone || scene.render.method == MarchMethod::MaxMip) {
+  if (accel.maxMip) {
     auto t0 = std::chrono::steady_clock::now();
     a.maxMip = buildMaxMip(a.heightfield);
     a.maxMipBuildMs =

@@ -22,17 +22,32 @@ struct TerrainAsset {
   std::optional<ConeMap> cones;
   double coneBakeMs = 0.0;
   bool coneFromCache = false;
-  std::optional<MaxMip> maxMip;  // for maxmip, and for cone's hand-over where cones crawl
+  std::optional<MaxMip> maxMip;  // for maxmip
   double maxMipBuildMs = 0.0;
   int anisotropy = 1;              // maximum anisotropy of the material textures
   std::array<Image, 3> materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty unless
                                    // usesMaterialTextures
 };
 
-// Reads the scene's heightmap (a flat 2x2 plane when none is named) and, for the cone
-// method, loads or bakes its cone map; for cone and maxmip, builds the max-mip pyramid. Throws
-// InputError for a bad heightmap or texture.
-TerrainAsset loadTerrainAsset(const Scene& scene);
+// Which acceleration data to load: by default what the scene's method needs (cone: the
+// cone map; maxmip: the pyramid); the bench asks for both, to run every method on one
+// asset.
+struct TerrainAccel {
+  bool cones = false;
+  bool maxMip = false;
+  static TerrainAccel forMethod(MarchMethod m) {
+    return {m == MarchMethod::Cone, m == MarchMethod::MaxMip};
+  }
+  static TerrainAccel all() { return {true, true}; }
+};
+
+// Reads the scene's heightmap (a flat 2x2 plane when none is named), loads or bakes the
+// cone map and builds the max-mip pyramid as accel asks. Throws InputError for a bad
+// heightmap or texture.
+TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel);
+inline TerrainAsset loadTerrainAsset(const Scene& scene) {
+  return loadTerrainAsset(scene, TerrainAccel::forMethod(scene.render.method));
+}
 // (Re)loads the material textures the scene needs (none unless usesMaterialTextures).
 void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
 

@@ -201,7 +201,8 @@ std::string JsonReader::choice(const std::string& path, const std::string& def,
 }
 
 template <int N>
-static glm::vec<N, double> readVector(JsonReader& r, const json* v, const std::string& path) {
+static glm::vec<N, double> readVector(JsonReader& r, const json* v, const std::string& path,
+                                      double lo, double hi) {
   glm::vec<N, double> out{};
   if (!v->is_array())
     r.fail(path, "expected array of " + std::to_string(N) + " numbers, got " + jsonTypeName(*v));
@@ -215,20 +216,23 @@ static glm::vec<N, double> readVector(JsonReader& r, const json* v, const std::s
     out[i] = e.get<double>();
     if (!std::isfinite(out[i]))
       r.fail(path, "element " + std::to_string(i) + ": expected a finite number");
+    if (!(out[i] >= lo && out[i] <= hi))
+      r.fail(path, "element " + std::to_string(i) + ": value " + formatNumber(out[i]) +
+                       " is out of range [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
   }
   return out;
 }
 
-glm::dvec2 JsonReader::vec2(const std::string& path, glm::dvec2 def) {
+glm::dvec2 JsonReader::vec2(const std::string& path, glm::dvec2 def, double lo, double hi) {
   known_.insert(normalisePath(path));
   const json* v = find(path);
-  return v ? readVector<2>(*this, v, path) : def;
+  return v ? readVector<2>(*this, v, path, lo, hi) : def;
 }
 
-glm::dvec3 JsonReader::vec3(const std::string& path, glm::dvec3 def) {
+glm::dvec3 JsonReader::vec3(const std::string& path, glm::dvec3 def, double lo, double hi) {
   known_.insert(normalisePath(path));
   const json* v = find(path);
-  return v ? readVector<3>(*this, v, path) : def;
+  return v ? readVector<3>(*this, v, path, lo, hi) : def;
 }
 
 void JsonReader::checkUnknown(const json& node, const std::string& prefix) const {

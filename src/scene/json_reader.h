@@ -28,8 +28,8 @@ class JsonReader {
   std::string string(const std::string& path, const std::string& def);
   std::string choice(const std::string& path, const std::string& def,
                      const std::vector<std::string>& allowed);
-  glm::dvec2 vec2(const std::string& path, glm::dvec2 def);
-  glm::dvec3 vec3(const std::string& path, glm::dvec3 def);
+  glm::dvec2 vec2(const std::string& path, glm::dvec2 def, double lo = -1e300, double hi = 1e300);
+  glm::dvec3 vec3(const std::string& path, glm::dvec3 def, double lo = -1e300, double hi = 1e300);
   // The value if it is a string (and the key is known either way); for keys that take a
   // string or another type ("auto" or [x, y, z]).
   std::optional<std::string> stringIfString(const std::string& path);

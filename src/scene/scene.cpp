@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "scene/json_reader.h"
 
 namespace fs = std::filesystem;
@@ -37,9 +38,7 @@ double LightDesc::effectiveRange() const {
 }
 
 Scene loadScene(const std::string& path, const std::vector<std::string>& sets) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such scene file");
-  if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, expected a scene file");
+  checkInputFile(path, "scene file", kMaxSceneFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open scene file");
   std::stringstream ss;

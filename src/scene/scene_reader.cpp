@@ -30,6 +30,8 @@ void applyOverride(json& doc, const std::string& assignment,
   json value;
   try {
     value = json::parse(text);
+  } catch (const json::out_of_range&) {
+    throw InputError(where, "number out of range");  // 1e309
   } catch (const json::parse_error&) {
     value = text;  // bare words are strings: --set terrain.heightmap=foo.png
   }
@@ -70,6 +72,12 @@ glm::dvec3 normalised(JsonReader& r, const std::string& key, glm::dvec3 v) {
   return v / len;
 }
 
+// The documented ranges of the scene's colours and extents: whatever the reader accepts
+// renders without overflow (a radiance of 1e308 made NaN pixels).
+constexpr double kMaxRadiance = 1e6;      // sky, fog, sun colour, emission, light colour
+constexpr double kMaxExtentMetres = 1e7;  // terrain.size, per axis
+constexpr double kMaxHeightMetres = 1e6;  // |terrain.height_range| values
+
 // Everything a section reader needs beside the reader itself.
 struct ReadContext {
   JsonReader& r;
@@ -95,15 +103,16 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   JsonReader& r = ctx.r;
   r.section("terrain");
   t.heightmap = ctx.path("terrain.heightmap");
-  t.sizeMetres = r.vec2("terrain.size", t.sizeMetres);
+  t.sizeMetres = r.vec2("terrain.size", t.sizeMetres, 0.0, kMaxExtentMetres);
   if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0))
     r.fail("terrain.size", "both extents must be positive");
   t.centreMetres = r.vec2("terrain.centre", t.centreMetres);
-  t.heightRangeMetres = r.vec2("terrain.height_range", t.heightRangeMetres);
+  t.heightRangeMetres =
+      r.vec2("terrain.height_range", t.heightRangeMetres, -kMaxHeightMetres, kMaxHeightMetres);
   if (r.has("terrain.albedo"))
-    t.albedo = r.vec3("terrain.albedo", {});
+    t.albedo = r.vec3("terrain.albedo", {}, 0.0, 1.0);
   else
-    r.vec3("terrain.albedo", {});
+    r.vec3("terrain.albedo", {}, 0.0, 1.0);
   t.textureScaleMetres = r.number("terrain.texture_scale", t.textureScaleMetres, 1e-3, 1e6);
   static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
                                          "terrain.snow_texture"};
@@ -126,7 +135,7 @@ void readSun(JsonReader& r, SunDesc& sun) {
   } else {
     sun.direction = normalised(r, "sun.direction", r.vec3("sun.direction", sun.direction));
   }
-  sun.colour = r.vec3("sun.colour", sun.colour);
+  sun.colour = r.vec3("sun.colour", sun.colour, 0.0, kMaxRadiance);
   sun.intensity = r.number("sun.intensity", sun.intensity, 0.0, 1e6);
   sun.shadows = r.boolean("sun.shadows", sun.shadows);
   sun.shadowAngularRadiusDeg =
@@ -163,9 +172,9 @@ void readSky(ReadContext& ctx, SkyDesc& sky) {
     sky.sunDisc = r.boolean("sky.sun_disc", true);
   else
     r.boolean("sky.sun_disc", true);
-  sky.zenith = r.vec3("sky.zenith", sky.zenith);
-  sky.horizon = r.vec3("sky.horizon", sky.horizon);
-  sky.ground = r.vec3("sky.ground", sky.ground);
+  sky.zenith = r.vec3("sky.zenith", sky.zenith, 0.0, kMaxRadiance);
+  sky.horizon = r.vec3("sky.horizon", sky.horizon, 0.0, kMaxRadiance);
+  sky.ground = r.vec3("sky.ground", sky.ground, 0.0, kMaxRadiance);
   sky.intensity = r.number("sky.intensity", sky.intensity, 0.0, 1e6);
 }
 
@@ -173,7 +182,7 @@ void readFog(JsonReader& r, FogDesc& fog) {
   r.section("fog");
   fog.densityPerMetre = r.number("fog.density", fog.densityPerMetre, 0.0, 1.0);
   fog.heightFalloffMetres = r.number("fog.height_falloff", fog.heightFalloffMetres, 1e-3, 1e7);
-  fog.colour = r.vec3("fog.colour", fog.colour);
+  fog.colour = r.vec3("fog.colour", fog.colour, 0.0, kMaxRadiance);
 }
 
 void readRender(JsonReader& r, RenderDesc& rd) {
@@ -201,9 +210,9 @@ void readMaterials(JsonReader& r, std::vector<MaterialDesc>& materials) {
     for (const auto& other : materials)
       if (other.name == m.name) r.fail(k + ".name", "material '" + m.name + "' is defined twice");
     m.type = readEnum(r, k + ".type", m.type);
-    m.albedo = r.vec3(k + ".albedo", m.albedo);
+    m.albedo = r.vec3(k + ".albedo", m.albedo, 0.0, 1.0);
     m.roughness = r.number(k + ".roughness", m.roughness, 0.0, 1.0);
-    m.emission = r.vec3(k + ".emission", m.emission);
+    m.emission = r.vec3(k + ".emission", m.emission, 0.0, kMaxRadiance);
     m.ior = r.number(k + ".ior", m.ior, 1.0, 4.0);
     m.texture = readEnum(r, k + ".texture", m.texture);
     m.textureTileMetres = r.number(k + ".texture_scale", m.textureTileMetres, 1e-3, 1e6);
@@ -269,9 +278,7 @@ void readLights(JsonReader& r, std::vector<LightDesc>& lights) {
     LightDesc l;
     l.type = readEnum(r, k + ".type", l.type);
     l.position = r.vec3(k + ".position", l.position);
-    l.colour = r.vec3(k + ".colour", l.colour);
-    if (!(l.colour.x >= 0 && l.colour.y >= 0 && l.colour.z >= 0))
-      r.fail(k + ".colour", "components must not be negative");
+    l.colour = r.vec3(k + ".colour", l.colour, 0.0, kMaxRadiance);
     l.intensity = r.number(k + ".intensity", l.intensity, 0.0, 1e9);
     l.rangeMetres = r.number(k + ".range", l.rangeMetres, 0.0, 1e6);
     l.radiusMetres = r.number(k + ".radius", l.radiusMetres, 0.0, 1e4);
@@ -288,13 +295,14 @@ json parseDocument(const std::string& text, const std::string& fileLabel) {
   json doc;
   try {
     doc = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // nlohmann's messages start with "[json.exception.parse_error.101] parse error at line
+    // 3, column 5: ..." or "[json.exception.out_of_range.406] number overflow parsing
+    // '1e309'": the part after the bracket is the user's.
     std::string msg = e.what();
-    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 3,
-    // column 5: ..."
-    size_t pos = msg.find("parse error");
+    const size_t pos = msg.find("] ");
     throw InputError(fileLabel,
-                     "malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+                     "malformed JSON: " + (pos == std::string::npos ? msg : msg.substr(pos + 2)));
   }
   if (!doc.is_object())
     throw InputError(fileLabel, "expected a JSON object at top level, got " + jsonTypeName(doc));

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/hash.h"
 #include "core/parallel.h"
 #include "core/tonemap.h"
@@ -310,7 +311,8 @@ Cubemap loadCubemapFaces(const std::array<std::string, 6>& files, int maxFaceSiz
 
 Cubemap loadCubemap(const std::string& path, int maxFaceSize) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such sky file or folder");
+  if (!fs::is_directory(path, ec))
+    checkInputFile(path, "sky file", kMaxImageFileBytes, "no such sky file or folder");
   if (fs::is_directory(path, ec)) {
     std::array<std::string, 6> files;
     for (const auto& e : fs::directory_iterator(path)) {
