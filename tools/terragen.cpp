@@ -4,6 +4,7 @@
 // "Domain warping"), then thermal erosion (Musgrave, Kolb & Mace 1989) to form talus
 // slopes. Writes a 16-bit greyscale PNG (or 32-bit float TIFF/EXR by extension).
 #include <algorithm>
+#include <random>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -172,14 +173,46 @@ void thermalErosion(std::vector<double>& h, int w, int hgt, int iterations, doub
   }
 }
 
+// Maps built to break marchers, with values 0..1 (no erosion, no normalisation):
+// walls: blocks 150 samples wide, each 0 or 1 by the seed (sheer walls of the full
+// range); noise: white noise at the sample rate; needles: one-sample spikes on a 97 x 89
+// lattice, else 0; terraces: 8 steps of 40 samples along the diagonal.
+bool adversarialStyle(const std::string& style) {
+  return style == "walls" || style == "noise" || style == "needles" || style == "terraces";
+}
+
+Image adversarialMap(const std::string& style, int width, int height, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int blocksX = width / 150 + 1, blocksZ = height / 150 + 1;
+  std::vector<float> blocks(size_t(blocksX) * blocksZ);
+  for (float& b : blocks) b = u(rng) < 0.5f ? 1.0f : 0.0f;
+  Image img = makeImage(width, height, 1);
+  for (int z = 0; z < height; ++z)
+    for (int x = 0; x < width; ++x) {
+      float v = 0.0f;
+      if (style == "walls")
+        v = blocks[size_t(z / 150) * blocksX + x / 150];
+      else if (style == "noise")
+        v = u(rng);
+      else if (style == "needles")
+        v = (x % 97 == 0 && z % 89 == 0) ? 1.0f : 0.0f;
+      else
+        v = float(((x + z) / 40) % 8) / 7.0f;
+      img.pixels[size_t(z) * width + x] = v;
+    }
+  return img;
+}
+
 int usage() {
   std::fprintf(
       stderr,
       "usage: terramarch-terragen -o OUT.png [--size N] [--height M] [--seed S] [--style "
-      "alpine|hills]\n"
+      "alpine|hills|walls|noise|needles|terraces]\n"
       "  --size N     samples along x (default 1025)\n"
       "  --height M   samples along z (default = size)\n"
-      "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys\n");
+      "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys;\n"
+      "               walls, noise, needles, terraces: adversarial maps for the march's tests\n");
   return kExitInput;
 }
 
@@ -232,8 +265,20 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (out.empty() || width < 2 || height < 2 || width > 16384 || height > 16384 ||
-      (style != "alpine" && style != "hills"))
+      (style != "alpine" && style != "hills" && !adversarialStyle(style)))
     return usage();
+  if (adversarialStyle(style)) {
+    try {
+      if (imageExtension(out) != "png") throw InputError(out, "terragen writes .png (16-bit)");
+      writePng16(out, adversarialMap(style, width, height, seed));
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "terramarch-terragen: %s\n", e.what());
+      return kExitInput;
+    }
+    std::printf("terramarch-terragen: wrote %s (%dx%d, style %s, seed %u)\n", out.c_str(), width,
+                height, style.c_str(), seed);
+    return kExitOk;
+  }
 
   Noise noise(seed), warpNoise(seed + 101);
   std::vector<double> h(size_t(width) * height);

@@ -160,6 +160,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"upload_ms", s.uploadMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},
+              {"maxmip_build_ms", t.maxMipBuildMs},
               {"steps_mean", s.stepsMean},
               {"steps_mean_in_box", s.stepsMeanInBox},
               {"steps_max", s.stepsMax},
