@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -255,6 +256,17 @@ TEST_F(Cli, HostileInputsAreRefusedByName) {
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_LT(r.err.size(), 2000u) << "the path was echoed whole";
   EXPECT_NE(r.err.find("scene file"), std::string::npos) << r.err.substr(r.err.size() - 200);
+}
+
+TEST_F(Cli, ANaNSkyTexelIsNamed) {
+  fs::create_directories(dir_.file("sky"));
+  for (const char* face : {"px", "nx", "py", "ny", "pz", "nz"}) {
+    Image img = makeImage(8, 8, 3, 0.5f);
+    if (std::string(face) == "py") img.at(3, 5, 1) = std::nanf("");
+    writeExr(dir_.file(std::string("sky/") + face + ".exr"), img, ImageMetadata{});
+  }
+  expectInputError("render " + scene_ + " --set sky.cubemap=" + dir_.file("sky"),
+                   "py.exr: sky texel 3,5 channel 1 is not a finite number");
 }
 
 TEST_F(Cli, AStatsPathThatCannotBeWrittenLeavesTheImageAlone) {

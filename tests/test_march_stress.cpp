@@ -195,3 +195,30 @@ TEST(MarchStress, AShadowRayOutOfBudgetLetsNoLightThrough) {
     EXPECT_GT(darker, 10) << "the budget of 12 should have starved some shadow rays";
   }
 }
+
+TEST(Extremes, NoNaNPixelsAtTheEndsOfTheDocumentedRanges) {
+  // Fog at the ends of its ranges (a falloff of 1 mm made the density underflow to 0
+  // and its integral overflow: 0 * inf), a camera at the centre of spheres 2e4 m and
+  // 1e7 m wide (the normal's differences vanish in float there), a smooth union blended
+  // over 1e6 m.
+  const std::string base = R"("render": {"width": 48, "height": 27, "spp": 1})";
+  const std::vector<std::string> scenes = {
+      R"({"fog": {"density": 1, "height_falloff": 0.001}, )" + base + "}",
+      R"({"fog": {"density": 0.001, "height_falloff": 2}, )" + base + "}",
+      R"({"fog": {"density": 1, "height_falloff": 1e7}, )" + base + "}",
+      R"({"fog": {"density": 1e-9, "height_falloff": 5}, "camera": {"position": [0, -3000, 0]}, )" +
+          base + "}",
+      R"({"camera": {"position": [0, 300, 0]}, "objects": [{"radius": 20000, "position": [0, 300, 0]}], )" +
+          base + "}",
+      R"({"camera": {"position": [0, 300, 0]}, "objects": [{"radius": 1e7, "position": [0, 300, 0]}], )" +
+          base + "}",
+      R"({"objects": [{"position": [0, 300, -50], "radius": 5},
+                      {"type": "box", "op": "smooth_union", "blend": 1e6, "position": [3, 300, -50]}], )" +
+          base + "}",
+  };
+  for (const std::string& text : scenes) {
+    const LoadedScene l = loadSceneAssets(parseScene(text, "x.json", "."));
+    const RenderOutput out = test::renderWithSky(l.scene, l.terrain, l.sky);
+    EXPECT_EQ(out.stats.nanPixels, 0) << text;
+  }
+}

@@ -1,14 +1,21 @@
 // Height-exponential fog, integrated in closed form along the ray: density
-// sigma(y) = a * exp(-b * (y - yCamera)), with a = fogParams.x (1/m) at the camera's height
-// and b = fogParams.y (1/m). Optical depth from the eye to distance t along unit rd:
-//   tau = a * (1 - exp(-b * rd.y * t)) / (b * rd.y),  and a * t as rd.y -> 0.
-
-// ro is the segment's start (camera-relative): the density there is a * exp(-b * ro.y).
+// sigma(y) = a * exp(-b * (y - yCamera)), with log(a) = fogParams.x (a in 1/m, at the
+// camera's height) and b = fogParams.y (1/m). Optical depth from the segment's start to
+// distance t along unit rd:
+//   tau = a0 * (1 - exp(-k t)) / k,  k = b * rd.y,  and a0 * t as k -> 0,
+// with a0 the density at the start. It is evaluated in logarithms: with a falloff of a
+// few metres, a0 underflows to 0 over a few hundred metres of height while the other
+// factor overflows to infinity, and 0 * inf is NaN.
 float fogOpticalDepth(vec3 ro, vec3 rd, float t) {
-  float a = fogParams.x * exp(-fogParams.y * ro.y), b = fogParams.y;
+  float b = fogParams.y;
+  float logA = fogParams.x - b * ro.y;
   float k = b * rd.y;
-  if (abs(k * t) < 1e-4) return a * t * (1.0 - 0.5 * k * t);
-  return a * (1.0 - exp(-k * t)) / k;
+  float x = -k * t;
+  float logQ;  // log of (1 - exp(x)) / k, which is positive for any sign of k
+  if (abs(x) < 1e-4) logQ = log(t) + log(1.0 + 0.5 * x);
+  else if (x > 20.0) logQ = x - log(-k);  // 1 - exp(x) ~ -exp(x), and k < 0
+  else logQ = log((1.0 - exp(x)) / k);
+  return exp(min(logA + logQ, 80.0));
 }
 
 float fogTransmittance(vec3 ro, vec3 rd, float t) {

@@ -227,7 +227,10 @@ vec3 sdfNormal(vec3 p, float t, int g) {
     vec3 k = vec3(((i + 3) >> 1) & 1, (i >> 1) & 1, i & 1) * 2.0 - 1.0;
     n += k * groupSdf(g, p + k * e, kBig).x;
   }
-  return normalize(n);
+  // Where the differences vanish in float (at the centre of a sphere 1e4 m wide the
+  // distance's ulp outgrows e), any unit vector is as good as another, and NaN is not.
+  float len = length(n);
+  return len > 1e-30 ? n / len : vec3(0.0, 1.0, 0.0);
 }
 
 // Soft shadow towards l from the objects (Quilez's improved penumbra estimate):

@@ -119,6 +119,17 @@ void writeWithSpec(const std::string& tmp, const std::string& finalPath, const I
 
 }  // namespace
 
+void checkFiniteImage(const Image& img, const std::string& path, const std::string& noun) {
+  for (size_t i = 0; i < img.pixels.size(); ++i)
+    if (!std::isfinite(img.pixels[i])) {
+      const size_t px = i / size_t(img.channels);
+      throw InputError(path, noun + " " + std::to_string(px % size_t(img.width)) + "," +
+                                 std::to_string(px / size_t(img.width)) + " channel " +
+                                 std::to_string(i % size_t(img.channels)) +
+                                 " is not a finite number");
+    }
+}
+
 void writePng8(const std::string& path, const Image& display) {
   TM_CHECK(display.width > 0 && display.height > 0 && display.channels > 0);
   std::vector<unsigned char> bytes(display.pixels.size());

@@ -55,6 +55,10 @@ void writePng16(const std::string& path, const Image& values);
 void writeExr(const std::string& path, const Image& linear, const ImageMetadata& meta,
               ExrPixelType type = ExrPixelType::Float);
 
+// Throws InputError naming path and the first texel (x,y and channel) that is NaN or
+// infinite; noun names what the image is ("sky texel", "texture texel").
+void checkFiniteImage(const Image& img, const std::string& path, const std::string& noun);
+
 // "png", "exr" or "" from a path's extension, lower case.
 std::string imageExtension(const std::string& path);
 

@@ -72,10 +72,12 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const double solidAngle = 2.0 * std::numbers::pi * (1.0 - cosRadius);
   u.sunDirection = glm::vec4(glm::vec3(s.sun.direction), float(cosRadius));
   u.sunRadiance = glm::vec4(glm::vec3(s.sun.colour * s.sun.intensity), float(1.0 / solidAngle));
-  // Density at the camera's height: a * exp(-b * y) with y the eye's world height.
+  // The log of the density at the camera's height, a * exp(-b * y) with y the eye's world
+  // height: the density itself under- or overflows float a few hundred metres from 0
+  // with a falloff of a few metres (fog.glsl works in logarithms).
   const double b = 1.0 / s.fog.heightFalloffMetres;
-  u.fogParams =
-      glm::vec4(float(s.fog.densityPerMetre * std::exp(-b * eye.y)), float(b), 0.0f, 0.0f);
+  const double logDensity = s.fog.densityPerMetre > 0.0 ? std::log(s.fog.densityPerMetre) : -1e30;
+  u.fogParams = glm::vec4(float(std::max(logDensity - b * eye.y, -1e30)), float(b), 0.0f, 0.0f);
   u.fogColour = glm::vec4(glm::vec3(s.fog.colour), 0.0f);
   // Texture coordinates are world position / tile size; the camera's part is reduced
   // modulo a whole number of tiles in double, so that float keeps its precision far

@@ -15,22 +15,23 @@
 namespace terra {
 
 struct alignas(16) FrameUniforms {
-  glm::vec4 camRight;      // xyz unit; w = tan(fovY/2) * aspect
-  glm::vec4 camUp;         // xyz unit; w = tan(fovY/2)
-  glm::vec4 camForward;    // xyz unit; w padding
-  glm::vec4 viewport;      // xy = image size, pixels; zw = sub-pixel jitter in [0, 1)
-  glm::vec4 terrainMin;    // xyz = bounding box min; w = height of sample value 0
-  glm::vec4 terrainMax;    // xyz = bounding box max; w = metres per unit sample value
-  glm::vec4 terrainGrid;   // xy = x,z of sample (0,0); zw = cell size along x,z, metres
-  glm::vec4 terrainCone;   // x = metres horizontal per (cone ratio * metre vertical); yzw padding
-  glm::ivec4 terrainSize;  // xy = samples along x,z; zw = cells along x,z
-  glm::ivec4 march;        // x = primary step budget; y = sample index; z = secondary
-                           // (shadow, bounce) step budget; w = max bounces
-  glm::vec4 sunDirection;  // xyz unit, towards the sun; w = cos(angular radius)
-  glm::vec4 sunRadiance;   // rgb = irradiance at normal incidence; w = disc radiance per
-                           // unit irradiance, 1/sr
-  glm::vec4 fogParams;     // x = density at camera height, 1/m; y = height falloff, 1/m; zw padding
-  glm::vec4 fogColour;     // rgb in-scattered radiance; w padding
+  glm::vec4 camRight;        // xyz unit; w = tan(fovY/2) * aspect
+  glm::vec4 camUp;           // xyz unit; w = tan(fovY/2)
+  glm::vec4 camForward;      // xyz unit; w padding
+  glm::vec4 viewport;        // xy = image size, pixels; zw = sub-pixel jitter in [0, 1)
+  glm::vec4 terrainMin;      // xyz = bounding box min; w = height of sample value 0
+  glm::vec4 terrainMax;      // xyz = bounding box max; w = metres per unit sample value
+  glm::vec4 terrainGrid;     // xy = x,z of sample (0,0); zw = cell size along x,z, metres
+  glm::vec4 terrainCone;     // x = metres horizontal per (cone ratio * metre vertical); yzw padding
+  glm::ivec4 terrainSize;    // xy = samples along x,z; zw = cells along x,z
+  glm::ivec4 march;          // x = primary step budget; y = sample index; z = secondary
+                             // (shadow, bounce) step budget; w = max bounces
+  glm::vec4 sunDirection;    // xyz unit, towards the sun; w = cos(angular radius)
+  glm::vec4 sunRadiance;     // rgb = irradiance at normal incidence; w = disc radiance per
+                             // unit irradiance, 1/sr
+  glm::vec4 fogParams;       // x = log of the density at camera height (density in 1/m);
+                             // y = height falloff, 1/m; zw padding
+  glm::vec4 fogColour;       // rgb in-scattered radiance; w padding
   glm::vec4 terrainAlbedo;   // rgb constant albedo; w = 1 when the scene fixes it (else the
                              // slope/height palette)
   glm::vec4 materialFrame;   // x = 1 / texture tile size, 1/m; yzw = camera world position

@@ -12,6 +12,7 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
     a.materials[i] = Image();
     if (!usesMaterialTextures(scene)) continue;  // a constant albedo needs no textures
     a.materials[i] = readImage(scene.terrain.materialTextures[i]);
+    checkFiniteImage(a.materials[i], scene.terrain.materialTextures[i], "texture texel");
     if (a.materials[i].channels < 3)
       throw InputError(scene.terrain.materialTextures[i],
                        "material texture must have RGB channels");

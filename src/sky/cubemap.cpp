@@ -58,11 +58,18 @@ void linearise(Image& img) {
   for (float& v : img.pixels) v = table[size_t(std::clamp(int(std::lround(v * 255.0f)), 0, 255))];
 }
 
-// Reads an image as linear RGB: 8-bit samples are sRGB-encoded.
+// The GPU holds the sky as half floats: brighter radiance would become infinite there.
+constexpr float kMaxSkyRadiance = 65504.0f;
+
+// Reads an image as linear RGB: 8-bit samples are sRGB-encoded. A NaN or infinite texel
+// is an error naming it; negative radiance is repaired to 0 and radiance above the half
+// float's range to kMaxSkyRadiance (docs/scene-format.md, sky.cubemap).
 Image readLinear(const std::string& path) {
   ImageFileInfo info;
   Image img = readImage(path, &info);
+  checkFiniteImage(img, path, "sky texel");
   if (!info.isFloat && info.bitsPerSample <= 8) linearise(img);
+  for (float& v : img.pixels) v = std::clamp(v, 0.0f, kMaxSkyRadiance);
   return img;
 }
 
