@@ -225,3 +225,24 @@ TEST(AtomicFile, CacheFilesRoundTripAndRefuseAShortRead) {
   std::vector<float> shorter(2);
   EXPECT_FALSE(readCacheFile(path, shorter.data(), shorter.size() * sizeof(float)));
 }
+
+TEST(LargeMaps, ResamplingToFitKeepsTheSurfaceAndItsCorners) {
+  Heightfield hf = test::randomHeightfield(41, 29, 8);
+  const Heightfield same = resampleToFit(hf, 64);
+  EXPECT_EQ(same.width, 41) << "a map that fits is left alone";
+  const Heightfield small = resampleToFit(hf, 16);
+  ASSERT_LE(std::max(small.width, small.height), 16);
+  ASSERT_GE(std::min(small.width, small.height), 2);
+  EXPECT_EQ(small.at(0, 0), hf.at(0, 0));
+  EXPECT_NEAR(small.at(small.width - 1, small.height - 1), hf.at(40, 28), 1e-6);
+  // Every new sample lies on the old bilinear surface, the same world extent mapped.
+  TerrainDesc desc;
+  desc.sizeMetres = {400.0, 280.0};
+  const TerrainFrame before = TerrainFrame::from(desc, hf), after = TerrainFrame::from(desc, small);
+  for (int z = 0; z < small.height; ++z)
+    for (int x = 0; x < small.width; ++x) {
+      const double wx = after.minCorner.x + x * after.cellMetres.x;
+      const double wz = after.minCorner.y + z * after.cellMetres.y;
+      EXPECT_NEAR(after.worldHeight(small.at(x, z)), surfaceHeight(hf, before, wx, wz), 1e-3);
+    }
+}

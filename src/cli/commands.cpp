@@ -169,6 +169,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"nan_pixels", s.nanPixels},
               {"heightmap", t.heightfield.source},
               {"heightmap_size", {t.heightfield.width, t.heightfield.height}},
+              {"heightmap_downsampled_from", {t.downsampledFrom.x, t.downsampledFrom.y}},
               {"defines", s.defines}};
 }
 

@@ -2,7 +2,10 @@
 
 #include <chrono>
 
+#include <cstdio>
+
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace terra {
 
@@ -23,6 +26,16 @@ TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel) {
   TerrainAsset a;
   a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
                                                   : loadHeightfield(scene.terrain.heightmap);
+  if (a.heightfield.width > kMaxHeightmapSamples || a.heightfield.height > kMaxHeightmapSamples) {
+    a.downsampledFrom = {a.heightfield.width, a.heightfield.height};
+    a.heightfield = resampleToFit(a.heightfield, kMaxHeightmapSamples);
+    std::fprintf(stderr,
+                 "terramarch: warning: %s: %dx%d samples exceed the %d a GL texture is sure "
+                 "to hold; rendering it resampled to %dx%d\n",
+                 shortenForMessage(scene.terrain.heightmap).c_str(), a.downsampledFrom.x,
+                 a.downsampledFrom.y, kMaxHeightmapSamples, a.heightfield.width,
+                 a.heightfield.height);
+  }
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
   loadTerrainMaterials(scene, a);
   if (accel.cones) {

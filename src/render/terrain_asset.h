@@ -18,6 +18,9 @@ namespace terra {
 
 struct TerrainAsset {
   Heightfield heightfield;
+  // The file's size when it was larger than kMaxHeightmapSamples a side and heightfield
+  // holds it resampled to fit (0, 0 otherwise).
+  glm::ivec2 downsampledFrom{0, 0};
   TerrainFrame frame;
   std::optional<ConeMap> cones;
   double coneBakeMs = 0.0;
@@ -42,8 +45,10 @@ struct TerrainAccel {
 };
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named), loads or bakes the
-// cone map and builds the max-mip pyramid as accel asks. Throws InputError for a bad
-// heightmap or texture.
+// cone map and builds the max-mip pyramid as accel asks. A map larger than
+// kMaxHeightmapSamples a side is resampled to fit, with a warning on stderr (one texture
+// holds it; tiling over several is not done). Throws InputError for a bad heightmap or
+// texture.
 TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel);
 inline TerrainAsset loadTerrainAsset(const Scene& scene) {
   return loadTerrainAsset(scene, TerrainAccel::forMethod(scene.render.method));

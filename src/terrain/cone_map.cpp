@@ -9,10 +9,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "core/atomic_file.h"
 #include "core/hash.h"
+#include "core/progress.h"
 
 namespace fs = std::filesystem;
 
@@ -62,7 +64,7 @@ struct Node {
 
 }  // namespace
 
-ConeMap bakeConeMap(const Heightfield& hf, int threads) {
+ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void()>& rowDone) {
   const int nx = hf.cellsX(), nz = hf.cellsZ();
   ConeMap cm;
   cm.width = nx;
@@ -172,12 +174,19 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads) {
 
   int nThreads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<int> nextRow{0};
+  std::mutex progressMutex;
   std::vector<std::thread> pool;
   for (int i = 0; i < nThreads; ++i)
     pool.emplace_back([&] {
       std::vector<Node> stack;
       stack.reserve(256);
-      for (int row; (row = nextRow.fetch_add(1)) < nz;) bakeRow(row, stack);
+      for (int row; (row = nextRow.fetch_add(1)) < nz;) {
+        bakeRow(row, stack);
+        if (rowDone) {
+          std::lock_guard<std::mutex> lock(progressMutex);
+          rowDone();
+        }
+      }
     });
   for (auto& th : pool) th.join();
   return cm;
@@ -220,7 +229,9 @@ ConeMapLoad loadOrBakeConeMap(const Heightfield& hf) {
     return r;
   }
   auto t0 = std::chrono::steady_clock::now();
-  r.map = bakeConeMap(hf);
+  ProgressBar bar("baking the cone map", hf.cellsZ(), stderrIsTerminal());
+  r.map = bakeConeMap(hf, 0, [&] { bar.advance(); });
+  bar.finish();
   r.bakeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeCache(r.cachePath, hf, r.map);
   return r;

@@ -23,6 +23,7 @@
 // ratio * (y - apex) cells without meeting the surface.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,10 @@ struct ConeMap {
   float apex(int cx, int cz) const { return data[(size_t(cz) * width + cx) * 2 + 1]; }
 };
 
-// threads <= 0 uses every hardware thread.
-ConeMap bakeConeMap(const Heightfield& hf, int threads = 0);
+// threads <= 0 uses every hardware thread. rowDone, if given, is called (from the
+// worker threads, one at a time) after each row of cells.
+ConeMap bakeConeMap(const Heightfield& hf, int threads = 0,
+                    const std::function<void()>& rowDone = {});
 
 struct ConeMapLoad {
   ConeMap map;
@@ -52,6 +55,7 @@ struct ConeMapLoad {
 
 // The cache lives in cacheDirectory() (core/atomic_file.h), keyed by the heightfield's
 // content hash and the bake version.
+// A bake shows a progress bar on stderr when stderr is a terminal.
 ConeMapLoad loadOrBakeConeMap(const Heightfield& hf);
 
 }  // namespace terra

@@ -39,6 +39,30 @@ Heightfield loadHeightfield(const std::string& path) {
   return hf;
 }
 
+Heightfield resampleToFit(const Heightfield& hf, int maxSamples) {
+  if (hf.width <= maxSamples && hf.height <= maxSamples) return hf;
+  const double scale =
+      double(maxSamples - 1) / double(std::max(hf.width, hf.height) - 1);  // new per old spacing
+  Heightfield out;
+  out.width = std::max(2, int(std::floor((hf.width - 1) * scale)) + 1);
+  out.height = std::max(2, int(std::floor((hf.height - 1) * scale)) + 1);
+  out.source = hf.source;
+  out.values.resize(size_t(out.width) * out.height);
+  for (int z = 0; z < out.height; ++z)
+    for (int x = 0; x < out.width; ++x) {
+      // Old-grid coordinates of the new sample: the ends map onto the ends.
+      const double u = double(x) * (hf.width - 1) / double(out.width - 1);
+      const double v = double(z) * (hf.height - 1) / double(out.height - 1);
+      const int i = std::min(int(u), hf.width - 2), j = std::min(int(v), hf.height - 2);
+      const double fu = u - i, fv = v - j;
+      const double h = (1 - fu) * (1 - fv) * hf.at(i, j) + fu * (1 - fv) * hf.at(i + 1, j) +
+                       (1 - fu) * fv * hf.at(i, j + 1) + fu * fv * hf.at(i + 1, j + 1);
+      out.values[size_t(z) * out.width + x] = float(h);
+    }
+  out.rehash();
+  return out;
+}
+
 Heightfield makeFlatHeightfield(int width, int height, float value) {
   TM_CHECK(width >= 2 && height >= 2);
   Heightfield hf;

@@ -30,6 +30,15 @@ struct Heightfield {
 Heightfield loadHeightfield(const std::string& path);
 Heightfield makeFlatHeightfield(int width, int height, float value);
 
+// Every GL 4.5 implementation takes textures of this many texels a side
+// (GL_MAX_TEXTURE_SIZE is at least 16384), so a map this size needs no query.
+inline constexpr int kMaxHeightmapSamples = 16384;
+
+// The same surface on a coarser grid of at most maxSamples a side: samples of the
+// bilinear surface at evenly spaced points, corners kept, so the map keeps its extent.
+// Returns hf itself when it fits.
+Heightfield resampleToFit(const Heightfield& hf, int maxSamples);
+
 // World placement of a heightfield: sample (i, j) sits at
 // (minCorner.x + i * cell.x, lo + v * heightScale, minCorner.y + j * cell.y).
 struct TerrainFrame {
