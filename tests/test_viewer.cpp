@@ -33,12 +33,15 @@ double meanAbsDiff(const Image& a, const Image& b) {
 TEST(Viewer, ScriptedWalkSwapAndSavedShot) {
   if (run("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
   test::TempDir dir;
-  const std::string cmd =
-      "cd " + dir.path().string() + " && xvfb-run -a -s '-screen 0 1024x768x24' " +
-      TERRAMARCH_VIEWER + " " + test::sourcePath("tests/scenes/viewer_walk.json") + " --script " +
-      test::sourcePath("tests/scripts/walk_and_swap.txt") +
-      " --frames 60 --width 320 --height 180 --stats stats.json --screenshot after.png"
-      " > out.txt 2> err.txt";
+  const std::string cmd = "cd " + dir.path().string() +
+                          " && xvfb-run -a -s '-screen 0 1024x768x24' " + TERRAMARCH_VIEWER + " " +
+                          test::sourcePath("tests/scenes/viewer_walk.json") + " --script " +
+                          test::sourcePath("tests/scripts/walk_and_swap.txt") +
+                          // A target no frame meets: moving frames drop to a reduced size, and the
+                          // still frames after them must start a new accumulation at full size.
+                          " --frames 60 --width 320 --height 180 --target-fps 500 --stats "
+                          "stats.json --screenshot after.png"
+                          " > out.txt 2> err.txt";
   ASSERT_EQ(run(cmd), 0) << std::ifstream(dir.file("err.txt")).rdbuf();
   nlohmann::json st = nlohmann::json::parse(std::ifstream(dir.file("stats.json")));
   // Walked north (-z) for one second at 40 m/s, in walk mode, at eye height.

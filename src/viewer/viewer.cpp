@@ -402,15 +402,19 @@ void Viewer::renderFrame() {
   if (w <= 0 || h <= 0) return;
   Scene& scene = session_->scene();
   scene.camera = camera_.desc(scene.camera.fovYDeg);
-  if (moved_) {
+  // Moving: resolution that holds the target rate; still: refine at full resolution.
+  const double useScale = moved_ ? scale_ : 1.0;
+  const int renderW = std::max(16, int(w * useScale)), renderH = std::max(9, int(h * useScale));
+  // A new view, or a new size (the first still frame after a reduced moving one), starts
+  // a new accumulation: samples of another size must not be summed with these (they
+  // were, after a sky swap on a loaded machine, and the image came out too dark).
+  if (moved_ || renderW != renderW_ || renderH != renderH_) {
     samples_ = 0;
   } else if (samples_ >= maxSamples_) {
     return;
   }
-  // Moving: resolution that holds the target rate; still: refine at full resolution.
-  const double useScale = moved_ ? scale_ : 1.0;
-  renderW_ = std::max(16, int(w * useScale));
-  renderH_ = std::max(9, int(h * useScale));
+  renderW_ = renderW;
+  renderH_ = renderH;
   session_->renderer().renderSample(scene, renderW_, renderH_, samples_);
   if (session_->renderer().lastCompileMs() > 0.0 && frame_ > 0) ++compilesAfterStart_;
   ++samples_;
