@@ -204,6 +204,42 @@ Image adversarialMap(const std::string& style, int width, int height, uint32_t s
   return img;
 }
 
+// The alpine and hills styles: warped fBm ranges, thermally eroded, normalised to 0..1.
+Image landscapeMap(const std::string& style, int width, int height, uint32_t seed) {
+  Noise noise(seed), warpNoise(seed + 101);
+  std::vector<double> h(size_t(width) * height);
+  const double scale = 4.0 / double(std::max(width, height));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double px = x * scale, py = y * scale;
+      double wx = px + 0.6 * fbm(warpNoise, px * 0.7, py * 0.7, 4);
+      double wy = py + 0.6 * fbm(warpNoise, px * 0.7 + 5.2, py * 0.7 + 1.3, 4);
+      double v;
+      if (style == "alpine") {
+        double ranges = ridged(noise, wx * 0.9, wy * 0.9, 9);
+        double base = 0.5 + 0.5 * fbm(noise, wx * 0.35 + 11.0, wy * 0.35 - 4.0, 5);
+        v = std::pow(ranges, 1.6) * (0.45 + 0.75 * base) + 0.08 * base;
+      } else {
+        double rolling = 0.5 + 0.5 * fbm(noise, wx * 0.8, wy * 0.8, 8, 0.47);
+        double valleys = 1.0 - std::abs(fbm(noise, wx * 0.3 + 3.0, wy * 0.3 + 7.0, 3));
+        v = rolling * (0.35 + 0.65 * std::pow(valleys, 3.0));
+      }
+      h[size_t(y) * width + x] = v;
+    }
+  auto [mn, mx] = std::minmax_element(h.begin(), h.end());
+  const double lo = *mn, span = std::max(*mx - *mn, 1e-12);
+  for (double& v : h) v = (v - lo) / span;
+  // Talus angle in normalised units per sample: about 35 degrees for a 600 m range
+  // over 1025 samples of 4 m.
+  thermalErosion(h, width, height, style == "alpine" ? 40 : 20, 4.0 / double(width), 0.5);
+  auto [mn2, mx2] = std::minmax_element(h.begin(), h.end());
+  const double lo2 = *mn2, span2 = std::max(*mx2 - *mn2, 1e-12);
+
+  Image img = makeImage(width, height, 1);
+  for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float((h[i] - lo2) / span2);
+  return img;
+}
+
 int usage() {
   std::fprintf(
       stderr,
@@ -267,50 +303,9 @@ int main(int argc, char** argv) {
   if (out.empty() || width < 2 || height < 2 || width > 16384 || height > 16384 ||
       (style != "alpine" && style != "hills" && !adversarialStyle(style)))
     return usage();
-  if (adversarialStyle(style)) {
-    try {
-      if (imageExtension(out) != "png") throw InputError(out, "terragen writes .png (16-bit)");
-      writePng16(out, adversarialMap(style, width, height, seed));
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "terramarch-terragen: %s\n", e.what());
-      return kExitInput;
-    }
-    std::printf("terramarch-terragen: wrote %s (%dx%d, style %s, seed %u)\n", out.c_str(), width,
-                height, style.c_str(), seed);
-    return kExitOk;
-  }
 
-  Noise noise(seed), warpNoise(seed + 101);
-  std::vector<double> h(size_t(width) * height);
-  const double scale = 4.0 / double(std::max(width, height));
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      double px = x * scale, py = y * scale;
-      double wx = px + 0.6 * fbm(warpNoise, px * 0.7, py * 0.7, 4);
-      double wy = py + 0.6 * fbm(warpNoise, px * 0.7 + 5.2, py * 0.7 + 1.3, 4);
-      double v;
-      if (style == "alpine") {
-        double ranges = ridged(noise, wx * 0.9, wy * 0.9, 9);
-        double base = 0.5 + 0.5 * fbm(noise, wx * 0.35 + 11.0, wy * 0.35 - 4.0, 5);
-        v = std::pow(ranges, 1.6) * (0.45 + 0.75 * base) + 0.08 * base;
-      } else {
-        double rolling = 0.5 + 0.5 * fbm(noise, wx * 0.8, wy * 0.8, 8, 0.47);
-        double valleys = 1.0 - std::abs(fbm(noise, wx * 0.3 + 3.0, wy * 0.3 + 7.0, 3));
-        v = rolling * (0.35 + 0.65 * std::pow(valleys, 3.0));
-      }
-      h[size_t(y) * width + x] = v;
-    }
-  auto [mn, mx] = std::minmax_element(h.begin(), h.end());
-  const double lo = *mn, span = std::max(*mx - *mn, 1e-12);
-  for (double& v : h) v = (v - lo) / span;
-  // Talus angle in normalised units per sample: about 35 degrees for a 600 m range
-  // over 1025 samples of 4 m.
-  thermalErosion(h, width, height, style == "alpine" ? 40 : 20, 4.0 / double(width), 0.5);
-  auto [mn2, mx2] = std::minmax_element(h.begin(), h.end());
-  const double lo2 = *mn2, span2 = std::max(*mx2 - *mn2, 1e-12);
-
-  Image img = makeImage(width, height, 1);
-  for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float((h[i] - lo2) / span2);
+  const Image img = adversarialStyle(style) ? adversarialMap(style, width, height, seed)
+                                            : landscapeMap(style, width, height, seed);
   try {
     if (imageExtension(out) != "png") throw InputError(out, "terragen writes .png (16-bit)");
     writePng16(out, img);
