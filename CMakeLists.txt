@@ -12,6 +12,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TERRAMARCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TERRAMARCH_WERROR "Treat warnings as errors" OFF)
+# Sanitizers for every target, e.g. -DTERRAMARCH_SANITIZE=address,undefined (GCC or
+# Clang): cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# -DTERRAMARCH_SANITIZE=address,undefined && ninja -C build-asan && ctest --test-dir
+# build-asan -L 'cpu|cli'
+set(TERRAMARCH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, empty for none")
+if(TERRAMARCH_SANITIZE)
+  add_compile_options(-fsanitize=${TERRAMARCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TERRAMARCH_SANITIZE})
+endif()
 
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
