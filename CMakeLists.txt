@@ -15,7 +15,7 @@ option(TERRAMARCH_WERROR "Treat warnings as errors" OFF)
 # Sanitizers for every target, e.g. -DTERRAMARCH_SANITIZE=address,undefined (GCC or
 # Clang): cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # -DTERRAMARCH_SANITIZE=address,undefined && ninja -C build-asan && ctest --test-dir
-# build-asan -L 'cpu|cli'
+# build-asan -L 'cpu|cli' (LSAN_OPTIONS=suppressions=tests/lsan.supp: Mesa's and OIIO's leaks)
 set(TERRAMARCH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, empty for none")
 if(TERRAMARCH_SANITIZE)
   add_compile_options(-fsanitize=${TERRAMARCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
