@@ -246,6 +246,10 @@ TEST_F(Cli, HostileInputsAreRefusedByName) {
       {"render " + scene_ + " --set terrain.height_range=[0,1e308]", "terrain.height_range"},
       {"render " + scene_ + " --set terrain.size=[1e308,1e308]", "terrain.size"},
       {"render " + scene_ + " --stats " + dir_.path().string(), "output path is a folder"},
+      {"render " + scene_ + " --spp 0", "--spp: render.spp: value 0 is out of range [1, 4096]"},
+      {"render " + scene_ + " --width 1e309", "--width 1e309: number out of range"},
+      {"render " + scene_ + " --set objects[0].radius=1",
+       "--set objects[0].radius=1: 'objects' has no element 0"},
       {"render " + scene_ + " --stats " + dir_.file("no/such/folder/s.json"), "output folder"},
   };
   for (const Case& c : cases) expectInputError(c.args, c.needle);

@@ -23,8 +23,7 @@ namespace {
 
 constexpr const char* kShowcasePrefix = "showcase_";
 // The showcases' reference size; tools/update-references.sh uses the same.
-const std::vector<std::string> kShowcaseSets = {"render.width=240", "render.height=135",
-                                                "render.spp=4"};
+const SceneOverrides kShowcaseSets = {"render.width=240", "render.height=135", "render.spp=4"};
 
 std::vector<std::string> testScenes() {
   std::vector<std::string> names;
@@ -71,8 +70,7 @@ TEST_P(ReferenceImage, MatchesWithinTolerance) {
                                 : stem == "hero"
                                     ? test::sourcePath("scenes/hero.json")
                                     : test::sourcePath("scenes/showcase/" + stem + ".json");
-  const Scene authored =
-      loadScene(scenePath, showcase ? kShowcaseSets : std::vector<std::string>{});
+  const Scene authored = loadScene(scenePath, showcase ? kShowcaseSets : SceneOverrides{});
   for (const std::string& p : {authored.terrain.heightmap, authored.sky.cubemap})
     if (!p.empty() && !fs::exists(p) && p.find("shared/assets") != std::string::npos)
       GTEST_SKIP() << "shared asset missing: " << p;

@@ -15,7 +15,7 @@ using namespace terra;
 
 namespace {
 
-std::string errorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+std::string errorOf(const std::string& text, const SceneOverrides& sets = {}) {
   try {
     parseScene(text, "scenes/x.json", "scenes", sets);
   } catch (const InputError& e) {
@@ -25,7 +25,7 @@ std::string errorOf(const std::string& text, const std::vector<std::string>& set
 }
 
 // Checks past the reader's: those that need the objects' shapes (sdf/sdf_scene.h).
-std::string validationErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+std::string validationErrorOf(const std::string& text, const SceneOverrides& sets = {}) {
   try {
     validateObjects(parseScene(text, "scenes/x.json", "scenes", sets));
   } catch (const InputError& e) {
@@ -254,4 +254,20 @@ TEST(Scene, LightsRepetitionAndTexturesRoundTripAndAreChecked) {
   EXPECT_EQ(errorOf(R"({"materials": [{"name": "m", "texture": "wood"}]})"),
             "scenes/x.json: materials[0].texture: unknown value 'wood', expected one of: none, "
             "rock, grass, snow");
+}
+
+TEST(Scene, SetReachesIntoArraysAndErrorsNameTheSetOrTheOption) {
+  const std::string text = R"({"objects": [{"type": "sphere"}, {"type": "box"}]})";
+  Scene s = parseScene(text, "scenes/x.json", "scenes", {"objects[1].scale=2.5"});
+  EXPECT_DOUBLE_EQ(s.objects[1].scale, 2.5);
+  EXPECT_DOUBLE_EQ(s.objects[0].scale, 1.0);
+  EXPECT_EQ(errorOf(text, {"objects[0].radius=-1"}),
+            "--set objects[0].radius: objects[0].radius: value -1 is out of range [0, 1e+07]");
+  EXPECT_EQ(errorOf(text, {"objects[2].radius=1"}),
+            "--set objects[2].radius=1: 'objects' has no element 2");
+  EXPECT_EQ(errorOf(text, {"objects[x].radius=1"}),
+            "--set objects[x].radius=1: expected key[index] in 'objects[x]'");
+  // An option that stands for a key is named as itself.
+  EXPECT_EQ(errorOf("{}", {SceneOverride("render.spp=0", "--spp")}),
+            "--spp: render.spp: value 0 is out of range [1, 4096]");
 }

@@ -64,7 +64,7 @@ struct UsageError : InputError {
 struct Args {
   std::vector<std::string> positional;
   std::map<std::string, std::string> options;
-  std::vector<std::string> sets;
+  SceneOverrides sets;
   bool quiet = false, half = false;
 };
 
@@ -111,7 +111,7 @@ Args parseArgs(const std::vector<std::string>& args, size_t first) {
       if (arg == "--set") {
         a.sets.push_back(value);
       } else if (!it->second.empty()) {
-        a.sets.push_back(it->second + "=" + value);
+        a.sets.push_back(SceneOverride(it->second + "=" + value, arg));
       } else {
         a.options[arg == "--output" ? "-o" : arg] = value;
       }
@@ -285,7 +285,7 @@ int cmdAccuracy(const Args& a) {
   checkOutputPath(jsonPath);
   if (!imagePath.empty()) checkOutputPath(imagePath);
   // Only the centre ray of each pixel is compared: one sample is enough.
-  std::vector<std::string> sets = a.sets;
+  SceneOverrides sets = a.sets;
   sets.push_back("render.spp=1");
   Session session(a.positional[0], sets, backend);
   const Scene& scene = session.scene();

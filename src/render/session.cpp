@@ -17,12 +17,11 @@ LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel) {
   return l;
 }
 
-LoadedScene loadSceneAssets(const std::string& path, const std::vector<std::string>& sets) {
+LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets) {
   return loadSceneAssets(loadScene(path, sets));
 }
 
-Session::Session(const std::string& scenePath, const std::vector<std::string>& sets,
-                 GLBackend backend)
+Session::Session(const std::string& scenePath, const SceneOverrides& sets, GLBackend backend)
     : loaded_(loadSceneAssets(scenePath, sets)) {
   ownedContext_ = createHeadlessContext(backend);
   context_ = ownedContext_.get();

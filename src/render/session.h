@@ -26,7 +26,7 @@ struct LoadedScene {
 };
 
 // Parses path with the --set overrides, validates, loads the assets and prepares.
-LoadedScene loadSceneAssets(const std::string& path, const std::vector<std::string>& sets = {});
+LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets = {});
 // The same for a scene already parsed, with the terrain's acceleration data as accel
 // asks (by default what its method needs).
 LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel = std::nullopt);
@@ -36,7 +36,7 @@ LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel = 
 class Session {
  public:
   // Headless: loads everything, then creates a context of the backend.
-  Session(const std::string& scenePath, const std::vector<std::string>& sets, GLBackend backend);
+  Session(const std::string& scenePath, const SceneOverrides& sets, GLBackend backend);
   // On a context that the caller made current and keeps alive (the viewer's window,
   // the bench's one context for every shot).
   Session(LoadedScene loaded, GLContext& context);

@@ -37,7 +37,7 @@ double LightDesc::effectiveRange() const {
   return std::max(std::sqrt(peak / 1e-3), 1e-3);
 }
 
-Scene loadScene(const std::string& path, const std::vector<std::string>& sets) {
+Scene loadScene(const std::string& path, const SceneOverrides& sets) {
   checkInputFile(path, "scene file", kMaxSceneFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open scene file");

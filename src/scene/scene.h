@@ -224,12 +224,23 @@ std::string sceneToJson(const Scene& scene);
 // tree's textures/materials.
 std::string materialTextureDir();
 
+// One override of a scene key, "key.path=value" or "objects[2].radius=value" (a --set,
+// or an option that stands for one); origin is how errors name it: empty for "--set
+// key.path", else the option ("--spp").
+struct SceneOverride {
+  std::string assignment;
+  std::string origin;
+  SceneOverride(std::string a, std::string o = "")
+      : assignment(std::move(a)), origin(std::move(o)) {}
+  SceneOverride(const char* a) : assignment(a) {}
+};
+using SceneOverrides = std::vector<SceneOverride>;
+
 // Reads a scene file and applies overrides. Throws InputError naming the file or the
 // --set and the key path for anything wrong.
-Scene loadScene(const std::string& path, const std::vector<std::string>& sets = {});
+Scene loadScene(const std::string& path, const SceneOverrides& sets = {});
 // The same from text already in memory (tests); relative paths resolve against baseDir.
 Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
-                 const std::vector<std::string>& sets = {},
-                 std::set<std::string>* knownKeys = nullptr);
+                 const SceneOverrides& sets = {}, std::set<std::string>* knownKeys = nullptr);
 
 }  // namespace terra

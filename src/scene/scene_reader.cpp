@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/error.h"
 #include "scene/enums.h"
@@ -18,13 +19,14 @@ namespace terra {
 
 namespace {
 
-// Applies one "a.b.c=value" to the document, creating objects on the way.
-void applyOverride(json& doc, const std::string& assignment,
-                   std::map<std::string, std::string>& origins) {
-  const std::string where = "--set " + assignment;
+// Applies one "a.b[2].c=value" to the document, creating objects on the way; an index
+// must name an element that the array already has (objects[0] of a scene with objects).
+void applyOverride(json& doc, const SceneOverride& o, std::map<std::string, std::string>& origins) {
+  const std::string& assignment = o.assignment;
   size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set " + assignment, "expected key.path=value");
+  const std::string where =
+      o.origin.empty() ? "--set " + assignment : o.origin + " " + assignment.substr(eq + 1);
+  if (eq == std::string::npos || eq == 0) throw InputError(where, "expected key.path=value");
   std::string path = assignment.substr(0, eq);
   std::string text = assignment.substr(eq + 1);
   json value;
@@ -44,15 +46,29 @@ void applyOverride(json& doc, const std::string& assignment,
     if (key.empty()) throw InputError(where, "empty key in '" + path + "'");
     if (!node->is_object())
       throw InputError(where, "'" + path.substr(0, start - 1) + "' is not an object");
+    // key[i]: element i of the array at key.
+    std::optional<size_t> index;
+    if (size_t open = key.find('['); open != std::string::npos) {
+      const std::string digits = key.substr(open + 1, key.size() - open - 2);
+      if (key.back() != ']' || digits.empty() ||
+          digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 6)
+        throw InputError(where, "expected key[index] in '" + key + "'");
+      index = size_t(std::stoul(digits));
+      key = key.substr(0, open);
+      json& array = (*node)[key];
+      if (!array.is_array() || *index >= array.size())
+        throw InputError(where, "'" + key + "' has no element " + std::to_string(*index));
+    }
+    json& slot = index ? (*node)[key][*index] : (*node)[key];
     if (dot == std::string::npos) {
-      (*node)[key] = value;
+      slot = value;
       break;
     }
-    node = &(*node)[key];
+    node = &slot;
     if (node->is_null()) *node = json::object();
     start = dot + 1;
   }
-  origins[path] = "--set";
+  origins[path] = o.origin.empty() ? "--set " + path : o.origin;
 }
 
 std::string resolvePath(const JsonReader& r, const std::string& key, const std::string& value,
@@ -312,11 +328,10 @@ json parseDocument(const std::string& text, const std::string& fileLabel) {
 }  // namespace
 
 Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
-                 const std::vector<std::string>& sets, std::set<std::string>* knownKeys) {
+                 const SceneOverrides& sets, std::set<std::string>* knownKeys) {
   json doc = parseDocument(text, fileLabel);
   std::map<std::string, std::string> origins;
   for (const auto& s : sets) applyOverride(doc, s, origins);
-  for (auto& [path, origin] : origins) origin = "--set " + path;
 
   JsonReader r(doc, fileLabel, origins);
   ReadContext ctx{r, baseDir};
