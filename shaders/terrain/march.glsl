@@ -53,12 +53,16 @@ TerrainHit terrainHitAt(float t, vec3 ro, vec3 rd, int steps) {
   return h;
 }
 
-// throughFloor: the ray leaves the terrain's box through its floor at tEnd. The surface
-// lies above the floor everywhere, so such a ray has crossed it by tEnd: a segment that
-// ends there is known to end below the surface, whatever the float evaluation of the
-// last cell says. (Far from the camera, camera-relative heights carry an ulp of a
-// millimetre or more, as much as the box's pad, and a flat map seen from 10 km lost
-// hits to that rounding.)
+// What a ray that reached tEnd, the end of its span, without a hit found. throughFloor:
+// the ray leaves the terrain's box through its floor at tEnd. The surface lies above the
+// floor everywhere, so such a ray has crossed it by tEnd: its span ends below the
+// surface, whatever the float evaluation of the last cell says. (Far from the camera,
+// camera-relative heights carry an ulp of a millimetre or more, as much as the box's
+// pad, and a flat map seen from 10 km lost hits to that rounding.)
+TerrainHit terrainSpanEnd(bool throughFloor, float tEnd, vec3 ro, vec3 rd, int steps) {
+  return throughFloor ? terrainHitAt(tEnd, ro, rd, steps) : terrainMiss(steps);
+}
+
 #if defined(METHOD_CONE) || defined(METHOD_MAXMIP)
 // Where the ray enters cell c (min corner cellMin) at t, in the cell's own coordinates:
 // clamped to the cell, since rounding the camera-relative position can put it a
@@ -92,14 +96,14 @@ TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, in
 #endif
 
 #if defined(METHOD_MAXMIP)
-// Max-mip traversal of [tStart, tEnd], counting steps on from stepsSoFar up to budget.
-// A node is skipped when the ray passes above its highest point over the node's whole
+// Max-mip traversal of [tStart, tEnd] in at most budget steps. A node is skipped when the ray passes above its highest point over the node's whole
 // xz square (the ray is straight, so its lowest point there is at one end); otherwise
 // the ray descends into the child it is in, down to a leaf cell, which is solved
 // exactly. After each step across a node's border the ray climbs as far as that
-// border is also its ancestors' (Tevs et al. 2008) and the ray is above the ancestor. Node indices are integers, stepped
-// across the exit side, so rounding never puts the ray back in the node it left.
-TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFar, int budget, bool throughFloor) {
+// border is also its ancestors' (Tevs et al. 2008) and the ray is above the ancestor.
+// Node indices are integers, stepped across the exit side, so rounding never puts the
+// ray back in the node it left.
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
   vec2 invRd = safeInverse(rd.xz);
   ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
   vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
@@ -107,7 +111,7 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFa
   int level = top;
   float t = tStart;
   ivec2 node = cellAt(ro.xz + rd.xz * t) >> level;
-  for (int i = stepsSoFar; i < budget; ++i) {
+  for (int i = 0; i < budget; ++i) {
     vec2 nodeSize = terrainGrid.zw * float(1 << level);
     vec2 nodeMin = terrainGrid.xy + vec2(node) * nodeSize;
     vec2 tSide = (nodeMin + exitSide * nodeSize - ro.xz) * invRd;
@@ -123,11 +127,11 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFa
       float s = cellFirstHit(node, nodeMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tNodeExit);
       if (s >= 0.0) return cellHit(node, nodeMin, ro, rd, t, s, i + 1);
     }
-    if (tNodeExit >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+    if (tNodeExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
     t = tNodeExit;
     ivec2 next = node + (tSide.x <= tSide.y ? ivec2(stepDir.x, 0) : ivec2(0, stepDir.y));
     if (any(lessThan(next, ivec2(0))) || any(greaterThanEqual(next << level, terrainSize.zw)))
-      return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+      return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
     // Climb only into a parent whose top the ray is above where it enters: below it, the
     // parent could not be skipped, and climbing would cost a step to come down again
     // (white noise under its own maxima thrashed so). Staying low is never wrong.
@@ -141,10 +145,6 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int stepsSoFa
     node = next;
   }
   return terrainOutOfSteps(budget);
-}
-
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
-  return maxMipRange(ro, rd, tStart, tEnd, 0, budget, throughFloor);
 }
 #elif defined(METHOD_CONE)
 TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
@@ -170,7 +170,7 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
       float s = denom > 0.0 ? 0.999 * ratio * (p.y - apexY) / denom : kBig;
       if (t + s >= tCellExit) {
         t += s;
-        if (t >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+        if (t >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
         c = cellAt(ro.xz + rd.xz * t);
         continue;
       }
@@ -181,12 +181,12 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
       float s = cellFirstHit(c, cellMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tCellExit);
       if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
     }
-    if (tCellExit >= tEnd) return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+    if (tCellExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
     t = tCellExit;
     if (tSide.x <= tSide.y) c.x += stepDir.x;
     else c.y += stepDir.y;
     if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
-      return throughFloor ? terrainHitAt(tEnd, ro, rd, i + 1) : terrainMiss(i + 1);
+      return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
   }
   return terrainOutOfSteps(budget);
 }
@@ -233,7 +233,7 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
     fPrev = f;
   }
   // The fixed steps sampled the whole span: a miss, not a budget that ran out.
-  return throughFloor ? terrainHitAt(tEnd, ro, rd, n) : terrainMiss(n);
+  return terrainSpanEnd(throughFloor, tEnd, ro, rd, n);
 }
 #endif
 

@@ -59,6 +59,13 @@ void writeExr(const std::string& path, const Image& linear, const ImageMetadata&
 // infinite; noun names what the image is ("sky texel", "texture texel").
 void checkFiniteImage(const Image& img, const std::string& path, const std::string& noun);
 
+// Levels of a full mip chain for an image size pixels on its longer side: down to 1x1.
+inline int mipLevelCount(int size) {
+  int n = 1;
+  while ((size >> n) > 0) ++n;
+  return n;
+}
+
 // "png", "exr" or "" from a path's extension, lower case.
 std::string imageExtension(const std::string& path);
 

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "sdf/sdf_scene.h"
+#include "terrain/max_mip.h"
 
 namespace terra {
 
@@ -16,20 +17,10 @@ glm::dvec2 sampleJitter(int k) {
   return {std::fmod(0.5 + a1 * k, 1.0), std::fmod(0.5 + a2 * k, 1.0)};
 }
 
-namespace {
-
-// ceil(log2) of the larger cell count: the max-mip pyramid's top level.
-int maxMipTopLevel(const Heightfield& hf) {
-  int levels = 0;
-  while ((1 << levels) < std::max(hf.cellsX(), hf.cellsZ())) ++levels;
-  return levels;
-}
-
-}  // namespace
-
 int marchBudget(const Scene& s, const Heightfield& hf) {
   if (s.render.steps > 0) return s.render.steps;
-  const int hierarchy = 2 * (hf.cellsX() + hf.cellsZ()) + 2 * (maxMipTopLevel(hf) + 1) + 16;
+  const int hierarchy =
+      2 * (hf.cellsX() + hf.cellsZ()) + 2 * (maxMipTopLevel(hf.cellsX(), hf.cellsZ()) + 1) + 16;
   switch (s.render.method) {
     case MarchMethod::Pom:
       return 256;
@@ -64,7 +55,7 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const double coneScale = f.heightScale > 0.0 ? minCell / f.heightScale : 1e20;
   u.terrainCone = glm::vec4(float(std::min(coneScale, 1e20)), 1.0f, 0.0f, 0.0f);
   u.terrainSize = glm::ivec4(hf.width, hf.height, hf.cellsX(), hf.cellsZ());
-  u.terrainLevels = glm::ivec4(maxMipTopLevel(hf), 0, 0, 0);
+  u.terrainLevels = glm::ivec4(maxMipTopLevel(hf.cellsX(), hf.cellsZ()), 0, 0, 0);
   const int budget = marchBudget(s, hf);
   u.march = glm::ivec4(budget, sampleIndex, budget, s.render.maxDepth);
 

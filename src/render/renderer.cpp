@@ -27,12 +27,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-int mipCount(int size) {
-  int n = 1;
-  while ((size >> n) > 0) ++n;
-  return n;
-}
-
 // Seamless filtering makes wrap modes irrelevant by the spec; clamping anyway keeps a
 // driver without it from wrapping to the opposite side of a face.
 void clampToEdge(GLuint tex) {
@@ -66,7 +60,6 @@ struct Renderer::Impl {
   ProgramCache programs;
   std::map<FeatureMask, TerrainProgram> terrainPrograms;
   gl::Texture heights, cones, maxMip;
-  bool haveMaxMip = false;
   gl::Texture materials[3];
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
@@ -258,7 +251,6 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   // The max-mip pyramid: one mip level per pyramid level, fetched exactly.
   m.maxMip = gl::Texture::create(GL_TEXTURE_2D);
   const GLuint maxMip = m.maxMip.get();
-  m.haveMaxMip = t.maxMip.has_value();
   if (t.maxMip) {
     const auto& levels = t.maxMip->levels;
     glTextureStorage2D(maxMip, GLsizei(levels.size()), GL_R32F, levels[0].width, levels[0].height);
@@ -286,8 +278,8 @@ void Renderer::setTerrain(const TerrainAsset& t) {
       for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = img.pixels[p * img.channels + c];
     m.materials[i] = gl::Texture::create(GL_TEXTURE_2D);
     const GLuint tex = m.materials[i].get();
-    glTextureStorage2D(tex, mipCount(std::max(img.width, img.height)), GL_SRGB8_ALPHA8, img.width,
-                       img.height);
+    glTextureStorage2D(tex, mipLevelCount(std::max(img.width, img.height)), GL_SRGB8_ALPHA8,
+                       img.width, img.height);
     glTextureSubImage2D(tex, 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT, rgb.data());
     glGenerateTextureMipmap(tex);
     glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
@@ -372,7 +364,7 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
                                      " pixels exceed the GL limit of " + std::to_string(maxCube));
   m.skyCube = gl::Texture::create(GL_TEXTURE_CUBE_MAP);
   const GLuint cube = m.skyCube.get();
-  glTextureStorage2D(cube, mipCount(size), GL_RGBA16F, size, size);
+  glTextureStorage2D(cube, mipLevelCount(size), GL_RGBA16F, size, size);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // All six faces in one RGBA upload.
   std::vector<float> rgba(size_t(size) * size * 6 * 4, 1.0f);
@@ -442,7 +434,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   const FeatureMask mask = featuresFor(scene);
   TM_CHECK_MSG(!(mask & kFeatureMaterialTextures) || m.materials[0],
                "the scene uses material textures that the terrain asset did not load");
-  TM_CHECK_MSG(!(mask & kMethodMaxMip) || m.haveMaxMip,
+  TM_CHECK_MSG(!(mask & kMethodMaxMip) || m.terrain->maxMip,
                "the maxmip method needs the terrain asset's max-mip pyramid");
   const TerrainProgram& prog = m.terrainProgram(mask);
 

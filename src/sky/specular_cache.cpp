@@ -5,13 +5,12 @@
 
 #include "core/atomic_file.h"
 #include "core/hash.h"
+#include "core/image_io.h"
 
 namespace terra {
 
 int specularLevels(int size) {
-  int mips = 1;
-  while ((size >> mips) > 0) ++mips;
-  return std::max(1, mips - 2);
+  return std::max(1, mipLevelCount(size) - 2);
 }
 
 size_t specularChainHalfs(int size, int levels) {

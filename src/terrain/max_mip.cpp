@@ -16,6 +16,12 @@ int nextPowerOfTwo(int n) {
 
 }  // namespace
 
+int maxMipTopLevel(int cellsX, int cellsZ) {
+  int level = 0;
+  while ((1 << level) < std::max(cellsX, cellsZ)) ++level;
+  return level;
+}
+
 MaxMip buildMaxMip(const Heightfield& hf) {
   TM_CHECK(hf.width >= 2 && hf.height >= 2);
   MaxMip m;
@@ -49,6 +55,7 @@ MaxMip buildMaxMip(const Heightfield& hf) {
       }
     m.levels.push_back(std::move(up));
   }
+  TM_CHECK(int(m.levels.size()) == maxMipTopLevel(m.cellsX, m.cellsZ) + 1);
   return m;
 }
 

@@ -30,4 +30,9 @@ struct MaxMip {
 
 MaxMip buildMaxMip(const Heightfield& hf);
 
+// The pyramid's top level (its 1x1 node) for a map of cellsX x cellsZ cells: ceil(log2)
+// of the larger count. buildMaxMip builds exactly this many levels above level 0, and
+// the shader starts its traversal there.
+int maxMipTopLevel(int cellsX, int cellsZ);
+
 }  // namespace terra
