@@ -257,6 +257,60 @@ TEST(SdfObjects, SphereHitDistanceIsAnalyticAndItShadowsTheGround) {
   EXPECT_EQ(out.stats.nanPixels, 0);
 }
 
+TEST(SdfObjects, ASpheresSoftShadowLiesWhereItsGeometryPutsIt) {
+  // A sphere of radius 0.6 resting on flat ground under a sun from (0.5, 0.7, 0.4) at the
+  // default softness, seen from straight above (the case that a penumbra estimate fed a
+  // distance bound cut into sharp fragments). Against the same view without the sphere:
+  // where the ray to the sun passes well inside it, the sun is gone; where it clears the
+  // sphere by more than the penumbra's reach (t / k at closest approach), nothing changed.
+  Scene s = flatScene(MarchMethod::Cone);
+  s.render.width = 128;
+  s.render.height = 128;
+  s.render.ao = false;
+  s.terrain.albedo = glm::dvec3(0.5);
+  s.camera.position = {-0.3, 14.0, -0.3};
+  s.camera.yawDeg = 0.0;
+  s.camera.pitchDeg = -90.0;
+  s.camera.fovYDeg = 30.0;
+  s.sun.direction = glm::normalize(glm::dvec3(0.5, 0.7, 0.4));
+  s.materials = {MaterialDesc{"red"}};
+  TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
+  const RenderOutput bare = test::renderWith(s, asset);
+  SdfObjectDesc ball;
+  ball.type = SdfType::Sphere;
+  ball.radiusMetres = 0.6;
+  ball.onGround = true;
+  s.objects = {ball};
+  placeOnGround(s, asset.heightfield, asset.frame);
+  const RenderOutput shadowed = test::renderWith(s, asset);
+  const CameraBasis cam = makeCamera(s.camera);
+  const glm::dvec3 centre = s.objects[0].position, l = s.sun.direction;
+  const double k = 1.0 / std::tan(glm::radians(s.sun.shadowAngularRadiusDeg));
+  int umbra = 0, lit = 0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const float t = shadowed.aux.at(x, y, 0);
+      if (t < 0.0f || shadowed.aux.at(x, y, 3) >= 0.0f) continue;  // the sphere itself
+      const glm::dvec3 q =
+          cam.position +
+          primaryRayDirection(cam, x, y, s.render.width, s.render.height) * double(t);
+      const double tc = glm::dot(centre - q, l);  // closest approach along the sun ray
+      if (tc <= 0.0) continue;
+      const double clearance = glm::length(centre - q - l * tc) - ball.radiusMetres;
+      const float before = bare.radiance.at(x, y, 1), after = shadowed.radiance.at(x, y, 1);
+      if (clearance < -0.2 * ball.radiusMetres) {
+        EXPECT_LT(after, 0.6f * before) << "lit in the umbra at " << x << "," << y;
+        ++umbra;
+      } else if (k * clearance / tc > 1.5) {
+        EXPECT_NEAR(after, before, 0.01f * before)
+            << "shadow where the sun is clear at " << x << "," << y;
+        ++lit;
+      }
+    }
+  EXPECT_GT(umbra, 100);
+  EXPECT_GT(lit, 5000);
+}
+
 TEST(SdfObjects, ObjectsShadowTheTerrain) {
   Scene s = flatScene(MarchMethod::Cone);
   s.camera.position = {0.0, 80.0, 0.0};

@@ -162,9 +162,11 @@ TEST(Sdf, FractalEstimatesAreLipschitzAndNeverOverstep) {
         }
     ASSERT_GT(inside.size(), 50u) << fr.name;
     int checked = 0;
-    for (int i = 0; i < 400; ++i) {
+    for (int i = 0; i < 600; ++i) {
       dvec3 p(u(rng), u(rng), u(rng));
-      p *= fr.extent * 1.6;
+      // Near the set, and a third of them far off (where an escape-time estimate grows
+      // like r log r).
+      p *= fr.extent * (i % 3 == 0 ? 6.0 : 1.6);
       const double d = fr.f(p);
       if (d <= 0.0) continue;
       double nearest = 1e30;
@@ -232,6 +234,19 @@ TEST(SdfScene, RepetitionEqualsTheNearestOfAllCopiesAndNeverExceedsIt) {
     if (exact < 1.0) worstBelow = std::max(worstBelow, std::abs(d - exact));
   }
   EXPECT_LT(worstBelow, 1e-9);
+  // Away from the grid the bound on the copies not evaluated tends to the true distance:
+  // a penumbra estimate reads any shortfall as shadow. (A constant half spacing, 1 m
+  // here, was the bound before, and darkened the light passing over such grids.)
+  for (double above : {3.0, 10.0, 40.0}) {
+    const dvec3 p = o.position + dvec3(0.7, above, -0.3);
+    double exact = 1e30;
+    for (int ix = 0; ix < 4; ++ix)
+      for (int iz = 0; iz < 3; ++iz) {
+        single.position = o.position + dvec3((ix - 1.5) * 2.5, 0.0, (iz - 1.0) * 2.0);
+        exact = std::min(exact, objectDistance(single, p));
+      }
+    EXPECT_GE(objectDistance(o, p), 0.95 * exact) << above << " m above the grid";
+  }
   // Every copy lies within the object's bounding sphere.
   EXPECT_GE(objectBoundRadius(o), glm::length(dvec3(1.5 * 2.5, 0.0, 2.0)) + 1.0);
 }

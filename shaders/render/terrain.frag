@@ -87,6 +87,9 @@ void main() {
     radiance += throughput * (segment * fogTransmittance(ro, rd, tSegment) + fogInscattered(ro, rd, tSegment));
     break;
   }
+#if defined(DEBUG_NAN)
+  if (any(isnan(radiance)) || any(isinf(radiance))) radiance = vec3(1e4, 0.0, 1e4);
+#endif
   outRadiance = vec4(radiance, 1.0);
   outAux = vec4(primary.hit ? primary.t : -1.0, float(primary.steps),
                 primary.exhausted ? 1.0 : 0.0, primaryObjectT);

@@ -105,13 +105,27 @@ TM_FN vec3 repeatNeighbour(vec3 p, vec3 spacing, vec3 count) {
   return clamp(id + side, -c, c);
 }
 
-// A lower bound of the distance to every copy but those two per axis: each lies at least
-// half a spacing away, as long as no copy reaches beyond its own cell.
-TM_FN real repeatFarBound(vec3 spacing, vec3 count) {
+// A lower bound of the distance from p (relative to the grid's centre) to every copy
+// that is not evaluated: those whose cell lies outside {id, nb} along some repeated axis.
+// Along each such axis they fill two slabs of the grid, below and above; each copy lies
+// within extent metres (half extents of a world-axis box) of its cell's centre, so the
+// distance to the box holding a slab's copies bounds them. Unlike a constant half spacing it tends to the
+// true distance away from the grid, which a penumbra estimate needs: it reads clearance
+// as shadow.
+TM_FN real repeatFarBound(vec3 p, vec3 spacing, vec3 count, vec3 id, vec3 nb, vec3 extent) {
+  vec3 c = (count - vec3(1.0)) * real(0.5);
   real b = 1e30;
-  if (count.x > 1.5) b = min(b, real(0.5) * spacing.x);
-  if (count.y > 1.5) b = min(b, real(0.5) * spacing.y);
-  if (count.z > 1.5) b = min(b, real(0.5) * spacing.z);
+  for (int axis = 0; axis < 3; ++axis) {
+    if (count[axis] < 1.5) continue;
+    for (int side = 0; side < 2; ++side) {
+      vec3 lo = -c, hi = c;
+      if (side == 0) hi[axis] = min(id[axis], nb[axis]) - real(1.0);
+      else lo[axis] = max(id[axis], nb[axis]) + real(1.0);
+      if (lo[axis] > hi[axis]) continue;  // no cell there
+      vec3 gap = max(max(lo * spacing - extent - p, p - hi * spacing - extent), vec3(0.0));
+      b = min(b, length(gap));
+    }
+  }
   return b;
 }
 
@@ -139,7 +153,11 @@ TM_FN real sdMenger(vec3 p, int levels) {
 
 // Mandelbulb of power 8 (White & Nylander), the analytic estimate
 // 0.5 * log(r) * r / |dr| from the running derivative (Hart, Sandin & Kauffman 1989).
+// Far off the estimate oversteps (0.5 r log r exceeds r - 1.25 beyond r = e^2): there
+// the distance to the sphere of radius 1.25 that holds the set is used instead.
 TM_FN real sdMandelbulb(vec3 p, int iterations) {
+  real rp = length(p);
+  if (rp > 2.0) return rp - 1.25;
   vec3 z = p;
   real dr = 1.0, r = 0.0;
   for (int i = 0; i < iterations; ++i) {
@@ -161,8 +179,12 @@ TM_FN real sdMandelbulb(vec3 p, int iterations) {
 
 // Mandelbox (Lowe 2010), scale 2: box fold, sphere fold, scale and translate; the
 // estimate from the running scalar derivative.
+// Far off, where float cannot follow its iterates, the distance to a sphere holding
+// the set (radius 6.002 sqrt 3, as objectBoundRadius) stands in.
 TM_FN real sdMandelbox(vec3 p, int iterations) {
   const real scale = 2.0, minR2 = 0.25, fixedR2 = 1.0;
+  real rp = length(p);
+  if (rp > 24.0) return rp - 10.41;
   vec3 z = p;
   real dr = 1.0;
   for (int i = 0; i < iterations; ++i) {

@@ -9,6 +9,14 @@
 
 #include "common/ids.glsl"
 
+// render.object_bounds = false compiles every bounding acceleration of the objects out
+// (NO_OBJECT_BOUNDS), as a check that none of them changes the image.
+#if defined(NO_OBJECT_BOUNDS)
+const bool kObjectBounds = false;
+#else
+const bool kObjectBounds = true;
+#endif
+
 // Fields documented in structs SdfObjectUniform and ObjectUniforms
 // (src/render/frame_uniforms.h).
 struct SdfObject {
@@ -21,6 +29,7 @@ struct SdfObject {
   vec4 repeatSpacing;
   vec4 repeatCount;
   vec4 localBound;
+  vec4 copyExtent;
 };
 
 layout(std140, binding = kBindingObjects) uniform Objects {
@@ -42,11 +51,11 @@ layout(std140, binding = kBindingObjects) uniform Objects {
 float copyDistance(SdfObject o, vec3 d, float limit) {
   vec3 q = vec3(dot(o.rot0.xyz, d), dot(o.rot1.xyz, d), dot(o.rot2.xyz, d)) / o.positionScale.w;
   float boxBound = sdBox(q, o.localBound.xyz) * o.positionScale.w;
-  if (boxBound >= limit) return boxBound;
+  int type = o.ids.x;
+  if (kObjectBounds && boxBound >= limit) return boxBound;
   float a = o.shape.x, b = o.shape.y, c = o.shape.z;
   int iterations = int(o.shape.w);
   float r;
-  int type = o.ids.x;
   if (type == kSdfSphere) r = sdSphere(q, a);
   else if (type == kSdfBox) r = sdBox(q, o.halfSize.xyz);
   else if (type == kSdfRoundBox) r = sdRoundBox(q, o.halfSize.xyz, a);
@@ -58,7 +67,9 @@ float copyDistance(SdfObject o, vec3 d, float limit) {
   else if (type == kSdfMenger) r = sdMenger(q, iterations);
   else if (type == kSdfMandelbulb) r = sdMandelbulb(q, iterations);
   else r = sdMandelbox(q, iterations);
-  return r * o.positionScale.w;
+  // Both are lower bounds of the distance, and the box's the tighter one outside the
+  // box for the fractals' estimates (which AO and the penumbra read as clearance).
+  return max(r * o.positionScale.w, boxBound);
 }
 
 // Object i, all its copies: the nearest cell's and, along each repeated axis, the
@@ -73,7 +84,7 @@ float objectDistance(int i, vec3 p, float limit) {
   if (repeated) {
     id = repeatCell(rel, o.repeatSpacing.xyz, o.repeatCount.xyz);
     nb = repeatNeighbour(rel, o.repeatSpacing.xyz, o.repeatCount.xyz);
-    d = repeatFarBound(o.repeatSpacing.xyz, o.repeatCount.xyz);
+    d = repeatFarBound(rel, o.repeatSpacing.xyz, o.repeatCount.xyz, id, nb, o.copyExtent.xyz);
   }
   for (int corner = 0; corner < (repeated ? 8 : 1); ++corner) {
     vec3 cell = mix(id, nb, bvec3((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0));
@@ -96,7 +107,7 @@ vec2 groupSdf(int g, vec3 p, float limit) {
     // A plain subtraction changes nothing where the distance so far is above minus the
     // distance to the member's bounding sphere (a lower bound of its own distance).
     float bound = length(p - objects[i].positionScale.xyz) - objects[i].blendBound.y;
-    if (op == kOpSubtract && acc.x >= -bound) continue;
+    if (kObjectBounds && op == kOpSubtract && acc.x >= -bound) continue;
     float k = objects[i].blendBound.x;
     float d = objectDistance(i, p, op == kOpSubtract || op == kOpSmoothSubtract ? kBig : limit + k);
     float mat = float(objects[i].ids.z);
@@ -123,7 +134,7 @@ float groupBoxDistance(int g, vec3 p) {
 float sceneSdf(vec3 p, float limit) {
   float best = limit;
   for (int g = 0; g < objectCount.y; ++g) {
-    if (groupBoxDistance(g, p) >= best) continue;
+    if (kObjectBounds && groupBoxDistance(g, p) >= best) continue;
     best = min(best, groupSdf(g, p, best).x);
   }
   return best;
@@ -133,6 +144,7 @@ float sceneSdf(vec3 p, float limit) {
 // when the box around them all is farther than reach.
 float sdfBoundDistance(vec3 p, float reach) {
   vec3 outside = max(max(sceneBoxMin.xyz - p, p - sceneBoxMax.xyz), vec3(0.0));
+  if (!kObjectBounds) return 0.0;
   if (length(outside) > reach) return kBig;
   float d = kBig;
   for (int g = 0; g < objectCount.y; ++g) d = min(d, groupBoxDistance(g, p));
@@ -147,6 +159,7 @@ float sdfHitTolerance(float t) { return 1e-4 + 0.4 * t * camUp.w / viewport.y; }
 // The span of a ray inside group g's box grown by margin metres; empty (x > y) if it
 // misses. invRd = safeInverse(rd).
 vec2 groupSpan(int g, vec3 ro, vec3 invRd, float margin) {
+  if (!kObjectBounds) return vec2(-kBig, kBig);
   return rayBox(ro, invRd, groupBoxMin[g].xyz - margin, groupBoxMax[g].xyz + margin);
 }
 
@@ -178,14 +191,16 @@ SdfHit traceObjects(vec3 ro, vec3 rd, float tMax, int budget, int insideGroup) {
   vec3 invRd = safeInverse(rd);
   // One test for the whole scene first: most rays pass every object by.
   vec2 sceneSpan = rayBox(ro, invRd, sceneBoxMin.xyz, sceneBoxMax.xyz);
-  bool near = sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax;
+  bool near = !kObjectBounds || (sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax);
   int first = inside ? insideGroup : 0;
   int end = inside ? insideGroup + 1 : (near ? objectCount.y : 0);
   for (int g = first; g < end; ++g) {
     vec2 span = inside ? vec2(0.0, kBig) : groupSpan(g, ro, invRd, 0.0);
     float t = max(span.x, 0.0), tEnd = min(span.y, tBest);
     float omega = inside ? 1.0 : 1.6, prevRadius = 0.0, stepLength = 0.0;
-    while (t < tEnd && h.steps < budget) {
+    // Unbounded (a check), each group has the whole budget: see sdfSoftShadow.
+    int stepsBefore = kObjectBounds ? 0 : h.steps;
+    while (t < tEnd && h.steps - stepsBefore < budget) {
       vec2 d = groupSdf(g, ro + rd * t, kBig);
       if (inside) d.x = -d.x;
       float radius = abs(d.x);
@@ -240,37 +255,48 @@ vec3 sdfNormal(vec3 p, float t, int g) {
 float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
   const float tMin = 1e-3;
   float res = 1.0;
-  int steps = 0;
   vec3 invL = safeInverse(l);
   float sceneFar = length(0.5 * (sceneBoxMin.xyz + sceneBoxMax.xyz) - ro) + 0.5 * length(sceneBoxMax.xyz - sceneBoxMin.xyz);
   vec2 sceneSpan = rayBox(ro, invL, sceneBoxMin.xyz - sceneFar / k, sceneBoxMax.xyz + sceneFar / k);
-  int groups = sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax ? objectCount.y : 0;
+  bool near = !kObjectBounds || (sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax);
+  int groups = near ? objectCount.y : 0;
   for (int g = 0; g < groups && res > 1e-3; ++g) {
     // Only clearances below t / k darken: a ray that keeps farther than that from the
     // group's box, up to the farthest t it could meet the box at, is not shadowed by it.
     float tFar = length(0.5 * (groupBoxMin[g].xyz + groupBoxMax[g].xyz) - ro) +
                  0.5 * length(groupBoxMax[g].xyz - groupBoxMin[g].xyz);
     vec2 span = groupSpan(g, ro, invL, tFar / k);
-    float t = max(span.x, tMin), tEnd = min(span.y, tMax), prev = 1e20;
+    float t = max(span.x, tMin), tEnd = min(span.y, tMax);
+    float prevH = -1.0, stepLength = 0.0;  // the last sample's distance (-1: none yet)
     float groupRes = 1.0;
-    while (t < tEnd && steps < 128) {
-      ++steps;
-      // Clearances above 2t/k cannot darken the result (k h / t >= 2): there a cheap
-      // lower bound will do, and it is still a safe step.
-      float h = groupSdf(g, ro + l * t, max(2.0 * t / k, 1e-3)).x;
-      // Closest approach between the last two spheres, at tc along the ray, passing at
-      // sqrt(h^2 - y^2). One at or behind the ray's start is the surface the ray
-      // leaves, not an occluder.
-      float y = h * h / (2.0 * prev);
+    // Each group has its own budget: a shared one, spent by the groups before, starved
+    // the rest and leaked light.
+    for (int steps = 0; t <= tEnd && steps < 128; ++steps) {
+      // The exact distance, not the cheap bound the tracer takes far from a copy: the
+      // estimate below reads any shortfall as shadow. (A bound beside an exact radius
+      // once cut a sphere's shadow into sharp fragments.) It costs nothing measurable
+      // on the hero, classic and fractals showcases at 640x360.
+      float h = groupSdf(g, ro + l * t, kBig).x;
+      // Closest approach between this sphere and the last, stepLength behind: where
+      // their boundaries meet, y behind t, the ray passes at about sqrt(h^2 - y^2). One
+      // at or behind the ray's start is the surface the ray leaves, not an occluder.
+      // Where the spheres do not meet ahead of the last one (an estimate that is not
+      // 1-Lipschitz, as the fractals' and smooth blends'), the plain estimate.
+      float y = prevH >= 0.0 ? (h * h - prevH * prevH + stepLength * stepLength) / (2.0 * stepLength) : 0.0;
       float tc = t - y;
-      if (tc > tMin) groupRes = min(groupRes, k * sqrt(max(h * h - y * y, 0.0)) / tc);
+      if (y > 0.0 && y < h && tc > tMin) groupRes = min(groupRes, k * sqrt(h * h - y * y) / tc);
       else groupRes = min(groupRes, k * h / t);
       if (h < 1e-4 || groupRes < 1e-3) {
         groupRes = 0.0;
         break;
       }
-      prev = h;
-      t += h;
+      if (t >= tEnd) break;
+      // The span's end is sampled too: a penumbra that peaks between the last step and
+      // the end (a lamp post's top, just short of its lamp) would otherwise depend on
+      // where the steps happened to fall, and so on where the span began.
+      stepLength = min(h, tEnd - t);
+      prevH = h;
+      t += stepLength;
     }
     // Glass lets light through: its shadow is lightened by what two interfaces at normal
     // incidence and its tint pass, (1 - F0)^2 * mean tint. (The light is not focused:

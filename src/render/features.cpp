@@ -18,6 +18,8 @@ constexpr FeatureName kNames[] = {
     {kMethodPom, "METHOD_POM"},
     {kMethodLinear, "METHOD_LINEAR"},
     {kMethodMaxMip, "METHOD_MAXMIP"},
+    {kDebugNoObjectBounds, "NO_OBJECT_BOUNDS"},
+    {kDebugNan, "DEBUG_NAN"},
 };
 }  // namespace
 
@@ -29,6 +31,8 @@ FeatureMask featuresFor(const Scene& s) {
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;
+  if (!s.render.objectBounds) m |= kDebugNoObjectBounds;
+  if (s.render.debugNan) m |= kDebugNan;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

@@ -113,6 +113,7 @@ ObjectUniforms makeObjectUniforms(const Scene& s, const CameraBasis& cam) {
     g.repeatSpacing = glm::vec4(glm::vec3(o.repeatSpacingMetres), 0.0f);
     g.repeatCount = glm::vec4(glm::vec3(o.repeatCount), o.repeated() ? 1.0f : 0.0f);
     g.localBound = glm::vec4(glm::vec3(objectLocalHalfExtent(o)), 0.0f);
+    g.copyExtent = glm::vec4(glm::vec3(objectExtentMetres(o)), 0.0f);
   }
   for (size_t i = 0; i < s.materials.size() && i < size_t(kMaxSdfMaterials); ++i) {
     const MaterialDesc& m = s.materials[i];

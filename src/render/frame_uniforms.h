@@ -66,7 +66,7 @@ static_assert(sizeof(SkyUniforms) == 11 * 16);
 
 inline constexpr int kMaxSdfMaterials = ids::kMaxSdfMaterials;
 
-// One SDF object, eleven vec4s.
+// One SDF object, twelve vec4s.
 struct alignas(16) SdfObjectUniform {
   glm::vec4 positionScale;      // xyz = position; w = scale
   glm::vec4 localFromWorld[3];  // rows of the rotation taking world directions to local
@@ -80,8 +80,10 @@ struct alignas(16) SdfObjectUniform {
   glm::vec4 repeatSpacing;      // metres between copies along x, y, z; w padding
   glm::vec4 repeatCount;        // copies along x, y, z; w = 1 if repeated at all
   glm::vec4 localBound;         // half extents of a local box holding one copy; w padding
+  glm::vec4 copyExtent;         // half extents of a world-axis box about one copy's centre
+                                // holding the copy, metres; w padding
 };
-static_assert(sizeof(SdfObjectUniform) == 11 * 16);
+static_assert(sizeof(SdfObjectUniform) == 12 * 16);
 
 struct alignas(16) ObjectUniforms {
   glm::ivec4 count;                            // x = objects, y = groups; zw padding
@@ -100,8 +102,8 @@ struct alignas(16) ObjectUniforms {
 static_assert(offsetof(ObjectUniforms, groupBoxMin) == 48);
 static_assert(offsetof(ObjectUniforms, groupRange) == 48 + 2 * 32 * 16);
 static_assert(offsetof(ObjectUniforms, objects) == 48 + 3 * 32 * 16);
-static_assert(offsetof(ObjectUniforms, materialAlbedo) == 48 + 3 * 32 * 16 + 32 * 176);
-static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 176 + 4 * 16 * 16);
+static_assert(offsetof(ObjectUniforms, materialAlbedo) == 48 + 3 * 32 * 16 + 32 * 192);
+static_assert(sizeof(ObjectUniforms) == 48 + 3 * 32 * 16 + 32 * 192 + 4 * 16 * 16);
 
 struct alignas(16) LightUniforms {
   glm::ivec4 count;                            // x = number of lights; yzw padding

@@ -189,6 +189,12 @@ struct RenderDesc {
   int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
   int maxDepth = 4;    // reflection/refraction bounces
   bool ao = true;      // ambient occlusion
+  // Checks, not looks. objectBounds = false traces the objects without any of their
+  // bounding accelerations (scene and group boxes, cheap distance bounds, the AO and
+  // shadow culls): the image must not change. debugNan paints every non-finite sample
+  // magenta.
+  bool objectBounds = true;
+  bool debugNan = false;
 };
 
 struct Scene;

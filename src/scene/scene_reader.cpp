@@ -214,6 +214,8 @@ void readRender(JsonReader& r, RenderDesc& rd) {
   rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
   rd.maxDepth = r.integer("render.max_depth", rd.maxDepth, 0, 16);
   rd.ao = r.boolean("render.ao", rd.ao);
+  rd.objectBounds = r.boolean("render.object_bounds", rd.objectBounds);
+  rd.debugNan = r.boolean("render.debug_nan", rd.debugNan);
 }
 
 void readMaterials(JsonReader& r, std::vector<MaterialDesc>& materials) {

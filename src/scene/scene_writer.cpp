@@ -87,7 +87,9 @@ json renderJson(const RenderDesc& r) {
           {"tile", r.tileSize},
           {"anisotropy", r.anisotropy},
           {"max_depth", r.maxDepth},
-          {"ao", r.ao}};
+          {"ao", r.ao},
+          {"object_bounds", r.objectBounds},
+          {"debug_nan", r.debugNan}};
 }
 
 json materialJson(const MaterialDesc& m) {

@@ -65,8 +65,8 @@ static double localDistance(const SdfObjectDesc& o, const glm::dvec3& q) {
 }
 
 // The copies whose distance is evaluated at p: the nearest cell's and, along each
-// repeated axis, the neighbour on p's side. Every other copy is at least half a spacing
-// away, which bounds the result (exact while no copy reaches into a neighbour's cell).
+// repeated axis, the neighbour on p's side. Every other copy is bounded by
+// sdf::repeatFarBound (exact while no copy reaches into a neighbour's cell).
 double objectDistance(const SdfObjectDesc& o, const glm::dvec3& p) {
   const glm::dmat3 localFromWorld = objectLocalFromWorld(o);
   const glm::dvec3 rel = p - o.position;
@@ -77,7 +77,7 @@ double objectDistance(const SdfObjectDesc& o, const glm::dvec3& p) {
   const glm::dvec3 count(o.repeatCount), spacing = o.repeatSpacingMetres;
   const glm::dvec3 id = sdf::repeatCell(rel, spacing, count);
   const glm::dvec3 nb = sdf::repeatNeighbour(rel, spacing, count);
-  double d = sdf::repeatFarBound(spacing, count);
+  double d = sdf::repeatFarBound(rel, spacing, count, id, nb, objectExtentMetres(o));
   for (int corner = 0; corner < 8; ++corner) {
     glm::dvec3 cell = id;
     for (int a = 0; a < 3; ++a)
