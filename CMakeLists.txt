@@ -58,6 +58,7 @@ add_library(terramarch_core STATIC
   src/core/tonemap.cpp
   src/scene/scene.cpp
   src/scene/scene_reader.cpp
+  src/scene/shot_list.cpp
   src/scene/scene_writer.cpp
   src/scene/json_reader.cpp
   src/terrain/heightfield.cpp

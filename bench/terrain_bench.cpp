@@ -36,7 +36,18 @@ namespace {
 
 struct Config {
   MarchMethod method;
-  int steps;  // 0: the method's default budget
+  int steps;            // 0: the method's default budget
+  int binarySteps = 8;  // relaxed_binary's knob: bisections of the last step
+  bool operator==(const Config& o) const {
+    return method == o.method && steps == o.steps &&
+           (method != MarchMethod::RelaxedBinary || binarySteps == o.binarySteps);
+  }
+  // "default", "32", or for relaxed_binary "default/b4": the budget, then the bisections.
+  std::string label() const {
+    std::string s = steps ? std::to_string(steps) : "default";
+    if (method == MarchMethod::RelaxedBinary) s += "/b" + std::to_string(binarySteps);
+    return s;
+  }
 };
 
 struct Result {
@@ -141,18 +152,33 @@ int main(int argc, char** argv) {
       {"real DEM: Puget Sound", "scenes/tests/puget_sound.json"},
       {"real DEM: St Helens", "scenes/tests/st_helens_closeup.json"},
   };
-  std::vector<Config> configs = {
-      {MarchMethod::Cone, 0},     {MarchMethod::Cone, 32},     {MarchMethod::Cone, 16},
-      {MarchMethod::Cone, 8},     {MarchMethod::MaxMip, 0},    {MarchMethod::MaxMip, 48},
-      {MarchMethod::MaxMip, 24},  {MarchMethod::Pom, 16},      {MarchMethod::Pom, 64},
-      {MarchMethod::Pom, 256},    {MarchMethod::Pom, 1024},    {MarchMethod::Linear, 64},
-      {MarchMethod::Linear, 256}, {MarchMethod::Linear, 1024}, {MarchMethod::Linear, 4096}};
+  std::vector<Config> configs = {{MarchMethod::Cone, 0},
+                                 {MarchMethod::Cone, 32},
+                                 {MarchMethod::Cone, 16},
+                                 {MarchMethod::Cone, 8},
+                                 {MarchMethod::MaxMip, 0},
+                                 {MarchMethod::MaxMip, 48},
+                                 {MarchMethod::MaxMip, 24},
+                                 {MarchMethod::Pom, 16},
+                                 {MarchMethod::Pom, 64},
+                                 {MarchMethod::Pom, 256},
+                                 {MarchMethod::Pom, 1024},
+                                 {MarchMethod::Linear, 64},
+                                 {MarchMethod::Linear, 256},
+                                 {MarchMethod::Linear, 1024},
+                                 {MarchMethod::Linear, 4096},
+                                 {MarchMethod::Relaxed, 0},
+                                 {MarchMethod::Relaxed, 32},
+                                 {MarchMethod::Relaxed, 16},
+                                 {MarchMethod::RelaxedBinary, 0, 16},
+                                 {MarchMethod::RelaxedBinary, 0, 8},
+                                 {MarchMethod::RelaxedBinary, 0, 4},
+                                 {MarchMethod::RelaxedBinary, 0, 2}};
   if (quick) {
     shots.resize(1);
-    configs = {{MarchMethod::Cone, 0},
-               {MarchMethod::MaxMip, 0},
-               {MarchMethod::Pom, 16},
-               {MarchMethod::Linear, 64}};
+    configs = {{MarchMethod::Cone, 0},    {MarchMethod::MaxMip, 0},
+               {MarchMethod::Pom, 16},    {MarchMethod::Linear, 64},
+               {MarchMethod::Relaxed, 0}, {MarchMethod::RelaxedBinary, 0, 8}};
   }
   try {
     if (!csvPath.empty()) checkOutputPath(csvPath);
@@ -181,6 +207,7 @@ int main(int argc, char** argv) {
         Scene s = session.scene();
         s.render.method = c.method;
         s.render.steps = c.steps;
+        s.render.binarySteps = c.binarySteps;
         std::vector<double> times;
         RenderOutput first;
         renderer.render(s);  // warm: compile and first-touch outside the timing
@@ -200,10 +227,16 @@ int main(int argc, char** argv) {
         res.exhausted = first.stats.budgetExhausted;
         res.pixels = long(width) * height;
         res.acc = measureAccuracy(s, asset.heightfield, asset.frame, first.aux);
-        std::printf("| %s | %s | %d%s | %.1f | %.1f | %d | %ld | %ld | %.4g | %.3g |\n",
-                    label.c_str(), methodName(c.method), res.budget, c.steps ? "" : " (default)",
-                    res.medianMs, res.stepsMean, res.stepsMax, res.acc.holes, res.acc.falseHits,
-                    res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
+        std::printf(
+            "| %s | %s | %d%s | %.1f | %.1f | %d | %ld | %ld | %.4g | %.3g |\n", label.c_str(),
+            methodName(c.method), res.budget,
+            (c.steps ? ""
+                     : " (default)" + std::string(c.method == MarchMethod::RelaxedBinary
+                                                      ? ", b" + std::to_string(c.binarySteps)
+                                                      : ""))
+                .c_str(),
+            res.medianMs, res.stepsMean, res.stepsMax, res.acc.holes, res.acc.falseHits,
+            res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
         std::fflush(stdout);
         results.push_back(res);
       }
@@ -214,7 +247,7 @@ int main(int argc, char** argv) {
       Summary sm;
       sm.config = c;
       for (const Result& r : results) {
-        if (r.config.method != c.method || r.config.steps != c.steps) continue;
+        if (!(r.config == c)) continue;
         sm.totalMs += r.medianMs;
         sm.pixels += r.pixels;
         sm.holes += r.acc.holes;
@@ -233,8 +266,7 @@ int main(int argc, char** argv) {
         "---|\n");
     for (const Summary& sm : summaries)
       std::printf("| %s | %s | %.1f | %.0f | %ld | %.4g | %d | %ld | %s |\n",
-                  methodName(sm.config.method),
-                  sm.config.steps ? std::to_string(sm.config.steps).c_str() : "default", sm.totalMs,
+                  methodName(sm.config.method), sm.config.label().c_str(), sm.totalMs,
                   sm.holesPerMegapixel(), sm.falseHits, sm.depthErrorMax, sm.stepsMax, sm.exhausted,
                   sm.pareto ? "*" : "");
 
@@ -245,7 +277,7 @@ int main(int argc, char** argv) {
                    "depth_error_max_texels", "depth_error_mean_texels"});
       for (const Result& r : results)
         csv += csvLine(
-            {"\"" + r.shot + "\"", methodName(r.config.method), std::to_string(r.config.steps),
+            {"\"" + r.shot + "\"", methodName(r.config.method), r.config.label(),
              std::to_string(r.budget), num(r.medianMs), num(r.stepsMean),
              std::to_string(r.stepsMax), std::to_string(r.exhausted), std::to_string(r.acc.holes),
              num(1e6 * double(r.acc.holes) / double(r.pixels)), std::to_string(r.acc.falseHits),
@@ -254,10 +286,10 @@ int main(int argc, char** argv) {
           csvLine({"method", "steps", "total_ms", "holes_per_mpix", "false_hits",
                    "depth_error_max_texels", "steps_max", "budget_exhausted", "pareto"});
       for (const Summary& sm : summaries)
-        summary += csvLine(
-            {methodName(sm.config.method), std::to_string(sm.config.steps), num(sm.totalMs),
-             num(sm.holesPerMegapixel()), std::to_string(sm.falseHits), num(sm.depthErrorMax),
-             std::to_string(sm.stepsMax), std::to_string(sm.exhausted), sm.pareto ? "1" : "0"});
+        summary += csvLine({methodName(sm.config.method), sm.config.label(), num(sm.totalMs),
+                            num(sm.holesPerMegapixel()), std::to_string(sm.falseHits),
+                            num(sm.depthErrorMax), std::to_string(sm.stepsMax),
+                            std::to_string(sm.exhausted), sm.pareto ? "1" : "0"});
       const fs::path p(csvPath);
       const std::string summaryPath =
           (p.parent_path() / (p.stem().string() + "-summary" + p.extension().string())).string();

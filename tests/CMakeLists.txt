@@ -9,7 +9,7 @@ set(TEST_DEFS
 # CPU only: no GL context needed.
 add_executable(test_core
   test_scene.cpp test_image_io.cpp test_reference.cpp test_cone_map.cpp test_shader_source.cpp test_sky.cpp
-  test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp)
+  test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp test_shot_list.cpp)
 target_link_libraries(test_core PRIVATE terramarch_core terramarch_viewer_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
@@ -39,3 +39,8 @@ gtest_discover_tests(test_viewer DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PR
 add_test(NAME Bench.PlotIsProduced
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_plot_test.sh $<TARGET_FILE:terramarch-bench> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Bench.PlotIsProduced PROPERTIES SKIP_RETURN_CODE 77 LABELS bench TIMEOUT 300)
+
+# A shot list sharded over GNU parallel equals the unsharded run (skips without parallel).
+add_test(NAME Shots.ShardedOverGnuParallelEqualsOneRun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_parallel_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Shots.ShardedOverGnuParallelEqualsOneRun PROPERTIES SKIP_RETURN_CODE 77 LABELS cli TIMEOUT 300)

@@ -11,10 +11,10 @@ fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$bench" --quick --width 64 --height 36 --reps 1 --csv "$dir/bench.csv" >"$dir/log.md"
-for m in cone maxmip pom linear; do
+for m in cone maxmip relaxed relaxed_binary pom linear; do
   grep -q "^$m," "$dir/bench-summary.csv" || { echo "FAIL: no $m row in the summary"; exit 1; }
 done
-[[ $(grep -c '' "$dir/bench.csv") -eq 5 ]] || { echo "FAIL: expected a header and 4 rows"; exit 1; }
+[[ $(grep -c "" "$dir/bench.csv") -eq 7 ]] || { echo "FAIL: expected a header and 6 rows"; exit 1; }
 awk -F, 'NR > 1 && $9 == 1 { front = 1 } END { exit !front }' "$dir/bench-summary.csv" ||
   { echo "FAIL: no configuration on the Pareto front"; exit 1; }
 "$src/tools/plot-bench.sh" "$dir/bench-summary.csv" "$dir/plot.png"

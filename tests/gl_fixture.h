@@ -19,12 +19,13 @@ inline Renderer& sharedRenderer() {
   return renderer;
 }
 
-// A terrain asset built in memory: the cone map is baked directly (no disk cache).
+// A terrain asset built in memory: the cone maps are baked directly (no disk cache).
 inline TerrainAsset makeAsset(const Heightfield& hf, const TerrainDesc& desc) {
   TerrainAsset a;
   a.heightfield = hf;
   a.frame = TerrainFrame::from(desc, hf);
   a.cones = bakeConeMap(hf);
+  a.relaxedCones = bakeRelaxedConeMap(hf);
   a.maxMip = buildMaxMip(hf);
   Scene withDesc;
   withDesc.terrain = desc;

@@ -262,6 +262,35 @@ TEST_F(Cli, HostileInputsAreRefusedByName) {
   EXPECT_NE(r.err.find("scene file"), std::string::npos) << r.err.substr(r.err.size() - 200);
 }
 
+// A raw 16-bit heightmap, as an engine exports it (129^2, little-endian): rendered with
+// nothing but its path; a wrong raw_size is refused by key and file.
+TEST_F(Cli, RawHeightmapsRenderAndAWrongSizeIsNamed) {
+  {
+    std::ofstream raw(dir_.file("engine.r16"), std::ios::binary);
+    for (int z = 0; z < 129; ++z)
+      for (int x = 0; x < 129; ++x) {
+        const auto v = uint16_t(32768 + 20000 * std::sin(x * 0.1) * std::cos(z * 0.07));
+        const unsigned char b[2] = {static_cast<unsigned char>(v & 0xff),
+                                    static_cast<unsigned char>(v >> 8)};
+        raw.write(reinterpret_cast<const char*>(b), 2);
+      }
+  }
+  const std::string out = dir_.file("raw.png"), stats = dir_.file("raw.json");
+  CliRun r = runCli("render " + scene_ + " --set terrain.heightmap=" + dir_.file("engine.r16") +
+                    " -o " + out + " --stats " + stats + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::stringstream ss;
+  ss << std::ifstream(stats).rdbuf();
+  EXPECT_NE(ss.str().find("engine.r16"), std::string::npos);
+  EXPECT_NE(ss.str().find("\"nan_pixels\": 0"), std::string::npos);
+  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("engine.r16") +
+                       " --set terrain.raw_size=[128,129]",
+                   "engine.r16: terrain.raw_size 128x129 needs 33024 bytes");
+  expectInputError("render " + scene_ + " --set terrain.raw_size=[2.5,3]", "terrain.raw_size");
+  expectInputError("render " + scene_ + " --set terrain.raw_byte_order=middle",
+                   "terrain.raw_byte_order");
+}
+
 TEST_F(Cli, ANaNSkyTexelIsNamed) {
   fs::create_directories(dir_.file("sky"));
   for (const char* face : {"px", "nx", "py", "ny", "pz", "nz"}) {

@@ -103,6 +103,34 @@ TEST(ConeMap, FlatMapHasUnboundedCones) {
     for (int x = 0; x < cm.width; ++x) EXPECT_EQ(cm.ratio(x, z), ConeMap::kMaxRatio);
 }
 
+// Relaxed cones: on a tilted plane no ray can cross the surface twice, so every cone
+// is unbounded (where the conservative ones are not); beside a wall on flat ground, a
+// ray heading for the apex would cross it twice, so the wall bounds the cone as it
+// bounds the conservative one.
+TEST(RelaxedConeMap, TiltedPlaneIsUnboundedAndAWallBoundsIt) {
+  Heightfield plane = makeFlatHeightfield(33, 33, 0.0f);
+  for (int z = 0; z < 33; ++z)
+    for (int x = 0; x < 33; ++x)
+      plane.values[size_t(z) * 33 + x] = 0.01f * float(x) + 0.005f * float(z);
+  const ConeMap relaxed = bakeRelaxedConeMap(plane, 2), conservative = bakeConeMap(plane, 2);
+  for (int z = 0; z < relaxed.height; ++z)
+    for (int x = 0; x < relaxed.width; ++x) {
+      EXPECT_EQ(relaxed.ratio(x, z), ConeMap::kMaxRatio) << x << "," << z;
+      EXPECT_NEAR(relaxed.apex(x, z), 0.01f * (x + 0.5f) + 0.005f * (z + 0.5f), 1e-6);
+    }
+  EXPECT_LT(conservative.ratio(3, 3), 1e4f);
+
+  // A wall along z at x = 16, 0.8 above flat ground: from cell (4, 16), 11.5 cells off,
+  // the cone must not hold it. (The probes go in 16 directions and, past 4 cells, every
+  // eighth of the distance, so the ratio comes within their spacing of 11.5 / 0.8.)
+  Heightfield wall = makeFlatHeightfield(33, 33, 0.1f);
+  for (int z = 0; z < 33; ++z) wall.values[size_t(z) * 33 + 16] = 0.9f;
+  const ConeMap cones = bakeRelaxedConeMap(wall, 2);
+  EXPECT_LT(cones.ratio(4, 16), 1.5f * 11.5f / 0.8f);
+  EXPECT_GT(cones.ratio(4, 16), 0.5f * 11.5f / 0.8f);
+  EXPECT_FLOAT_EQ(cones.apex(4, 16), 0.1f);
+}
+
 TEST(ConeMap, CacheReturnsTheBake) {
   test::TempDir dir;
   setenv("TERRAMARCH_CACHE_DIR", dir.path().c_str(), 1);

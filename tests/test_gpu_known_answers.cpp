@@ -83,8 +83,9 @@ TEST_P(FlatPlane, HitDistanceIsAnalyticAtEveryPixel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, FlatPlane,
-                         ::testing::Values(MarchMethod::Cone, MarchMethod::Pom,
-                                           MarchMethod::Linear),
+                         ::testing::Values(MarchMethod::Cone, MarchMethod::MaxMip,
+                                           MarchMethod::Relaxed, MarchMethod::RelaxedBinary,
+                                           MarchMethod::Pom, MarchMethod::Linear),
                          [](const auto& info) { return std::string(methodName(info.param)); });
 
 TEST(Sky, CameraLookingUpSeesOnlySky) {

@@ -4,8 +4,11 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <functional>
 
 #include "core/error.h"
 #include "core/image_io.h"
@@ -142,6 +145,107 @@ TEST(Heightfield, TooSmallMapIsAnInputError) {
   test::TempDir dir;
   writeTyped(dir.file("one.png"), {0.5f}, 1, 1, OIIO::TypeDesc::UINT16);
   EXPECT_THROW(loadHeightfield(dir.file("one.png")), InputError);
+}
+
+namespace {
+
+// Writes samples row by row with no header, in the given byte order.
+template <typename T>
+void writeRaw(const std::string& path, const std::vector<T>& samples, bool bigEndian) {
+  std::ofstream out(path, std::ios::binary);
+  for (T v : samples) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if (bigEndian) std::reverse(b, b + sizeof(T));
+    out.write(reinterpret_cast<const char*>(b), sizeof(T));
+  }
+}
+
+std::string inputErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Heightfield, RawMapsLoadInEitherByteOrderWithTheirSizeInferredOrGiven) {
+  test::TempDir dir;
+  // 33 x 33, an engine's 2^n + 1: inferred from the file's size.
+  std::vector<uint16_t> square(33 * 33);
+  for (size_t i = 0; i < square.size(); ++i) square[i] = uint16_t(i * 60);
+  writeRaw(dir.file("little.r16"), square, false);
+  writeRaw(dir.file("big.r16"), square, true);
+  const Heightfield little = loadHeightfield(dir.file("little.r16"));
+  RawLayout bigLayout;
+  bigLayout.byteOrder = ByteOrder::Big;
+  const Heightfield big = loadHeightfield(dir.file("big.r16"), bigLayout);
+  ASSERT_EQ(little.width, 33);
+  ASSERT_EQ(little.height, 33);
+  for (size_t i = 0; i < square.size(); ++i) {
+    EXPECT_FLOAT_EQ(little.values[i], float(square[i]) / 65535.0f);
+    EXPECT_EQ(big.values[i], little.values[i]);
+  }
+  // Read in the wrong order, the same file is another map: the order matters.
+  EXPECT_NE(loadHeightfield(dir.file("big.r16")).contentHash, little.contentHash);
+
+  // 40 x 20 floats in metres: not square, so only with its size.
+  std::vector<float> wide(40 * 20);
+  for (size_t i = 0; i < wide.size(); ++i) wide[i] = float(i) * 0.25f - 30.0f;
+  writeRaw(dir.file("wide.r32"), wide, false);
+  RawLayout wideLayout;
+  wideLayout.size = {40, 20};
+  const Heightfield w = loadHeightfield(dir.file("wide.r32"), wideLayout);
+  EXPECT_EQ(w.width, 40);
+  EXPECT_EQ(w.height, 20);
+  EXPECT_EQ(w.values, wide);
+  EXPECT_NE(inputErrorOf([&] { loadHeightfield(dir.file("wide.r32")); }).find("terrain.raw_size"),
+            std::string::npos);
+  RawLayout wrong;
+  wrong.size = {40, 21};
+  const std::string message = inputErrorOf([&] { loadHeightfield(dir.file("wide.r32"), wrong); });
+  EXPECT_NE(message.find("wide.r32"), std::string::npos) << message;
+  EXPECT_NE(message.find("40x21"), std::string::npos) << message;
+
+  // An odd byte count, and a NaN sample, are refused with the file named.
+  std::ofstream(dir.file("odd.r16"), std::ios::binary) << "abc";
+  EXPECT_NE(inputErrorOf([&] { loadHeightfield(dir.file("odd.r16")); }).find("odd.r16"),
+            std::string::npos);
+  std::vector<float> poisoned(4 * 4, 1.0f);
+  poisoned[5] = std::nanf("");
+  writeRaw(dir.file("nan.r32"), poisoned, false);
+  EXPECT_NE(inputErrorOf([&] { loadHeightfield(dir.file("nan.r32")); }).find("1,1"),
+            std::string::npos);
+}
+
+// The material textures repeat across the ground: a tile's last column and row must
+// continue into its first as smoothly as neighbouring columns do (a texture that did
+// not drew a seam every texture_scale metres).
+TEST(MaterialTextures, TileWithoutSeams) {
+  for (const char* name : {"rock", "grass", "snow"}) {
+    const Image img =
+        readImage(test::sourcePath(std::string("textures/materials/") + name + ".png"));
+    auto columnStep = [&](int a, int b) {
+      double sum = 0.0;
+      for (int y = 0; y < img.height; ++y)
+        for (int c = 0; c < 3; ++c) sum += std::abs(img.at(a, y, c) - img.at(b, y, c));
+      return sum / img.height;
+    };
+    auto rowStep = [&](int a, int b) {
+      double sum = 0.0;
+      for (int x = 0; x < img.width; ++x)
+        for (int c = 0; c < 3; ++c) sum += std::abs(img.at(x, a, c) - img.at(x, b, c));
+      return sum / img.width;
+    };
+    double columns = 0.0, rows = 0.0;
+    for (int i = 0; i + 1 < img.width; ++i) columns += columnStep(i, i + 1) / (img.width - 1);
+    for (int i = 0; i + 1 < img.height; ++i) rows += rowStep(i, i + 1) / (img.height - 1);
+    EXPECT_LT(columnStep(img.width - 1, 0), 1.5 * columns) << name;
+    EXPECT_LT(rowStep(img.height - 1, 0), 1.5 * rows) << name;
+  }
 }
 
 TEST(ToneMap, SrgbRoundTripAndAcesIsMonotone) {

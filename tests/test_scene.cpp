@@ -76,7 +76,7 @@ TEST(Scene, RangesAreChecked) {
   EXPECT_EQ(
       errorOf(R"({"render": {"method": "magic"}})"),
       "scenes/x.json: render.method: unknown value 'magic', expected one of: cone, pom, linear, "
-      "maxmip");
+      "maxmip, relaxed, relaxed_binary");
   EXPECT_EQ(errorOf(R"({"sun": {"direction": [0, 0, 0]}})"),
             "scenes/x.json: sun.direction: direction must not be zero");
   EXPECT_EQ(errorOf(R"({"terrain": {"height_range": [5, 1]}})"),

@@ -5,6 +5,7 @@
 # down: a markdown table of holes, false hits, ambiguous rays, depth error, steps and
 # rays out of budget, at default settings.
 #   tools/accuracy-battery.sh [BUILD_DIR] [WIDTHxHEIGHT]
+#   METHODS="relaxed relaxed_binary" tools/accuracy-battery.sh    (default: cone maxmip)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
@@ -16,7 +17,7 @@ export TERRAMARCH_CACHE_DIR=${TERRAMARCH_CACHE_DIR:-$work/cache}
 echo "| scene | view | method | holes | false hits | ambiguous | max err (texel) | steps/ray | steps max | out of budget | ms |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 row() {  # scene-file label view
-  for m in cone maxmip; do
+  for m in ${METHODS:-cone maxmip}; do
     if ! "$build/terramarch" accuracy "$1" --json "$work/a.json" --method "$m" --width "$w" \
       --height "$h" --quiet 2>"$work/err"; then
       echo "| $2 | $3 | $m | skipped: $(tail -c 200 "$work/err" | tr -d '\n|') | | | | | | | |"

@@ -12,7 +12,7 @@ command -v gnuplot >/dev/null || { echo "plot-bench: gnuplot is not installed (a
 tmp="$png.tmp$$.png"
 trap 'rm -f "$tmp"' EXIT
 gnuplot <<GNUPLOT
-set terminal pngcairo size 1200,520 font ",10"
+set terminal pngcairo size 1200,520 font ",10" noenhanced
 set output "$tmp"
 set datafile separator ","
 set key autotitle columnhead
@@ -23,7 +23,7 @@ set grid
 set xlabel "time over all shots, ms (median of reps, summed)"
 errFloor = 1e-5
 holeFloor = 0.1
-methods = "cone maxmip pom linear"
+methods = "cone maxmip relaxed relaxed_binary pom linear"
 set ylabel "worst depth error, texels (0 drawn at 1e-5)"
 plot for [m in methods] "$csv" using 3:(strcol(1) eq m ? (\$6 > errFloor ? \$6 : errFloor) : NaN) \
        with linespoints lw 2 pt 7 title m, \

@@ -45,15 +45,16 @@ struct Noise {
                                    {-0.7071, -0.7071}};
     return g[h & 7][0] * x + g[h & 7][1] * y;
   }
-  // Gradient noise in about [-1, 1].
+  // Gradient noise in about [-1, 1], repeating every period lattice cells. (The lattice
+  // once wrapped at 256 whatever the period: the material textures were not tileable,
+  // and every tile's border showed on the ground as a seam.)
   double operator()(double x, double y) const {
     int xi = int(std::floor(x)), yi = int(std::floor(y));
     double xf = x - xi, yf = y - yi;
-    xi &= 255;
-    yi &= 255;
-    int aa = perm[size_t(perm[size_t(xi)] + yi)], ab = perm[size_t(perm[size_t(xi)] + yi + 1)];
-    int ba = perm[size_t(perm[size_t(xi + 1)] + yi)],
-        bb = perm[size_t(perm[size_t(xi + 1)] + yi + 1)];
+    auto wrap = [&](int i) { return size_t(((i % period) + period) % period); };
+    const size_t i0 = wrap(xi), i1 = wrap(xi + 1), j0 = wrap(yi), j1 = wrap(yi + 1);
+    int aa = perm[size_t(perm[i0]) + j0], ab = perm[size_t(perm[i0]) + j1];
+    int ba = perm[size_t(perm[i1]) + j0], bb = perm[size_t(perm[i1]) + j1];
     double u = fade(xf), v = fade(yf);
     double x1 = std::lerp(grad(aa, xf, yf), grad(ba, xf - 1, yf), u);
     double x2 = std::lerp(grad(ab, xf, yf - 1), grad(bb, xf - 1, yf - 1), u);

@@ -9,6 +9,15 @@
 //  METHOD_MAXMIP hierarchical traversal of the maximum mipmap (src/terrain/max_mip.h;
 //                Tevs, Ihrke & Seidel, I3D 2008), leaf cells solved exactly as above; no
 //                bake, and its steps grow with log N beside walls where cone's grow with N.
+//  METHOD_RELAXED relaxed cone stepping (Policarpo & Oliveira, GPU Gems 3 ch. 18; the
+//                relaxed cone after Dummer 2006; the bake in src/terrain/cone_map.h):
+//                steps to the side of a cone that the surface may enter but that no ray
+//                heading for its apex can enter twice, until a step ends below the
+//                surface; the cells of that last step are then solved exactly. Not
+//                exact: a step can pass through a feature that lies inside a cone.
+//  METHOD_RELAXED_BINARY the same steps, the last one halved render.binary_steps times
+//                (the literature's finish): its depth error halves with each.
+//                Both solve a cell exactly where the ray is below its cone's apex.
 //  METHOD_POM    linear search with a step count adapted to the view angle and a secant
 //                refinement (Tatarchuk, "Practical Parallax Occlusion Mapping", 2006).
 //  METHOD_LINEAR fixed-step march with bisection refinement: the naive baseline.
@@ -63,7 +72,13 @@ TerrainHit terrainSpanEnd(bool throughFloor, float tEnd, vec3 ro, vec3 rd, int s
   return throughFloor ? terrainHitAt(tEnd, ro, rd, steps) : terrainMiss(steps);
 }
 
-#if defined(METHOD_CONE) || defined(METHOD_MAXMIP)
+// Height of the ray above the surface at t (negative below).
+float rayClearance(vec3 ro, vec3 rd, float t) {
+  vec3 p = ro + rd * t;
+  return p.y - terrainHeightAt(p.xz);
+}
+
+#if defined(METHOD_CONE) || defined(METHOD_MAXMIP) || defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
 // Where the ray enters cell c (min corner cellMin) at t, in the cell's own coordinates:
 // clamped to the cell, since rounding the camera-relative position can put it a
 // fraction of a millimetre outside, and a patch extrapolated past its edge is not the
@@ -190,13 +205,71 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
   }
   return terrainOutOfSteps(budget);
 }
+#elif defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
+  vec2 invRd = safeInverse(rd.xz);
+  ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
+  vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
+  float horiz = length(rd.xz);
+  float t = tStart;
+  ivec2 c = cellAt(ro.xz + rd.xz * t);
+  // >= 0 while the cells up to tBelow, where the last relaxed step ended below the
+  // surface, are being solved one by one for the crossing.
+  float tBelow = -1.0;
+  for (int i = 0; i < budget; ++i) {
+    vec2 cellMin = terrainGrid.xy + vec2(c) * terrainGrid.zw;
+    vec2 tSide = (cellMin + exitSide * terrainGrid.zw - ro.xz) * invRd;
+    float tCellExit = min(min(tSide.x, tSide.y), tEnd);
+    vec3 p = ro + rd * t;
+    vec2 cone = texelFetch(uCones, c, 0).rg;
+    float apexY = terrainMin.w + cone.y * terrainMax.w;
+    if (tBelow < 0.0 && p.y > apexY) {
+      float ratio = min(cone.x * terrainCone.x, 1e20);
+      float denom = horiz - ratio * rd.y;
+      float s = denom > 0.0 ? ratio * (p.y - apexY) / denom : kBig;
+      // Taken only when it leaves the cell, which guarantees progress.
+      if (t + s >= tCellExit) {
+        float tNext = min(t + s, tEnd);
+        if (rayClearance(ro, rd, tNext) > 0.0) {
+          // Still above: by the cone's relaxed property, nothing was crossed.
+          if (tNext >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
+          t = tNext;
+          c = cellAt(ro.xz + rd.xz * t);
+          continue;
+        }
+#if defined(METHOD_RELAXED_BINARY)
+        float a = t, b = tNext;
+        int halvings = int(terrainCone.z);
+        for (int k = 0; k < halvings; ++k) {
+          float m = 0.5 * (a + b);
+          if (rayClearance(ro, rd, m) > 0.0) a = m;
+          else b = m;
+        }
+        return terrainHitAt(0.5 * (a + b), ro, rd, i + 1 + halvings);
 #else
-// Height of the ray above the surface at t (negative below).
-float rayClearance(vec3 ro, vec3 rd, float t) {
-  vec3 p = ro + rd * t;
-  return p.y - terrainHeightAt(p.xz);
-}
+        tBelow = tNext;
+#endif
+      }
+    }
 
+    float yExit = ro.y + rd.y * tCellExit;
+    if (min(p.y, yExit) <= maxOf(cellCorners(c))) {
+      float s = cellFirstHit(c, cellMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tCellExit);
+      if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
+    }
+    if (tCellExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
+    // The cells of the last step held no crossing after all (the step's end was below
+    // the surface by less than float can tell): relaxed steps again.
+    if (tCellExit >= tBelow) tBelow = -1.0;
+    t = tCellExit;
+    if (tSide.x <= tSide.y) c.x += stepDir.x;
+    else c.y += stepDir.y;
+    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
+      return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
+  }
+  return terrainOutOfSteps(budget);
+}
+#else
 TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
 #if defined(METHOD_POM)
   // More samples at grazing angles, where the ray crosses more relief per unit height.

@@ -20,6 +20,7 @@
 #include "render/session.h"
 #include "scene/enums.h"
 #include "scene/scene.h"
+#include "scene/shot_list.h"
 #include "terrain/cone_map.h"
 
 namespace fs = std::filesystem;
@@ -34,6 +35,10 @@ constexpr const char* kUsage =
 
 usage:
   terramarch render SCENE.json -o OUT.png|OUT.exr [options]
+  terramarch render --shots SHOTS.json [--shard I/N] [--list] [-o PATTERN] [options]
+                                              render a shot list, or the I-th of N shares
+                                              of it; complete shots are skipped
+                                              (docs/batch.md)
   terramarch accuracy SCENE.json --json OUT.json [--image ERR.png] [--method M] [--steps N]
                                               compare the GPU march with the exact CPU
                                               reference at every primary ray
@@ -46,13 +51,18 @@ render options:
   -o, --output FILE      PNG (8-bit sRGB, tone mapped) or EXR (linear float)
   --width W --height H   image size in pixels (render.width, render.height)
   --spp N                samples per pixel (render.spp)
-  --method M             cone | maxmip | pom | linear (render.method)
+  --method M             cone | maxmip | relaxed | relaxed_binary | pom | linear
+                         (render.method)
   --steps N              march iteration budget (render.steps; 0 = method default)
   --set key.path=value   override any scene key; repeatable; same checks as the file
   --stats FILE.json      write timings, step counts and the feature set
   --backend B            osmesa (default) | egl
   --half                 write EXR as half floats
   --quiet                no progress bar, no summary line
+  --shots FILE.json      a shot list: scenes, overrides and an output pattern
+                         ({shot}, {index}, {index:04d}, {frame:04d})
+  --shard I/N            only the I-th (from 0) of N equal, contiguous shares
+  --list                 print the shard's plan (index, name, output, done or todo)
 
 exit status: 0 ok, 1 internal failure (no GL context, shader error), 2 bad input
 )";
@@ -65,7 +75,7 @@ struct Args {
   std::vector<std::string> positional;
   std::map<std::string, std::string> options;
   SceneOverrides sets;
-  bool quiet = false, half = false;
+  bool quiet = false, half = false, list = false;
 };
 
 // Options that take a value, and what --set they stand for (if any).
@@ -78,6 +88,8 @@ const std::map<std::string, std::string> kValueOptions = {
     {"--format", ""},
     {"--image", ""},
     {"--set", ""},
+    {"--shots", ""},
+    {"--shard", ""},
     {"--width", "render.width"},
     {"--height", "render.height"},
     {"--spp", "render.spp"},
@@ -102,6 +114,8 @@ Args parseArgs(const std::vector<std::string>& args, size_t first) {
       a.quiet = true;
     } else if (arg == "--half") {
       a.half = true;
+    } else if (arg == "--list") {
+      a.list = true;
     } else if (auto it = kValueOptions.find(arg); it != kValueOptions.end()) {
       if (!hasInline) {
         if (i + 1 >= args.size())
@@ -160,6 +174,8 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"upload_ms", s.uploadMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},
+              {"relaxed_bake_ms", t.relaxedBakeMs},
+              {"relaxed_from_cache", t.relaxedFromCache},
               {"maxmip_build_ms", t.maxMipBuildMs},
               {"steps_mean", s.stepsMean},
               {"steps_mean_in_box", s.stepsMeanInBox},
@@ -193,33 +209,20 @@ ImageMetadata exrMetadata(const Scene& scene) {
   return meta;
 }
 
-int cmdRender(const Args& a) {
-  auto wall0 = std::chrono::steady_clock::now();
-  if (a.positional.size() != 1)
-    throw UsageError("render", "expected one scene file (see terramarch --help)");
-  const std::string out = opt(a, "-o");
-  if (out.empty()) throw UsageError("render", "missing -o OUT.png|OUT.exr");
-  const std::string ext = imageExtension(out);
-  if (ext != "png" && ext != "exr") throw UsageError(out, "output must end in .png or .exr");
-  const std::string statsPath = opt(a, "--stats");
-  const GLBackend backend = backendFrom(a);
-  // Every output can be written, or nothing is rendered (and nothing is replaced).
-  checkOutputPath(out);
-  if (!statsPath.empty()) checkOutputPath(statsPath);
-
-  Session session(a.positional[0], a.sets, backend);
+// Renders one loaded scene and writes its image and (if statsPath) stats: the image
+// first, the stats last, each atomically, so that a shot with both is complete.
+void renderAndWrite(Session& session, const std::string& out, const std::string& statsPath,
+                    const Args& a, std::chrono::steady_clock::time_point wall0) {
   const Scene& scene = session.scene();
   const SkyAsset& sky = session.sky();
   const TerrainAsset& terrain = session.terrain();
-  Renderer& renderer = session.renderer();
   std::optional<ProgressBar> bar;
-  RenderOutput result = renderer.render(scene, [&](int, int total) {
+  RenderOutput result = session.renderer().render(scene, [&](int, int total) {
     if (!bar) bar.emplace("rendering", total, !a.quiet);
     bar->advance();
   });
   if (bar) bar->finish();
-
-  if (ext == "png") {
+  if (imageExtension(out) == "png") {
     Image display = toDisplay(result.radiance, float(scene.render.exposure), scene.render.toneMap);
     writePng8(out, display);
   } else {
@@ -242,6 +245,68 @@ int cmdRender(const Args& a) {
     std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n",
                 out.c_str(), result.stats.width, result.stats.height, result.stats.spp,
                 result.stats.method.c_str(), result.stats.frameMs, wallMs);
+}
+
+// A shot list, or one shard of it, in one process and one GL context. Every shot's
+// scene is read and checked, and every output path checked, before the first renders.
+int cmdRenderShots(const Args& a) {
+  if (!a.positional.empty())
+    throw UsageError("render --shots", "takes no scene file: the shot list names the scenes");
+  const ShotList list = loadShotList(opt(a, "--shots"), opt(a, "-o"));
+  const Shard shard = a.options.count("--shard") ? parseShard(opt(a, "--shard")) : Shard{};
+  const std::vector<Shot> shots = shardShots(list, shard);
+  if (a.list) {
+    for (const Shot& s : shots)
+      std::printf("%d\t%s\t%s\t%s\n", s.index, s.name.c_str(), s.outputPath.c_str(),
+                  shotIsComplete(s) ? "done" : "todo");
+    return kExitOk;
+  }
+  std::vector<std::pair<Shot, SceneOverrides>> todo;
+  for (const Shot& s : shots) {
+    if (shotIsComplete(s)) {
+      if (!a.quiet) std::printf("terramarch: %s: complete, skipped\n", s.name.c_str());
+      continue;
+    }
+    SceneOverrides sets = s.sets;
+    for (const auto& o : a.sets) sets.push_back(o);
+    loadScene(s.scenePath, sets);  // every scene's errors before anything is written
+    todo.emplace_back(s, std::move(sets));
+  }
+  // The pattern's folders are made (a cluster's output tree need not exist), then every
+  // output is checked.
+  for (const auto& [shot, sets] : todo) {
+    const fs::path folder = fs::path(shot.outputPath).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !fs::exists(folder, ec)) fs::create_directories(folder, ec);
+    checkOutputPath(shot.outputPath);
+    checkOutputPath(shot.statsPath);
+  }
+  if (todo.empty()) return kExitOk;
+  auto context = createHeadlessContext(backendFrom(a));
+  for (const auto& [shot, sets] : todo) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    Session session(loadSceneAssets(shot.scenePath, sets), *context);
+    renderAndWrite(session, shot.outputPath, shot.statsPath, a, wall0);
+  }
+  return kExitOk;
+}
+
+int cmdRender(const Args& a) {
+  auto wall0 = std::chrono::steady_clock::now();
+  if (a.options.count("--shots")) return cmdRenderShots(a);
+  if (a.positional.size() != 1)
+    throw UsageError("render", "expected one scene file (see terramarch --help)");
+  const std::string out = opt(a, "-o");
+  if (out.empty()) throw UsageError("render", "missing -o OUT.png|OUT.exr");
+  const std::string ext = imageExtension(out);
+  if (ext != "png" && ext != "exr") throw UsageError(out, "output must end in .png or .exr");
+  const std::string statsPath = opt(a, "--stats");
+  const GLBackend backend = backendFrom(a);
+  // Every output can be written, or nothing is rendered (and nothing is replaced).
+  checkOutputPath(out);
+  if (!statsPath.empty()) checkOutputPath(statsPath);
+  Session session(a.positional[0], a.sets, backend);
+  renderAndWrite(session, out, statsPath, a, wall0);
   return kExitOk;
 }
 
@@ -358,17 +423,22 @@ int cmdBake(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("bake", "expected one scene file or heightmap");
   const std::string& in = a.positional[0];
   Heightfield hf;
+  ConeKind kind = ConeKind::Conservative;
   if (imageExtension(in) == "json") {
     Scene scene = loadScene(in, a.sets);
+    if (scene.render.method == MarchMethod::Relaxed ||
+        scene.render.method == MarchMethod::RelaxedBinary)
+      kind = ConeKind::Relaxed;
     if (scene.terrain.heightmap.empty())
       throw InputError(in, "terrain.heightmap: the scene names no heightmap");
-    hf = loadHeightfield(scene.terrain.heightmap);
+    hf = loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
   } else {
     hf = loadHeightfield(in);
   }
-  ConeMapLoad load = loadOrBakeConeMap(hf);
+  ConeMapLoad load = loadOrBakeConeMap(hf, kind);
   if (!a.quiet)
-    std::printf("terramarch: cone map for %s (%dx%d cells) %s %s\n", hf.source.c_str(),
+    std::printf("terramarch: %s for %s (%dx%d cells) %s %s\n",
+                kind == ConeKind::Relaxed ? "relaxed cone map" : "cone map", hf.source.c_str(),
                 load.map.width, load.map.height, load.fromCache ? "found in cache" : "baked in",
                 load.fromCache
                     ? load.cachePath.c_str()

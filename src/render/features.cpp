@@ -18,6 +18,8 @@ constexpr FeatureName kNames[] = {
     {kMethodPom, "METHOD_POM"},
     {kMethodLinear, "METHOD_LINEAR"},
     {kMethodMaxMip, "METHOD_MAXMIP"},
+    {kMethodRelaxed, "METHOD_RELAXED"},
+    {kMethodRelaxedBinary, "METHOD_RELAXED_BINARY"},
     {kDebugNoObjectBounds, "NO_OBJECT_BOUNDS"},
     {kDebugNan, "DEBUG_NAN"},
 };
@@ -45,6 +47,12 @@ FeatureMask featuresFor(const Scene& s) {
       break;
     case MarchMethod::MaxMip:
       m |= kMethodMaxMip;
+      break;
+    case MarchMethod::Relaxed:
+      m |= kMethodRelaxed;
+      break;
+    case MarchMethod::RelaxedBinary:
+      m |= kMethodRelaxedBinary;
       break;
   }
   return m;

@@ -26,6 +26,8 @@ enum Feature : FeatureMask {
   kMethodPom = 1u << 9,
   kMethodLinear = 1u << 10,
   kMethodMaxMip = 1u << 11,
+  kMethodRelaxed = 1u << 12,
+  kMethodRelaxedBinary = 1u << 13,
   // Checks (render.object_bounds = false, render.debug_nan).
   kDebugNoObjectBounds = 1u << 16,
   kDebugNan = 1u << 17,

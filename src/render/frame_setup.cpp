@@ -29,7 +29,10 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
     case MarchMethod::MaxMip:
       return hierarchy;
     case MarchMethod::Cone:
+    case MarchMethod::RelaxedBinary:
       return 2 * (hf.cellsX() + hf.cellsZ()) + 16;
+    case MarchMethod::Relaxed:
+      return 4 * (hf.cellsX() + hf.cellsZ()) + 16;
   }
   return 256;
 }
@@ -53,7 +56,8 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   // with the smaller cell side keeps the cone conservative on non-square cells.
   const double minCell = std::min(f.cellMetres.x, f.cellMetres.y);
   const double coneScale = f.heightScale > 0.0 ? minCell / f.heightScale : 1e20;
-  u.terrainCone = glm::vec4(float(std::min(coneScale, 1e20)), 1.0f, 0.0f, 0.0f);
+  u.terrainCone =
+      glm::vec4(float(std::min(coneScale, 1e20)), 1.0f, float(s.render.binarySteps), 0.0f);
   u.terrainSize = glm::ivec4(hf.width, hf.height, hf.cellsX(), hf.cellsZ());
   u.terrainLevels = glm::ivec4(maxMipTopLevel(hf.cellsX(), hf.cellsZ()), 0, 0, 0);
   const int budget = marchBudget(s, hf);

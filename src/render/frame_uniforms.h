@@ -22,7 +22,8 @@ struct alignas(16) FrameUniforms {
   glm::vec4 terrainMin;      // xyz = bounding box min; w = height of sample value 0
   glm::vec4 terrainMax;      // xyz = bounding box max; w = metres per unit sample value
   glm::vec4 terrainGrid;     // xy = x,z of sample (0,0); zw = cell size along x,z, metres
-  glm::vec4 terrainCone;     // x = metres horizontal per (cone ratio * metre vertical); yzw padding
+  glm::vec4 terrainCone;     // x = metres horizontal per (cone ratio * metre vertical); y padding;
+                             // z = relaxed_binary's bisections; w padding
   glm::ivec4 terrainSize;    // xy = samples along x,z; zw = cells along x,z
   glm::ivec4 march;          // x = primary step budget; y = sample index; z = secondary
                              // (shadow, bounce) step budget; w = max bounces

@@ -47,6 +47,24 @@ void checkUniformBlock(GLuint prog, const char* name, size_t bytes) {
                                           std::to_string(bytes) + " in C++");
 }
 
+// A cone map as an RG32F texture, fetched exactly; without one, a single texel whose
+// apex is above everything, so that no cone step is ever taken.
+gl::Texture coneTexture(const std::optional<ConeMap>& map) {
+  gl::Texture tex = gl::Texture::create(GL_TEXTURE_2D);
+  const GLuint name = tex.get();
+  if (map) {
+    glTextureStorage2D(name, 1, GL_RG32F, map->width, map->height);
+    glTextureSubImage2D(name, 0, 0, 0, map->width, map->height, GL_RG, GL_FLOAT, map->data.data());
+  } else {
+    const float none[2] = {0.0f, 1e30f};
+    glTextureStorage2D(name, 1, GL_RG32F, 1, 1);
+    glTextureSubImage2D(name, 0, 0, 0, 1, 1, GL_RG, GL_FLOAT, none);
+  }
+  glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return tex;
+}
+
 // The terrain pass's program for one feature mask, with its defines (computed once).
 struct TerrainProgram {
   GLuint program = 0;
@@ -59,7 +77,7 @@ struct Renderer::Impl {
   GLContext& context;
   ProgramCache programs;
   std::map<FeatureMask, TerrainProgram> terrainPrograms;
-  gl::Texture heights, cones, maxMip;
+  gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
@@ -115,7 +133,7 @@ struct Renderer::Impl {
 
   // Binds the terrain program, its inputs and the accumulation targets; clears them
   // when starting a new accumulation.
-  void beginPass(GLuint prog, int w, int h, bool clear) {
+  void beginPass(GLuint prog, MarchMethod method, int w, int h, bool clear) {
     ensureTargets(w, h);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
     glViewport(0, 0, w, h);
@@ -131,7 +149,8 @@ struct Renderer::Impl {
     glBindBufferBase(GL_UNIFORM_BUFFER, ids::kBindingObjects, objectUbo.get());
     glBindBufferBase(GL_UNIFORM_BUFFER, ids::kBindingLights, lightUbo.get());
     glBindTextureUnit(ids::kUnitHeights, heights.get());
-    glBindTextureUnit(ids::kUnitCones, cones.get());
+    const bool relaxed = method == MarchMethod::Relaxed || method == MarchMethod::RelaxedBinary;
+    glBindTextureUnit(ids::kUnitCones, relaxed ? relaxedCones.get() : cones.get());
     glBindTextureUnit(ids::kUnitMaxMip, maxMip.get());
     glBindTextureUnit(ids::kUnitSkyCube, skyCube.get());
     glBindTextureUnit(ids::kUnitSkySpecular, skySpecular.get());
@@ -234,19 +253,8 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   glTextureParameteri(heights, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(heights, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 
-  m.cones = gl::Texture::create(GL_TEXTURE_2D);
-  const GLuint cones = m.cones.get();
-  if (t.cones) {
-    glTextureStorage2D(cones, 1, GL_RG32F, t.cones->width, t.cones->height);
-    glTextureSubImage2D(cones, 0, 0, 0, t.cones->width, t.cones->height, GL_RG, GL_FLOAT,
-                        t.cones->data.data());
-  } else {
-    const float none[2] = {0.0f, 1e30f};  // ratio 0, apex above everything: never cone-step
-    glTextureStorage2D(cones, 1, GL_RG32F, 1, 1);
-    glTextureSubImage2D(cones, 0, 0, 0, 1, 1, GL_RG, GL_FLOAT, none);
-  }
-  glTextureParameteri(cones, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(cones, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  m.cones = coneTexture(t.cones);
+  m.relaxedCones = coneTexture(t.relaxedCones);
 
   // The max-mip pyramid: one mip level per pyramid level, fetched exactly.
   m.maxMip = gl::Texture::create(GL_TEXTURE_2D);
@@ -405,7 +413,7 @@ void Renderer::renderSample(const Scene& scene, int width, int height, int sampl
   Impl& m = *impl_;
   TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
   const TerrainProgram& prog = m.terrainProgram(featuresFor(scene));
-  m.beginPass(prog.program, width, height, sampleIndex == 0);
+  m.beginPass(prog.program, scene.render.method, width, height, sampleIndex == 0);
   m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
                {});
   m.endPass();
@@ -454,7 +462,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   st.skyPrefilterFromCache = m.prefilterFromCache;
   st.defines = prog.defines;
 
-  m.beginPass(prog.program, W, H, true);
+  m.beginPass(prog.program, scene.render.method, W, H, true);
   const CameraBasis cam = makeCamera(scene.camera);
   {
     // llvmpipe compiles a program's machine code at its first draw in each state (the
@@ -464,7 +472,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
     for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
     glFinish();
     st.warmupMs = msSince(tw);
-    m.beginPass(prog.program, W, H, true);
+    m.beginPass(prog.program, scene.render.method, W, H, true);
   }
   const int tile = scene.render.tileSize;
   const int totalDraws = ((W + tile - 1) / tile) * ((H + tile - 1) / tile) * spp;

@@ -24,8 +24,9 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
 
 TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel) {
   TerrainAsset a;
-  a.heightfield = scene.terrain.heightmap.empty() ? makeFlatHeightfield(2, 2, 0.0f)
-                                                  : loadHeightfield(scene.terrain.heightmap);
+  a.heightfield = scene.terrain.heightmap.empty()
+                      ? makeFlatHeightfield(2, 2, 0.0f)
+                      : loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
   if (a.heightfield.width > kMaxHeightmapSamples || a.heightfield.height > kMaxHeightmapSamples) {
     a.downsampledFrom = {a.heightfield.width, a.heightfield.height};
     a.heightfield = resampleToFit(a.heightfield, kMaxHeightmapSamples);
@@ -43,6 +44,12 @@ TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel) {
     a.cones = std::move(load.map);
     a.coneBakeMs = load.bakeSeconds * 1000.0;
     a.coneFromCache = load.fromCache;
+  }
+  if (accel.relaxedCones) {
+    ConeMapLoad load = loadOrBakeConeMap(a.heightfield, ConeKind::Relaxed);
+    a.relaxedCones = std::move(load.map);
+    a.relaxedBakeMs = load.bakeSeconds * 1000.0;
+    a.relaxedFromCache = load.fromCache;
   }
   if (accel.maxMip) {
     auto t0 = std::chrono::steady_clock::now();

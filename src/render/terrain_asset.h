@@ -22,9 +22,12 @@ struct TerrainAsset {
   // holds it resampled to fit (0, 0 otherwise).
   glm::ivec2 downsampledFrom{0, 0};
   TerrainFrame frame;
-  std::optional<ConeMap> cones;
+  std::optional<ConeMap> cones;  // for cone
   double coneBakeMs = 0.0;
   bool coneFromCache = false;
+  std::optional<ConeMap> relaxedCones;  // for relaxed and relaxed_binary
+  double relaxedBakeMs = 0.0;
+  bool relaxedFromCache = false;
   std::optional<MaxMip> maxMip;  // for maxmip
   double maxMipBuildMs = 0.0;
   int anisotropy = 1;              // maximum anisotropy of the material textures
@@ -38,11 +41,20 @@ struct TerrainAsset {
 struct TerrainAccel {
   bool cones = false;
   bool maxMip = false;
+  bool relaxedCones = false;
   static TerrainAccel forMethod(MarchMethod m) {
-    return {m == MarchMethod::Cone, m == MarchMethod::MaxMip};
+    return {m == MarchMethod::Cone, m == MarchMethod::MaxMip,
+            m == MarchMethod::Relaxed || m == MarchMethod::RelaxedBinary};
   }
-  static TerrainAccel all() { return {true, true}; }
+  static TerrainAccel all() { return {true, true, true}; }
 };
+
+// Whether the asset holds the acceleration data method m marches over.
+inline bool hasAccelFor(const TerrainAsset& a, MarchMethod m) {
+  const TerrainAccel need = TerrainAccel::forMethod(m);
+  return (a.cones || !need.cones) && (a.maxMip || !need.maxMip) &&
+         (a.relaxedCones || !need.relaxedCones);
+}
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named), loads or bakes the
 // cone map and builds the max-mip pyramid as accel asks. A map larger than

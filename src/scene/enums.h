@@ -21,11 +21,16 @@ struct EnumNames;
 
 template <>
 struct EnumNames<MarchMethod> {
-  static constexpr std::array<const char*, 4> names = {"cone", "pom", "linear", "maxmip"};
+  static constexpr std::array<const char*, 6> names = {"cone",   "pom",     "linear",
+                                                       "maxmip", "relaxed", "relaxed_binary"};
 };
 template <>
 struct EnumNames<SkyType> {
   static constexpr std::array<const char*, 3> names = {"procedural", "gradient", "cubemap"};
+};
+template <>
+struct EnumNames<ByteOrder> {
+  static constexpr std::array<const char*, 2> names = {"little", "big"};
 };
 template <>
 struct EnumNames<ToneMap> {

@@ -177,11 +177,13 @@ std::vector<std::string> JsonReader::strings(const std::string& path, size_t n) 
   known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return {};
-  if (!v->is_array() || v->size() != n)
-    fail(path, "expected array of " + std::to_string(n) + " strings, got " +
+  if (!v->is_array() || (n != kAnyLength && v->size() != n))
+    fail(path, (n == kAnyLength ? std::string("expected array of strings")
+                                : "expected array of " + std::to_string(n) + " strings") +
+                   ", got " +
                    (v->is_array() ? std::to_string(v->size()) + " elements" : jsonTypeName(*v)));
   std::vector<std::string> out;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < v->size(); ++i) {
     if (!(*v)[i].is_string())
       fail(path,
            "element " + std::to_string(i) + ": expected string, got " + jsonTypeName((*v)[i]));

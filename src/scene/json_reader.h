@@ -33,7 +33,9 @@ class JsonReader {
   // The value if it is a string (and the key is known either way); for keys that take a
   // string or another type ("auto" or [x, y, z]).
   std::optional<std::string> stringIfString(const std::string& path);
-  // An array of exactly n strings, or an empty vector when absent.
+  // An array of exactly n strings (any number with kAnyLength), or an empty vector when
+  // absent.
+  static constexpr size_t kAnyLength = size_t(-1);
   std::vector<std::string> strings(const std::string& path, size_t n);
   // Arrays of objects: the length of the array at path (0 when absent); elements are
   // then read as "path[i].key". Known keys are recorded as "path[].key".
@@ -62,6 +64,9 @@ class JsonReader {
 };
 
 std::string jsonTypeName(const nlohmann::json& v);
+// Parses text (comments allowed) that must hold a JSON object; malformed JSON or another
+// top-level type throws InputError naming fileLabel.
+nlohmann::json parseJsonObject(const std::string& text, const std::string& fileLabel);
 // Where a key's value came from, as errors name it: "--set key: key" for a key set on
 // the command line (origins maps it to "--set key"), else "FILE: key".
 std::string keyLocation(const std::string& file, const std::map<std::string, std::string>& origins,

@@ -20,7 +20,7 @@ namespace terra {
 // the scene writer and the viewer share. Enums that the shaders see take their values
 // from core/ids.h (shaders/common/ids.glsl).
 
-enum class MarchMethod { Cone, Pom, Linear, MaxMip };
+enum class MarchMethod { Cone, Pom, Linear, MaxMip, Relaxed, RelaxedBinary };
 
 struct CameraDesc {
   glm::dvec3 position{0.0, 300.0, 0.0};  // metres, world space (y up)
@@ -31,8 +31,17 @@ struct CameraDesc {
   double fovYDeg = 50.0;   // degrees, vertical field of view
 };
 
+// Raw heightmaps (.r16, .raw: 16-bit unsigned; .r32: 32-bit float), as Unity, Unreal,
+// Gaea and World Machine write them: samples row by row, no header.
+enum class ByteOrder { Little, Big };
+struct RawLayout {
+  glm::ivec2 size{0, 0};  // samples; (0, 0): inferred from the file's size when square
+  ByteOrder byteOrder = ByteOrder::Little;
+};
+
 struct TerrainDesc {
   std::string heightmap;  // resolved path; empty means a flat plane at height_range.x
+  RawLayout raw;          // how to read a raw heightmap (unused for image files)
   glm::dvec2 sizeMetres{4000.0, 4000.0};     // world extent along x and z
   glm::dvec2 centreMetres{0.0, 0.0};         // world x,z of the heightmap's centre
   glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
@@ -183,6 +192,7 @@ struct RenderDesc {
   int spp = 4;
   MarchMethod method = MarchMethod::Cone;
   int steps = 0;  // iteration budget; 0 means the method's default (marchBudget, frame_setup.h)
+  int binarySteps = 8;    // relaxed_binary: bisections of the last relaxed step
   double exposure = 0.0;  // stops
   ToneMap toneMap = ToneMap::Aces;
   int tileSize = 512;  // pixels; smaller tiles leave llvmpipe threads idle at each finish

@@ -123,6 +123,12 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0))
     r.fail("terrain.size", "both extents must be positive");
   t.centreMetres = r.vec2("terrain.centre", t.centreMetres);
+  const glm::dvec2 rawSize = r.vec2("terrain.raw_size", glm::dvec2(t.raw.size), 0.0, 1 << 20);
+  if (rawSize != glm::floor(rawSize) ||
+      (rawSize != glm::dvec2(0.0) && (rawSize.x < 2 || rawSize.y < 2)))
+    r.fail("terrain.raw_size", "expected two whole numbers of samples, each at least 2");
+  t.raw.size = glm::ivec2(rawSize);
+  t.raw.byteOrder = readEnum(r, "terrain.raw_byte_order", t.raw.byteOrder);
   t.heightRangeMetres =
       r.vec2("terrain.height_range", t.heightRangeMetres, -kMaxHeightMetres, kMaxHeightMetres);
   if (r.has("terrain.albedo"))
@@ -208,6 +214,7 @@ void readRender(JsonReader& r, RenderDesc& rd) {
   rd.spp = r.integer("render.spp", rd.spp, 1, 4096);
   rd.method = readEnum(r, "render.method", rd.method);
   rd.steps = r.integer("render.steps", rd.steps, 0, 1 << 20);
+  rd.binarySteps = r.integer("render.binary_steps", rd.binarySteps, 1, 32);
   rd.exposure = r.number("render.exposure", rd.exposure, -32.0, 32.0);
   rd.toneMap = readEnum(r, "render.tonemap", rd.toneMap);
   rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
@@ -309,7 +316,9 @@ void readLights(JsonReader& r, std::vector<LightDesc>& lights) {
   }
 }
 
-json parseDocument(const std::string& text, const std::string& fileLabel) {
+}  // namespace
+
+nlohmann::json parseJsonObject(const std::string& text, const std::string& fileLabel) {
   json doc;
   try {
     doc = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
@@ -327,11 +336,10 @@ json parseDocument(const std::string& text, const std::string& fileLabel) {
   return doc;
 }
 
-}  // namespace
 
 Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
                  const SceneOverrides& sets, std::set<std::string>* knownKeys) {
-  json doc = parseDocument(text, fileLabel);
+  json doc = parseJsonObject(text, fileLabel);
   std::map<std::string, std::string> origins;
   for (const auto& s : sets) applyOverride(doc, s, origins);
 

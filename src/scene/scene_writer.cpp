@@ -40,6 +40,8 @@ json terrainJson(const TerrainDesc& t) {
   j["size"] = v2(t.sizeMetres);
   j["centre"] = v2(t.centreMetres);
   j["height_range"] = v2(t.heightRangeMetres);
+  if (t.raw.size != glm::ivec2(0)) j["raw_size"] = {t.raw.size.x, t.raw.size.y};
+  j["raw_byte_order"] = enumName(t.raw.byteOrder);
   if (t.albedo) j["albedo"] = v3(*t.albedo);
   j["texture_scale"] = t.textureScaleMetres;
   j["rock_texture"] = absPath(t.materialTextures[0]);
@@ -82,6 +84,7 @@ json renderJson(const RenderDesc& r) {
           {"spp", r.spp},
           {"method", enumName(r.method)},
           {"steps", r.steps},
+          {"binary_steps", r.binarySteps},
           {"exposure", r.exposure},
           {"tonemap", enumName(r.toneMap)},
           {"tile", r.tileSize},

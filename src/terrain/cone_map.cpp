@@ -24,6 +24,7 @@ namespace {
 
 constexpr uint32_t kConeMagic = 0x4d434e54;  // "TNCM"
 constexpr uint32_t kConeVersion = 1;
+constexpr uint32_t kRelaxedVersion = 1;  // its own file name; the header holds kConeVersion
 
 struct MaxPyramid {
   std::vector<int> w, h;
@@ -192,6 +193,99 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
   return cm;
 }
 
+namespace {
+
+// The bake's probe of one direction from a cell's centre: the bilinear surface every
+// half cell out to kNearCells, then every eighth of the distance, so that a ray of 1024
+// cells costs about 45 probes. Point probes, as the literature's texel probes: bounds
+// from the max and min pyramids instead made every far probe look like a second
+// crossing (a node's range straddles any slope), and the cones no wider than the
+// conservative ones (the default scene: 0 holes, but 17 steps a ray against cone's 11).
+constexpr int kRelaxedDirections = 16;
+constexpr double kNearCells = 4.0;
+
+double bilinear(const Heightfield& hf, double x, double z) {
+  const int ix = std::clamp(int(std::floor(x)), 0, hf.cellsX() - 1);
+  const int iz = std::clamp(int(std::floor(z)), 0, hf.cellsZ() - 1);
+  const double u = std::clamp(x - ix, 0.0, 1.0), v = std::clamp(z - iz, 0.0, 1.0);
+  const double h00 = hf.at(ix, iz), h10 = hf.at(ix + 1, iz), h01 = hf.at(ix, iz + 1),
+               h11 = hf.at(ix + 1, iz + 1);
+  return (h00 * (1 - u) + h10 * u) * (1 - v) + (h01 * (1 - u) + h11 * u) * v;
+}
+
+}  // namespace
+
+ConeMap bakeRelaxedConeMap(const Heightfield& hf, int threads,
+                           const std::function<void()>& rowDone) {
+  const int nx = hf.cellsX(), nz = hf.cellsZ();
+  ConeMap cm;
+  cm.width = nx;
+  cm.height = nz;
+  cm.data.resize(size_t(nx) * nz * 2);
+  float globalMax = -INFINITY;
+  for (float v : hf.values) globalMax = std::max(globalMax, v);
+  double dirX[kRelaxedDirections], dirZ[kRelaxedDirections];
+  for (int k = 0; k < kRelaxedDirections; ++k) {
+    const double angle = (k + 0.5) * 2.0 * 3.14159265358979323846 / kRelaxedDirections;
+    dirX[k] = std::cos(angle);
+    dirZ[k] = std::sin(angle);
+  }
+
+  auto bakeCell = [&](int cx, int cz) {
+    const double x0 = cx + 0.5, z0 = cz + 0.5;
+    const double apex = 0.25 * (double(hf.at(cx, cz)) + hf.at(cx + 1, cz) + hf.at(cx, cz + 1) +
+                                hf.at(cx + 1, cz + 1));
+    double best = ConeMap::kMaxRatio;
+    for (int k = 0; k < kRelaxedDirections; ++k) {
+      // Slopes g = (h - apex) / distance seen from the apex. A ray towards the apex along
+      // slope s is inside the surface where it passes below it; it crosses the surface
+      // twice before the apex exactly when some point nearer the apex is above the ray
+      // (g < s there) and some farther one below it (g > s). So the slopes that must stay
+      // out of the cone are those below the largest g that exceeds the least g nearer.
+      double nearestMin = INFINITY, nearestRho = 1.0;  // least g nearer the apex, and where
+      for (double rho = 0.5;;) {
+        const double px = x0 + dirX[k] * rho, pz = z0 + dirZ[k] * rho;
+        if (px < 0.0 || pz < 0.0 || px > nx || pz > nz) break;
+        const double h = bilinear(hf, px, pz);
+        const double g = (h - apex) / rho;
+        // A margin for the heights' float rounding (half an ulp each, over the distance of
+        // either slope): on a plane every g is the same slope.
+        const double margin =
+            1.2e-7 * (std::abs(h) + std::abs(apex)) * (1.0 / rho + 1.0 / nearestRho);
+        if (h > apex && g > nearestMin + margin) best = std::min(best, 1.0 / g);
+        if (g < nearestMin) {
+          nearestMin = g;
+          nearestRho = rho;
+        }
+        const double stepCells = rho < kNearCells ? 0.5 : rho / 8.0;
+        // Nothing farther can tighten the ratio: even the map's highest point would
+        // stand at a shallower slope.
+        if (globalMax <= apex || (rho + stepCells) / (globalMax - apex) >= best) break;
+        rho += stepCells;
+      }
+    }
+    cm.data[(size_t(cz) * nx + cx) * 2] = float(best);
+    cm.data[(size_t(cz) * nx + cx) * 2 + 1] = float(apex);
+  };
+
+  int nThreads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<int> nextRow{0};
+  std::mutex progressMutex;
+  std::vector<std::thread> pool;
+  for (int i = 0; i < nThreads; ++i)
+    pool.emplace_back([&] {
+      for (int row; (row = nextRow.fetch_add(1)) < nz;) {
+        for (int cx = 0; cx < nx; ++cx) bakeCell(cx, row);
+        if (rowDone) {
+          std::lock_guard<std::mutex> lock(progressMutex);
+          rowDone();
+        }
+      }
+    });
+  for (auto& th : pool) th.join();
+  return cm;
+}
+
 static bool readCache(const std::string& path, const Heightfield& hf, ConeMap& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
@@ -219,18 +313,23 @@ static void writeCache(const std::string& path, const Heightfield& hf, const Con
   writeCacheFile(path, bytes.data(), bytes.size());
 }
 
-ConeMapLoad loadOrBakeConeMap(const Heightfield& hf) {
+ConeMapLoad loadOrBakeConeMap(const Heightfield& hf, ConeKind kind) {
   ConeMapLoad r;
-  r.cachePath = (fs::path(cacheDirectory()) /
-                 ("cones-v" + std::to_string(kConeVersion) + "-" + hex64(hf.contentHash) + ".bin"))
-                    .string();
+  const bool relaxed = kind == ConeKind::Relaxed;
+  r.cachePath =
+      (fs::path(cacheDirectory()) / ((relaxed ? "relaxed-cones-v" : "cones-v") +
+                                     std::to_string(relaxed ? kRelaxedVersion : kConeVersion) +
+                                     "-" + hex64(hf.contentHash) + ".bin"))
+          .string();
   if (readCache(r.cachePath, hf, r.map)) {
     r.fromCache = true;
     return r;
   }
   auto t0 = std::chrono::steady_clock::now();
-  ProgressBar bar("baking the cone map", hf.cellsZ(), stderrIsTerminal());
-  r.map = bakeConeMap(hf, 0, [&] { bar.advance(); });
+  ProgressBar bar(relaxed ? "baking the relaxed cone map" : "baking the cone map", hf.cellsZ(),
+                  stderrIsTerminal());
+  r.map = relaxed ? bakeRelaxedConeMap(hf, 0, [&] { bar.advance(); })
+                  : bakeConeMap(hf, 0, [&] { bar.advance(); });
   bar.finish();
   r.bakeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeCache(r.cachePath, hf, r.map);

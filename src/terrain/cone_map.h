@@ -46,6 +46,26 @@ struct ConeMap {
 ConeMap bakeConeMap(const Heightfield& hf, int threads = 0,
                     const std::function<void()>& rowDone = {});
 
+// Relaxed cones (Policarpo & Oliveira; the relaxed idea after Dummer 2006), per cell:
+//   apex:  the surface's height at the cell's centre (the mean of its corners), units v.
+//   ratio: the widest cone about the apex such that a ray inside it, heading for the
+//          apex, crosses the surface at most once before it: a ray that is still above
+//          the surface after a step to the cone's side has crossed nothing, and one that
+//          is below has crossed once, in that step. In 16 directions the bilinear
+//          surface is probed every half cell out to 4 cells, then every eighth of the
+//          distance: the ratio is the least over directions of 1 / g for every slope
+//          g = (h - apex) / distance that exceeds a slope nearer the apex.
+// Not conservative: a ray that is not aimed at the apex, a feature between two probe
+// directions, or one thinner than a probe's spacing near the cell can lie inside a
+// cone, and a step can then pass through it (enter and leave in one step). The method
+// that uses it (METHOD_RELAXED, shaders/terrain/march.glsl) finds the crossing exactly
+// or by binary search once a step ends below the surface; what it skips is measured by
+// `terramarch accuracy` and tools/accuracy-battery.sh.
+ConeMap bakeRelaxedConeMap(const Heightfield& hf, int threads = 0,
+                           const std::function<void()>& rowDone = {});
+
+enum class ConeKind { Conservative, Relaxed };
+
 struct ConeMapLoad {
   ConeMap map;
   bool fromCache = false;
@@ -56,6 +76,6 @@ struct ConeMapLoad {
 // The cache lives in cacheDirectory() (core/atomic_file.h), keyed by the heightfield's
 // content hash and the bake version.
 // A bake shows a progress bar on stderr when stderr is a terminal.
-ConeMapLoad loadOrBakeConeMap(const Heightfield& hf);
+ConeMapLoad loadOrBakeConeMap(const Heightfield& hf, ConeKind kind = ConeKind::Conservative);
 
 }  // namespace terra

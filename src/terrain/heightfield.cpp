@@ -1,12 +1,17 @@
 #include "terrain/heightfield.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "core/error.h"
 #include "core/hash.h"
 #include "core/image_io.h"
+#include "core/input_file.h"
 #include "terrain/surface.h"
 
 namespace terra {
@@ -17,7 +22,71 @@ void Heightfield::rehash() {
   contentHash = fnv1a64(values.data(), values.size() * sizeof(float), h);
 }
 
-Heightfield loadHeightfield(const std::string& path) {
+bool isRawHeightmap(const std::string& path) {
+  const std::string ext = imageExtension(path);
+  return ext == "r16" || ext == "r32" || ext == "raw";
+}
+
+namespace {
+
+Heightfield loadRawHeightfield(const std::string& path, const RawLayout& raw) {
+  checkInputFile(path, "heightmap", kMaxImageFileBytes);
+  const bool isFloat = imageExtension(path) == "r32";
+  const uintmax_t sampleBytes = isFloat ? 4 : 2;
+  const uintmax_t bytes = std::filesystem::file_size(path);
+  const char* kind = isFloat ? "32-bit float" : "16-bit";
+  if (bytes % sampleBytes != 0)
+    throw InputError(
+        path, std::to_string(bytes) + " bytes is not a whole number of " + kind + " samples");
+  const uintmax_t samples = bytes / sampleBytes;
+  glm::ivec2 size = raw.size;
+  if (size == glm::ivec2(0)) {
+    const auto side = uintmax_t(std::llround(std::sqrt(double(samples))));
+    if (side * side != samples || side < 2)
+      throw InputError(path,
+                       std::to_string(samples) + " " + kind +
+                           " samples make no square map: give terrain.raw_size [width, height]");
+    size = glm::ivec2(int(side));
+  } else if (uintmax_t(size.x) * uintmax_t(size.y) != samples) {
+    throw InputError(path,
+                     "terrain.raw_size " + std::to_string(size.x) + "x" + std::to_string(size.y) +
+                         " needs " + std::to_string(uintmax_t(size.x) * size.y * sampleBytes) +
+                         " bytes of " + kind + " samples; the file has " + std::to_string(bytes));
+  }
+  std::vector<unsigned char> data(bytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes)))
+    throw InputError(path, "cannot read the heightmap");
+  const bool swap = (raw.byteOrder == ByteOrder::Big) != (std::endian::native == std::endian::big);
+  Heightfield hf;
+  hf.width = size.x;
+  hf.height = size.y;
+  hf.source = path;
+  hf.values.resize(size_t(samples));
+  for (size_t i = 0; i < hf.values.size(); ++i) {
+    unsigned char* b = data.data() + i * sampleBytes;
+    if (swap) std::reverse(b, b + sampleBytes);
+    float v;
+    if (isFloat) {
+      std::memcpy(&v, b, 4);
+    } else {
+      uint16_t u;
+      std::memcpy(&u, b, 2);
+      v = float(u) / 65535.0f;
+    }
+    if (!std::isfinite(v))
+      throw InputError(path, "heightmap sample " + std::to_string(i % hf.width) + "," +
+                                 std::to_string(i / hf.width) + " is not a finite number");
+    hf.values[i] = v;
+  }
+  hf.rehash();
+  return hf;
+}
+
+}  // namespace
+
+Heightfield loadHeightfield(const std::string& path, const RawLayout& raw) {
+  if (isRawHeightmap(path)) return loadRawHeightfield(path, raw);
   ImageFileInfo info;
   Image img = readImage(path, &info);
   if (img.width < 2 || img.height < 2)

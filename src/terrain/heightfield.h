@@ -27,7 +27,12 @@ struct Heightfield {
 // Reads channel 0 of any image OIIO can read. Integer formats map to [0,1]
 // (value / max of the type); float formats keep their raw values. Throws InputError
 // naming the file if it is missing, corrupt, too small (< 2x2) or not finite.
-Heightfield loadHeightfield(const std::string& path);
+// A raw heightmap (isRawHeightmap) is read by raw's layout instead: 16-bit samples map
+// to [0, 1] as value / 65535, 32-bit floats are kept; without a size the map must be
+// square (2^n + 1 included), and a file whose size matches no layout is refused.
+Heightfield loadHeightfield(const std::string& path, const RawLayout& raw = {});
+// .r16, .raw (16-bit) and .r32 (float), whatever the case.
+bool isRawHeightmap(const std::string& path);
 Heightfield makeFlatHeightfield(int width, int height, float value);
 
 // Every GL 4.5 implementation takes textures of this many texels a side

@@ -37,7 +37,8 @@ std::vector<std::string> siblings(const std::string& path, bool folders) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string ext = imageExtension(e.path().string());
     const bool image = ext == "png" || ext == "tif" || ext == "tiff" || ext == "exr" ||
-                       ext == "hdr" || ext == "jpg";
+                       ext == "hdr" || ext == "jpg" ||
+                       (!folders && isRawHeightmap(e.path().string()));
     if ((folders && e.is_directory()) || (!e.is_directory() && image))
       out.push_back(e.path().string());
   }
@@ -351,7 +352,7 @@ void Viewer::panel() {
   static const std::string kMethods = enumComboItems<MarchMethod>();
   if (ImGui::Combo("method", &method, kMethods.c_str())) {
     scene.render.method = MarchMethod(method);
-    if (scene.render.method == MarchMethod::Cone && !session_->terrain().cones) {
+    if (!hasAccelFor(session_->terrain(), scene.render.method)) {
       try {
         session_->reloadTerrain();
       } catch (const InputError& e) {
