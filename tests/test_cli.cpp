@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -289,6 +292,56 @@ TEST_F(Cli, RawHeightmapsRenderAndAWrongSizeIsNamed) {
   expectInputError("render " + scene_ + " --set terrain.raw_size=[2.5,3]", "terrain.raw_size");
   expectInputError("render " + scene_ + " --set terrain.raw_byte_order=middle",
                    "terrain.raw_byte_order");
+}
+
+// AOVs read back by name, against what a flat plane 100 m below a camera looking
+// straight down must give at the centre pixel (odd sizes: its ray is the view axis),
+// and a sphere's ids; every channel OpenImageIO lists is one the docs name.
+TEST_F(Cli, AovsAreNamedChannelsWithKnownAnswers) {
+  const std::string scene = dir_.file("aov.json");
+  std::ofstream(scene) << R"({
+    "camera": {"position": [0, 100, 0], "yaw": 0, "pitch": -90, "fov": 40},
+    "terrain": {"albedo": [0.3, 0.4, 0.5], "size": [4000, 4000]},
+    "materials": [{"name": "red", "type": "diffuse", "albedo": [0.8, 0.1, 0.1]}],
+    "objects": [{"type": "sphere", "radius": 6, "position": [20, 6, 0], "material": "red"}],
+    "render": {"width": 33, "height": 19, "spp": 1}})";
+  const std::string out = dir_.file("aov.exr");
+  CliRun r = runCli("render " + scene + " -o " + out + " -q --aov z,n,p,steps,id,albedo");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto in = OIIO::ImageInput::open(out);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<float> px(size_t(spec.width) * spec.height * spec.nchannels);
+  ASSERT_TRUE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data()));
+  auto at = [&](int x, int y, const std::string& name) {
+    const auto it = std::find(spec.channelnames.begin(), spec.channelnames.end(), name);
+    EXPECT_NE(it, spec.channelnames.end()) << name;
+    const int c = int(it - spec.channelnames.begin());
+    return px[(size_t(y) * spec.width + x) * spec.nchannels + c];
+  };
+  EXPECT_EQ(spec.nchannels, 16);
+  const int cx = 16, cy = 9;
+  EXPECT_NEAR(at(cx, cy, "Z"), 100.0f, 1e-3f);
+  EXPECT_NEAR(at(cx, cy, "N.y"), 1.0f, 1e-4f);
+  EXPECT_NEAR(at(cx, cy, "P.y"), -100.0f, 1e-3f);
+  EXPECT_NEAR(at(cx, cy, "P.x"), 0.0f, 1e-3f);
+  EXPECT_GE(at(cx, cy, "steps"), 1.0f);
+  EXPECT_EQ(at(cx, cy, "objectId"), -1.0f);  // the terrain
+  EXPECT_NEAR(at(cx, cy, "albedo.G"), 0.4f, 1e-6f);
+  // The sphere, 20 m east: seen straight down, its top is 88 m away at the pixel of
+  // x = 20 (fov 40 on 19 rows: a pixel is 2 tan 20 deg * 100 / 19 = 3.83 m at 100 m).
+  const int sx =
+      cx + int(std::lround(20.0 / (2.0 * std::tan(20.0 * 3.14159265358979 / 180.0) * 88.0 / 19.0)));
+  EXPECT_EQ(at(sx, cy, "objectId"), 0.0f);
+  EXPECT_EQ(at(sx, cy, "materialId"), 0.0f);
+  EXPECT_NEAR(at(sx, cy, "albedo.R"), 0.8f, 1e-6f);
+  EXPECT_LT(at(sx, cy, "Z"), 100.0f);
+  EXPECT_TRUE(fs::exists(dir_.file("aov.steps.png")));
+  // AOVs need an EXR; an unknown AOV is named.
+  expectInputError("render " + scene + " -o " + dir_.file("aov.png") + " --aov z",
+                   "must end in .exr");
+  expectInputError("render " + scene + " -o " + out + " --aov z,q",
+                   "--aov z,q: render.aovs: unknown AOV 'q'");
 }
 
 TEST_F(Cli, ANaNSkyTexelIsNamed) {

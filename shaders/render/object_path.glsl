@@ -73,3 +73,10 @@ int objectInteraction(SdfHit object, bool exiting, int iteration, vec3 rdDx, vec
                           iteration == 0 ? hitFootprint(rd, object.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
   return kPathOpaque;
 }
+
+// The primary hit's surface for the AOVs (HAS_AOV): its normal and its material's albedo
+// (a metal's F0, a glass's tint).
+void objectAov(SdfHit object, vec3 ro, vec3 rd, out vec3 n, out vec3 albedo) {
+  n = sdfNormal(ro + rd * object.t, object.t, object.group);
+  albedo = materialAlbedo[object.material].rgb;
+}

@@ -33,6 +33,12 @@
 layout(location = 0) out vec4 outRadiance;
 layout(location = 1) out vec4 outAux;  // x = terrain hit t (metres) or -1; y = steps; z = 1 if budget ran out;
                                        // w = SDF object hit t or -1
+#if defined(HAS_AOV)
+// The centre ray's first surface, for the AOVs: world normal, w = the object's group or
+// -1 on the terrain, -2 for the sky; albedo, w = the object's material or -1.
+layout(location = 2) out vec4 outAovNormal;
+layout(location = 3) out vec4 outAovAlbedo;
+#endif
 
 void main() {
   vec2 pixel = gl_FragCoord.xy - 0.5 + viewport.zw;  // gl_FragCoord is the pixel centre
@@ -46,6 +52,8 @@ void main() {
   // march.w bounds the bounces; a refraction takes two iterations, in and out of the glass.
   vec3 radiance = vec3(0.0), throughput = vec3(1.0);
   TerrainHit primary = terrainMiss(0);
+  SdfHit primaryObject = SdfHit(false, kBig, 0, 0, 0);
+  vec3 primaryRd = rd;
   float primaryObjectT = -1.0;
   int insideGroup = -1;  // the glass group the path is crossing, or -1
   int insideMaterial = 0;
@@ -64,7 +72,10 @@ void main() {
       object.material = insideMaterial;
     }
     if (iteration == 0) primary = hit;
-    if (iteration == 0 && object.hit) primaryObjectT = object.t;
+    if (iteration == 0 && object.hit) {
+      primaryObjectT = object.t;
+      primaryObject = object;
+    }
     if (object.hit || exiting) {
       int next = objectInteraction(object, exiting, iteration, rdDx, rdDy, ro, rd, radiance, throughput,
                                    bounce, insideGroup, insideMaterial, surface, segment, tSegment);
@@ -91,6 +102,22 @@ void main() {
   if (any(isnan(radiance)) || any(isinf(radiance))) radiance = vec3(1e4, 0.0, 1e4);
 #endif
   outRadiance = vec4(radiance, 1.0);
+#if defined(HAS_AOV)
+  vec4 aovNormal = vec4(0.0, 0.0, 0.0, -2.0), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
+  if (primaryObject.hit) {
+    vec3 n, albedo;
+    objectAov(primaryObject, vec3(0.0), primaryRd, n, albedo);
+    aovNormal = vec4(n, float(primaryObject.group));
+    aovAlbedo = vec4(albedo, float(primaryObject.material));
+  } else if (primary.hit) {
+    vec3 p = primaryRd * primary.t;
+    vec3 n = terrainShadingNormal(primary.cell, primary.uv);
+    aovNormal = vec4(n, -1.0);
+    aovAlbedo = vec4(terrainMaterial(p, n, hitFootprint(primaryRd, primary.t, n, rdDx, rdDy)).albedo, -1.0);
+  }
+  outAovNormal = aovNormal;
+  outAovAlbedo = aovAlbedo;
+#endif
   outAux = vec4(primary.hit ? primary.t : -1.0, float(primary.steps),
                 primary.exhausted ? 1.0 : 0.0, primaryObjectT);
 }

@@ -15,3 +15,8 @@ int objectInteraction(SdfHit object, bool exiting, int iteration, vec3 rdDx, vec
   tSegment = kBig;
   return kPathSegment;
 }
+
+void objectAov(SdfHit object, vec3 ro, vec3 rd, out vec3 n, out vec3 albedo) {
+  n = vec3(0.0);
+  albedo = vec3(0.0);
+}

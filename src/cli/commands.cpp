@@ -1,5 +1,6 @@
 #include "cli/commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/input_file.h"
 #include "core/progress.h"
 #include "core/tonemap.h"
 #include "gl/context.h"
@@ -58,6 +60,10 @@ render options:
   --stats FILE.json      write timings, step counts and the feature set
   --backend B            osmesa (default) | egl
   --half                 write EXR as half floats
+  --aov LIST             EXR channels beside the colour, comma-separated: z (Z, metres
+                         along the ray), n (N.x N.y N.z), p (P.x P.y P.z, metres from the
+                         camera), steps (and OUT.steps.png, a heat map), id (objectId,
+                         materialId; -1 terrain, -2 sky), albedo (albedo.R .G .B)
   --quiet                no progress bar, no summary line
   --shots FILE.json      a shot list: scenes, overrides and an output pattern
                          ({shot}, {index}, {index:04d}, {frame:04d})
@@ -116,6 +122,21 @@ Args parseArgs(const std::vector<std::string>& args, size_t first) {
       a.half = true;
     } else if (arg == "--list") {
       a.list = true;
+    } else if (arg == "--aov") {
+      if (!hasInline) {
+        if (i + 1 >= args.size())
+          throw UsageError(arg, "option needs a value (see terramarch --help)");
+        value = args[++i];
+      }
+      // "z,n,steps" -> render.aovs=["z","n","steps"], blamed on the --aov.
+      std::string list = "[";
+      size_t start = 0;
+      while (start <= value.size()) {
+        const size_t comma = std::min(value.find(',', start), value.size());
+        list += (list.size() > 1 ? ",\"" : "\"") + value.substr(start, comma - start) + "\"";
+        start = comma + 1;
+      }
+      a.sets.push_back(SceneOverride("render.aovs=" + list + "]", "--aov " + value));
     } else if (auto it = kValueOptions.find(arg); it != kValueOptions.end()) {
       if (!hasInline) {
         if (i + 1 >= args.size())
@@ -209,6 +230,86 @@ ImageMetadata exrMetadata(const Scene& scene) {
   return meta;
 }
 
+// OUT.exr's steps heat map: OUT.steps.png.
+std::string stepsHeatMapPath(const std::string& out) {
+  return fs::path(out).replace_extension(".steps.png").string();
+}
+
+// AOVs are EXR channels: an image that cannot hold them, or a heat map that cannot be
+// written, is refused before anything renders.
+void checkAovOutputs(const Scene& scene, const std::string& out) {
+  if (!scene.render.aovs) return;
+  if (imageExtension(out) != "exr")
+    throw InputError(
+        scene.keyLocation("render.aovs"),
+        "AOVs are EXR channels: the output " + shortenForMessage(out) + " must end in .exr");
+  if (scene.render.aovs & aovBit(Aov::Steps)) checkOutputPath(stepsHeatMapPath(out));
+}
+
+// The colour and the scene's AOVs as channels of one EXR, named as compositors read them.
+// A ray that hits nothing has Z = +inf and N, P, albedo 0.
+void writeAovExr(const std::string& out, const RenderOutput& r, const Scene& scene,
+                 ExrPixelType type) {
+  const AovMask m = scene.render.aovs;
+  std::vector<std::string> names = {"R", "G", "B"};
+  if (m & aovBit(Aov::Z)) names.push_back("Z");
+  if (m & aovBit(Aov::N)) names.insert(names.end(), {"N.x", "N.y", "N.z"});
+  if (m & aovBit(Aov::P)) names.insert(names.end(), {"P.x", "P.y", "P.z"});
+  if (m & aovBit(Aov::Steps)) names.push_back("steps");
+  if (m & aovBit(Aov::Id)) names.insert(names.end(), {"objectId", "materialId"});
+  if (m & aovBit(Aov::Albedo)) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+  const int W = r.radiance.width, H = r.radiance.height;
+  Image img = makeImage(W, H, int(names.size()));
+  const CameraBasis cam = makeCamera(scene.camera);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      std::vector<float> px;
+      for (int c = 0; c < 3; ++c) px.push_back(r.radiance.at(x, y, c));
+      const float objectT = r.aux.at(x, y, kAuxObjectT), terrainT = r.aux.at(x, y, kAuxTerrainT);
+      const bool hit = objectT >= 0.0f || terrainT >= 0.0f;
+      const float z = objectT >= 0.0f ? objectT : terrainT >= 0.0f ? terrainT : INFINITY;
+      if (m & aovBit(Aov::Z)) px.push_back(z);
+      if (m & aovBit(Aov::N))
+        for (int c = 0; c < 3; ++c) px.push_back(r.aovNormal.at(x, y, c));
+      if (m & aovBit(Aov::P)) {
+        const glm::dvec3 p =
+            hit ? primaryRayDirection(cam, x, y, W, H) * double(z) : glm::dvec3(0.0);
+        px.insert(px.end(), {float(p.x), float(p.y), float(p.z)});
+      }
+      if (m & aovBit(Aov::Steps)) px.push_back(r.aux.at(x, y, kAuxSteps));
+      if (m & aovBit(Aov::Id))
+        px.insert(px.end(), {r.aovNormal.at(x, y, 3), r.aovAlbedo.at(x, y, 3)});
+      if (m & aovBit(Aov::Albedo))
+        for (int c = 0; c < 3; ++c) px.push_back(r.aovAlbedo.at(x, y, c));
+      for (size_t c = 0; c < px.size(); ++c) img.at(x, y, int(c)) = px[c];
+    }
+  ImageMetadata meta = exrMetadata(scene);
+  // P is relative to the camera, whose position float cannot hold far from the origin:
+  // in full here, and as float in terramarch:camera_position.
+  char position[96];
+  std::snprintf(position, sizeof position, "%.17g %.17g %.17g", scene.camera.position.x,
+                scene.camera.position.y, scene.camera.position.z);
+  meta.strings.push_back({"terramarch:camera_position_exact", position});
+  meta.strings.push_back(
+      {"terramarch:P", "metres from terramarch:camera_position_exact, world axes"});
+  writeExr(out, img, meta, type, names);
+  if (m & aovBit(Aov::Steps)) {
+    // A heat map for eyes: black (0) through red and yellow to white (the most steps).
+    float most = 1.0f;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) most = std::max(most, r.aux.at(x, y, kAuxSteps));
+    Image heat = makeImage(W, H, 3);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const float t = r.aux.at(x, y, kAuxSteps) / most;
+        heat.at(x, y, 0) = std::clamp(3.0f * t, 0.0f, 1.0f);
+        heat.at(x, y, 1) = std::clamp(3.0f * t - 1.0f, 0.0f, 1.0f);
+        heat.at(x, y, 2) = std::clamp(3.0f * t - 2.0f, 0.0f, 1.0f);
+      }
+    writePng8(stepsHeatMapPath(out), heat);
+  }
+}
+
 // Renders one loaded scene and writes its image and (if statsPath) stats: the image
 // first, the stats last, each atomically, so that a shot with both is complete.
 void renderAndWrite(Session& session, const std::string& out, const std::string& statsPath,
@@ -225,6 +326,8 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
   if (imageExtension(out) == "png") {
     Image display = toDisplay(result.radiance, float(scene.render.exposure), scene.render.toneMap);
     writePng8(out, display);
+  } else if (scene.render.aovs) {
+    writeAovExr(out, result, scene, a.half ? ExrPixelType::Half : ExrPixelType::Float);
   } else {
     writeExr(out, result.radiance, exrMetadata(scene),
              a.half ? ExrPixelType::Half : ExrPixelType::Float);
@@ -269,7 +372,8 @@ int cmdRenderShots(const Args& a) {
     }
     SceneOverrides sets = s.sets;
     for (const auto& o : a.sets) sets.push_back(o);
-    loadScene(s.scenePath, sets);  // every scene's errors before anything is written
+    // Every scene's errors before anything is written.
+    checkAovOutputs(loadScene(s.scenePath, sets), s.outputPath);
     todo.emplace_back(s, std::move(sets));
   }
   // The pattern's folders are made (a cluster's output tree need not exist), then every
@@ -306,6 +410,7 @@ int cmdRender(const Args& a) {
   checkOutputPath(out);
   if (!statsPath.empty()) checkOutputPath(statsPath);
   Session session(a.positional[0], a.sets, backend);
+  checkAovOutputs(session.scene(), out);
   renderAndWrite(session, out, statsPath, a, wall0);
   return kExitOk;
 }

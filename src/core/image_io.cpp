@@ -161,10 +161,18 @@ void writePng16(const std::string& path, const Image& values) {
 }
 
 void writeExr(const std::string& path, const Image& linear, const ImageMetadata& meta,
-              ExrPixelType type) {
+              ExrPixelType type, const std::vector<std::string>& channelNames) {
   TM_CHECK(linear.width > 0 && linear.height > 0 && linear.channels > 0);
+  TM_CHECK(channelNames.empty() || int(channelNames.size()) == linear.channels);
   ImageSpec spec(linear.width, linear.height, linear.channels,
                  type == ExrPixelType::Half ? TypeDesc::HALF : TypeDesc::FLOAT);
+  if (!channelNames.empty()) {
+    spec.channelnames = channelNames;
+    spec.alpha_channel = -1;
+    spec.z_channel = -1;
+    for (size_t i = 0; i < channelNames.size(); ++i)
+      if (channelNames[i] == "Z") spec.z_channel = int(i);
+  }
   spec.attribute("Software", "terramarch");
   spec.attribute("compression", "zip");
   for (const auto& [k, v] : meta.strings) spec.attribute(k, v);

@@ -52,8 +52,11 @@ enum class ExrPixelType { Half, Float };
 void writePng8(const std::string& path, const Image& display);
 // 16-bit PNG from values in [0,1]: heightmaps.
 void writePng16(const std::string& path, const Image& values);
+// channelNames, when given, names every channel (compositors read "Z", "N.x", "albedo.R"
+// ...); else OpenImageIO's R, G, B, A.
 void writeExr(const std::string& path, const Image& linear, const ImageMetadata& meta,
-              ExrPixelType type = ExrPixelType::Float);
+              ExrPixelType type = ExrPixelType::Float,
+              const std::vector<std::string>& channelNames = {});
 
 // Throws InputError naming path and the first texel (x,y and channel) that is NaN or
 // infinite; noun names what the image is ("sky texel", "texture texel").

@@ -14,6 +14,7 @@ constexpr FeatureName kNames[] = {
     {kFeatureSdf, "HAS_SDF"},
     {kFeatureAo, "HAS_AO"},
     {kFeatureLights, "HAS_LIGHTS"},
+    {kFeatureAov, "HAS_AOV"},
     {kMethodCone, "METHOD_CONE"},
     {kMethodPom, "METHOD_POM"},
     {kMethodLinear, "METHOD_LINEAR"},
@@ -33,6 +34,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;
+  if (s.render.aovs & (aovBit(Aov::N) | aovBit(Aov::Id) | aovBit(Aov::Albedo))) m |= kFeatureAov;
   if (!s.render.objectBounds) m |= kDebugNoObjectBounds;
   if (s.render.debugNan) m |= kDebugNan;
   switch (s.render.method) {

@@ -22,6 +22,7 @@ enum Feature : FeatureMask {
   kFeatureSdf = 1u << 4,     // SDF objects: sphere tracing, object shading, their soft shadows
   kFeatureAo = 1u << 5,      // ambient occlusion: terrain horizon-based, objects by SDF samples
   kFeatureLights = 1u << 6,  // point and spot lights, with their shadows
+  kFeatureAov = 1u << 7,     // the centre ray's normal, ids and albedo (render.aovs n, id, albedo)
   kMethodCone = 1u << 8,
   kMethodPom = 1u << 9,
   kMethodLinear = 1u << 10,

@@ -38,6 +38,9 @@ inline constexpr int kAuxObjectT = 3;    // SDF object hit distance, metres, or 
 struct RenderOutput {
   Image radiance;  // RGB linear, mean over samples, row 0 at the top
   Image aux;       // four channels, kAux*
+  // With kFeatureAov, the centre ray's first surface: xyz = world normal, w = object
+  // group or -1 (terrain), -2 (sky); and rgb = albedo, w = material or -1. Else empty.
+  Image aovNormal, aovAlbedo;
   RenderStats stats;
 };
 

@@ -91,7 +91,8 @@ struct Renderer::Impl {
   double prefilterMs = 0.0;
   bool prefilterFromCache = false;
   bool haveSky = false;
-  gl::Texture targets[2];  // radiance sum; the centre ray's record (render_stats.h kAux*)
+  gl::Texture targets[4];  // radiance sum; the centre ray's record (render_stats.h kAux*);
+                           // the AOVs' normal and albedo (RenderOutput)
   int targetW = 0, targetH = 0;
   const TerrainAsset* terrain = nullptr;
   double uploadMs = 0.0;
@@ -133,14 +134,17 @@ struct Renderer::Impl {
 
   // Binds the terrain program, its inputs and the accumulation targets; clears them
   // when starting a new accumulation.
-  void beginPass(GLuint prog, MarchMethod method, int w, int h, bool clear) {
+  void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear) {
+    const MarchMethod method = scene.render.method;
+    const bool aovs = (featuresFor(scene) & kFeatureAov) != 0;
     ensureTargets(w, h);
+    setDrawBuffers(aovs);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
     glViewport(0, 0, w, h);
     if (clear) {
       const float zero[4] = {0, 0, 0, 0};
-      glClearNamedFramebufferfv(fbo.get(), GL_COLOR, 0, zero);
-      glClearNamedFramebufferfv(fbo.get(), GL_COLOR, 1, zero);
+      for (int buffer = 0; buffer < (aovs ? 4 : 2); ++buffer)
+        glClearNamedFramebufferfv(fbo.get(), GL_COLOR, buffer, zero);
     }
     glUseProgram(prog);
     glBindVertexArray(vao.get());
@@ -178,7 +182,8 @@ struct Renderer::Impl {
     }
     // Only the first, unjittered sample writes the per-pixel record.
     const GLboolean auxMask = sampleIndex == 0 ? GL_TRUE : GL_FALSE;
-    glColorMaski(1, auxMask, auxMask, auxMask, auxMask);
+    for (GLuint target = 1; target < 4; ++target)
+      glColorMaski(target, auxMask, auxMask, auxMask, auxMask);
     const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
@@ -192,19 +197,27 @@ struct Renderer::Impl {
   void endPass() {
     glDisable(GL_SCISSOR_TEST);
     glDisablei(GL_BLEND, 0);
-    glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (GLuint target = 1; target < 4; ++target)
+      glColorMaski(target, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
+  // The radiance and the record always; the AOV targets only when the program writes
+  // them (HAS_AOV).
+  void setDrawBuffers(bool aovs) {
+    const GLenum bufs[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                            GL_COLOR_ATTACHMENT3};
+    glNamedFramebufferDrawBuffers(fbo.get(), aovs ? 4 : 2, bufs);
   }
 
   void ensureTargets(int w, int h) {
     if (w == targetW && h == targetH) return;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 4; ++i) {
       targets[i] = gl::Texture::create(GL_TEXTURE_2D);
       glTextureStorage2D(targets[i].get(), 1, GL_RGBA32F, w, h);
       glNamedFramebufferTexture(fbo.get(), GLenum(GL_COLOR_ATTACHMENT0 + i), targets[i].get(), 0);
     }
-    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    glNamedFramebufferDrawBuffers(fbo.get(), 2, bufs);
+    setDrawBuffers(false);
     if (glCheckNamedFramebufferStatus(fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw InternalError("render target framebuffer is incomplete");
     targetW = w;
@@ -413,7 +426,7 @@ void Renderer::renderSample(const Scene& scene, int width, int height, int sampl
   Impl& m = *impl_;
   TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
   const TerrainProgram& prog = m.terrainProgram(featuresFor(scene));
-  m.beginPass(prog.program, scene.render.method, width, height, sampleIndex == 0);
+  m.beginPass(prog.program, scene, width, height, sampleIndex == 0);
   m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
                {});
   m.endPass();
@@ -462,7 +475,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   st.skyPrefilterFromCache = m.prefilterFromCache;
   st.defines = prog.defines;
 
-  m.beginPass(prog.program, scene.render.method, W, H, true);
+  m.beginPass(prog.program, scene, W, H, true);
   const CameraBasis cam = makeCamera(scene.camera);
   {
     // llvmpipe compiles a program's machine code at its first draw in each state (the
@@ -472,7 +485,7 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
     for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
     glFinish();
     st.warmupMs = msSince(tw);
-    m.beginPass(prog.program, scene.render.method, W, H, true);
+    m.beginPass(prog.program, scene, W, H, true);
   }
   const int tile = scene.render.tileSize;
   const int totalDraws = ((W + tile - 1) / tile) * ((H + tile - 1) / tile) * spp;
@@ -498,6 +511,10 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
 
   out.radiance = m.readTarget(0, W, H, 3);
   out.aux = m.readTarget(1, W, H, 4);
+  if (featuresFor(scene) & kFeatureAov) {
+    out.aovNormal = m.readTarget(2, W, H, 4);
+    out.aovAlbedo = m.readTarget(3, W, H, 4);
+  }
   m.endPass();
   finishRenderOutput(out, spp);
   return out;

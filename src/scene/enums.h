@@ -29,6 +29,11 @@ struct EnumNames<SkyType> {
   static constexpr std::array<const char*, 3> names = {"procedural", "gradient", "cubemap"};
 };
 template <>
+struct EnumNames<Aov> {
+  static constexpr std::array<const char*, kAovCount> names = {"z",     "n",  "p",
+                                                               "steps", "id", "albedo"};
+};
+template <>
 struct EnumNames<ByteOrder> {
   static constexpr std::array<const char*, 2> names = {"little", "big"};
 };

@@ -186,6 +186,17 @@ struct MaterialDesc {
   double textureTileMetres = 2.0;
 };
 
+// Arbitrary output variables, written as channels of the EXR beside the colour (the CLI's
+// --aov): depth along the ray, normal, camera-relative position, march steps, object and
+// material ids, albedo. Z, P and steps come from the record every render keeps; N, ids
+// and albedo need the shader's AOV outputs (HAS_AOV), compiled in only when asked for.
+enum class Aov { Z, N, P, Steps, Id, Albedo };
+inline constexpr int kAovCount = 6;
+using AovMask = unsigned;
+inline constexpr AovMask aovBit(Aov a) {
+  return 1u << unsigned(a);
+}
+
 struct RenderDesc {
   int width = 960;
   int height = 540;
@@ -205,6 +216,7 @@ struct RenderDesc {
   // magenta.
   bool objectBounds = true;
   bool debugNan = false;
+  AovMask aovs = 0;  // render.aovs
 };
 
 struct Scene;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "scene/enums.h"
 #include "scene/json_reader.h"
 #include "scene/scene.h"
@@ -223,6 +224,13 @@ void readRender(JsonReader& r, RenderDesc& rd) {
   rd.ao = r.boolean("render.ao", rd.ao);
   rd.objectBounds = r.boolean("render.object_bounds", rd.objectBounds);
   rd.debugNan = r.boolean("render.debug_nan", rd.debugNan);
+  for (const std::string& name : r.strings("render.aovs", JsonReader::kAnyLength)) {
+    const std::optional<Aov> aov = enumFromName<Aov>(name);
+    if (!aov)
+      r.fail("render.aovs", "unknown AOV '" + shortenForMessage(name, 40) +
+                                "', expected some of: z, n, p, steps, id, albedo");
+    rd.aovs |= aovBit(*aov);
+  }
 }
 
 void readMaterials(JsonReader& r, std::vector<MaterialDesc>& materials) {
@@ -335,7 +343,6 @@ nlohmann::json parseJsonObject(const std::string& text, const std::string& fileL
     throw InputError(fileLabel, "expected a JSON object at top level, got " + jsonTypeName(doc));
   return doc;
 }
-
 
 Scene parseScene(const std::string& text, const std::string& fileLabel, const std::string& baseDir,
                  const SceneOverrides& sets, std::set<std::string>* knownKeys) {

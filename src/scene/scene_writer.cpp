@@ -78,6 +78,13 @@ json skyJson(const SkyDesc& sky) {
   return k;
 }
 
+json aovNames(AovMask mask) {
+  json names = json::array();
+  for (int i = 0; i < kAovCount; ++i)
+    if (mask & aovBit(Aov(i))) names.push_back(enumName(Aov(i)));
+  return names;
+}
+
 json renderJson(const RenderDesc& r) {
   return {{"width", r.width},
           {"height", r.height},
@@ -92,7 +99,8 @@ json renderJson(const RenderDesc& r) {
           {"max_depth", r.maxDepth},
           {"ao", r.ao},
           {"object_bounds", r.objectBounds},
-          {"debug_nan", r.debugNan}};
+          {"debug_nan", r.debugNan},
+          {"aovs", aovNames(r.aovs)}};
 }
 
 json materialJson(const MaterialDesc& m) {
