@@ -49,6 +49,7 @@ endif()
 # only here, no GL headers); render. The fronts (cli, viewer, bench) sit on top.
 add_library(terramarch_core STATIC
   src/core/atomic_file.cpp
+  src/core/data_dir.cpp
   src/core/error.cpp
   src/core/input_file.cpp
   src/core/image_io.cpp
@@ -59,6 +60,7 @@ add_library(terramarch_core STATIC
   src/scene/scene.cpp
   src/scene/scene_reader.cpp
   src/scene/shot_list.cpp
+  src/scene/camera_path.cpp
   src/scene/scene_writer.cpp
   src/scene/json_reader.cpp
   src/terrain/heightfield.cpp
@@ -116,6 +118,12 @@ if(TERRAMARCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# libFuzzer targets for the parsers and loaders (clang; tests/fuzz/CMakeLists.txt).
+option(TERRAMARCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(TERRAMARCH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 add_executable(terramarch-bench bench/terrain_bench.cpp)
 target_compile_options(terramarch-bench PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch-bench PRIVATE TERRAMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -138,3 +146,34 @@ target_compile_options(terramarch-view PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch-view PRIVATE GLFW_INCLUDE_NONE)
 target_include_directories(terramarch-view SYSTEM PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 target_link_libraries(terramarch-view PRIVATE terramarch_render terramarch_viewer_core ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
+
+# --- Install in FHS places: binaries in bin, their data in share/terramarch (found there
+# by core/data_dir.h, with no source tree), docs in share/doc/terramarch. And a .deb:
+#   cmake --install build --prefix /tmp/tm      (tests/install_test.sh does this)
+#   cd build && cpack -G DEB                    (dependencies from dpkg-shlibdeps)
+include(GNUInstallDirs)
+install(TARGETS terramarch terramarch-view terramarch-bench terramarch-terragen
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/shaders)
+install(DIRECTORY textures/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/textures)
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/scenes)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+set(CPACK_PACKAGE_NAME terramarch)
+set(CPACK_PACKAGE_VENDOR "terramarch")
+set(CPACK_PACKAGE_CONTACT "terramarch maintainers <terramarch@example.org>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "heightmap landscapes by cone stepping, rendered with OpenGL 4.5")
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "terramarch renders heightmap terrain exactly, by cone stepping or a
+max-mip traversal, with SDF objects, image-based lighting, fog, shadows
+and AO, headless through OSMesa or EGL (llvmpipe is enough), in
+batches sharded over a cluster.")
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Opened at run time, so dpkg-shlibdeps cannot see them: OSMesa, and Mesa's drivers
+# (llvmpipe) behind EGL and OSMesa.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libosmesa6, libgl1-mesa-dri")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

@@ -9,7 +9,7 @@ set(TEST_DEFS
 # CPU only: no GL context needed.
 add_executable(test_core
   test_scene.cpp test_image_io.cpp test_reference.cpp test_cone_map.cpp test_shader_source.cpp test_sky.cpp
-  test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp test_shot_list.cpp)
+  test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp test_shot_list.cpp test_camera_path.cpp)
 target_link_libraries(test_core PRIVATE terramarch_core terramarch_viewer_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
@@ -44,3 +44,18 @@ set_tests_properties(Bench.PlotIsProduced PROPERTIES SKIP_RETURN_CODE 77 LABELS 
 add_test(NAME Shots.ShardedOverGnuParallelEqualsOneRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_parallel_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Shots.ShardedOverGnuParallelEqualsOneRun PROPERTIES SKIP_RETURN_CODE 77 LABELS cli TIMEOUT 300)
+
+# cmake --install into a temporary prefix; the installed binary renders from it.
+add_test(NAME Install.RendersFromThePrefix
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.RendersFromThePrefix PROPERTIES LABELS cli TIMEOUT 300)
+
+# A camera path rendered as frames and made into a video (skips without ffmpeg).
+add_test(NAME Video.CameraPathFramesMakeAnMp4
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Video.CameraPathFramesMakeAnMp4 PROPERTIES SKIP_RETURN_CODE 77 LABELS cli TIMEOUT 300)
+
+# libFuzzer smoke runs of the scene parser and the image loaders (skips without clang).
+add_test(NAME Fuzz.SmokeRunsFindNothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_smoke.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 30)
+set_tests_properties(Fuzz.SmokeRunsFindNothing PROPERTIES SKIP_RETURN_CODE 77 LABELS fuzz TIMEOUT 900)

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "scene/enums.h"
 #include "scene/scene.h"
+#include "scene/shot_list.h"
 #include "sdf/sdf_scene.h"
 #include "test_util.h"
 
@@ -132,10 +133,19 @@ TEST(Scene, EveryKeyIsDocumented) {
     EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << k << " is not documented";
 }
 
-TEST(Scene, ShippedScenesParse) {
+// Every shipped scene parses, and every shipped shot list (scenes/shots/) with every
+// shot's scene under its overrides.
+TEST(Scene, ShippedScenesAndShotListsParse) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(test::sourcePath("scenes"))) {
     if (entry.path().extension() != ".json") continue;
+    if (entry.path().parent_path().filename() == "shots") {
+      const ShotList list = loadShotList(entry.path().string());
+      EXPECT_FALSE(list.shots.empty()) << entry.path();
+      for (const Shot& shot : list.shots)
+        EXPECT_NO_THROW(loadScene(shot.scenePath, shot.sets)) << entry.path() << " " << shot.name;
+      continue;
+    }
     EXPECT_NO_THROW(loadScene(entry.path().string())) << entry.path();
   }
 }

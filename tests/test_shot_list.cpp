@@ -2,9 +2,11 @@
 // and the errors a list can carry, each naming the file and key.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "core/error.h"
+#include "scene/json_reader.h"
 #include "scene/shot_list.h"
 #include "test_util.h"
 
@@ -36,7 +38,7 @@ TEST(ShotList, ShardsPartitionTheListInOrder) {
   ShotList list;
   for (int total = 0; total <= 11; ++total) {
     list.shots.clear();
-    for (int i = 0; i < total; ++i) list.shots.push_back(Shot{i, "s" + std::to_string(i)});
+    for (int i = 0; i < total; ++i) list.shots.push_back(Shot{i, 0, "s" + std::to_string(i)});
     for (int n = 1; n <= 7; ++n) {
       std::vector<int> seen;
       size_t smallest = 1000, largest = 0;
@@ -115,4 +117,33 @@ TEST(ShotList, ErrorsNameTheFileAndKey) {
     EXPECT_NE(message.find(c.needle), std::string::npos) << c.text << "\n -> " << message;
   }
   EXPECT_NE(errorOf(dir.file("none.json")).find("none.json"), std::string::npos);
+}
+
+// An animated shot becomes one entry per frame, each at its camera.time, numbered by
+// {frame} within the shot and by {index} in the list.
+TEST(ShotList, AnAnimatedShotIsOneEntryPerFrame) {
+  test::TempDir dir;
+  const std::string path = dir.file("fly.json");
+  std::ofstream(path) << R"({"scene": "a.json", "output": "{shot}_{frame:03d}.png",
+    "shots": [{"name": "still"}, {"name": "fly", "frames": 5, "seconds": [1, 3]}]})";
+  const ShotList list = loadShotList(path);
+  ASSERT_EQ(list.shots.size(), 6u);
+  EXPECT_EQ(list.shots[0].outputPath, dir.file("still_000.png"));
+  for (int f = 0; f < 5; ++f) {
+    const Shot& s = list.shots[size_t(1 + f)];
+    EXPECT_EQ(s.index, 1 + f);
+    EXPECT_EQ(s.frame, f);
+    char name[32];
+    std::snprintf(name, sizeof name, "fly_%03d.png", f);
+    EXPECT_EQ(s.outputPath, dir.file(name));
+    ASSERT_FALSE(s.sets.empty());
+    EXPECT_EQ(s.sets.back().assignment, "camera.time=" + formatNumber(1.0 + 0.5 * f));
+  }
+  std::ofstream(dir.file("bad.json")) << R"({"scene": "a.json", "output": "{shot}.png",
+    "shots": [{"name": "fly", "frames": 3}]})";
+  EXPECT_NE(errorOf(dir.file("bad.json")).find("shots[0].frames: an animated shot needs"),
+            std::string::npos);
+  std::ofstream(dir.file("same.json")) << R"({"scene": "a.json", "output": "{shot}.png",
+    "shots": [{"name": "fly", "frames": 3, "seconds": [0, 1]}]})";
+  EXPECT_NE(errorOf(dir.file("same.json")).find("the same file"), std::string::npos);
 }

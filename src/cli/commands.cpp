@@ -16,6 +16,7 @@
 #include "core/progress.h"
 #include "core/tonemap.h"
 #include "gl/context.h"
+#include "gl/shader_source.h"
 #include "render/accuracy.h"
 #include "render/camera.h"
 #include "render/renderer.h"
@@ -195,6 +196,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"upload_ms", s.uploadMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},
+              {"shader_dir", shaderRoot()},
               {"relaxed_bake_ms", t.relaxedBakeMs},
               {"relaxed_from_cache", t.relaxedFromCache},
               {"maxmip_build_ms", t.maxMipBuildMs},

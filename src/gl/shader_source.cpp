@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/data_dir.h"
 #include "core/error.h"
 
 namespace fs = std::filesystem;
@@ -95,8 +96,7 @@ std::string mapShaderLog(const std::string& log, const ShaderSource& src) {
 }
 
 std::string shaderRoot() {
-  if (const char* d = std::getenv("TERRAMARCH_SHADER_DIR"); d && *d) return d;
-  return TERRAMARCH_SHADER_DIR;
+  return dataDirectory("TERRAMARCH_SHADER_DIR", "shaders", TERRAMARCH_SHADER_DIR);
 }
 
 }  // namespace terra

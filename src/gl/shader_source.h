@@ -24,7 +24,8 @@ ShaderSource resolveShader(const std::string& root, const std::string& relPath,
 // log to "file.glsl:12:5: error".
 std::string mapShaderLog(const std::string& log, const ShaderSource& src);
 
-// Where shaders live: $TERRAMARCH_SHADER_DIR, else the source tree's shaders/.
+// Where shaders live: $TERRAMARCH_SHADER_DIR, else an installed binary's
+// share/terramarch/shaders, else the source tree's shaders/ (core/data_dir.h).
 std::string shaderRoot();
 
 }  // namespace terra

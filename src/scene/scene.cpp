@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #include "scene/json_reader.h"
@@ -16,9 +17,9 @@ namespace fs = std::filesystem;
 namespace terra {
 
 std::string materialTextureDir() {
-  if (const char* d = std::getenv("TERRAMARCH_TEXTURE_DIR"); d && *d)
-    return (fs::path(d) / "materials").string();
-  return TERRAMARCH_TEXTURE_DIR "/materials";
+  return (fs::path(dataDirectory("TERRAMARCH_TEXTURE_DIR", "textures", TERRAMARCH_TEXTURE_DIR)) /
+          "materials")
+      .string();
 }
 
 bool usesMaterialTextures(const Scene& s) {

@@ -13,6 +13,7 @@
 
 #include "core/ids.h"
 #include "core/tonemap.h"
+#include "scene/camera_path.h"
 
 namespace terra {
 
@@ -29,6 +30,10 @@ struct CameraDesc {
   bool hasLookAt = false;
   glm::dvec3 lookAt{0.0};  // metres; overrides yaw and pitch when given
   double fovYDeg = 50.0;   // degrees, vertical field of view
+  // A path of keyframes (scene/camera_path.h): when given, position and lookAt are the
+  // path's at timeSeconds (the reader evaluates it).
+  std::vector<CameraKey> path;
+  double timeSeconds = 0.0;
 };
 
 // Raw heightmaps (.r16, .raw: 16-bit unsigned; .r32: 32-bit float), as Unity, Unreal,
@@ -248,8 +253,8 @@ struct Scene {
 // what the viewer writes when it saves a shot.
 std::string sceneToJson(const Scene& scene);
 
-// The project's material textures: $TERRAMARCH_TEXTURE_DIR/materials, else the source
-// tree's textures/materials.
+// The project's material textures: $TERRAMARCH_TEXTURE_DIR/materials, else an installed
+// binary's share/terramarch/textures/materials, else the source tree's (core/data_dir.h).
 std::string materialTextureDir();
 
 // One override of a scene key, "key.path=value" or "objects[2].radius=value" (a --set,

@@ -114,6 +114,30 @@ void readCamera(JsonReader& r, CameraDesc& c) {
   if (c.hasLookAt && glm::length(c.lookAt - c.position) < 1e-9)
     r.fail("camera.look_at", "must differ from camera.position");
   c.fovYDeg = r.number("camera.fov", c.fovYDeg, 1.0, 170.0);
+  c.timeSeconds = r.number("camera.time", c.timeSeconds, -1e9, 1e9);
+  const size_t keys = r.objectArray("camera.path");
+  c.path.clear();
+  for (size_t i = 0; i < keys; ++i) {
+    const std::string k = "camera.path[" + std::to_string(i) + "]";
+    CameraKey key;
+    if (!r.has(k + ".time") || !r.has(k + ".position") || !r.has(k + ".look_at"))
+      r.fail(k, "every key needs time (seconds), position and look_at");
+    key.timeSeconds = r.number(k + ".time", 0.0, -1e9, 1e9);
+    key.position = r.vec3(k + ".position", {});
+    key.lookAt = r.vec3(k + ".look_at", {});
+    if (i > 0 && !(key.timeSeconds > c.path.back().timeSeconds))
+      r.fail(k + ".time", "keys must be in increasing time");
+    c.path.push_back(key);
+  }
+  if (!c.path.empty()) {
+    const CameraKey at = evaluateCameraPath(c.path, c.timeSeconds);
+    if (glm::length(at.lookAt - at.position) < 1e-9)
+      r.fail("camera.path", "at camera.time " + formatNumber(c.timeSeconds) +
+                                " the camera looks at its own position");
+    c.position = at.position;
+    c.lookAt = at.lookAt;
+    c.hasLookAt = true;
+  }
 }
 
 void readTerrain(ReadContext& ctx, TerrainDesc& t) {

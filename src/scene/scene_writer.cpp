@@ -31,6 +31,14 @@ json cameraJson(const CameraDesc& c) {
     j["yaw"] = c.yawDeg;
     j["pitch"] = c.pitchDeg;
   }
+  if (!c.path.empty()) {
+    json keys = json::array();
+    for (const CameraKey& k : c.path)
+      keys.push_back(
+          {{"time", k.timeSeconds}, {"position", v3(k.position)}, {"look_at", v3(k.lookAt)}});
+    j["path"] = keys;
+    j["time"] = c.timeSeconds;
+  }
   return j;
 }
 

@@ -43,7 +43,9 @@ bool validName(const std::string& s) {
 
 }  // namespace
 
-std::string fillOutputPattern(const std::string& pattern, const std::string& shot, int index) {
+std::string fillOutputPattern(const std::string& pattern, const std::string& shot, int index,
+                              int frame) {
+  if (frame < 0) frame = index;
   std::string out;
   for (size_t i = 0; i < pattern.size(); ++i) {
     if (pattern[i] != '{') {
@@ -57,12 +59,12 @@ std::string fillOutputPattern(const std::string& pattern, const std::string& sho
     if (field == "shot") {
       out += shot;
     } else if (field == "index" || field == "frame") {
-      out += std::to_string(index);
+      out += std::to_string(field == "index" ? index : frame);
     } else if ((field.rfind("index:0", 0) == 0 || field.rfind("frame:0", 0) == 0) &&
                field.size() == 9 && std::isdigit(static_cast<unsigned char>(field[7])) &&
                field[8] == 'd') {
       const size_t width = size_t(field[7] - '0');
-      std::string n = std::to_string(index);
+      std::string n = std::to_string(field[0] == 'i' ? index : frame);
       out += std::string(n.size() < width ? width - n.size() : 0, '0') + n;
     } else {
       throw InputError(shortenForMessage(pattern),
@@ -114,17 +116,33 @@ ShotList loadShotList(const std::string& path, const std::string& outputOverride
       r.fail(k + ".scene", "no scene: give \"scene\" for the list or for the shot");
     s.sets = common;
     for (auto& o : readSets(r, k + ".set")) s.sets.push_back(o);
-    s.outputPath = fillOutputPattern(pattern, s.name, s.index);
-    const std::string ext = fs::path(s.outputPath).extension().string();
-    if (ext != ".png" && ext != ".exr")
-      throw InputError(
-          path, "output: '" + shortenForMessage(s.outputPath) + "' must end in .png or .exr");
-    s.statsPath = fs::path(s.outputPath).replace_extension(".json").string();
-    if (auto [it, fresh] = outputs.emplace(s.outputPath, int(i)); !fresh)
-      throw InputError(path, "output: the pattern gives shots " + std::to_string(it->second) +
-                                 " and " + std::to_string(i) + " the same file " +
-                                 shortenForMessage(s.outputPath) + " (use {shot} or {index})");
-    list.shots.push_back(std::move(s));
+    // An animated shot: frames evenly over [t0, t1] seconds of the scene's camera path,
+    // each its own entry of the list, so that shards split a long shot too.
+    const int frames = r.integer(k + ".frames", 1, 1, 1000000);
+    const glm::dvec2 seconds = r.vec2(k + ".seconds", {0.0, 0.0}, -1e9, 1e9);
+    if (frames > 1 && !r.has(k + ".seconds"))
+      r.fail(k + ".frames", "an animated shot needs \"seconds\": [t0, t1] along the camera path");
+    for (int f = 0; f < frames; ++f) {
+      Shot frame = s;
+      frame.index = int(list.shots.size());
+      frame.frame = f;
+      if (frames > 1)
+        frame.sets.push_back(SceneOverride(
+            "camera.time=" + formatNumber(seconds.x + (seconds.y - seconds.x) * f / (frames - 1)),
+            path + ": " + k + ".frames"));
+      frame.outputPath = fillOutputPattern(pattern, frame.name, frame.index, frame.frame);
+      const std::string ext = fs::path(frame.outputPath).extension().string();
+      if (ext != ".png" && ext != ".exr")
+        throw InputError(
+            path, "output: '" + shortenForMessage(frame.outputPath) + "' must end in .png or .exr");
+      frame.statsPath = fs::path(frame.outputPath).replace_extension(".json").string();
+      if (auto [it, fresh] = outputs.emplace(frame.outputPath, frame.index); !fresh)
+        throw InputError(path, "output: the pattern gives shots " + std::to_string(it->second) +
+                                   " and " + std::to_string(frame.index) + " the same file " +
+                                   shortenForMessage(frame.outputPath) +
+                                   " (use {shot}, {index} or {frame:04d})");
+      list.shots.push_back(std::move(frame));
+    }
   }
   r.finish();
   return list;

@@ -9,7 +9,8 @@
 //     "set": ["render.width=640"],           // overrides for every shot
 //     "shots": [
 //       {"name": "north", "set": ["camera.position=[0,800,1500]"]},
-//       {"name": "south", "scene": "scenes/hero.json"}
+//       {"name": "south", "scene": "scenes/hero.json"},
+//       {"name": "fly", "frames": 120, "seconds": [0, 4]}   // along the scene's camera.path
 //     ]
 //   }
 // Relative paths resolve against the shot list's folder. Each shot's stats go beside its
@@ -26,6 +27,7 @@ namespace terra {
 
 struct Shot {
   int index = 0;           // position in the list, from 0
+  int frame = 0;           // of an animated shot ("frames": its camera.time steps)
   std::string name;        // unique, [A-Za-z0-9._-]+
   std::string scenePath;   // resolved
   SceneOverrides sets;     // the list's, then the shot's
@@ -53,9 +55,11 @@ Shard parseShard(const std::string& text);
 // the union over I is the list, in order, each shot once).
 std::vector<Shot> shardShots(const ShotList& list, Shard s);
 
-// Fills {shot}, {index}, {index:0Nd} and {frame:0Nd} (the same number) in pattern.
+// Fills {shot}, {index} and {index:0Nd} (the place in the list), {frame} and
+// {frame:0Nd} (the frame of an animated shot; the index where frame < 0) in pattern.
 // Throws InputError naming the pattern for any other {...}.
-std::string fillOutputPattern(const std::string& pattern, const std::string& shot, int index);
+std::string fillOutputPattern(const std::string& pattern, const std::string& shot, int index,
+                              int frame = -1);
 
 // Whether the shot's image and stats both exist: a complete shot.
 bool shotIsComplete(const Shot& shot);
