@@ -17,6 +17,12 @@ option(TERRAMARCH_WERROR "Treat warnings as errors" OFF)
 # -DTERRAMARCH_SANITIZE=address,undefined && ninja -C build-asan && ctest --test-dir
 # build-asan -L 'cpu|cli' (LSAN_OPTIONS=suppressions=tests/lsan.supp: Mesa's and OIIO's leaks)
 set(TERRAMARCH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, empty for none")
+# libFuzzer targets for the parsers and loaders (clang; tests/fuzz/CMakeLists.txt). The
+# library they call is instrumented for coverage too, or the fuzzer is blind inside it.
+option(TERRAMARCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(TERRAMARCH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(TERRAMARCH_SANITIZE)
   add_compile_options(-fsanitize=${TERRAMARCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TERRAMARCH_SANITIZE})
@@ -118,8 +124,6 @@ if(TERRAMARCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# libFuzzer targets for the parsers and loaders (clang; tests/fuzz/CMakeLists.txt).
-option(TERRAMARCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(TERRAMARCH_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

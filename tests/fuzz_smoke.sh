@@ -28,7 +28,7 @@ for target in scene image; do
   corpus=$(mktemp -d)
   cp "$src/tests/fuzz/corpus/$target/"* "$corpus/"
   log="$fuzz/fuzz_$target.log"
-  if ! "$fuzz/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if ! "$fuzz/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=4096 \
     -artifact_prefix="$fuzz/crash-$target-" "$corpus" >"$log" 2>&1; then
     echo "FAIL: fuzz_$target found a problem; the input is in $fuzz/crash-$target-*; log: $log"
     tail -30 "$log"

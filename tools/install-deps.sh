@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev libgtest-dev libgmock-dev
   libimgui-dev libstb-dev xvfb xauth
   gnuplot-nox parallel ffmpeg
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
 
 missing=()
