@@ -91,7 +91,8 @@ target_include_directories(terramarch_core PUBLIC src)
 target_compile_options(terramarch_core PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL
   TERRAMARCH_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
-  TERRAMARCH_TEXTURE_DIR="${CMAKE_SOURCE_DIR}/textures")
+  TERRAMARCH_TEXTURE_DIR="${CMAKE_SOURCE_DIR}/textures"
+  TERRAMARCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(terramarch_core PUBLIC glm::glm PkgConfig::OIIO nlohmann_json::nlohmann_json Threads::Threads)
 
 # --- GL-facing renderer library, linked by the CLI and the viewer.
@@ -163,6 +164,22 @@ install(DIRECTORY textures/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/text
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/scenes)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Man pages from each binary's --help and --version (Debian's help2man), gzipped as
+# Debian wants them, where help2man is installed.
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  foreach(bin terramarch terramarch-view terramarch-bench terramarch-terragen)
+    add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/man/${bin}.1.gz
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+      COMMAND ${HELP2MAN} --no-info --no-discard-stderr --name "part of terramarch, heightmap landscapes by cone stepping"
+              --output ${CMAKE_BINARY_DIR}/man/${bin}.1 $<TARGET_FILE:${bin}>
+      COMMAND gzip -9nf ${CMAKE_BINARY_DIR}/man/${bin}.1
+      DEPENDS ${bin} VERBATIM)
+    list(APPEND TERRAMARCH_MAN_PAGES ${CMAKE_BINARY_DIR}/man/${bin}.1.gz)
+  endforeach()
+  add_custom_target(man ALL DEPENDS ${TERRAMARCH_MAN_PAGES})
+  install(FILES ${TERRAMARCH_MAN_PAGES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
 
 set(CPACK_PACKAGE_NAME terramarch)
 set(CPACK_PACKAGE_VENDOR "terramarch")

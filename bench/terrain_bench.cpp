@@ -117,6 +117,21 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw InputError(a, "option needs a value");
       return std::string(argv[++i]);
     };
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: terramarch-bench [--width W] [--height H] [--reps N] [--json FILE] [--csv FILE] "
+          "[--quick]\n"
+          "Time against error for every terrain march method over a range of budgets, on the\n"
+          "bench shots, against the exact CPU reference (docs/benchmarks.md).\n"
+          "  --csv FILE   one row per shot and configuration, and FILE-summary.csv with the\n"
+          "               Pareto front (tools/plot-bench.sh draws it)\n"
+          "  --quick      one shot and a few configurations\n");
+      return kExitOk;
+    }
+    if (a == "--version") {
+      std::printf("terramarch-bench %s\n", TERRAMARCH_VERSION);
+      return kExitOk;
+    }
     try {
       if (a == "--width")
         width = std::stoi(next());

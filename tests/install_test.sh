@@ -14,6 +14,11 @@ for f in bin/terramarch bin/terramarch-view share/terramarch/shaders/render/terr
   share/doc/terramarch/README.md; do
   [[ -e "$prefix/$f" ]] || { echo "FAIL: $f was not installed"; exit 1; }
 done
+if command -v help2man >/dev/null; then
+  for b in terramarch terramarch-view terramarch-bench terramarch-terragen; do
+    gzip -t "$prefix/share/man/man1/$b.1.gz" 2>/dev/null || { echo "FAIL: no man page for $b"; exit 1; }
+  done
+fi
 cd "$prefix"
 env -u TERRAMARCH_SHADER_DIR -u TERRAMARCH_TEXTURE_DIR "$prefix/bin/terramarch" render \
   share/terramarch/scenes/default.json -o out.png --width 64 --height 36 --spp 1 --stats s.json -q

@@ -241,16 +241,19 @@ Image landscapeMap(const std::string& style, int width, int height, uint32_t see
   return img;
 }
 
-int usage() {
+int usage(std::FILE* out = stderr, int status = kExitInput) {
   std::fprintf(
-      stderr,
+      out,
+      "Generates heightmaps (16-bit PNG) and tileable material textures for terramarch.\n"
       "usage: terramarch-terragen -o OUT.png [--size N] [--height M] [--seed S] [--style "
       "alpine|hills|walls|noise|needles|terraces]\n"
       "  --size N     samples along x (default 1025)\n"
       "  --height M   samples along z (default = size)\n"
       "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys;\n"
-      "               walls, noise, needles, terraces: adversarial maps for the march's tests\n");
-  return kExitInput;
+      "               walls, noise, needles, terraces: adversarial maps for the march's tests\n"
+      "  --material   rock|grass|snow: a tileable sRGB albedo texture instead (--size square)\n"
+      "  --help, --version\n");
+  return status;
 }
 
 }  // namespace
@@ -261,6 +264,11 @@ int main(int argc, char** argv) {
   uint32_t seed = 1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
+    if (a == "--help" || a == "-h") return usage(stdout, kExitOk);
+    if (a == "--version") {
+      std::printf("terramarch-terragen %s\n", TERRAMARCH_VERSION);
+      return kExitOk;
+    }
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "terramarch-terragen: %s: option needs a value\n", a.c_str());

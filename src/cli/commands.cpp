@@ -562,7 +562,7 @@ int run(const std::vector<std::string>& args) {
       return args.empty() ? kExitInput : kExitOk;
     }
     if (args[0] == "--version") {
-      std::printf("terramarch 0.1.0\n");
+      std::printf("terramarch %s\n", TERRAMARCH_VERSION);
       return kExitOk;
     }
     const std::string& cmd = args[0];

@@ -13,7 +13,10 @@ int usage(std::FILE* out, int status) {
       out,
       "usage: terramarch-view SCENE.json [--width W] [--height H] [--script FILE] [--frames N]\n"
       "                      [--screenshot OUT.png] [--stats OUT.json] [--walk] [--target-fps "
-      "F]\n");
+      "F]\n"
+      "Explore a terramarch scene in first person: WASD and the mouse move, F1 hides the\n"
+      "panel. --script runs a scripted walk (tests/scenes), --stats writes the frame times.\n"
+      "  --help, --version   this text, the version\n");
   return status;
 }
 
@@ -25,6 +28,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") return usage(stdout, kExitOk);
+    if (a == "--version") {
+      std::printf("terramarch-view %s\n", TERRAMARCH_VERSION);
+      return kExitOk;
+    }
     if (a == "--walk") {
       o.walk = true;
       continue;
