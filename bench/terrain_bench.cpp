@@ -42,6 +42,12 @@ struct Config {
     return method == o.method && steps == o.steps &&
            (method != MarchMethod::RelaxedBinary || binarySteps == o.binarySteps);
   }
+  // The per-shot table's: "4112 (default)", "32", for relaxed_binary "4112 (default), b4".
+  std::string budgetLabel(int budget) const {
+    std::string s = std::to_string(budget) + (steps ? "" : " (default)");
+    if (method == MarchMethod::RelaxedBinary) s += ", b" + std::to_string(binarySteps);
+    return s;
+  }
   // "default", "32", or for relaxed_binary "default/b4": the budget, then the bisections.
   std::string label() const {
     std::string s = steps ? std::to_string(steps) : "default";
@@ -242,16 +248,10 @@ int main(int argc, char** argv) {
         res.exhausted = first.stats.budgetExhausted;
         res.pixels = long(width) * height;
         res.acc = measureAccuracy(s, asset.heightfield, asset.frame, first.aux);
-        std::printf(
-            "| %s | %s | %d%s | %.1f | %.1f | %d | %ld | %ld | %.4g | %.3g |\n", label.c_str(),
-            methodName(c.method), res.budget,
-            (c.steps ? ""
-                     : " (default)" + std::string(c.method == MarchMethod::RelaxedBinary
-                                                      ? ", b" + std::to_string(c.binarySteps)
-                                                      : ""))
-                .c_str(),
-            res.medianMs, res.stepsMean, res.stepsMax, res.acc.holes, res.acc.falseHits,
-            res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
+        std::printf("| %s | %s | %s | %.1f | %.1f | %d | %ld | %ld | %.4g | %.3g |\n",
+                    label.c_str(), methodName(c.method), c.budgetLabel(res.budget).c_str(),
+                    res.medianMs, res.stepsMean, res.stepsMax, res.acc.holes, res.acc.falseHits,
+                    res.acc.depthErrorMaxTexels, res.acc.depthErrorMeanTexels);
         std::fflush(stdout);
         results.push_back(res);
       }
