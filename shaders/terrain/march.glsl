@@ -161,7 +161,19 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
   }
   return terrainOutOfSteps(budget);
 }
-#elif defined(METHOD_CONE)
+#elif defined(METHOD_CONE) || defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
+// Cone stepping, conservative or relaxed: one walk of the cells, which differ only in
+// what a cone step may have crossed.
+#if defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
+const bool kRelaxedCones = true;
+#else
+const bool kRelaxedCones = false;
+#endif
+#if defined(METHOD_RELAXED_BINARY)
+const bool kBinaryFinish = true;
+#else
+const bool kBinaryFinish = false;
+#endif
 TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
   vec2 invRd = safeInverse(rd.xz);
   ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
@@ -169,6 +181,9 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
   float horiz = length(rd.xz);
   float t = tStart;
   ivec2 c = cellAt(ro.xz + rd.xz * t);
+  // Relaxed: >= 0 while the cells up to tBelow, where the last relaxed step ended below
+  // the surface, are being solved one by one for the crossing.
+  float tBelow = -1.0;
   for (int i = 0; i < budget; ++i) {
     vec2 cellMin = terrainGrid.xy + vec2(c) * terrainGrid.zw;
     vec2 tSide = (cellMin + exitSide * terrainGrid.zw - ro.xz) * invRd;
@@ -179,76 +194,33 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
     // it leaves the cell, which guarantees progress; otherwise the cell is solved below.
     vec2 cone = texelFetch(uCones, c, 0).rg;
     float apexY = terrainMin.w + cone.y * terrainMax.w;
-    if (p.y > apexY) {
-      float ratio = min(cone.x * terrainCone.x, 1e20);
-      float denom = horiz - ratio * rd.y;
-      float s = denom > 0.0 ? 0.999 * ratio * (p.y - apexY) / denom : kBig;
-      if (t + s >= tCellExit) {
-        t += s;
-        if (t >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
-        c = cellAt(ro.xz + rd.xz * t);
-        continue;
-      }
-    }
-
-    float yExit = ro.y + rd.y * tCellExit;
-    if (min(p.y, yExit) <= maxOf(cellCorners(c))) {
-      float s = cellFirstHit(c, cellMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tCellExit);
-      if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
-    }
-    if (tCellExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
-    t = tCellExit;
-    if (tSide.x <= tSide.y) c.x += stepDir.x;
-    else c.y += stepDir.y;
-    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
-      return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
-  }
-  return terrainOutOfSteps(budget);
-}
-#elif defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
-  vec2 invRd = safeInverse(rd.xz);
-  ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
-  vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
-  float horiz = length(rd.xz);
-  float t = tStart;
-  ivec2 c = cellAt(ro.xz + rd.xz * t);
-  // >= 0 while the cells up to tBelow, where the last relaxed step ended below the
-  // surface, are being solved one by one for the crossing.
-  float tBelow = -1.0;
-  for (int i = 0; i < budget; ++i) {
-    vec2 cellMin = terrainGrid.xy + vec2(c) * terrainGrid.zw;
-    vec2 tSide = (cellMin + exitSide * terrainGrid.zw - ro.xz) * invRd;
-    float tCellExit = min(min(tSide.x, tSide.y), tEnd);
-    vec3 p = ro + rd * t;
-    vec2 cone = texelFetch(uCones, c, 0).rg;
-    float apexY = terrainMin.w + cone.y * terrainMax.w;
     if (tBelow < 0.0 && p.y > apexY) {
       float ratio = min(cone.x * terrainCone.x, 1e20);
       float denom = horiz - ratio * rd.y;
-      float s = denom > 0.0 ? ratio * (p.y - apexY) / denom : kBig;
-      // Taken only when it leaves the cell, which guarantees progress.
+      // A conservative step stops a hair short of its cone; a relaxed one need not.
+      float s = denom > 0.0 ? (kRelaxedCones ? 1.0 : 0.999) * ratio * (p.y - apexY) / denom : kBig;
       if (t + s >= tCellExit) {
-        float tNext = min(t + s, tEnd);
-        if (rayClearance(ro, rd, tNext) > 0.0) {
-          // Still above: by the cone's relaxed property, nothing was crossed.
+        float tNext = t + s;
+        // A conservative cone holds no surface; after a relaxed step, a ray still above
+        // the surface has crossed nothing, by the cone's relaxed property.
+        if (!kRelaxedCones || rayClearance(ro, rd, min(tNext, tEnd)) > 0.0) {
           if (tNext >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
           t = tNext;
           c = cellAt(ro.xz + rd.xz * t);
           continue;
         }
-#if defined(METHOD_RELAXED_BINARY)
-        float a = t, b = tNext;
-        int halvings = int(terrainCone.z);
-        for (int k = 0; k < halvings; ++k) {
-          float m = 0.5 * (a + b);
-          if (rayClearance(ro, rd, m) > 0.0) a = m;
-          else b = m;
+        tNext = min(tNext, tEnd);
+        if (kBinaryFinish) {
+          float a = t, b = tNext;
+          int halvings = int(terrainCone.z);
+          for (int k = 0; k < halvings; ++k) {
+            float m = 0.5 * (a + b);
+            if (rayClearance(ro, rd, m) > 0.0) a = m;
+            else b = m;
+          }
+          return terrainHitAt(0.5 * (a + b), ro, rd, i + 1 + halvings);
         }
-        return terrainHitAt(0.5 * (a + b), ro, rd, i + 1 + halvings);
-#else
         tBelow = tNext;
-#endif
       }
     }
 
@@ -258,8 +230,8 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
       if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
     }
     if (tCellExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
-    // The cells of the last step held no crossing after all (the step's end was below
-    // the surface by less than float can tell): relaxed steps again.
+    // The cells of the last relaxed step held no crossing after all (its end was below
+    // the surface by less than float can tell): cone steps again.
     if (tCellExit >= tBelow) tBelow = -1.0;
     t = tCellExit;
     if (tSide.x <= tSide.y) c.x += stepDir.x;

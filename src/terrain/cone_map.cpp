@@ -63,6 +63,31 @@ struct Node {
   int level, x, z;
 };
 
+// Runs the rows [0, rows) over threads (0: every hardware thread), each thread with
+// its own worker from makeWorker() (a callable taking the row, holding that thread's
+// scratch state); rowDone, if given, is called after each row, one call at a time.
+template <typename MakeWorker>
+void forEachRowInParallel(int rows, int threads, const std::function<void()>& rowDone,
+                          MakeWorker makeWorker) {
+  const int nThreads =
+      threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<int> nextRow{0};
+  std::mutex progressMutex;
+  std::vector<std::thread> pool;
+  for (int i = 0; i < nThreads; ++i)
+    pool.emplace_back([&] {
+      auto worker = makeWorker();
+      for (int row; (row = nextRow.fetch_add(1)) < rows;) {
+        worker(row);
+        if (rowDone) {
+          std::lock_guard<std::mutex> lock(progressMutex);
+          rowDone();
+        }
+      }
+    });
+  for (auto& th : pool) th.join();
+}
+
 }  // namespace
 
 ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void()>& rowDone) {
@@ -173,23 +198,11 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
     }
   };
 
-  int nThreads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<int> nextRow{0};
-  std::mutex progressMutex;
-  std::vector<std::thread> pool;
-  for (int i = 0; i < nThreads; ++i)
-    pool.emplace_back([&] {
-      std::vector<Node> stack;
-      stack.reserve(256);
-      for (int row; (row = nextRow.fetch_add(1)) < nz;) {
-        bakeRow(row, stack);
-        if (rowDone) {
-          std::lock_guard<std::mutex> lock(progressMutex);
-          rowDone();
-        }
-      }
-    });
-  for (auto& th : pool) th.join();
+  forEachRowInParallel(nz, threads, rowDone, [&] {
+    std::vector<Node> stack;
+    stack.reserve(256);
+    return [&bakeRow, stack](int row) mutable { bakeRow(row, stack); };
+  });
   return cm;
 }
 
@@ -203,15 +216,6 @@ namespace {
 // conservative ones (the default scene: 0 holes, but 17 steps a ray against cone's 11).
 constexpr int kRelaxedDirections = 16;
 constexpr double kNearCells = 4.0;
-
-double bilinear(const Heightfield& hf, double x, double z) {
-  const int ix = std::clamp(int(std::floor(x)), 0, hf.cellsX() - 1);
-  const int iz = std::clamp(int(std::floor(z)), 0, hf.cellsZ() - 1);
-  const double u = std::clamp(x - ix, 0.0, 1.0), v = std::clamp(z - iz, 0.0, 1.0);
-  const double h00 = hf.at(ix, iz), h10 = hf.at(ix + 1, iz), h01 = hf.at(ix, iz + 1),
-               h11 = hf.at(ix + 1, iz + 1);
-  return (h00 * (1 - u) + h10 * u) * (1 - v) + (h01 * (1 - u) + h11 * u) * v;
-}
 
 }  // namespace
 
@@ -246,7 +250,7 @@ ConeMap bakeRelaxedConeMap(const Heightfield& hf, int threads,
       for (double rho = 0.5;;) {
         const double px = x0 + dirX[k] * rho, pz = z0 + dirZ[k] * rho;
         if (px < 0.0 || pz < 0.0 || px > nx || pz > nz) break;
-        const double h = bilinear(hf, px, pz);
+        const double h = gridHeight(hf, px, pz);
         const double g = (h - apex) / rho;
         // A margin for the heights' float rounding (half an ulp each, over the distance of
         // either slope): on a plane every g is the same slope.
@@ -268,21 +272,11 @@ ConeMap bakeRelaxedConeMap(const Heightfield& hf, int threads,
     cm.data[(size_t(cz) * nx + cx) * 2 + 1] = float(apex);
   };
 
-  int nThreads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<int> nextRow{0};
-  std::mutex progressMutex;
-  std::vector<std::thread> pool;
-  for (int i = 0; i < nThreads; ++i)
-    pool.emplace_back([&] {
-      for (int row; (row = nextRow.fetch_add(1)) < nz;) {
-        for (int cx = 0; cx < nx; ++cx) bakeCell(cx, row);
-        if (rowDone) {
-          std::lock_guard<std::mutex> lock(progressMutex);
-          rowDone();
-        }
-      }
-    });
-  for (auto& th : pool) th.join();
+  forEachRowInParallel(nz, threads, rowDone, [&] {
+    return [&](int row) {
+      for (int cx = 0; cx < nx; ++cx) bakeCell(cx, row);
+    };
+  });
   return cm;
 }
 

@@ -29,6 +29,25 @@ bool isRawHeightmap(const std::string& path) {
 
 namespace {
 
+// A width x height map from path whose sample i is sampleAt(i), every one checked finite.
+template <typename SampleAt>
+Heightfield heightfieldFrom(const std::string& path, int width, int height, SampleAt sampleAt) {
+  Heightfield hf;
+  hf.width = width;
+  hf.height = height;
+  hf.source = path;
+  hf.values.resize(size_t(width) * height);
+  for (size_t i = 0; i < hf.values.size(); ++i) {
+    const float v = sampleAt(i);
+    if (!std::isfinite(v))
+      throw InputError(path, "heightmap sample " + std::to_string(i % hf.width) + "," +
+                                 std::to_string(i / hf.width) + " is not a finite number");
+    hf.values[i] = v;
+  }
+  hf.rehash();
+  return hf;
+}
+
 Heightfield loadRawHeightfield(const std::string& path, const RawLayout& raw) {
   checkInputFile(path, "heightmap", kMaxImageFileBytes);
   const bool isFloat = imageExtension(path) == "r32";
@@ -58,29 +77,18 @@ Heightfield loadRawHeightfield(const std::string& path, const RawLayout& raw) {
   if (!in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes)))
     throw InputError(path, "cannot read the heightmap");
   const bool swap = (raw.byteOrder == ByteOrder::Big) != (std::endian::native == std::endian::big);
-  Heightfield hf;
-  hf.width = size.x;
-  hf.height = size.y;
-  hf.source = path;
-  hf.values.resize(size_t(samples));
-  for (size_t i = 0; i < hf.values.size(); ++i) {
+  return heightfieldFrom(path, size.x, size.y, [&](size_t i) {
     unsigned char* b = data.data() + i * sampleBytes;
     if (swap) std::reverse(b, b + sampleBytes);
-    float v;
     if (isFloat) {
+      float v;
       std::memcpy(&v, b, 4);
-    } else {
-      uint16_t u;
-      std::memcpy(&u, b, 2);
-      v = float(u) / 65535.0f;
+      return v;
     }
-    if (!std::isfinite(v))
-      throw InputError(path, "heightmap sample " + std::to_string(i % hf.width) + "," +
-                                 std::to_string(i / hf.width) + " is not a finite number");
-    hf.values[i] = v;
-  }
-  hf.rehash();
-  return hf;
+    uint16_t u;
+    std::memcpy(&u, b, 2);
+    return float(u) / 65535.0f;
+  });
 }
 
 }  // namespace
@@ -92,20 +100,8 @@ Heightfield loadHeightfield(const std::string& path, const RawLayout& raw) {
   if (img.width < 2 || img.height < 2)
     throw InputError(path, "heightmap must be at least 2x2 samples, got " +
                                std::to_string(img.width) + "x" + std::to_string(img.height));
-  Heightfield hf;
-  hf.width = img.width;
-  hf.height = img.height;
-  hf.source = path;
-  hf.values.resize(size_t(hf.width) * hf.height);
-  for (size_t i = 0; i < hf.values.size(); ++i) {
-    float v = img.pixels[i * img.channels];
-    if (!std::isfinite(v))
-      throw InputError(path, "heightmap sample " + std::to_string(i % hf.width) + "," +
-                                 std::to_string(i / hf.width) + " is not a finite number");
-    hf.values[i] = v;
-  }
-  hf.rehash();
-  return hf;
+  return heightfieldFrom(path, img.width, img.height,
+                         [&](size_t i) { return img.pixels[i * img.channels]; });
 }
 
 Heightfield resampleToFit(const Heightfield& hf, int maxSamples) {
@@ -160,6 +156,14 @@ TerrainFrame TerrainFrame::from(const TerrainDesc& desc, const Heightfield& hf) 
   f.boxMax = {f.minCorner.x + desc.sizeMetres.x, std::max(y0, y1) + pad,
               f.minCorner.y + desc.sizeMetres.y};
   return f;
+}
+
+double gridHeight(const Heightfield& hf, double gx, double gz) {
+  gx = std::clamp(gx, 0.0, double(hf.cellsX()));
+  gz = std::clamp(gz, 0.0, double(hf.cellsZ()));
+  const int cx = std::min(int(gx), hf.cellsX() - 1), cz = std::min(int(gz), hf.cellsZ() - 1);
+  const glm::dvec4 h(hf.at(cx, cz), hf.at(cx + 1, cz), hf.at(cx, cz + 1), hf.at(cx + 1, cz + 1));
+  return surface::patchHeight(h, glm::dvec2(gx - cx, gz - cz));
 }
 
 double surfaceHeight(const Heightfield& hf, const TerrainFrame& frame, double x, double z) {

@@ -59,5 +59,8 @@ struct TerrainFrame {
 
 // Height of the bilinear surface at world (x, z), in metres; clamps to the edge.
 double surfaceHeight(const Heightfield& hf, const TerrainFrame& frame, double x, double z);
+// The same in the grid's own units: at (gx, gz) cells from sample (0, 0), in sample
+// values v; clamps to the edge.
+double gridHeight(const Heightfield& hf, double gx, double gz);
 
 }  // namespace terra
