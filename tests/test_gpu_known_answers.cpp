@@ -181,6 +181,7 @@ TEST(SkyOrientation, GpuSeesEachFaceWhereItShouldBe) {
   Scene s = flatScene(MarchMethod::Cone);
   s.camera.position = {0.0, 50000.0, 0.0};  // far above a small terrain: the view is all sky
   s.terrain.sizeMetres = {10.0, 10.0};
+  s.terrain.edge = TerrainEdge::Void;  // nothing beyond the map
   s.camera.fovYDeg = 90.0;
   s.render.width = s.render.height = 64;
   TerrainAsset asset = test::makeAsset(makeFlatHeightfield(2, 2, 0.0f), s.terrain);

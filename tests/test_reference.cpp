@@ -36,7 +36,9 @@ glm::dvec3 randomDownward(std::mt19937& rng, double minDown = 0.05) {
 
 TEST(Reference, FlatPlaneHitDistanceIsExact) {
   Heightfield hf = makeFlatHeightfield(65, 65, 0.25f);
-  TerrainFrame f = TerrainFrame::from(squareDesc(1000.0, 0.0, 400.0), hf);  // plane at 100 m
+  TerrainDesc desc = squareDesc(1000.0, 0.0, 400.0);  // plane at 100 m
+  desc.edge = TerrainEdge::Void;
+  TerrainFrame f = TerrainFrame::from(desc, hf);
   std::mt19937 rng(1);
   int hits = 0;
   for (int i = 0; i < 2000; ++i) {
@@ -53,6 +55,63 @@ TEST(Reference, FlatPlaneHitDistanceIsExact) {
     }
   }
   EXPECT_GT(hits, 500);
+}
+
+TEST(Reference, SkirtApronIsThePlaneAtTheLowestHeight) {
+  // Beyond the map the skirt's apron lies at the box's floor; every downward ray hits.
+  Heightfield hf = makeFlatHeightfield(17, 17, 0.25f);
+  hf.values[5 * 17 + 7] = 0.75f;  // a peak: the floor is the lowest sample, not the highest
+  TerrainDesc desc = squareDesc(1000.0, 0.0, 400.0);
+  ASSERT_EQ(desc.edge, TerrainEdge::Skirt) << "the default edge";
+  TerrainFrame f = TerrainFrame::from(desc, hf);
+  EXPECT_NEAR(f.boxMin.y, 100.0, 1e-2);
+  std::mt19937 rng(2);
+  int onApron = 0;
+  for (int i = 0; i < 2000; ++i) {
+    glm::dvec3 o(700.0, 300.0, -200.0);  // outside the map, above the apron
+    glm::dvec3 d = randomDownward(rng);
+    RayHit h = intersectTerrainReference(hf, f, o, d);
+    ASSERT_TRUE(h.hit) << i;
+    if (!h.onApron) continue;
+    ++onApron;
+    const double tFloor = (f.boxMin.y - o.y) / d.y;
+    EXPECT_NEAR(h.t, tFloor, 1e-12 * tFloor) << i;
+    const glm::dvec3 p = o + d * h.t;
+    EXPECT_FALSE(std::abs(p.x) < 499.0 && std::abs(p.z) < 499.0) << "apron inside the map " << i;
+    EXPECT_EQ(referenceNormal(hf, f, h), glm::dvec3(0.0, 1.0, 0.0));
+  }
+  EXPECT_GT(onApron, 1000);
+  // Upward rays miss; a ray starting in the ground beyond the map hits where it starts;
+  // a horizontal ray from outside below the border meets the map's wall.
+  EXPECT_FALSE(intersectTerrainReference(hf, f, {700.0, 300.0, 0.0}, {0.0, 1.0, 0.0}).hit);
+  RayHit buried = intersectTerrainReference(hf, f, {700.0, 50.0, 0.0}, {0.0, 1.0, 0.0}, 2.0);
+  EXPECT_TRUE(buried.hit && buried.onApron && buried.t == 2.0);
+  RayHit wall = intersectTerrainReference(hf, f, {-700.0, 99.998, 3.0}, {1.0, 0.0, 0.0});
+  EXPECT_TRUE(wall.hit && !wall.onApron);
+  EXPECT_NEAR(wall.t, 200.0, 1e-9);
+  desc.edge = TerrainEdge::Void;
+  EXPECT_FALSE(intersectTerrainReference(hf, TerrainFrame::from(desc, hf), {700.0, 300.0, 0.0},
+                                         glm::normalize(glm::dvec3(1.0, -1.0, 0.0)))
+                   .hit);
+}
+
+TEST(Reference, SampleSlopesAreExactOnAPlane) {
+  // h = 0.3 x - 0.1 z + 50 metres: central and one-sided differences are exact.
+  const int n = 9;
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  TerrainDesc desc = squareDesc(80.0, 0.0, 100.0);  // 10 m cells, 100 m per unit
+  TerrainFrame f = TerrainFrame::from(desc, hf);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x) {
+      const double wx = f.minCorner.x + x * 10.0, wz = f.minCorner.y + z * 10.0;
+      hf.values[size_t(z) * n + x] = float((0.3 * wx - 0.1 * wz + 50.0) / 100.0);
+    }
+  const std::vector<glm::vec2> slopes = sampleSlopes(hf, f);
+  ASSERT_EQ(slopes.size(), size_t(n * n));
+  for (const glm::vec2& s : slopes) {
+    EXPECT_NEAR(s.x, 0.3, 1e-5);
+    EXPECT_NEAR(s.y, -0.1, 1e-5);
+  }
 }
 
 TEST(Reference, TiltedPlaneHitDistanceIsExact) {

@@ -21,4 +21,9 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 materialFrame;
   vec4 shadowParams;
   ivec4 terrainLevels;
+  vec4 terrainLayers;
+  vec4 waterLevel;
+  vec4 waterColour;
+  vec4 airScattering;
+  vec4 airHeights;
 };

@@ -46,6 +46,23 @@ TM_ID kTextureGrass = 2;
 TM_ID kTextureSnow = 3;
 TM_ID kTextureCount = 4;
 
+// What lies beyond the heightmap (terrain.edge).
+TM_ID kEdgeVoid = 0;   // nothing: the sky's lower half
+TM_ID kEdgeSkirt = 1;  // flat ground at the map's lowest height
+TM_ID kEdgeCount = 2;
+
+// Which part of the terrain a hit is on: the heightmap's surface, a wall of its box
+// (where a ray enters through a side below the border), or the apron beyond it.
+TM_ID kTerrainSurface = 0;
+TM_ID kTerrainWall = 1;
+TM_ID kTerrainApron = 2;
+
+// Display transforms (render.tonemap; common/tonemap.glsl).
+TM_ID kToneMapAces = 0;
+TM_ID kToneMapLinear = 1;
+TM_ID kToneMapAgx = 2;
+TM_ID kToneMapCount = 3;
+
 // Uniform block binding points.
 TM_ID kBindingFrame = 0;
 TM_ID kBindingSky = 1;
@@ -60,6 +77,8 @@ TM_ID kUnitSkySpecular = 3;
 TM_ID kUnitDfg = 4;
 TM_ID kUnitRock = 5;  // then grass (6) and snow (7)
 TM_ID kUnitMaxMip = 8;
+TM_ID kUnitSlopes = 9;
+TM_ID kUnitColourMap = 10;
 TM_ID kUnitDisplayInput = 0;  // display.frag's one input
 TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input
 

@@ -1,14 +1,25 @@
-// Height-exponential fog, integrated in closed form along the ray: density
-// sigma(y) = a * exp(-b * (y - yCamera)), with log(a) = fogParams.x (a in 1/m, at the
-// camera's height) and b = fogParams.y (1/m). Optical depth from the segment's start to
-// distance t along unit rd:
-//   tau = a0 * (1 - exp(-k t)) / k,  k = b * rd.y,  and a0 * t as k -> 0,
-// with a0 the density at the start. It is evaluated in logarithms: with a falloff of a
-// few metres, a0 underflows to 0 over a few hundred metres of height while the other
-// factor overflows to infinity, and 0 * inf is NaN.
-float fogOpticalDepth(vec3 ro, vec3 rd, float t) {
-  float b = fogParams.y;
-  float logA = fogParams.x - b * ro.y;
+// The media between the eye and a surface: the scene's height fog and the aerial
+// perspective of the clear-sky atmosphere (sky/atmosphere.h), both exponential in height
+// and integrated in closed form along the ray. Density sigma(y) = a * exp(-b * (y -
+// yStart)) with a the density at the segment's start; optical depth to distance t along
+// unit rd:
+//   tau = a * (1 - exp(-k t)) / k,  k = b * rd.y,  and a * t as k -> 0.
+// It is evaluated in logarithms: with a falloff of a few metres, a underflows to 0 over a
+// few hundred metres of height while the other factor overflows to infinity, and 0 * inf
+// is NaN.
+//  - Fog (HAS_FOG): a = fogParams.x (log, at the camera's height), b = fogParams.y; its
+//    light is the fog colour plus a forward glow around the sun.
+//  - Aerial perspective (HAS_AERIAL_PERSPECTIVE): Rayleigh (spectral) and Mie, each with
+//    its own scale height. Its light is the single-scattering limit (1 - T) L_inf per
+//    channel, where L_inf, the radiance of an endless path in that direction, is the
+//    sky's own (blurred, and at the horizon for rays below it): in a homogeneous layer
+//    that limit is exact, and it keeps the haze the colour of whatever sky is loaded,
+//    image skies and sunsets included.
+
+// Optical depth of unit rd over [0, t] from ro in a medium of density exp(logA - b * y),
+// y camera-relative.
+float exponentialOpticalDepth(float logAtEye, float b, vec3 ro, vec3 rd, float t) {
+  float logA = logAtEye - b * ro.y;
   float k = b * rd.y;
   float x = -k * t;
   float logQ;  // log of (1 - exp(x)) / k, which is positive for any sign of k
@@ -18,22 +29,39 @@ float fogOpticalDepth(vec3 ro, vec3 rd, float t) {
   return exp(min(logA + logQ, 80.0));
 }
 
-float fogTransmittance(vec3 ro, vec3 rd, float t) {
-#if defined(HAS_FOG)
-  return exp(-fogOpticalDepth(ro, rd, t));
+float fogOpticalDepth(vec3 ro, vec3 rd, float t) { return exponentialOpticalDepth(fogParams.x, fogParams.y, ro, rd, t); }
+
+vec3 airTransmittance(vec3 ro, vec3 rd, float t) {
+#if defined(HAS_AERIAL_PERSPECTIVE)
+  float rayleigh = exponentialOpticalDepth(airHeights.x, airHeights.y, ro, rd, t);
+  float mie = exponentialOpticalDepth(airHeights.z, airHeights.w, ro, rd, t);
+  return exp(-(airScattering.rgb * rayleigh + airScattering.w * mie));
 #else
-  return 1.0;
+  return vec3(1.0);
 #endif
 }
 
-// Light scattered towards the eye along the segment: the fog colour plus the sun's
-// forward-scattering glow.
-vec3 fogInscattered(vec3 ro, vec3 rd, float t) {
+// What the media leave of a segment's radiance over t metres, per channel. withAir:
+// false for the sky, whose radiance has its atmosphere in it already.
+vec3 mediaTransmittance(vec3 ro, vec3 rd, float t, bool withAir) {
+#if defined(HAS_FOG)
+  float fog = exp(-fogOpticalDepth(ro, rd, t));
+#else
+  float fog = 1.0;
+#endif
+  return withAir ? fog * airTransmittance(ro, rd, t) : vec3(fog);
+}
+
+// Light the media scatter towards the eye over the segment.
+vec3 mediaInscattered(vec3 ro, vec3 rd, float t, bool withAir) {
+  vec3 light = vec3(0.0);
 #if defined(HAS_FOG)
   float sunAmount = pow(max(dot(rd, sunDirection.xyz), 0.0), 8.0);
-  vec3 inscatter = fogColour.rgb + sunRadiance.rgb * (0.08 * sunAmount);
-  return inscatter * (1.0 - fogTransmittance(ro, rd, t));
-#else
-  return vec3(0.0);
+  light += (fogColour.rgb + sunRadiance.rgb * (0.08 * sunAmount)) * (1.0 - exp(-fogOpticalDepth(ro, rd, t)));
 #endif
+#if defined(HAS_AERIAL_PERSPECTIVE)
+  vec3 horizonward = normalize(vec3(rd.x, max(rd.y, 0.03), rd.z));
+  if (withAir) light += (1.0 - airTransmittance(ro, rd, t)) * skySpecular(horizonward, 0.5);
+#endif
+  return light;
 }

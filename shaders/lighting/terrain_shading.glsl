@@ -23,6 +23,28 @@ Footprint hitFootprint(vec3 rd, float t, vec3 n, vec3 rdDx, vec3 rdDy) {
   return f;
 }
 
+// The exact patch's normal, or the wall's or apron's.
+vec3 terrainGeometricNormal(TerrainHit hit) {
+  return hit.part == kTerrainSurface ? terrainNormal(hit.cell, hit.uv) : hit.faceNormal;
+}
+
+// A terrain hit's footprint, on its tangent plane.
+Footprint terrainFootprint(TerrainHit hit, vec3 rd, vec3 rdDx, vec3 rdDy) {
+  return hitFootprint(rd, hit.t, terrainGeometricNormal(hit), rdDx, rdDy);
+}
+
+// The smooth shading normal (terrain/heightfield.glsl) filtered by the footprint f; the
+// walls and the apron are flat.
+vec3 terrainShadingNormal(TerrainHit hit, Footprint f) {
+  if (hit.part != kTerrainSurface) return hit.faceNormal;
+  return terrainShadingNormal(hit.cell, hit.uv, f.dPdx.xz / terrainGrid.zw, f.dPdy.xz / terrainGrid.zw);
+}
+
+#if defined(HAS_COLOUR_MAP)
+// terrain.colour_map: sRGB, mipmapped, one texel per cell.
+layout(binding = kUnitColourMap) uniform sampler2D uColourMap;
+#endif
+
 #if defined(HAS_MATERIAL_TEXTURES)
 // sRGB albedo textures with mipmaps: trilinear, 16x anisotropic, repeating.
 layout(binding = kUnitRock) uniform sampler2D uRockTexture;
@@ -67,6 +89,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   float grassAmount = smoothstep(0.78, 0.9, flatness);
   float snowLine = 0.74 + 0.1 * (1.0 - flatness);
   float snowAmount = smoothstep(snowLine, snowLine + 0.08, heightFrac) * smoothstep(0.55, 0.75, flatness);
+  vec3 plain = mix(mix(stone, ground, grassAmount), snow, snowAmount);
 #if defined(HAS_MATERIAL_TEXTURES)
   vec3 q = (p + materialFrame.yzw) * materialFrame.x;
   vec3 w = pow(abs(n), vec3(4.0));
@@ -80,6 +103,15 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   snow *= snowTex / kSnowMean;
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
+#if defined(HAS_COLOUR_MAP)
+  // The image sets the colour; the material textures keep their detail on it, as the
+  // ratio of the textured palette's luminance to the plain one's.
+  vec2 extent = terrainGrid.zw * vec2(terrainSize.zw);
+  vec3 photo = textureGrad(uColourMap, (p.xz - terrainGrid.xy) / extent, f.dPdx.xz / extent, f.dPdy.xz / extent).rgb;
+  const vec3 kLuma = vec3(0.2126, 0.7152, 0.0722);
+  float detail = dot(m.albedo, kLuma) / max(dot(plain, kLuma), 1e-4);
+  m.albedo = mix(m.albedo, photo * detail, terrainLayers.x);
+#endif
   m.roughness = mix(mix(0.8, 0.95, grassAmount), 0.55, snowAmount);
   return m;
 }

@@ -43,8 +43,8 @@ int objectInteraction(SdfHit object, bool exiting, int iteration, vec3 rdDx, vec
   int type = materialIds[object.material].x;
   if ((type == kMaterialMirror || type == kMaterialGlass) && bounce < march.w) {
     // Fog over the segment so far, then continue along the new direction.
-    radiance += throughput * fogInscattered(ro, rd, object.t);
-    throughput *= fogTransmittance(ro, rd, object.t) * materialAlbedo[object.material].rgb;
+    radiance += throughput * mediaInscattered(ro, rd, object.t, true);
+    throughput *= mediaTransmittance(ro, rd, object.t, true) * materialAlbedo[object.material].rgb;
     float cosi = clamp(-dot(rd, n), 0.0, 1.0);
     float f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
     float fresnel = f0 + (1.0 - f0) * pow(1.0 - cosi, 5.0);

@@ -23,6 +23,7 @@
 #endif
 #include "lighting/surface.glsl"
 #include "lighting/terrain_shading.glsl"
+#include "lighting/water.glsl"
 #if defined(HAS_SDF)
 #include "lighting/object_shading.glsl"
 #include "render/object_path.glsl"
@@ -58,11 +59,15 @@ void main() {
   int insideGroup = -1;  // the glass group the path is crossing, or -1
   int insideMaterial = 0;
   int bounce = 0;
+  vec3 pendingGlint = vec3(0.0);  // the sun's glint on water, if the reflection reaches the sky
   for (int iteration = 0; iteration <= 2 * march.w + 1 && bounce <= march.w; ++iteration) {
     vec3 segment = vec3(0.0);
+    vec3 glint = pendingGlint;
+    pendingGlint = vec3(0.0);
     float tSegment;
     Surface surface;
     bool opaque = false;
+    bool sky = false;
     // Inside glass, only across it to where the ray leaves; else terrain, then objects.
     bool exiting = insideGroup >= 0;
     TerrainHit hit = exiting ? terrainMiss(0) : marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
@@ -76,26 +81,33 @@ void main() {
       primaryObjectT = object.t;
       primaryObject = object;
     }
-    if (object.hit || exiting) {
+    float tWater = exiting ? kBig : waterSurfaceT(ro, rd);
+    if (tWater < (object.hit ? object.t : (hit.hit ? hit.t : kBig))) {
+      if (waterInteraction(tWater, iteration, rdDx, rdDy, ro, rd, radiance, throughput, bounce, pendingGlint,
+                           segment, tSegment) == kPathContinues)
+        continue;
+    } else if (object.hit || exiting) {
       int next = objectInteraction(object, exiting, iteration, rdDx, rdDy, ro, rd, radiance, throughput,
                                    bounce, insideGroup, insideMaterial, surface, segment, tSegment);
       if (next == kPathContinues) continue;
       opaque = next == kPathOpaque;
     } else if (hit.hit) {
       vec3 p = ro + rd * hit.t;
-      vec3 n = terrainShadingNormal(hit.cell, hit.uv);
       // Secondary rays have no screen footprint here: their textures are read at the
       // finest level.
-      surface = terrainSurface(p, n, iteration == 0 ? hitFootprint(rd, hit.t, n, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0)));
+      Footprint f = iteration == 0 ? terrainFootprint(hit, rd, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0));
+      surface = terrainSurface(p, terrainShadingNormal(hit, f), f);
       opaque = true;
       tSegment = hit.t;
     } else {
-      segment = iteration == 0 ? skyBackground(rd, rdDx, rdDy) : skyRadiance(rd);
+      segment = (iteration == 0 ? skyBackground(rd, rdDx, rdDy) : skyRadiance(rd)) + glint;
       tSegment = 1e6;
+      sky = true;
     }
     // One call site: the shading (its shadow rays, AO and lights) is compiled once.
     if (opaque) segment = shadeSurface(surface, -rd);
-    radiance += throughput * (segment * fogTransmittance(ro, rd, tSegment) + fogInscattered(ro, rd, tSegment));
+    segment = throughWater(segment, underwaterLength(ro, rd, tSegment));
+    radiance += throughput * (segment * mediaTransmittance(ro, rd, tSegment, !sky) + mediaInscattered(ro, rd, tSegment, !sky));
     break;
   }
 #if defined(DEBUG_NAN)
@@ -111,9 +123,10 @@ void main() {
     aovAlbedo = vec4(albedo, float(primaryObject.material));
   } else if (primary.hit) {
     vec3 p = primaryRd * primary.t;
-    vec3 n = terrainShadingNormal(primary.cell, primary.uv);
+    Footprint f = terrainFootprint(primary, primaryRd, rdDx, rdDy);
+    vec3 n = terrainShadingNormal(primary, f);
     aovNormal = vec4(n, -1.0);
-    aovAlbedo = vec4(terrainMaterial(p, n, hitFootprint(primaryRd, primary.t, n, rdDx, rdDy)).albedo, -1.0);
+    aovAlbedo = vec4(terrainMaterial(p, n, f).albedo, -1.0);
   }
   outAovNormal = aovNormal;
   outAovAlbedo = aovAlbedo;

@@ -1,4 +1,5 @@
-// GPU access to the heightfield: the R32F sample texture and the RG32F cone map.
+// GPU access to the heightfield: the R32F sample texture, the RG32F cone map and the
+// RG16F shading slopes.
 // The bilinear surface itself is computed by hand in float (surface.glsl) from the
 // four corner samples that one textureGather returns, so it is the same function the
 // CPU reference evaluates, whatever the hardware's filter precision.
@@ -8,7 +9,8 @@
 
 layout(binding = kUnitHeights) uniform sampler2D uHeights;  // samples, row z = texture row
 layout(binding = kUnitCones) uniform sampler2D uCones;    // per cell: (cone ratio, apex height), sample units
-layout(binding = kUnitMaxMip) uniform sampler2D uMaxMip;  // level L, node n: highest corner of cells n * 2^L ... (n + 1) * 2^L - 1, sample units
+layout(binding = kUnitMaxMip) uniform sampler2D uMaxMip;
+layout(binding = kUnitSlopes) uniform sampler2D uSlopes;  // per sample: (dh/dx, dh/dz), metres per metre, mipmapped  // level L, node n: highest corner of cells n * 2^L ... (n + 1) * 2^L - 1, sample units
 
 ivec2 cellAt(vec2 xz) {
   vec2 g = floor((xz - terrainGrid.xy) / terrainGrid.zw);
@@ -35,27 +37,31 @@ vec3 terrainNormal(ivec2 c, vec2 uv) {
   return normalize(vec3(-g.x / terrainGrid.z, 1.0, -g.y / terrainGrid.w));
 }
 
-// Sample (i, j) in camera-relative metres, clamped to the map.
-float terrainSample(ivec2 ij) {
-  ij = clamp(ij, ivec2(0), terrainSize.xy - 1);
-  return texelFetch(uHeights, ij, 0).r * terrainMax.w + terrainMin.w;
-}
-
-// Unnormalised vertex normal at sample ij: central differences of the samples, which is
-// the mean of the gradients of the patches that meet at the vertex.
-vec3 terrainVertexNormal(ivec2 ij) {
-  ivec2 lo = max(ij - 1, ivec2(0));
-  ivec2 hi = min(ij + 1, terrainSize.xy - 1);
-  float dhdx = (terrainSample(ivec2(hi.x, ij.y)) - terrainSample(ivec2(lo.x, ij.y))) / (float(hi.x - lo.x) * terrainGrid.z);
-  float dhdz = (terrainSample(ivec2(ij.x, hi.y)) - terrainSample(ivec2(ij.x, lo.y))) / (float(hi.y - lo.y) * terrainGrid.w);
-  return normalize(vec3(-dhdx, 1.0, -dhdz));
-}
-
-// The shading normal: vertex normals interpolated over the patch (Gouraud-style), which
-// is continuous across cells where the patch's own gradient is not. Geometry (hits,
-// shadows) still uses the exact patch.
-vec3 terrainShadingNormal(ivec2 c, vec2 uv) {
-  vec3 n00 = terrainVertexNormal(c), n10 = terrainVertexNormal(c + ivec2(1, 0));
-  vec3 n01 = terrainVertexNormal(c + ivec2(0, 1)), n11 = terrainVertexNormal(c + ivec2(1, 1));
-  return normalize(mix(mix(n00, n10, uv.x), mix(n01, n11, uv.x), uv.y));
+// The shading normal, from the surface's slope at the samples (sampleSlopes in
+// src/terrain/heightfield.h: central differences), reconstructed by the uniform cubic
+// B-spline, which is C2 across cells where the patches' own gradients jump and smooths
+// the staircase of quantized DEMs, in four bilinear taps (Sigg & Hadwiger, GPU Gems 2
+// ch. 20). Where the pixel's footprint spans more than a sample, the slopes' mip chain
+// (their mean over the footprint) takes over, trilinear, so normals never alias.
+// Geometry (hits, shadows) still uses the exact patch.
+// c, uv: the hit's cell and cell-local position; gridDx, gridDy: the footprint's
+// extent per pixel in samples (0 for rays without a screen footprint).
+vec3 terrainShadingNormal(ivec2 c, vec2 uv, vec2 gridDx, vec2 gridDy) {
+  vec2 size = vec2(terrainSize.xy);
+  vec2 s = vec2(c) + uv;  // in samples: sample k is texel k's centre, k + 0.5
+  vec2 i = floor(s), f = s - i;
+  vec2 f2 = f * f, f3 = f2 * f;
+  vec2 w0 = (1.0 - 3.0 * f + 3.0 * f2 - f3) / 6.0;
+  vec2 w1 = (4.0 - 6.0 * f2 + 3.0 * f3) / 6.0;
+  vec2 w2 = (1.0 + 3.0 * f + 3.0 * f2 - 3.0 * f3) / 6.0;
+  vec2 w3 = f3 / 6.0;
+  vec2 g0 = w0 + w1, g1 = w2 + w3;
+  vec2 p0 = (i - 1.0 + w1 / g0 + 0.5) / size;  // the two bilinear taps per axis
+  vec2 p1 = (i + 1.0 + w3 / g1 + 0.5) / size;
+  vec2 bspline = g0.y * (g0.x * textureLod(uSlopes, p0, 0.0).rg + g1.x * textureLod(uSlopes, vec2(p1.x, p0.y), 0.0).rg) +
+                 g1.y * (g0.x * textureLod(uSlopes, vec2(p0.x, p1.y), 0.0).rg + g1.x * textureLod(uSlopes, p1, 0.0).rg);
+  vec2 filtered = textureGrad(uSlopes, (s + 0.5) / size, gridDx / size, gridDy / size).rg;
+  float footprint = max(length(gridDx), length(gridDy));
+  vec2 slope = mix(bspline, filtered, clamp(footprint - 1.0, 0.0, 1.0));
+  return normalize(vec3(-slope.x, 1.0, -slope.y));
 }

@@ -31,6 +31,8 @@ struct TerrainHit {
   int steps;       // loop iterations spent
   ivec2 cell;
   vec2 uv;         // cell-local position of the hit
+  int part;        // kTerrainSurface, kTerrainWall or kTerrainApron
+  vec3 faceNormal; // a wall's or the apron's normal (unset on the surface)
 };
 
 TerrainHit terrainMiss(int steps) {
@@ -41,6 +43,8 @@ TerrainHit terrainMiss(int steps) {
   h.steps = steps;
   h.cell = ivec2(0);
   h.uv = vec2(0.0);
+  h.part = kTerrainSurface;
+  h.faceNormal = vec3(0.0, 1.0, 0.0);
   return h;
 }
 
@@ -59,6 +63,8 @@ TerrainHit terrainHitAt(float t, vec3 ro, vec3 rd, int steps) {
   vec2 xz = ro.xz + rd.xz * t;
   h.cell = cellAt(xz);
   h.uv = clamp((xz - terrainGrid.xy) / terrainGrid.zw - vec2(h.cell), 0.0, 1.0);
+  h.part = kTerrainSurface;
+  h.faceNormal = vec3(0.0, 1.0, 0.0);
   return h;
 }
 
@@ -282,14 +288,46 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
 }
 #endif
 
+#if defined(HAS_SKIRT)
+// The skirt's apron (terrain.edge), y = the box's floor outside the map, for a ray that
+// missed the map (src/terrain/reference.cpp intersectApron: inside the map the surface
+// lies above the plane, so a ray crossing it there met the map first).
+TerrainHit apronHit(vec3 ro, vec3 rd, float tMax, int steps) {
+  float floorY = terrainMin.y;
+  bool outside = any(lessThan(ro.xz, terrainMin.xz)) || any(greaterThan(ro.xz, terrainMax.xz));
+  float t = -1.0;
+  if (ro.y <= floorY)
+    t = outside ? 0.0 : -1.0;  // starts in the ground beyond the map
+  else if (rd.y < 0.0)
+    t = (floorY - ro.y) / rd.y;
+  if (!(t >= 0.0 && t <= tMax)) return terrainMiss(steps);
+  TerrainHit h = terrainHitAt(t, ro, rd, steps);
+  h.part = kTerrainApron;
+  return h;
+}
+#endif
+
 // The first point at or below the surface with t in [0, tMax].
 TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget) {
   vec3 invRd = safeInverse(rd);
+  vec3 tNear = min((terrainMin.xyz - ro) * invRd, (terrainMax.xyz - ro) * invRd);
   vec2 tb = rayBox(ro, invRd, terrainMin.xyz, terrainMax.xyz);
   float t0 = max(tb.x, 0.0);
   float t1 = min(tb.y, tMax);
-  if (!(t0 <= t1)) return terrainMiss(0);
-  // The floor's slab is the nearest exit, and the ray gets there.
-  bool throughFloor = rd.y < 0.0 && tb.y <= tMax && (terrainMin.y - ro.y) * invRd.y <= tb.y;
-  return marchTerrainRange(ro, rd, t0, t1, budget, throughFloor);
+  TerrainHit h = terrainMiss(0);
+  if (t0 <= t1) {
+    // The floor's slab is the nearest exit, and the ray gets there.
+    bool throughFloor = rd.y < 0.0 && tb.y <= tMax && (terrainMin.y - ro.y) * invRd.y <= tb.y;
+    h = marchTerrainRange(ro, rd, t0, t1, budget, throughFloor);
+    // A ray that enters through a side below the border is stopped where it enters: a
+    // wall, facing the way the ray came.
+    if (h.hit && tb.x > 0.0 && h.t <= tb.x && tNear.y < tb.x) {
+      h.part = kTerrainWall;
+      h.faceNormal = tNear.x >= tNear.z ? vec3(-sign(rd.x), 0.0, 0.0) : vec3(0.0, 0.0, -sign(rd.z));
+    }
+  }
+#if defined(HAS_SKIRT)
+  if (!h.hit && !h.exhausted) h = apronHit(ro, rd, tMax, h.steps);
+#endif
+  return h;
 }

@@ -326,7 +326,9 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
   });
   if (bar) bar->finish();
   if (imageExtension(out) == "png") {
-    Image display = toDisplay(result.radiance, float(scene.render.exposure), scene.render.toneMap);
+    const double autoStops = scene.render.autoExposure ? autoExposureStops(result.radiance) : 0.0;
+    Image display =
+        toDisplay(result.radiance, float(scene.render.exposure + autoStops), scene.render.toneMap);
     writePng8(out, display);
   } else if (scene.render.aovs) {
     writeAovExr(out, result, scene, a.half ? ExrPixelType::Half : ExrPixelType::Float);

@@ -1,19 +1,31 @@
-// Display transform: exposure, then the ACES filmic fit of Narkowicz (2015), then the
-// sRGB transfer function. Runs on the CPU after readback, so EXR output skips it and
-// stays scene-linear.
+// Display transform: exposure, then a tone curve and the sRGB encoding, as written once in
+// shaders/common/tonemap.glsl (AgX, the ACES fit, or none). Runs on the CPU after
+// readback, so EXR output skips it and stays scene-linear; the viewer runs the same
+// source text as GLSL.
 #pragma once
 
+#include "core/ids.h"
 #include "core/image_io.h"
 
 namespace terra {
 
-enum class ToneMap { Aces, Linear };
+enum class ToneMap {
+  Aces = ids::kToneMapAces,
+  Linear = ids::kToneMapLinear,
+  Agx = ids::kToneMapAgx
+};
 
 float srgbEncode(float linear);
 float srgbDecode(float encoded);
 float acesFilmic(float x);
 
-// RGB(A) linear -> display-encoded [0,1]; alpha passes through.
+// RGB(A) linear -> display-encoded [0,1]; alpha passes through. Non-finite values show
+// as black.
 Image toDisplay(const Image& linear, float exposureStops, ToneMap op);
+
+// Automatic exposure (render.auto_exposure), in stops: what brings the image's
+// log-average luminance to middle grey (0.18), the sky included; 0 for an empty or black
+// image.
+float autoExposureStops(const Image& linear);
 
 }  // namespace terra

@@ -10,6 +10,7 @@ struct FeatureName {
 constexpr FeatureName kNames[] = {
     {kFeatureShadows, "HAS_SHADOWS"},
     {kFeatureFog, "HAS_FOG"},
+    {kFeatureColourMap, "HAS_COLOUR_MAP"},
     {kFeatureMaterialTextures, "HAS_MATERIAL_TEXTURES"},
     {kFeatureSdf, "HAS_SDF"},
     {kFeatureAo, "HAS_AO"},
@@ -21,8 +22,11 @@ constexpr FeatureName kNames[] = {
     {kMethodMaxMip, "METHOD_MAXMIP"},
     {kMethodRelaxed, "METHOD_RELAXED"},
     {kMethodRelaxedBinary, "METHOD_RELAXED_BINARY"},
+    {kFeatureWater, "HAS_WATER"},
+    {kFeatureSkirt, "HAS_SKIRT"},
     {kDebugNoObjectBounds, "NO_OBJECT_BOUNDS"},
     {kDebugNan, "DEBUG_NAN"},
+    {kFeatureAerialPerspective, "HAS_AERIAL_PERSPECTIVE"},
 };
 }  // namespace
 
@@ -31,6 +35,11 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.sun.shadows && s.sun.intensity > 0.0) m |= kFeatureShadows;
   if (s.fog.densityPerMetre > 0.0) m |= kFeatureFog;
   if (usesMaterialTextures(s)) m |= kFeatureMaterialTextures;
+  if (!s.terrain.colourMap.empty() && !s.terrain.albedo && s.terrain.colourMapWeight > 0.0)
+    m |= kFeatureColourMap;
+  if (s.terrain.waterLevelMetres) m |= kFeatureWater;
+  if (s.terrain.edge == TerrainEdge::Skirt) m |= kFeatureSkirt;
+  if (s.atmosphere.aerialPerspective && s.atmosphere.density > 0.0) m |= kFeatureAerialPerspective;
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;

@@ -14,8 +14,9 @@ namespace terra {
 using FeatureMask = uint32_t;
 
 enum Feature : FeatureMask {
-  kFeatureShadows = 1u << 0,  // sun shadow rays through the terrain intersector
-  kFeatureFog = 1u << 1,      // analytic height-exponential fog
+  kFeatureShadows = 1u << 0,    // sun shadow rays through the terrain intersector
+  kFeatureFog = 1u << 1,        // analytic height-exponential fog
+  kFeatureColourMap = 1u << 2,  // an image draped over the terrain (terrain.colour_map)
   // Triplanar rock/grass/snow textures: the terrain palette (off with terrain.albedo) or a
   // textured material.
   kFeatureMaterialTextures = 1u << 3,
@@ -29,9 +30,12 @@ enum Feature : FeatureMask {
   kMethodMaxMip = 1u << 11,
   kMethodRelaxed = 1u << 12,
   kMethodRelaxedBinary = 1u << 13,
+  kFeatureWater = 1u << 14,  // a water plane (terrain.water_level)
+  kFeatureSkirt = 1u << 15,  // flat ground beyond the map (terrain.edge = skirt)
   // Checks (render.object_bounds = false, render.debug_nan).
   kDebugNoObjectBounds = 1u << 16,
   kDebugNan = 1u << 17,
+  kFeatureAerialPerspective = 1u << 18,  // the atmosphere between the eye and surfaces
 };
 
 FeatureMask featuresFor(const Scene& scene);

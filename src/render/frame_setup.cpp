@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "sdf/sdf_scene.h"
+#include "sky/atmosphere.h"
 #include "terrain/max_mip.h"
 
 namespace terra {
@@ -86,6 +87,20 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.shadowParams = glm::vec4(float(tanRadius > 1e-4 ? 1.0 / tanRadius : 1e4), 0.0f, 0.0f, 0.0f);
   u.terrainAlbedo =
       s.terrain.albedo ? glm::vec4(glm::vec3(*s.terrain.albedo), 1.0f) : glm::vec4(0.0f);
+  u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), 0.0f, 0.0f, 0.0f);
+  // Without water the plane lies far below everything (a ray never reaches it).
+  const double waterY = s.terrain.waterLevelMetres ? *s.terrain.waterLevelMetres - eye.y : -1e30;
+  u.waterLevel = glm::vec4(float(waterY), glm::vec3(s.terrain.waterAbsorptionPerMetre));
+  u.waterColour = glm::vec4(glm::vec3(s.terrain.waterColour), float(s.terrain.waveStrength));
+  {
+    using namespace atmosphere;
+    const double density = s.atmosphere.density;
+    const double mie = kMieScatteringPerTurbidity * s.sky.turbidity * kMieExtinctionPerScattering;
+    u.airScattering = glm::vec4(glm::vec3(kRayleighScattering * density), float(mie * density));
+    u.airHeights = glm::vec4(
+        float(-eye.y / kRayleighScaleHeightMetres), float(1.0 / kRayleighScaleHeightMetres),
+        float(-eye.y / kMieScaleHeightMetres), float(1.0 / kMieScaleHeightMetres));
+  }
   return u;
 }
 

@@ -40,6 +40,15 @@ struct alignas(16) FrameUniforms {
   glm::vec4 shadowParams;    // x = sharpness k of the sun's soft object shadows,
                              // 1 / tan(angular radius); yzw padding
   glm::ivec4 terrainLevels;  // x = top level of the max-mip pyramid (its 1x1 node); yzw padding
+  glm::vec4 terrainLayers;   // x = the colour map's weight over the palette, [0, 1]; yzw padding
+  glm::vec4 waterLevel;      // x = the water plane's height; yzw = the water's absorption per
+                             // channel, 1/m
+  glm::vec4 waterColour;     // rgb = albedo of the water body's scattering; w = wave slope
+                             // strength (0: a mirror)
+  glm::vec4 airScattering;   // rgb = Rayleigh scattering at sea level, 1/m; w = Mie
+                             // extinction at sea level, 1/m (both times atmosphere.density)
+  glm::vec4 airHeights;      // x = log of the Rayleigh density at the eye relative to sea
+                             // level; y = 1 / its scale height, 1/m; zw = the same for Mie
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -53,7 +62,10 @@ static_assert(offsetof(FrameUniforms, terrainAlbedo) == 14 * 16);
 static_assert(offsetof(FrameUniforms, materialFrame) == 15 * 16);
 static_assert(offsetof(FrameUniforms, shadowParams) == 16 * 16);
 static_assert(offsetof(FrameUniforms, terrainLevels) == 17 * 16);
-static_assert(sizeof(FrameUniforms) == 18 * 16);
+static_assert(offsetof(FrameUniforms, terrainLayers) == 18 * 16);
+static_assert(offsetof(FrameUniforms, waterColour) == 20 * 16);
+static_assert(offsetof(FrameUniforms, airHeights) == 22 * 16);
+static_assert(sizeof(FrameUniforms) == 23 * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

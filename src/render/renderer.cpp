@@ -65,6 +65,29 @@ gl::Texture coneTexture(const std::optional<ConeMap>& map) {
   return tex;
 }
 
+// An sRGB-encoded image as an sRGB texture with a full mip chain, trilinear, anisotropic
+// up to anisotropy; a grey image is spread to RGB. Empty for an empty image.
+gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
+  if (img.width == 0) return {};
+  std::vector<float> rgb(size_t(img.width) * img.height * 3);
+  for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
+    for (int c = 0; c < 3; ++c)
+      rgb[p * 3 + c] = img.pixels[p * img.channels + std::min(c, img.channels - 1)];
+  gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
+  const GLuint tex = texture.get();
+  glTextureStorage2D(tex, mipLevelCount(std::max(img.width, img.height)), GL_SRGB8_ALPHA8,
+                     img.width, img.height);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(tex, 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT, rgb.data());
+  glGenerateTextureMipmap(tex);
+  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GLint(wrap));
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GLint(wrap));
+  glTextureParameterf(tex, GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
+  return texture;
+}
+
 // The terrain pass's program for one feature mask, with its defines (computed once).
 struct TerrainProgram {
   GLuint program = 0;
@@ -79,6 +102,7 @@ struct Renderer::Impl {
   std::map<FeatureMask, TerrainProgram> terrainPrograms;
   gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
+  gl::Texture colourMap, slopes;
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
   gl::Buffer lightUbo = gl::createUniformBuffer(sizeof(LightUniforms));
@@ -160,6 +184,8 @@ struct Renderer::Impl {
     glBindTextureUnit(ids::kUnitSkySpecular, skySpecular.get());
     glBindTextureUnit(ids::kUnitDfg, dfgLut.get());
     for (int i = 0; i < 3; ++i) glBindTextureUnit(GLuint(ids::kUnitRock + i), materials[i].get());
+    glBindTextureUnit(ids::kUnitColourMap, colourMap.get());
+    glBindTextureUnit(ids::kUnitSlopes, slopes.get());
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE);
     glDisablei(GL_BLEND, 1);
@@ -290,25 +316,25 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   // (a 480x270 frame: 0.44 s trilinear, 9.4-11 s at 2x-16x), so 1 is the default there.
   GLfloat maxAniso = 1.0f;
   glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &maxAniso);
-  for (int i = 0; i < 3; ++i) {
-    m.materials[i].reset();
-    const Image& img = t.materials[size_t(i)];
-    if (img.width == 0) continue;
-    std::vector<float> rgb(size_t(img.width) * img.height * 3);
-    for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
-      for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = img.pixels[p * img.channels + c];
-    m.materials[i] = gl::Texture::create(GL_TEXTURE_2D);
-    const GLuint tex = m.materials[i].get();
-    glTextureStorage2D(tex, mipLevelCount(std::max(img.width, img.height)), GL_SRGB8_ALPHA8,
-                       img.width, img.height);
-    glTextureSubImage2D(tex, 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT, rgb.data());
-    glGenerateTextureMipmap(tex);
-    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    glTextureParameterf(tex, GL_TEXTURE_MAX_ANISOTROPY, std::min(maxAniso, float(t.anisotropy)));
-  }
+  const float anisotropy = std::min(maxAniso, float(t.anisotropy));
+  for (int i = 0; i < 3; ++i)
+    m.materials[i] = srgbMipmapped(t.materials[size_t(i)], GL_REPEAT, anisotropy);
+  // The colour map is draped once over the map: clamped, not repeated.
+  m.colourMap = srgbMipmapped(t.colourMap, GL_CLAMP_TO_EDGE, anisotropy);
+
+  // The shading slopes (terrain/heightfield.h sampleSlopes): half floats, a box-filtered
+  // mip chain that the shading reads by the pixel's footprint.
+  const std::vector<glm::vec2> slopes = sampleSlopes(hf, t.frame);
+  m.slopes = gl::Texture::create(GL_TEXTURE_2D);
+  const GLuint slopeTex = m.slopes.get();
+  glTextureStorage2D(slopeTex, mipLevelCount(std::max(hf.width, hf.height)), GL_RG16F, hf.width,
+                     hf.height);
+  glTextureSubImage2D(slopeTex, 0, 0, 0, hf.width, hf.height, GL_RG, GL_FLOAT, slopes.data());
+  glGenerateTextureMipmap(slopeTex);
+  glTextureParameteri(slopeTex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(slopeTex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(slopeTex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(slopeTex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   m.terrain = &t;
   glFinish();
   m.uploadMs = msSince(t0);
@@ -455,6 +481,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   const FeatureMask mask = featuresFor(scene);
   TM_CHECK_MSG(!(mask & kFeatureMaterialTextures) || m.materials[0],
                "the scene uses material textures that the terrain asset did not load");
+  TM_CHECK_MSG(!(mask & kFeatureColourMap) || m.colourMap,
+               "the scene drapes a colour map that the terrain asset did not load");
   TM_CHECK_MSG(!(mask & kMethodMaxMip) || m.terrain->maxMip,
                "the maxmip method needs the terrain asset's max-mip pyramid");
   const TerrainProgram& prog = m.terrainProgram(mask);

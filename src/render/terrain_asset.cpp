@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "render/features.h"
 
 namespace terra {
 
@@ -19,6 +20,11 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
     if (a.materials[i].channels < 3)
       throw InputError(scene.terrain.materialTextures[i],
                        "material texture must have RGB channels");
+  }
+  a.colourMap = Image();
+  if (featuresFor(scene) & kFeatureColourMap) {
+    a.colourMap = readImage(scene.terrain.colourMap);
+    checkFiniteImage(a.colourMap, scene.terrain.colourMap, "colour map texel");
   }
 }
 

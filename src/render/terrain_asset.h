@@ -33,6 +33,7 @@ struct TerrainAsset {
   int anisotropy = 1;              // maximum anisotropy of the material textures
   std::array<Image, 3> materials;  // rock, grass, snow albedo textures, sRGB-encoded; empty unless
                                    // usesMaterialTextures
+  Image colourMap;                 // terrain.colour_map, sRGB-encoded RGB; empty when unused
 };
 
 // Which acceleration data to load: by default what the scene's method needs (cone: the

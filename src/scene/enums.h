@@ -38,8 +38,12 @@ struct EnumNames<ByteOrder> {
   static constexpr std::array<const char*, 2> names = {"little", "big"};
 };
 template <>
+struct EnumNames<TerrainEdge> {
+  static constexpr std::array<const char*, ids::kEdgeCount> names = {"void", "skirt"};
+};
+template <>
 struct EnumNames<ToneMap> {
-  static constexpr std::array<const char*, 2> names = {"aces", "linear"};
+  static constexpr std::array<const char*, ids::kToneMapCount> names = {"aces", "linear", "agx"};
 };
 template <>
 struct EnumNames<SdfType> {

@@ -44,6 +44,10 @@ struct RawLayout {
   ByteOrder byteOrder = ByteOrder::Little;
 };
 
+// What lies beyond the heightmap's edge. Either way a ray entering the map's box
+// through a side, below the border's height, meets a wall down to the map's lowest point.
+enum class TerrainEdge { Void = ids::kEdgeVoid, Skirt = ids::kEdgeSkirt };
+
 struct TerrainDesc {
   std::string heightmap;  // resolved path; empty means a flat plane at height_range.x
   RawLayout raw;          // how to read a raw heightmap (unused for image files)
@@ -51,8 +55,19 @@ struct TerrainDesc {
   glm::dvec2 centreMetres{0.0, 0.0};         // world x,z of the heightmap's centre
   glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
   std::optional<glm::dvec3> albedo;          // constant albedo instead of the slope/height palette
+  TerrainEdge edge = TerrainEdge::Skirt;     // beyond the map: flat ground at its lowest height
   double textureScaleMetres = 24.0;          // metres covered by one tile of a material texture
   std::array<std::string, 3> materialTextures;  // rock, grass, snow (resolved paths)
+  // An orthophoto or satellite image draped over the map (resolved path; empty: none):
+  // sRGB, any format OIIO reads, one texel per cell, so the image spans the map from
+  // its first sample to its last (as the Puget Sound texture is cut).
+  std::string colourMap;
+  double colourMapWeight = 1.0;  // 0: the slope/height palette alone; 1: the image's colour
+  // Water: a plane at this world height over everything below it (none when unset).
+  std::optional<double> waterLevelMetres;
+  glm::dvec3 waterAbsorptionPerMetre{0.30, 0.07, 0.05};  // 1/m per channel: clear coastal water
+  glm::dvec3 waterColour{0.015, 0.045, 0.055};  // albedo of the water body's single scattering
+  double waveStrength = 1.0;                    // slope of the small waves; 0 is a mirror
 };
 
 struct SunDesc {
@@ -81,6 +96,14 @@ struct SkyDesc {
   glm::dvec3 horizon{0.62, 0.72, 0.82};  // linear RGB radiance
   glm::dvec3 ground{0.22, 0.2, 0.18};    // linear RGB radiance below the horizon
   double intensity = 1.0;
+};
+
+// Aerial perspective: the clear-sky atmosphere of sky/atmosphere.h between the eye and
+// every surface, Rayleigh and Mie (sky.turbidity), over world heights as altitudes
+// above sea level.
+struct AtmosphereDesc {
+  bool aerialPerspective = true;
+  double density = 1.0;  // scales both coefficients: 0 is a vacuum, 4 a hazy day
 };
 
 struct FogDesc {
@@ -210,6 +233,9 @@ struct RenderDesc {
   int steps = 0;  // iteration budget; 0 means the method's default (marchBudget, frame_setup.h)
   int binarySteps = 8;    // relaxed_binary: bisections of the last relaxed step
   double exposure = 0.0;  // stops
+  // Headless output: add the stops that bring the log-average luminance to middle grey
+  // (autoExposureStops, core/tonemap.h); exposure then compensates.
+  bool autoExposure = false;
   ToneMap toneMap = ToneMap::Aces;
   int tileSize = 512;  // pixels; smaller tiles leave llvmpipe threads idle at each finish
   int anisotropy = 1;  // maximum anisotropic filtering of material textures, 1-16
@@ -240,6 +266,7 @@ struct Scene {
   SunDesc sun;
   SkyDesc sky;
   FogDesc fog;
+  AtmosphereDesc atmosphere;
   RenderDesc render;
   std::vector<MaterialDesc> materials;
   std::vector<SdfObjectDesc> objects;

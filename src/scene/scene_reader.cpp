@@ -161,6 +161,7 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   else
     r.vec3("terrain.albedo", {}, 0.0, 1.0);
   t.textureScaleMetres = r.number("terrain.texture_scale", t.textureScaleMetres, 1e-3, 1e6);
+  t.edge = readEnum(r, "terrain.edge", t.edge);
   static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
                                          "terrain.snow_texture"};
   static const char* kMaterialFiles[3] = {"rock.png", "grass.png", "snow.png"};
@@ -171,6 +172,16 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   }
   if (t.heightRangeMetres.y < t.heightRangeMetres.x)
     r.fail("terrain.height_range", "expected [min, max] with min <= max");
+  t.colourMap = ctx.path("terrain.colour_map");
+  t.colourMapWeight = r.number("terrain.colour_map_weight", t.colourMapWeight, 0.0, 1.0);
+  if (r.has("terrain.water_level"))
+    t.waterLevelMetres = r.number("terrain.water_level", 0.0, -kMaxHeightMetres, kMaxHeightMetres);
+  else
+    r.number("terrain.water_level", 0.0, -kMaxHeightMetres, kMaxHeightMetres);
+  t.waterAbsorptionPerMetre =
+      r.vec3("terrain.water_absorption", t.waterAbsorptionPerMetre, 0.0, 1e3);
+  t.waterColour = r.vec3("terrain.water_colour", t.waterColour, 0.0, 1.0);
+  t.waveStrength = r.number("terrain.water_waves", t.waveStrength, 0.0, 4.0);
 }
 
 void readSun(JsonReader& r, SunDesc& sun) {
@@ -232,6 +243,12 @@ void readFog(JsonReader& r, FogDesc& fog) {
   fog.colour = r.vec3("fog.colour", fog.colour, 0.0, kMaxRadiance);
 }
 
+void readAtmosphere(JsonReader& r, AtmosphereDesc& a) {
+  r.section("atmosphere");
+  a.aerialPerspective = r.boolean("atmosphere.aerial_perspective", a.aerialPerspective);
+  a.density = r.number("atmosphere.density", a.density, 0.0, 100.0);
+}
+
 void readRender(JsonReader& r, RenderDesc& rd) {
   r.section("render");
   rd.width = r.integer("render.width", rd.width, 1, 16384);
@@ -242,6 +259,7 @@ void readRender(JsonReader& r, RenderDesc& rd) {
   rd.binarySteps = r.integer("render.binary_steps", rd.binarySteps, 1, 32);
   rd.exposure = r.number("render.exposure", rd.exposure, -32.0, 32.0);
   rd.toneMap = readEnum(r, "render.tonemap", rd.toneMap);
+  rd.autoExposure = r.boolean("render.auto_exposure", rd.autoExposure);
   rd.tileSize = r.integer("render.tile", rd.tileSize, 16, 4096);
   rd.anisotropy = r.integer("render.anisotropy", rd.anisotropy, 1, 16);
   rd.maxDepth = r.integer("render.max_depth", rd.maxDepth, 0, 16);
@@ -385,6 +403,7 @@ Scene parseScene(const std::string& text, const std::string& fileLabel, const st
   readSun(r, s.sun);
   readSky(ctx, s.sky);
   readFog(r, s.fog);
+  readAtmosphere(r, s.atmosphere);
   readRender(r, s.render);
   readMaterials(r, s.materials);
   readObjects(r, s.objects, s.materials);

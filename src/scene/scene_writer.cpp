@@ -52,9 +52,16 @@ json terrainJson(const TerrainDesc& t) {
   j["raw_byte_order"] = enumName(t.raw.byteOrder);
   if (t.albedo) j["albedo"] = v3(*t.albedo);
   j["texture_scale"] = t.textureScaleMetres;
+  j["edge"] = enumName(t.edge);
   j["rock_texture"] = absPath(t.materialTextures[0]);
   j["grass_texture"] = absPath(t.materialTextures[1]);
   j["snow_texture"] = absPath(t.materialTextures[2]);
+  if (!t.colourMap.empty()) j["colour_map"] = absPath(t.colourMap);
+  j["colour_map_weight"] = t.colourMapWeight;
+  if (t.waterLevelMetres) j["water_level"] = *t.waterLevelMetres;
+  j["water_absorption"] = v3(t.waterAbsorptionPerMetre);
+  j["water_colour"] = v3(t.waterColour);
+  j["water_waves"] = t.waveStrength;
   return j;
 }
 
@@ -102,6 +109,7 @@ json renderJson(const RenderDesc& r) {
           {"binary_steps", r.binarySteps},
           {"exposure", r.exposure},
           {"tonemap", enumName(r.toneMap)},
+          {"auto_exposure", r.autoExposure},
           {"tile", r.tileSize},
           {"anisotropy", r.anisotropy},
           {"max_depth", r.maxDepth},
@@ -163,6 +171,8 @@ std::string sceneToJson(const Scene& s) {
   j["fog"] = {{"density", s.fog.densityPerMetre},
               {"height_falloff", s.fog.heightFalloffMetres},
               {"colour", v3(s.fog.colour)}};
+  j["atmosphere"] = {{"aerial_perspective", s.atmosphere.aerialPerspective},
+                     {"density", s.atmosphere.density}};
   j["render"] = renderJson(s.render);
   if (!s.materials.empty()) {
     j["materials"] = json::array();

@@ -13,6 +13,7 @@
 #include "core/hash.h"
 #include "core/parallel.h"
 #include "core/tonemap.h"
+#include "sky/atmosphere.h"
 
 namespace fs = std::filesystem;
 
@@ -390,11 +391,14 @@ Cubemap makeGradientSky(const glm::dvec3& zenith, const glm::dvec3& horizon,
 }
 
 Cubemap makeProceduralSky(const ProceduralSkyParams& p) {
-  // Planet and atmosphere, metres; scattering coefficients at sea level, 1/m.
-  const double Re = 6360e3, Ra = 6420e3, Hr = 7994.0, Hm = 1200.0, g = 0.76;
-  const glm::dvec3 betaR(5.802e-6, 13.558e-6, 33.1e-6);
-  const double betaM = 3.996e-6 * p.turbidity;
-  const double betaMExt = betaM * 1.11;
+  // Planet and atmosphere (sky/atmosphere.h), metres; scattering coefficients at sea
+  // level, 1/m.
+  using namespace atmosphere;
+  const double Re = kPlanetRadiusMetres, Ra = kTopRadiusMetres;
+  const double Hr = kRayleighScaleHeightMetres, Hm = kMieScaleHeightMetres, g = kMieAnisotropy;
+  const glm::dvec3 betaR = kRayleighScattering;
+  const double betaM = kMieScatteringPerTurbidity * p.turbidity;
+  const double betaMExt = betaM * kMieExtinctionPerScattering;
   const glm::dvec3 eye(0.0, Re + 50.0, 0.0);
   const glm::dvec3 sun = glm::normalize(p.sunDirection);
   auto raySphere = [](const glm::dvec3& o, const glm::dvec3& d, double r, double& t0, double& t1) {

@@ -155,6 +155,7 @@ TerrainFrame TerrainFrame::from(const TerrainDesc& desc, const Heightfield& hf) 
   f.boxMin = {f.minCorner.x, std::min(y0, y1) - pad, f.minCorner.y};
   f.boxMax = {f.minCorner.x + desc.sizeMetres.x, std::max(y0, y1) + pad,
               f.minCorner.y + desc.sizeMetres.y};
+  f.edge = desc.edge;
   return f;
 }
 
@@ -174,6 +175,24 @@ double surfaceHeight(const Heightfield& hf, const TerrainFrame& frame, double x,
   glm::dvec4 h(frame.worldHeight(hf.at(cx, cz)), frame.worldHeight(hf.at(cx + 1, cz)),
                frame.worldHeight(hf.at(cx, cz + 1)), frame.worldHeight(hf.at(cx + 1, cz + 1)));
   return surface::patchHeight(h, glm::dvec2(gx - cx, gz - cz));
+}
+
+std::vector<glm::vec2> sampleSlopes(const Heightfield& hf, const TerrainFrame& frame) {
+  std::vector<glm::vec2> slopes(size_t(hf.width) * hf.height);
+  const double scaleX = frame.heightScale / frame.cellMetres.x;
+  const double scaleZ = frame.heightScale / frame.cellMetres.y;
+  for (int z = 0; z < hf.height; ++z) {
+    const int z0 = std::max(z - 1, 0), z1 = std::min(z + 1, hf.height - 1);
+    for (int x = 0; x < hf.width; ++x) {
+      const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, hf.width - 1);
+      const double dx = (double(hf.at(x1, z)) - hf.at(x0, z)) / (x1 - x0) * scaleX;
+      const double dz = (double(hf.at(x, z1)) - hf.at(x, z0)) / (z1 - z0) * scaleZ;
+      slopes[size_t(z) * hf.width + x] =
+          glm::vec2(float(std::clamp(dx, -double(kMaxShadingSlope), double(kMaxShadingSlope))),
+                    float(std::clamp(dz, -double(kMaxShadingSlope), double(kMaxShadingSlope))));
+    }
+  }
+  return slopes;
 }
 
 }  // namespace terra

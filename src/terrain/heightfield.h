@@ -52,6 +52,9 @@ struct TerrainFrame {
   double lo = 0.0;                      // metres, height of v = 0
   double heightScale = 1.0;             // metres per unit of v
   glm::dvec3 boxMin{0.0}, boxMax{0.0};  // metres, bounds of the whole surface
+  // Beyond the map: nothing, or (skirt) an apron, the plane y = boxMin.y outside the
+  // map's x,z rectangle.
+  TerrainEdge edge = TerrainEdge::Void;
 
   static TerrainFrame from(const TerrainDesc& desc, const Heightfield& hf);
   double worldHeight(float v) const { return lo + double(v) * heightScale; }
@@ -62,5 +65,13 @@ double surfaceHeight(const Heightfield& hf, const TerrainFrame& frame, double x,
 // The same in the grid's own units: at (gx, gz) cells from sample (0, 0), in sample
 // values v; clamps to the edge.
 double gridHeight(const Heightfield& hf, double gx, double gz);
+
+// The surface's slope at every sample, for smooth shading normals (the shading samples
+// it bicubically and by footprint; shaders/terrain/heightfield.glsl): (dh/dx, dh/dz) in
+// metres per metre, central differences of the samples (one-sided at the borders), which
+// is the mean of the gradients of the patches that meet there. Clamped to
+// +-kMaxShadingSlope so that a half-float texture holds it.
+inline constexpr float kMaxShadingSlope = 6.0e4f;
+std::vector<glm::vec2> sampleSlopes(const Heightfield& hf, const TerrainFrame& frame);
 
 }  // namespace terra

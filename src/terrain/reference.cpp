@@ -30,8 +30,11 @@ static glm::dvec4 cornerHeights(const Heightfield& hf, const TerrainFrame& f, in
           f.worldHeight(hf.at(cx, cz + 1)), f.worldHeight(hf.at(cx + 1, cz + 1))};
 }
 
-RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& f, const glm::dvec3& o,
-                                 const glm::dvec3& d, double tMin, double tMax) {
+namespace {
+
+// The map alone: the cell walk over the surface inside its box.
+RayHit intersectMap(const Heightfield& hf, const TerrainFrame& f, const glm::dvec3& o,
+                    const glm::dvec3& d, double tMin, double tMax) {
   RayHit result;
   double tEnter, tExit;
   if (!rayBox(o, d, f.boxMin, f.boxMax, tEnter, tExit)) return result;
@@ -90,7 +93,42 @@ RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& f, c
   }
 }
 
+// The skirt's apron, y = boxMin.y outside the map's rectangle, for a ray that missed the
+// map: inside the map the surface lies above the apron's plane, so a ray that crosses the
+// plane there has met the map first.
+RayHit intersectApron(const TerrainFrame& f, const glm::dvec3& o, const glm::dvec3& d, double tMin,
+                      double tMax) {
+  RayHit result;
+  const double floorY = f.boxMin.y;
+  const glm::dvec3 start = o + d * tMin;
+  const bool outside =
+      start.x < f.boxMin.x || start.x > f.boxMax.x || start.z < f.boxMin.z || start.z > f.boxMax.z;
+  double t = -1.0;
+  if (start.y <= floorY)
+    t = outside ? tMin : -1.0;  // starts in the ground beyond the map
+  else if (d.y < 0.0)
+    t = tMin + (floorY - start.y) / d.y;
+  if (t >= tMin && t <= tMax) {
+    result.hit = true;
+    result.t = t;
+    result.onApron = true;
+  }
+  return result;
+}
+
+}  // namespace
+
+RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& f, const glm::dvec3& o,
+                                 const glm::dvec3& d, double tMin, double tMax) {
+  RayHit hit = intersectMap(hf, f, o, d, tMin, tMax);
+  if (hit.hit || f.edge != TerrainEdge::Skirt) return hit;
+  RayHit apron = intersectApron(f, o, d, tMin, tMax);
+  apron.cellsVisited = hit.cellsVisited;
+  return apron;
+}
+
 glm::dvec3 referenceNormal(const Heightfield& hf, const TerrainFrame& f, const RayHit& hit) {
+  if (hit.onApron) return {0.0, 1.0, 0.0};
   glm::dvec2 grad = surface::patchGradient(cornerHeights(hf, f, hit.cellX, hit.cellZ), hit.uv);
   return glm::normalize(glm::dvec3(-grad.x / f.cellMetres.x, 1.0, -grad.y / f.cellMetres.y));
 }

@@ -16,6 +16,7 @@ struct RayHit {
   int cellX = -1, cellZ = -1;
   glm::dvec2 uv{0.0};  // cell-local position of the hit
   int cellsVisited = 0;
+  bool onApron = false;  // on the skirt's apron beyond the map (cellX, cellZ unset)
 };
 
 // Slab test against an axis-aligned box. Returns false for a miss; handles zero
@@ -24,12 +25,14 @@ bool rayBox(const glm::dvec3& origin, const glm::dvec3& dir, const glm::dvec3& b
             const glm::dvec3& boxMax, double& tEnter, double& tExit);
 
 // dir must be unit length. The first point of the ray with t in [tMin, tMax] that is on
-// or below the surface; a ray that starts below the surface hits at tMin.
+// or below the surface; a ray that starts below the surface hits at tMin. With a skirt
+// (frame.edge), the apron beyond the map is ground too.
 RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& frame,
                                  const glm::dvec3& origin, const glm::dvec3& dir, double tMin = 0.0,
                                  double tMax = std::numeric_limits<double>::infinity());
 
-// The surface normal (unit, y up) at a reference hit, from the patch's own gradient.
+// The surface normal (unit, y up) at a reference hit, from the patch's own gradient (up on
+// the apron).
 glm::dvec3 referenceNormal(const Heightfield& hf, const TerrainFrame& frame, const RayHit& hit);
 
 }  // namespace terra

@@ -434,7 +434,7 @@ void Viewer::display() {
   glBindTextureUnit(ids::kUnitDisplayInput, session_->renderer().radianceTexture());
   glProgramUniform1f(displayProgram_, 0, 1.0f / float(std::max(samples_, 1)));
   glProgramUniform1f(displayProgram_, 1, float(std::exp2(scene.render.exposure)));
-  glProgramUniform1i(displayProgram_, 2, scene.render.toneMap == ToneMap::Aces ? 0 : 1);
+  glProgramUniform1i(displayProgram_, 2, int(scene.render.toneMap));
   glProgramUniform2f(displayProgram_, 3, float(w), float(h));
   glProgramUniform2f(displayProgram_, 4, 1.0f, 1.0f);
   glDrawArrays(GL_TRIANGLES, 0, 3);

@@ -1,0 +1,311 @@
+// The landscape's looks, by known answers and properties: smooth shading normals against
+// an analytic surface, the skirt's apron at its analytic distance, water's known radiance
+// over a uniform sky, water below everything changing nothing, and a colour map whose
+// texels cover their cells.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "gl_fixture.h"
+#include "render/accuracy.h"
+#include "render/camera.h"
+#include "sky/atmosphere.h"
+#include "test_util.h"
+
+using namespace terra;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A camera straight above (x, z), looking down, seeing about halfWidth metres either side
+// of the centre at ground level.
+Scene topDownScene(double x, double z, double height, double halfWidth, int pixels) {
+  Scene s;
+  s.camera.position = {x, height, z};
+  s.camera.yawDeg = 0.0;
+  s.camera.pitchDeg = -90.0;
+  s.camera.fovYDeg = 2.0 * glm::degrees(std::atan(halfWidth / height));
+  s.render.width = s.render.height = pixels;
+  s.render.spp = 1;
+  s.fog.densityPerMetre = 0.0;
+  s.sky.type = SkyType::Gradient;
+  s.sky.resolution = 32;
+  s.atmosphere.aerialPerspective = false;  // the tests that want it turn it on
+  return s;
+}
+
+double angleDeg(const glm::dvec3& a, const glm::dvec3& b) {
+  return glm::degrees(
+      std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)));
+}
+
+// The world point the centre ray of pixel (x, y) hit, from the record's t.
+glm::dvec3 hitPoint(const Scene& s, const RenderOutput& out, int x, int y) {
+  const CameraBasis cam = makeCamera(s.camera);
+  const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+  return cam.position + d * double(out.aux.at(x, y, 0));
+}
+
+}  // namespace
+
+TEST(Landscape, ShadingNormalsAreSmoothAcrossCellsAndMatchTheAnalyticSurface) {
+  // h = 50 + 20 sin(2 pi x / 160) cos(2 pi z / 200) metres on 10 m cells: slopes up to 38
+  // degrees, 16 and 20 cells a wavelength. The patches' own normals jump at every cell
+  // border; the shading normal must not, and must follow the analytic one.
+  const int n = 41;
+  const double cell = 10.0, kx = 2.0 * kPi / 160.0, kz = 2.0 * kPi / 200.0;
+  auto height = [&](double x, double z) {
+    return 50.0 + 20.0 * std::sin(kx * x) * std::cos(kz * z);
+  };
+  auto normal = [&](double x, double z) {
+    const double dx = 20.0 * kx * std::cos(kx * x) * std::cos(kz * z);
+    const double dz = -20.0 * kz * std::sin(kx * x) * std::sin(kz * z);
+    return glm::normalize(glm::dvec3(-dx, 1.0, -dz));
+  };
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  Scene s = topDownScene(3.0, -7.0, 2000.0, 120.0, 160);
+  s.terrain.sizeMetres = {cell * (n - 1), cell * (n - 1)};
+  s.terrain.heightRangeMetres = {0.0, 100.0};
+  s.render.aovs = aovBit(Aov::N);
+  const TerrainFrame frame = TerrainFrame::from(s.terrain, hf);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x)
+      hf.values[size_t(z) * n + x] =
+          float(height(frame.minCorner.x + x * cell, frame.minCorner.y + z * cell) / 100.0);
+  hf.rehash();
+  RenderOutput out = test::renderWith(s, test::makeAsset(hf, s.terrain));
+  ASSERT_FALSE(out.aovNormal.pixels.empty());
+
+  double sumError = 0.0, maxError = 0.0, worstExcess = 0.0;
+  int count = 0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x + 1 < s.render.width; ++x) {
+      ASSERT_GE(out.aux.at(x, y, 0), 0.0f) << "miss at " << x << "," << y;
+      const glm::dvec3 p = hitPoint(s, out, x, y), q = hitPoint(s, out, x + 1, y);
+      auto shading = [&](int px) {
+        return glm::dvec3(out.aovNormal.at(px, y, 0), out.aovNormal.at(px, y, 1),
+                          out.aovNormal.at(px, y, 2));
+      };
+      const double error = angleDeg(shading(x), normal(p.x, p.z));
+      sumError += error;
+      maxError = std::max(maxError, error);
+      // Between neighbouring pixels the shading normal turns by about as much as the
+      // analytic one does: no jump where they straddle a cell border.
+      const double turn = angleDeg(shading(x), shading(x + 1));
+      const double analyticTurn = angleDeg(normal(p.x, p.z), normal(q.x, q.z));
+      worstExcess = std::max(worstExcess, turn - analyticTurn);
+      ++count;
+    }
+  std::printf(
+      "shading normal vs analytic: mean %.3f deg, max %.3f deg; worst extra turn between "
+      "neighbours %.3f deg\n",
+      sumError / count, maxError, worstExcess);
+  EXPECT_LT(sumError / count, 1.5);
+  EXPECT_LT(maxError, 4.0);
+  // A pixel is about 1.5 m here, a sixth of a cell: the patch normals jump by up to 9
+  // degrees at borders.
+  EXPECT_LT(worstExcess, 0.5);
+}
+
+TEST(Landscape, TheSkirtsApronLiesAtTheAnalyticDistanceAndVoidIsSky) {
+  // A flat map at 10 m seen from well outside it: with the skirt, every downward ray
+  // meets the plane y = the box's floor, on the map or on the apron beyond it.
+  Scene s = topDownScene(0.0, 0.0, 400.0, 1.0, 96);
+  s.camera.position = {3000.0, 400.0, 500.0};
+  s.camera.pitchDeg = -25.0;
+  s.camera.yawDeg = -90.0;  // looking west, at the map
+  s.camera.fovYDeg = 60.0;
+  s.terrain.sizeMetres = {2000.0, 1600.0};
+  s.terrain.heightRangeMetres = {-50.0, 150.0};
+  const Heightfield hf = makeFlatHeightfield(33, 27, 0.3f);
+  const TerrainAsset asset = test::makeAsset(hf, s.terrain);
+  const double floorY = asset.frame.boxMin.y;
+  RenderOutput skirt = test::renderWith(s, asset);
+  s.terrain.edge = TerrainEdge::Void;
+  RenderOutput none = test::renderWith(s, test::makeAsset(hf, s.terrain));
+  const CameraBasis cam = makeCamera(s.camera);
+  int apron = 0, sky = 0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const glm::dvec3 d = primaryRayDirection(cam, x, y, s.render.width, s.render.height);
+      const double t = skirt.aux.at(x, y, 0);
+      if (d.y >= 0.0) {
+        EXPECT_LT(t, 0.0) << "hit above the horizon at " << x << "," << y;
+        continue;
+      }
+      const double tPlane = (floorY - cam.position.y) / d.y;
+      ASSERT_GE(t, 0.0) << "hole at " << x << "," << y;
+      EXPECT_NEAR(t, tPlane, 2e-5 * tPlane) << x << "," << y;
+      const glm::dvec3 p = cam.position + d * tPlane;
+      if (std::abs(p.x) > 1001.0 || std::abs(p.z) > 801.0) {
+        ++apron;
+        EXPECT_LT(none.aux.at(x, y, 0), 0.0f)
+            << "void edge hit beyond the map at " << x << "," << y;
+        ++sky;
+      }
+    }
+  EXPECT_GT(apron, 500);
+  EXPECT_GT(sky, 500);
+}
+
+namespace {
+
+// Water at 60 m over a flat bed at 10 m with albedo 0.5, under a uniform sky of radiance
+// L and no sun, seen straight down through a narrow view: the reflection is F0 L and the
+// transmitted light is the bed's (absorption 0) or the water body's (absorption 1000/m).
+constexpr glm::dvec3 kSkyL{0.3, 0.5, 0.7};
+constexpr glm::dvec3 kWaterColour{0.1, 0.2, 0.3};
+
+RenderOutput renderStillWater(double absorptionPerMetre, double waveStrength) {
+  Scene s = topDownScene(11.0, 13.0, 500.0, 20.0, 32);
+  s.terrain.sizeMetres = {2000.0, 2000.0};
+  s.terrain.heightRangeMetres = {0.0, 100.0};
+  s.terrain.albedo = glm::dvec3(0.5);
+  s.terrain.waterLevelMetres = 60.0;
+  s.terrain.waterAbsorptionPerMetre = glm::dvec3(absorptionPerMetre);
+  s.terrain.waterColour = kWaterColour;
+  s.terrain.waveStrength = waveStrength;
+  s.sun.intensity = 0.0;
+  s.sky.zenith = s.sky.horizon = s.sky.ground = kSkyL;
+  s.sky.sunDisc = false;
+  s.render.ao = false;
+  return test::renderWith(s, test::makeAsset(makeFlatHeightfield(9, 9, 0.1f), s.terrain));
+}
+
+}  // namespace
+
+TEST(Landscape, StillWaterSeenFromAboveHasItsKnownRadiance) {
+  // Straight down, Schlick's Fresnel is F0 = 0.02 (the view is within 2.3 degrees of
+  // the normal: 1e-13 more).
+  const double f0 = 0.02;
+  const RenderOutput deep = renderStillWater(1000.0, 0.0);
+  const RenderOutput clear = renderStillWater(0.0, 0.0);
+  for (int c = 0; c < 3; ++c) {
+    const double body = f0 * kSkyL[c] + (1.0 - f0) * kWaterColour[c] * kSkyL[c];
+    const double bed = f0 * kSkyL[c] + (1.0 - f0) * 0.5 * kSkyL[c];
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        EXPECT_NEAR(deep.radiance.at(x, y, c), body, 2e-3 * body)
+            << x << "," << y << " channel " << c;
+        EXPECT_NEAR(clear.radiance.at(x, y, c), bed, 2e-3 * bed)
+            << x << "," << y << " channel " << c;
+      }
+  }
+  // Waves scatter the view across the uniform sky and bed, so the mean barely moves; the
+  // image stays finite.
+  const RenderOutput waves = renderStillWater(0.2, 2.0);
+  EXPECT_EQ(waves.stats.nanPixels, 0);
+}
+
+TEST(Landscape, WaterBelowEverythingChangesNothing) {
+  Scene s;
+  s.camera.position = {-900.0, 420.0, 900.0};
+  s.camera.lookAt = {200.0, 100.0, -200.0};
+  s.camera.hasLookAt = true;
+  s.terrain.sizeMetres = {3000.0, 3000.0};
+  s.terrain.heightRangeMetres = {20.0, 500.0};
+  s.render.width = 96;
+  s.render.height = 54;
+  s.render.spp = 1;
+  s.sky.resolution = 32;
+  const Heightfield hf = test::randomHeightfield(65, 65, 7);
+  const TerrainAsset asset = test::makeAsset(hf, s.terrain);
+  const RenderOutput dry = test::renderWith(s, asset);
+  s.terrain.waterLevelMetres = asset.frame.boxMin.y - 1.0;
+  const RenderOutput wet = test::renderWith(s, asset);
+  double worst = 0.0;
+  for (size_t i = 0; i < dry.radiance.pixels.size(); ++i)
+    worst = std::max(worst, double(std::abs(dry.radiance.pixels[i] - wet.radiance.pixels[i])));
+  EXPECT_LT(worst, 1e-5);
+  // And water over part of it does change the image.
+  s.terrain.waterLevelMetres = 0.5 * (asset.frame.boxMin.y + asset.frame.boxMax.y);
+  const RenderOutput flooded = test::renderWith(s, asset);
+  int changed = 0;
+  for (size_t i = 0; i < dry.radiance.pixels.size(); ++i)
+    changed += std::abs(dry.radiance.pixels[i] - flooded.radiance.pixels[i]) > 1e-3f;
+  EXPECT_GT(changed, 300);
+}
+
+TEST(Landscape, ColourMapTexelsCoverTheirCells) {
+  // A 4x4 colour map over 5x5 samples (100 m cells, the map spans x = -200 ... 200): its
+  // two western columns red, the eastern two blue. Texel k covers cell k, so bilinear
+  // filtering blends only between the texel centres at x = -50 and 50.
+  test::TempDir dir;
+  Image map = makeImage(4, 4, 3);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) map.at(x, y, x < 2 ? 0 : 2) = 1.0f;
+  const std::string path = dir.file("halves.png");
+  writePng8(path, map);
+  Scene s = topDownScene(0.0, 0.0, 3000.0, 190.0, 64);
+  s.terrain.sizeMetres = {400.0, 400.0};
+  s.terrain.colourMap = path;
+  s.render.aovs = aovBit(Aov::Albedo);
+  const Heightfield hf = makeFlatHeightfield(5, 5, 0.5f);
+  RenderOutput out = test::renderWith(s, test::makeAsset(hf, s.terrain));
+  int red = 0, blue = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const double wx = hitPoint(s, out, x, y).x;
+      const float r = out.aovAlbedo.at(x, y, 0), b = out.aovAlbedo.at(x, y, 2);
+      if (wx < -52.0) {
+        EXPECT_GT(r, 20.0f * b) << "not red at x = " << wx;
+        ++red;
+      } else if (wx > 52.0) {
+        EXPECT_GT(b, 20.0f * r) << "not blue at x = " << wx;
+        ++blue;
+      }
+    }
+  EXPECT_GT(red, 1000);
+  EXPECT_GT(blue, 1000);
+  // Weight 0 is the palette alone, as without the map.
+  s.terrain.colourMapWeight = 0.0;
+  const RenderOutput weightless = test::renderWith(s, test::makeAsset(hf, s.terrain));
+  s.terrain.colourMap.clear();
+  const RenderOutput without = test::renderWith(s, test::makeAsset(hf, s.terrain));
+  for (size_t i = 0; i < without.radiance.pixels.size(); ++i)
+    ASSERT_EQ(weightless.radiance.pixels[i], without.radiance.pixels[i]) << i;
+}
+
+TEST(Landscape, AerialPerspectiveIsTheClosedFormTransmittanceAndTheSkysLight) {
+  // Straight down through the exponential atmosphere onto flat ground at 10 m under a
+  // uniform sky L: the pixel is G T + L (1 - T), with G the ground's radiance without
+  // air and T = exp(-sum beta H (exp(-y0 / H) - exp(-y1 / H))) per channel. From 0.5 m
+  // up it is the identity.
+  using namespace atmosphere;
+  auto render = [](double eyeHeight, bool air) {
+    Scene s = topDownScene(5.0, 5.0, eyeHeight, 0.02 * (eyeHeight - 10.0), 8);
+    s.terrain.sizeMetres = {4000.0, 4000.0};
+    s.terrain.heightRangeMetres = {0.0, 100.0};
+    s.terrain.albedo = glm::dvec3(0.5);
+    s.sun.intensity = 0.0;
+    s.sky.zenith = s.sky.horizon = s.sky.ground = kSkyL;
+    s.sky.sunDisc = false;
+    s.render.ao = false;
+    s.atmosphere.aerialPerspective = air;
+    s.atmosphere.density = 3.0;
+    return test::renderWith(s, test::makeAsset(makeFlatHeightfield(5, 5, 0.1f), s.terrain));
+  };
+  const double y0 = 10.0, y1 = 4000.0, turbidity = Scene().sky.turbidity;
+  const RenderOutput dry = render(y1, false), wet = render(y1, true);
+  for (int c = 0; c < 3; ++c) {
+    const double rayleigh =
+        kRayleighScattering[c] * kRayleighScaleHeightMetres *
+        (std::exp(-y0 / kRayleighScaleHeightMetres) - std::exp(-y1 / kRayleighScaleHeightMetres));
+    const double mie =
+        kMieScatteringPerTurbidity * turbidity * kMieExtinctionPerScattering *
+        kMieScaleHeightMetres *
+        (std::exp(-y0 / kMieScaleHeightMetres) - std::exp(-y1 / kMieScaleHeightMetres));
+    const double t = std::exp(-3.0 * (rayleigh + mie));
+    const double ground = dry.radiance.at(4, 4, c);
+    const double expected = ground * t + kSkyL[c] * (1.0 - t);
+    EXPECT_NEAR(wet.radiance.at(4, 4, c), expected, 2e-3 * expected)
+        << "channel " << c << ", T " << t;
+    EXPECT_GT(std::abs(expected - ground), 0.01 * ground)
+        << "the test must see the air, channel " << c;
+  }
+  const RenderOutput nearDry = render(10.5, false), nearWet = render(10.5, true);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(nearWet.radiance.at(4, 4, c), nearDry.radiance.at(4, 4, c), 1e-4);
+}
