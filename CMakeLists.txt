@@ -73,6 +73,7 @@ add_library(terramarch_core STATIC
   src/terrain/cone_map.cpp
   src/terrain/max_mip.cpp
   src/terrain/reference.cpp
+  src/sky/atmosphere.cpp
   src/sky/cubemap.cpp
   src/sky/dfg.cpp
   src/sky/sky_asset.cpp
@@ -129,7 +130,7 @@ if(TERRAMARCH_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-add_executable(terramarch-bench bench/terrain_bench.cpp)
+add_executable(terramarch-bench bench/terrain_bench.cpp bench/profile.cpp)
 target_compile_options(terramarch-bench PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch-bench PRIVATE TERRAMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(terramarch-bench PRIVATE terramarch_render)

@@ -6,7 +6,10 @@
 //
 //   build/terramarch-bench [--width 320] [--height 180] [--reps 3] [--json out/bench.json]
 //                          [--csv out/bench.csv] [--quick]
+//   build/terramarch-bench --profile SCENE... [--width 640] [--height 360] [--reps 5]
 //
+// --profile instead reports where each scene's frame time goes, feature by feature
+// (bench/profile.h).
 // --csv writes one row per (shot, method, budget) and, beside it, FILE-summary.csv: one
 // row per (method, budget) over all shots (time summed, holes per megapixel over all
 // pixels, depth error the worst), with the Pareto front of time against both errors
@@ -20,6 +23,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "profile.h"
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -114,8 +119,9 @@ std::string num(double v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int width = 320, height = 180, reps = 3;
+  int width = 0, height = 0, reps = 0;
   bool quick = false;
+  std::vector<std::string> profileScenes;
   std::string jsonPath, csvPath;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -131,7 +137,10 @@ int main(int argc, char** argv) {
           "bench shots, against the exact CPU reference (docs/benchmarks.md).\n"
           "  --csv FILE   one row per shot and configuration, and FILE-summary.csv with the\n"
           "               Pareto front (tools/plot-bench.sh draws it)\n"
-          "  --quick      one shot and a few configurations\n");
+          "  --quick      one shot and a few configurations\n"
+          "       terramarch-bench --profile SCENE... [--width W] [--height H] [--reps N]\n"
+          "Each scene's frame time, feature by feature: the cost of each feature it uses,\n"
+          "compiled out in turn (default 640x360, 5 alternated rounds).\n");
       return kExitOk;
     }
     if (a == "--version") {
@@ -151,6 +160,10 @@ int main(int argc, char** argv) {
         csvPath = next();
       else if (a == "--quick")
         quick = true;
+      else if (a == "--profile")
+        profileScenes.push_back(next());
+      else if (!profileScenes.empty() && !a.starts_with("-"))
+        profileScenes.push_back(a);
       else
         throw InputError(a, "unknown option");
     } catch (const std::logic_error&) {
@@ -164,6 +177,23 @@ int main(int argc, char** argv) {
       return kExitInput;
     }
   }
+  if (!profileScenes.empty()) {
+    try {
+      auto context = createHeadlessContext(GLBackend::OSMesa);
+      runProfile(*context, profileScenes, width ? width : 640, height ? height : 360,
+                 reps ? reps : 5);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
+      return kExitInput;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
+      return kExitInternal;
+    }
+    return kExitOk;
+  }
+  if (!width) width = 320;
+  if (!height) height = 180;
+  if (!reps) reps = 3;
   const std::string root = TERRAMARCH_SOURCE_DIR;
   std::vector<std::pair<std::string, std::string>> shots = {
       {"horizon (grazing)", "scenes/tests/hills_grazing.json"},

@@ -192,6 +192,30 @@ TEST(Scene, SerialisedSceneParsesBackToTheSame) {
   EXPECT_EQ(d.objects[2].type, SdfType::Menger);
   EXPECT_EQ(d.objects[2].iterations, 3);
   EXPECT_DOUBLE_EQ(d.objects[2].scale, 4.0);
+
+  // The landscape's layers and looks.
+  Scene e =
+      parseScene(R"({"terrain": {"edge": "void", "colour_map": "map.png", "colour_map_weight": 0.4,
+      "water_level": -3.5, "water_absorption": [1, 2, 3], "water_colour": [0.1, 0.2, 0.3], "water_waves": 0.5},
+      "sun": {"through_atmosphere": true}, "atmosphere": {"aerial_perspective": false, "density": 2.5},
+      "render": {"tonemap": "agx", "auto_exposure": true}})",
+                 "e.json", "/data");
+  Scene f = parseScene(sceneToJson(e), "f.json", ".");
+  EXPECT_EQ(f.terrain.edge, TerrainEdge::Void);
+  EXPECT_EQ(f.terrain.colourMap, e.terrain.colourMap);
+  EXPECT_EQ(std::filesystem::path(f.terrain.colourMap), std::filesystem::path("/data/map.png"));
+  EXPECT_DOUBLE_EQ(f.terrain.colourMapWeight, 0.4);
+  ASSERT_TRUE(f.terrain.waterLevelMetres.has_value());
+  EXPECT_DOUBLE_EQ(*f.terrain.waterLevelMetres, -3.5);
+  EXPECT_EQ(f.terrain.waterAbsorptionPerMetre, glm::dvec3(1, 2, 3));
+  EXPECT_EQ(f.terrain.waterColour, glm::dvec3(0.1, 0.2, 0.3));
+  EXPECT_DOUBLE_EQ(f.terrain.waveStrength, 0.5);
+  EXPECT_TRUE(f.sun.throughAtmosphere);
+  EXPECT_FALSE(f.atmosphere.aerialPerspective);
+  EXPECT_DOUBLE_EQ(f.atmosphere.density, 2.5);
+  EXPECT_EQ(f.render.toneMap, ToneMap::Agx);
+  EXPECT_TRUE(f.render.autoExposure);
+  EXPECT_FALSE(parseScene("{}", "g.json", ".").terrain.waterLevelMetres.has_value());
 }
 
 TEST(Scene, ObjectsAndMaterialsAreCheckedWithIndexedKeyPaths) {

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/tonemap.h"
+#include "sky/atmosphere.h"
 #include "sky/cubemap.h"
 #include "sky/dfg.h"
 #include "test_util.h"
@@ -280,4 +281,24 @@ TEST(Dfg, TableIsEnergyBoundedAndSmoothAtTheCorners) {
   // Smooth surfaces seen head-on reflect everything the Fresnel term allows: A + B ~ 1.
   glm::vec2 smoothHeadOn = lut[size_t(0) * n + (n - 1)];
   EXPECT_NEAR(smoothHeadOn.x + smoothHeadOn.y, 1.0f, 0.03f);
+}
+
+TEST(Atmosphere, SunTransmittanceAtTheZenithIsTheClosedFormAndRedAtSunset) {
+  // Straight up from 1 m, the optical depth of an exponential layer of scale height H
+  // up to the top Ra - Re is H (exp(-1/H) - exp(-(Ra - Re)/H)).
+  using namespace atmosphere;
+  const double top = kTopRadiusMetres - kPlanetRadiusMetres, turbidity = 2.0;
+  auto depth = [&](double h) { return h * (std::exp(-1.0 / h) - std::exp(-top / h)); };
+  const glm::dvec3 zenith = sunTransmittance({0.0, 1.0, 0.0}, turbidity);
+  for (int c = 0; c < 3; ++c) {
+    const double tau = kRayleighScattering[c] * depth(kRayleighScaleHeightMetres) +
+                       kMieScatteringPerTurbidity * turbidity * kMieExtinctionPerScattering *
+                           depth(kMieScaleHeightMetres);
+    EXPECT_NEAR(zenith[c], std::exp(-tau), 1e-3 * std::exp(-tau)) << "channel " << c;
+  }
+  // Low suns pass through more air, blue the most; below the horizon the planet hides it.
+  const glm::dvec3 sunset = sunTransmittance({std::cos(0.02), std::sin(0.02), 0.0}, turbidity);
+  EXPECT_LT(sunset.z, zenith.z);
+  EXPECT_GT(sunset.x / sunset.z, 5.0);
+  EXPECT_EQ(sunTransmittance({1.0, -0.1, 0.0}, turbidity), glm::dvec3(0.0));
 }

@@ -51,14 +51,15 @@ vec3 throughWater(vec3 radiance, float length) {
 // variance of the waves faded out by the footprint.
 vec3 waterNormal(vec3 p, Footprint f, out float unresolvedVariance) {
   // (direction x, direction z, wavelength in metres, slope amplitude)
-  const vec4 kWaves[5] = vec4[](vec4(0.8, 0.6, 23.0, 0.05), vec4(-0.45, 0.89, 9.7, 0.06), vec4(0.96, -0.28, 4.1, 0.07),
-                                vec4(-0.7, -0.71, 1.7, 0.08), vec4(0.2, 0.98, 0.73, 0.08));
+  const vec4 kWaves[8] = vec4[](vec4(0.8, 0.6, 31.0, 0.035), vec4(-0.45, 0.89, 17.3, 0.035), vec4(0.96, -0.28, 9.1, 0.04),
+                                vec4(-0.7, -0.71, 5.3, 0.04), vec4(0.2, 0.98, 2.9, 0.045), vec4(0.99, 0.1, 1.7, 0.045),
+                                vec4(-0.86, 0.5, 0.97, 0.05), vec4(0.5, -0.87, 0.53, 0.05));
   float period = 256.0 / materialFrame.x;
   vec2 q = p.xz + materialFrame.yw;
   float footprint = max(length(f.dPdx.xz), length(f.dPdy.xz));
   vec2 slope = vec2(0.0);
   unresolvedVariance = 0.0;
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 8; ++i) {
     vec2 cycles = floor(kWaves[i].xy * (period / kWaves[i].z) + 0.5);
     vec2 k = 2.0 * kPi * cycles / period;
     float amplitude = kWaves[i].w * waterColour.w;

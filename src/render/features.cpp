@@ -46,6 +46,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.render.aovs & (aovBit(Aov::N) | aovBit(Aov::Id) | aovBit(Aov::Albedo))) m |= kFeatureAov;
   if (!s.render.objectBounds) m |= kDebugNoObjectBounds;
   if (s.render.debugNan) m |= kDebugNan;
+  m &= ~s.render.disabledFeatures;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

@@ -67,7 +67,11 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const double cosRadius = std::cos(glm::radians(kSunAngularRadiusDeg));
   const double solidAngle = 2.0 * std::numbers::pi * (1.0 - cosRadius);
   u.sunDirection = glm::vec4(glm::vec3(s.sun.direction), float(cosRadius));
-  u.sunRadiance = glm::vec4(glm::vec3(s.sun.colour * s.sun.intensity), float(1.0 / solidAngle));
+  const glm::dvec3 sunTint = s.sun.throughAtmosphere
+                                 ? sunTransmittance(s.sun.direction, s.sky.turbidity)
+                                 : glm::dvec3(1.0);
+  u.sunRadiance =
+      glm::vec4(glm::vec3(s.sun.colour * s.sun.intensity * sunTint), float(1.0 / solidAngle));
   // The log of the density at the camera's height, a * exp(-b * y) with y the eye's world
   // height: the density itself under- or overflows float a few hundred metres from 0
   // with a falloff of a few metres (fog.glsl works in logarithms).

@@ -75,6 +75,9 @@ struct SunDesc {
   bool autoDirection = false;            // "auto": found from the sky's brightest region
   glm::dvec3 colour{1.0, 0.95, 0.85};    // linear RGB
   double intensity = 3.0;                // irradiance scale (radiance units)
+  // The sun's light at the ground is what the atmosphere (sky/atmosphere.h) leaves of
+  // colour x intensity along its direction, as seen from sea level: red and dim at sunset.
+  bool throughAtmosphere = false;
   bool shadows = true;
   // Angular radius whose penumbra the objects' soft shadows imitate, degrees (0 = hard).
   // Wider than the real sun's 0.27 by default, for a softer look.
@@ -248,6 +251,9 @@ struct RenderDesc {
   bool objectBounds = true;
   bool debugNan = false;
   AovMask aovs = 0;  // render.aovs
+  // Features to compile out although the scene uses them (render/features.h bits; not a
+  // scene key): the bench's profile measures each one's cost this way.
+  uint32_t disabledFeatures = 0;
 };
 
 struct Scene;

@@ -70,6 +70,7 @@ json sunJson(const SunDesc& s) {
           {"colour", v3(s.colour)},
           {"intensity", s.intensity},
           {"shadows", s.shadows},
+          {"through_atmosphere", s.throughAtmosphere},
           {"shadow_softness", s.shadowAngularRadiusDeg}};
 }
 

@@ -20,3 +20,17 @@ inline constexpr double kMieExtinctionPerScattering = 1.11;  // aerosols absorb 
 inline constexpr double kMieAnisotropy = 0.76;               // Cornette-Shanks g
 
 }  // namespace terra::atmosphere
+
+namespace terra {
+
+// Optical depths (Rayleigh, Mie) of unit-density air, metres, from pos (planet-centred,
+// metres) along unit dir to the top of the atmosphere, by the midpoint rule in steps;
+// false when the planet is in the way (the light is shadowed).
+bool opticalDepthToSpace(const glm::dvec3& pos, const glm::dvec3& dir, int steps,
+                         glm::dvec2& depth);
+
+// What the atmosphere leaves of sunlight towards unit sunDirection (world, y up), per
+// channel, for an observer at sea level: 0 below the horizon. Red at sunset.
+glm::dvec3 sunTransmittance(const glm::dvec3& sunDirection, double turbidity);
+
+}  // namespace terra

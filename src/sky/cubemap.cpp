@@ -409,20 +409,9 @@ Cubemap makeProceduralSky(const ProceduralSkyParams& p) {
     t1 = -b + sq;
     return true;
   };
-  // Optical depth (Rayleigh, Mie) from p towards the sun; infinite if the planet is in the way.
+  // Optical depth (Rayleigh, Mie) from p towards the sun; false if the planet is in the way.
   auto sunDepth = [&](const glm::dvec3& pos, glm::dvec2& depth) {
-    double t0 = 0.0, t1 = 0.0;
-    raySphere(pos, sun, Ra, t0, t1);
-    const int n = 8;
-    double ds = t1 / n;
-    depth = glm::dvec2(0.0);
-    for (int i = 0; i < n; ++i) {
-      glm::dvec3 q = pos + sun * (ds * (i + 0.5));
-      double h = glm::length(q) - Re;
-      if (h < 0) return false;
-      depth += glm::dvec2(std::exp(-h / Hr), std::exp(-h / Hm)) * ds;
-    }
-    return true;
+    return opticalDepthToSpace(pos, sun, 8, depth);
   };
   auto transmittance = [&](const glm::dvec2& depth) {
     return glm::exp(-(betaR * depth.x + glm::dvec3(betaMExt * depth.y)));
