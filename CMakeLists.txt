@@ -31,6 +31,7 @@ endif()
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(glm REQUIRED)
+find_package(GDAL REQUIRED)  # DEMs: GeoTIFF, USGS DEM, SRTM, ESRI grids (terrain/dem.h)
 # Debian 12's OpenImageIO CMake config references opencv4 and PyImath paths that are not
 # installed; its pkg-config file is sound.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -69,6 +70,7 @@ add_library(terramarch_core STATIC
   src/scene/camera_path.cpp
   src/scene/scene_writer.cpp
   src/scene/json_reader.cpp
+  src/terrain/dem.cpp
   src/terrain/heightfield.cpp
   src/terrain/cone_map.cpp
   src/terrain/max_mip.cpp
@@ -94,7 +96,7 @@ target_compile_definitions(terramarch_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE
   TERRAMARCH_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   TERRAMARCH_TEXTURE_DIR="${CMAKE_SOURCE_DIR}/textures"
   TERRAMARCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(terramarch_core PUBLIC glm::glm PkgConfig::OIIO nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(terramarch_core PUBLIC glm::glm GDAL::GDAL PkgConfig::OIIO nlohmann_json::nlohmann_json Threads::Threads)
 
 # --- GL-facing renderer library, linked by the CLI and the viewer.
 add_library(terramarch_render STATIC

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libglfw3-dev libglm-dev libopenimageio-dev openimageio-tools libopenexr-dev
+  libglfw3-dev libglm-dev libopenimageio-dev openimageio-tools libopenexr-dev libgdal-dev
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libgles-dev mesa-common-dev
   libgl1-mesa-dri libegl-mesa0
   python3 python3-glad python3-jinja2

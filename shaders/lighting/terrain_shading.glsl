@@ -77,7 +77,9 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
     m.roughness = 1.0;
     return m;
   }
-  float heightFrac = clamp((p.y - terrainMin.w) / max(terrainMax.w, 1e-6), 0.0, 1.0);
+  // Height within the map's own range (its box), whatever the units of its samples: a
+  // DEM in metres and a PNG that uses a sliver of 16 bits get snow on their tops alike.
+  float heightFrac = clamp((p.y - terrainMin.y) / max(terrainMax.y - terrainMin.y, 1e-6), 0.0, 1.0);
   float flatness = n.y;
   vec3 grass = vec3(0.10, 0.17, 0.04);
   vec3 dryGrass = vec3(0.24, 0.22, 0.09);

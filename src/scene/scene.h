@@ -54,9 +54,12 @@ struct TerrainDesc {
   glm::dvec2 sizeMetres{4000.0, 4000.0};     // world extent along x and z
   glm::dvec2 centreMetres{0.0, 0.0};         // world x,z of the heightmap's centre
   glm::dvec2 heightRangeMetres{0.0, 600.0};  // world height of sample value 0 and 1
-  std::optional<glm::dvec3> albedo;          // constant albedo instead of the slope/height palette
-  TerrainEdge edge = TerrainEdge::Skirt;     // beyond the map: flat ground at its lowest height
-  double textureScaleMetres = 24.0;          // metres covered by one tile of a material texture
+  // Whether the scene gave size and height_range: a georeferenced DEM brings its own
+  // otherwise (TerrainFrame::from).
+  bool sizeGiven = false, heightRangeGiven = false;
+  std::optional<glm::dvec3> albedo;       // constant albedo instead of the slope/height palette
+  TerrainEdge edge = TerrainEdge::Skirt;  // beyond the map: flat ground at its lowest height
+  double textureScaleMetres = 24.0;       // metres covered by one tile of a material texture
   std::array<std::string, 3> materialTextures;  // rock, grass, snow (resolved paths)
   // An orthophoto or satellite image draped over the map (resolved path; empty: none):
   // sRGB, any format OIIO reads, one texel per cell, so the image spans the map from

@@ -144,6 +144,8 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   JsonReader& r = ctx.r;
   r.section("terrain");
   t.heightmap = ctx.path("terrain.heightmap");
+  t.sizeGiven = r.has("terrain.size");
+  t.heightRangeGiven = r.has("terrain.height_range");
   t.sizeMetres = r.vec2("terrain.size", t.sizeMetres, 0.0, kMaxExtentMetres);
   if (!(t.sizeMetres.x > 0.0 && t.sizeMetres.y > 0.0))
     r.fail("terrain.size", "both extents must be positive");

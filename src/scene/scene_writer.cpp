@@ -45,9 +45,10 @@ json cameraJson(const CameraDesc& c) {
 json terrainJson(const TerrainDesc& t) {
   json j;
   if (!t.heightmap.empty()) j["heightmap"] = absPath(t.heightmap);
-  j["size"] = v2(t.sizeMetres);
+  // Left out when not given, so that a DEM keeps its own extent and metres on reading back.
+  if (t.sizeGiven) j["size"] = v2(t.sizeMetres);
   j["centre"] = v2(t.centreMetres);
-  j["height_range"] = v2(t.heightRangeMetres);
+  if (t.heightRangeGiven) j["height_range"] = v2(t.heightRangeMetres);
   if (t.raw.size != glm::ivec2(0)) j["raw_size"] = {t.raw.size.x, t.raw.size.y};
   j["raw_byte_order"] = enumName(t.raw.byteOrder);
   if (t.albedo) j["albedo"] = v3(*t.albedo);

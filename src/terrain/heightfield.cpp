@@ -12,6 +12,7 @@
 #include "core/hash.h"
 #include "core/image_io.h"
 #include "core/input_file.h"
+#include "terrain/dem.h"
 #include "terrain/surface.h"
 
 namespace terra {
@@ -95,6 +96,7 @@ Heightfield loadRawHeightfield(const std::string& path, const RawLayout& raw) {
 
 Heightfield loadHeightfield(const std::string& path, const RawLayout& raw) {
   if (isRawHeightmap(path)) return loadRawHeightfield(path, raw);
+  if (isDemFile(path)) return loadDem(path);
   ImageFileInfo info;
   Image img = readImage(path, &info);
   if (img.width < 2 || img.height < 2)
@@ -112,6 +114,9 @@ Heightfield resampleToFit(const Heightfield& hf, int maxSamples) {
   out.width = std::max(2, int(std::floor((hf.width - 1) * scale)) + 1);
   out.height = std::max(2, int(std::floor((hf.height - 1) * scale)) + 1);
   out.source = hf.source;
+  out.heightsInMetres = hf.heightsInMetres;
+  out.spacingMetres = hf.spacingMetres * (glm::dvec2(hf.width - 1, hf.height - 1) /
+                                          glm::dvec2(out.width - 1, out.height - 1));
   out.values.resize(size_t(out.width) * out.height);
   for (int z = 0; z < out.height; ++z)
     for (int x = 0; x < out.width; ++x) {
@@ -141,10 +146,16 @@ Heightfield makeFlatHeightfield(int width, int height, float value) {
 
 TerrainFrame TerrainFrame::from(const TerrainDesc& desc, const Heightfield& hf) {
   TerrainFrame f;
-  f.minCorner = desc.centreMetres - 0.5 * desc.sizeMetres;
-  f.cellMetres = desc.sizeMetres / glm::dvec2(hf.width - 1, hf.height - 1);
-  f.lo = desc.heightRangeMetres.x;
-  f.heightScale = desc.heightRangeMetres.y - desc.heightRangeMetres.x;
+  // A georeferenced DEM brings its own extent and metres, unless the scene gives them.
+  const glm::dvec2 cells(hf.width - 1, hf.height - 1);
+  const bool ownSize = !desc.sizeGiven && hf.spacingMetres.x > 0.0 && hf.spacingMetres.y > 0.0;
+  const glm::dvec2 size = ownSize ? hf.spacingMetres * cells : desc.sizeMetres;
+  const bool ownRange = !desc.heightRangeGiven && hf.heightsInMetres;
+  const glm::dvec2 range = ownRange ? glm::dvec2(0.0, 1.0) : desc.heightRangeMetres;
+  f.minCorner = desc.centreMetres - 0.5 * size;
+  f.cellMetres = size / cells;
+  f.lo = range.x;
+  f.heightScale = range.y - range.x;
   auto [mn, mx] = std::minmax_element(hf.values.begin(), hf.values.end());
   double y0 = f.worldHeight(*mn), y1 = f.worldHeight(*mx);
   // Pad the box vertically: a ray leaving through the bottom face must be seen at or
@@ -153,8 +164,7 @@ TerrainFrame TerrainFrame::from(const TerrainDesc& desc, const Heightfield& hf) 
   // costs nothing in accuracy.
   const double pad = 1e-3 + 1e-5 * std::max(std::abs(y0), std::abs(y1));
   f.boxMin = {f.minCorner.x, std::min(y0, y1) - pad, f.minCorner.y};
-  f.boxMax = {f.minCorner.x + desc.sizeMetres.x, std::max(y0, y1) + pad,
-              f.minCorner.y + desc.sizeMetres.y};
+  f.boxMax = {f.minCorner.x + size.x, std::max(y0, y1) + pad, f.minCorner.y + size.y};
   f.edge = desc.edge;
   return f;
 }

@@ -17,6 +17,11 @@ struct Heightfield {
   std::vector<float> values;  // sample values v; world height = lo + v * (hi - lo)
   std::string source;         // file it came from, or a description
   uint64_t contentHash = 0;   // of dimensions and values; keys the cone-map cache
+  // A DEM (terrain/dem.h): values are elevations in metres, and spacingMetres (0 when
+  // unknown) the georeferenced distance between samples along x and z. Scenes that do
+  // not give terrain.height_range and terrain.size take these.
+  bool heightsInMetres = false;
+  glm::dvec2 spacingMetres{0.0};
 
   float at(int x, int z) const { return values[size_t(z) * width + x]; }
   int cellsX() const { return width - 1; }
@@ -24,7 +29,8 @@ struct Heightfield {
   void rehash();
 };
 
-// Reads channel 0 of any image OIIO can read. Integer formats map to [0,1]
+// A DEM that GDAL reads (terrain/dem.h isDemFile) is read by loadDem. Otherwise:
+// reads channel 0 of any image OIIO can read. Integer formats map to [0,1]
 // (value / max of the type); float formats keep their raw values. Throws InputError
 // naming the file if it is missing, corrupt, too small (< 2x2) or not finite.
 // A raw heightmap (isRawHeightmap) is read by raw's layout instead: 16-bit samples map
