@@ -40,18 +40,23 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       {"apron beyond the edge", kFeatureSkirt},
       {"SDF objects (trace, shading, soft shadows)", kFeatureSdf},
   };
+  // Every scene is read before anything is printed: a bad one is refused first.
+  std::vector<Scene> scenes;
+  for (const std::string& path : scenePaths)
+    scenes.push_back(loadScene(path, {"render.width=" + std::to_string(width),
+                                      "render.height=" + std::to_string(height), "render.spp=1"}));
   std::printf("renderer: %s; %dx%d, 1 spp, median of %d alternated rounds\n",
               context.renderer().c_str(), width, height, reps);
-  for (const std::string& path : scenePaths) {
-    Scene authored = loadScene(path, {"render.width=" + std::to_string(width),
-                                      "render.height=" + std::to_string(height), "render.spp=1"});
+  for (size_t sceneIndex = 0; sceneIndex < scenes.size(); ++sceneIndex) {
+    const std::string& path = scenePaths[sceneIndex];
+    Scene& authored = scenes[sceneIndex];
     if (!authored.terrain.heightmap.empty() &&
         !std::filesystem::exists(authored.terrain.heightmap)) {
       std::printf("\n%s: skipped, %s is missing\n", path.c_str(),
                   authored.terrain.heightmap.c_str());
       continue;
     }
-    Session session(loadSceneAssets(authored), context);
+    Session session(loadSceneAssets(std::move(authored)), context);
     const Scene& base = session.scene();
     const FeatureMask used = featuresFor(base);
     std::vector<Variant> variants = {{"everything", 0}};

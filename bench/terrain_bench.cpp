@@ -116,6 +116,22 @@ std::string num(double v) {
   return s.str();
 }
 
+// Runs body, mapping what it throws to the exit status and a one-line message: bad input
+// 2, anything else 1.
+template <typename Body>
+int exitCodeOf(Body&& body) {
+  try {
+    body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
+    return kExitInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
+    return kExitInternal;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,20 +193,12 @@ int main(int argc, char** argv) {
       return kExitInput;
     }
   }
-  if (!profileScenes.empty()) {
-    try {
+  if (!profileScenes.empty())
+    return exitCodeOf([&] {
       auto context = createHeadlessContext(GLBackend::OSMesa);
       runProfile(*context, profileScenes, width ? width : 640, height ? height : 360,
                  reps ? reps : 5);
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
-      return kExitInput;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
-      return kExitInternal;
-    }
-    return kExitOk;
-  }
+    });
   if (!width) width = 320;
   if (!height) height = 180;
   if (!reps) reps = 3;
@@ -231,7 +239,7 @@ int main(int argc, char** argv) {
                {MarchMethod::Pom, 16},    {MarchMethod::Linear, 64},
                {MarchMethod::Relaxed, 0}, {MarchMethod::RelaxedBinary, 0, 8}};
   }
-  try {
+  return exitCodeOf([&] {
     if (!csvPath.empty()) checkOutputPath(csvPath);
     if (!jsonPath.empty()) checkOutputPath(jsonPath);
     auto context = createHeadlessContext(GLBackend::OSMesa);
@@ -357,12 +365,5 @@ int main(int argc, char** argv) {
                      {"depth_error_mean_texels", r.acc.depthErrorMeanTexels}});
       writeFileAtomically(jsonPath, j.dump(2) + "\n");
     }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
-    return kExitInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
-    return kExitInternal;
-  }
-  return kExitOk;
+  });
 }

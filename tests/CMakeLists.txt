@@ -40,6 +40,11 @@ add_test(NAME Bench.PlotIsProduced
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_plot_test.sh $<TARGET_FILE:terramarch-bench> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Bench.PlotIsProduced PROPERTIES SKIP_RETURN_CODE 77 LABELS bench TIMEOUT 300)
 
+# The bench's profile: one row per feature the scene uses, bad scenes refused.
+add_test(NAME Bench.ProfileListsEachFeature
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_profile_test.sh $<TARGET_FILE:terramarch-bench> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Bench.ProfileListsEachFeature PROPERTIES LABELS bench TIMEOUT 300)
+
 # A shot list sharded over GNU parallel equals the unsharded run (skips without parallel).
 add_test(NAME Shots.ShardedOverGnuParallelEqualsOneRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_parallel_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})

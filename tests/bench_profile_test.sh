@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# terramarch-bench --profile end to end: a scene with objects, AO and material textures
+# gets a row for each, with a positive cost for the objects (they are most of its frame);
+# a bad scene exits 2 with one line and prints no table.
+#   tests/bench_profile_test.sh BENCH_BINARY SOURCE_DIR
+set -euo pipefail
+bench=$1 src=$2
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+"$bench" --profile "$src/scenes/showcase/csg.json" --width 96 --height 54 --reps 1 >"$dir/out.md"
+for row in "SDF objects" "ambient occlusion" "material textures" "all of the above"; do
+  grep -q "^| $row" "$dir/out.md" || { echo "FAIL: no '$row' row"; cat "$dir/out.md"; exit 1; }
+done
+grep -q "^| water" "$dir/out.md" && { echo "FAIL: a water row for a scene without water"; exit 1; }
+awk -F'|' '/^\| SDF objects/ { cost = $4 + 0 } END { exit !(cost > 0) }' "$dir/out.md" ||
+  { echo "FAIL: the objects cost nothing"; cat "$dir/out.md"; exit 1; }
+set +e
+"$bench" --profile "$dir/missing.json" >"$dir/bad.out" 2>"$dir/bad.err"
+status=$?
+set -e
+[[ $status -eq 2 ]] || { echo "FAIL: a missing scene exited $status"; exit 1; }
+[[ ! -s "$dir/bad.out" ]] || { echo "FAIL: a missing scene printed a table"; exit 1; }
+[[ $(grep -c "" "$dir/bad.err") -eq 1 ]] && grep -q "missing.json" "$dir/bad.err" ||
+  { echo "FAIL: the error is not one line naming the file"; cat "$dir/bad.err"; exit 1; }
+echo "PASS: the profile lists each feature the scene uses, and refuses a bad scene"
