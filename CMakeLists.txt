@@ -72,6 +72,7 @@ add_library(terramarch_core STATIC
   src/scene/json_reader.cpp
   src/terrain/dem.cpp
   src/terrain/heightfield.cpp
+  src/terrain/masks.cpp
   src/terrain/cone_map.cpp
   src/terrain/max_mip.cpp
   src/terrain/reference.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "terrain/masks.h"
 #include "terrain/reference.h"
 #include "terrain/surface.h"
 #include "test_util.h"
@@ -249,4 +250,32 @@ TEST(Surface, PatchFirstHitMatchesDenseSampling) {
     }
   }
   EXPECT_GT(roots, 1000);
+}
+
+TEST(Masks, AValleyGathersTheFlowAndIsConcave) {
+  // A V-shaped valley along z, its floor at x = 16, sloping down towards +z: D8 flow
+  // gathers on the floor and grows downstream; the floor is concave, the flat flanks are
+  // not curved at all.
+  const int n = 33;
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x)
+      hf.values[size_t(z) * n + x] = float(0.5 + 0.01 * std::abs(x - 16) - 0.004 * z);
+  hf.rehash();
+  const TerrainFrame f = TerrainFrame::from(squareDesc(320.0, 0.0, 100.0), hf);  // 10 m cells
+  const TerrainMasks m = bakeTerrainMasks(hf, f);
+  ASSERT_EQ(m.values.size(), size_t(n * n));
+  auto at = [&](int x, int z) { return m.values[size_t(z) * n + x]; };
+  for (int z = 4; z < n - 1; ++z) {
+    EXPECT_GT(at(16, z).y, at(16, z - 3).y) << "flow must grow downstream at z " << z;
+    // Curvature: the slope changes by 2 x 0.01 x 100 m / 10 m across the floor.
+    EXPECT_NEAR(at(16, z).x, 0.2, 1e-4) << z;
+    EXPECT_NEAR(at(8, z).x, 0.0, 1e-4) << z;
+  }
+  // The floor drains far more than the far flanks; the mask stays in [0, 1].
+  EXPECT_GT(at(16, n - 2).y, at(3, n - 2).y + 0.2f);
+  for (const glm::vec2& v : m.values) {
+    EXPECT_GE(v.y, 0.0f);
+    EXPECT_LE(v.y, 1.0f);
+  }
 }

@@ -26,4 +26,5 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 waterColour;
   vec4 airScattering;
   vec4 airHeights;
+  vec4 materialRules;
 };

@@ -79,6 +79,7 @@ TM_ID kUnitRock = 5;  // then grass (6) and snow (7)
 TM_ID kUnitMaxMip = 8;
 TM_ID kUnitSlopes = 9;
 TM_ID kUnitColourMap = 10;
+TM_ID kUnitMasks = 11;
 TM_ID kUnitDisplayInput = 0;  // display.frag's one input
 TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input
 

@@ -1,6 +1,10 @@
 // The terrain's material: a rough dielectric (F0 = 0.04) whose albedo and roughness are
-// chosen by slope and height (grass, rock, scree, snow), textured triplanar
-// (HAS_MATERIAL_TEXTURES); lit by lighting/surface.glsl like every other surface.
+// chosen by the terrain's shape, as terrain tools do: slope and height (grass, rock,
+// scree, snow), and the baked masks of terrain/masks.h (curvature: scree at the feet of
+// cliffs, snow in hollows; D8 flow: wet valleys and gullies), rock strata on cliffs, and
+// snow on ground shaded from the sun, above a wavering snow line; the strengths are the
+// scene's (terrain.materials). Textured triplanar (HAS_MATERIAL_TEXTURES), optionally
+// under a colour map; lit by lighting/surface.glsl like every other surface.
 
 struct TerrainMaterial {
   vec3 albedo;
@@ -89,7 +93,40 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   vec3 ground = mix(grass, dryGrass, smoothstep(0.2, 0.55, heightFrac));
   vec3 stone = mix(rock, scree, smoothstep(0.55, 0.8, flatness));
   float grassAmount = smoothstep(0.78, 0.9, flatness);
-  float snowLine = 0.74 + 0.1 * (1.0 - flatness);
+
+  // The shape's masks (terrain/masks.h), half a level coarser than the footprint:
+  // curvature and flow describe a neighbourhood, not a sample.
+  vec2 mapSize = vec2(terrainSize.xy);
+  vec2 uvMap = ((p.xz - terrainGrid.xy) / terrainGrid.zw + 0.5) / mapSize;
+  float footprintSamples = max(length(f.dPdx.xz / terrainGrid.zw), length(f.dPdy.xz / terrainGrid.zw));
+  vec2 shape = textureLod(uMasks, uvMap, max(log2(max(footprintSamples, 1e-6)), 0.0) + 0.5).rg;
+  float concavity = shape.x, flow = shape.y;
+  vec3 world = vec3(p.x + materialFrame.y, p.y + camForward.w, p.z + materialFrame.w);
+  // Wet ground where flow gathers: valley floors and gullies, greener and darker.
+  float wet = materialRules.z * smoothstep(0.35, 0.6, flow);
+  ground = mix(ground, grass * vec3(0.75, 0.9, 0.6), wet);
+  stone *= 1.0 - 0.3 * wet;
+  grassAmount = max(grassAmount, wet * smoothstep(0.6, 0.8, flatness));
+  // Scree where the slope turns concave at a cliff's foot.
+  float screeAmount = materialRules.w * smoothstep(0.02, 0.12, concavity) * smoothstep(0.35, 0.6, flatness) *
+                      (1.0 - smoothstep(0.85, 0.95, flatness));
+  stone = mix(stone, scree, screeAmount);
+  grassAmount *= 1.0 - screeAmount;
+  // Strata: bands of rock on steep ground, two periods (9 and 3.7 m) so that they do
+  // not read as contour lines, wavering, each faded where it spans less than about two
+  // pixels.
+  float footprintY = max(abs(f.dPdx.y), abs(f.dPdy.y));
+  float wobble = 2.0 * sin(0.011 * world.x + 0.007 * world.z);
+  float band = 0.65 * sin(2.0 * kPi * world.y / 9.0 + wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 9.0)) +
+               0.35 * sin(2.0 * kPi * world.y / 3.7 + 1.7 * wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 3.7));
+  float bandFade = 1.0;
+  stone *= 1.0 + 0.3 * materialRules.y * band * bandFade * (1.0 - smoothstep(0.5, 0.8, flatness));
+  // Snow settles on flat, concave and shaded ground, above a snow line that wavers.
+  vec2 across = n.xz / max(length(n.xz), 1e-6), toSun = sunDirection.xz / max(length(sunDirection.xz), 1e-6);
+  float shade = clamp(-dot(across, toSun), 0.0, 1.0) * smoothstep(0.02, 0.3, 1.0 - flatness);
+  float deposit = smoothstep(0.0, 0.1, concavity) * flatness;
+  float waver = sin(0.0023 * world.x + 1.7 * sin(0.0031 * world.z)) * sin(0.0029 * world.z + 1.3 * sin(0.0019 * world.x));
+  float snowLine = materialRules.x + 0.1 * (1.0 - flatness) - 0.06 * deposit - 0.05 * shade + 0.04 * waver;
   float snowAmount = smoothstep(snowLine, snowLine + 0.08, heightFrac) * smoothstep(0.55, 0.75, flatness);
   vec3 plain = mix(mix(stone, ground, grassAmount), snow, snowAmount);
 #if defined(HAS_MATERIAL_TEXTURES)

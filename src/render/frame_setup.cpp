@@ -91,6 +91,9 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.shadowParams = glm::vec4(float(tanRadius > 1e-4 ? 1.0 / tanRadius : 1e4), 0.0f, 0.0f, 0.0f);
   u.terrainAlbedo =
       s.terrain.albedo ? glm::vec4(glm::vec3(*s.terrain.albedo), 1.0f) : glm::vec4(0.0f);
+  const MaterialRules& rules = s.terrain.materials;
+  u.materialRules = glm::vec4(float(rules.snowLine), float(rules.strata), float(rules.wetness),
+                              float(rules.scree));
   u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), 0.0f, 0.0f, 0.0f);
   // Without water the plane lies far below everything (a ray never reaches it).
   const double waterY = s.terrain.waterLevelMetres ? *s.terrain.waterLevelMetres - eye.y : -1e30;

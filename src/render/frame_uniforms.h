@@ -49,6 +49,8 @@ struct alignas(16) FrameUniforms {
                              // extinction at sea level, 1/m (both times atmosphere.density)
   glm::vec4 airHeights;      // x = log of the Rayleigh density at the eye relative to sea
                              // level; y = 1 / its scale height, 1/m; zw = the same for Mie
+  glm::vec4 materialRules;   // terrain.materials: x = snow line, fraction of the height
+                             // range; y = strata, z = wetness, w = scree strengths, [0, 1]
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -65,7 +67,8 @@ static_assert(offsetof(FrameUniforms, terrainLevels) == 17 * 16);
 static_assert(offsetof(FrameUniforms, terrainLayers) == 18 * 16);
 static_assert(offsetof(FrameUniforms, waterColour) == 20 * 16);
 static_assert(offsetof(FrameUniforms, airHeights) == 22 * 16);
-static_assert(sizeof(FrameUniforms) == 23 * 16);
+static_assert(offsetof(FrameUniforms, materialRules) == 23 * 16);
+static_assert(sizeof(FrameUniforms) == 24 * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

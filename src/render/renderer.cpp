@@ -17,6 +17,7 @@
 #include "scene/enums.h"
 #include "sky/dfg.h"
 #include "sky/specular_cache.h"
+#include "terrain/masks.h"
 
 namespace terra {
 
@@ -88,6 +89,21 @@ gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
   return texture;
 }
 
+// Two numbers per heightfield sample as half floats with a box-filtered mip chain,
+// trilinear and clamped: the shading reads them by the pixel's footprint.
+gl::Texture perSampleVec2(int width, int height, const std::vector<glm::vec2>& values) {
+  gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
+  const GLuint tex = texture.get();
+  glTextureStorage2D(tex, mipLevelCount(std::max(width, height)), GL_RG16F, width, height);
+  glTextureSubImage2D(tex, 0, 0, 0, width, height, GL_RG, GL_FLOAT, values.data());
+  glGenerateTextureMipmap(tex);
+  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
+}
+
 // The terrain pass's program for one feature mask, with its defines (computed once).
 struct TerrainProgram {
   GLuint program = 0;
@@ -102,7 +118,8 @@ struct Renderer::Impl {
   std::map<FeatureMask, TerrainProgram> terrainPrograms;
   gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
-  gl::Texture colourMap, slopes;
+  gl::Texture colourMap, slopes, masks;
+  double masksBakeMs = 0.0;
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
   gl::Buffer lightUbo = gl::createUniformBuffer(sizeof(LightUniforms));
@@ -186,6 +203,7 @@ struct Renderer::Impl {
     for (int i = 0; i < 3; ++i) glBindTextureUnit(GLuint(ids::kUnitRock + i), materials[i].get());
     glBindTextureUnit(ids::kUnitColourMap, colourMap.get());
     glBindTextureUnit(ids::kUnitSlopes, slopes.get());
+    glBindTextureUnit(ids::kUnitMasks, masks.get());
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE);
     glDisablei(GL_BLEND, 1);
@@ -322,19 +340,12 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   // The colour map is draped once over the map: clamped, not repeated.
   m.colourMap = srgbMipmapped(t.colourMap, GL_CLAMP_TO_EDGE, anisotropy);
 
-  // The shading slopes (terrain/heightfield.h sampleSlopes): half floats, a box-filtered
-  // mip chain that the shading reads by the pixel's footprint.
-  const std::vector<glm::vec2> slopes = sampleSlopes(hf, t.frame);
-  m.slopes = gl::Texture::create(GL_TEXTURE_2D);
-  const GLuint slopeTex = m.slopes.get();
-  glTextureStorage2D(slopeTex, mipLevelCount(std::max(hf.width, hf.height)), GL_RG16F, hf.width,
-                     hf.height);
-  glTextureSubImage2D(slopeTex, 0, 0, 0, hf.width, hf.height, GL_RG, GL_FLOAT, slopes.data());
-  glGenerateTextureMipmap(slopeTex);
-  glTextureParameteri(slopeTex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTextureParameteri(slopeTex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(slopeTex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(slopeTex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  // The shading slopes (terrain/heightfield.h sampleSlopes) and the material masks
+  // (terrain/masks.h), read by the pixel's footprint.
+  m.slopes = perSampleVec2(hf.width, hf.height, sampleSlopes(hf, t.frame));
+  const TerrainMasks masks = bakeTerrainMasks(hf, t.frame);
+  m.masks = perSampleVec2(hf.width, hf.height, masks.values);
+  m.masksBakeMs = masks.bakeMs;
   m.terrain = &t;
   glFinish();
   m.uploadMs = msSince(t0);

@@ -48,6 +48,15 @@ struct RawLayout {
 // through a side, below the border's height, meets a wall down to the map's lowest point.
 enum class TerrainEdge { Void = ids::kEdgeVoid, Skirt = ids::kEdgeSkirt };
 
+// How the terrain's shape drives its materials (terrain.materials.*; the rules are
+// documented in docs/scene-format.md). Strengths are 0 (off) ... 1.
+struct MaterialRules {
+  double snowLine = 0.74;  // fraction of the map's height range where snow starts on flat ground
+  double strata = 0.35;    // rock banding on cliffs
+  double wetness = 0.5;    // darker, greener ground where flow gathers
+  double scree = 0.5;      // scree where slopes turn concave at the feet of cliffs
+};
+
 struct TerrainDesc {
   std::string heightmap;  // resolved path; empty means a flat plane at height_range.x
   RawLayout raw;          // how to read a raw heightmap (unused for image files)
@@ -59,7 +68,8 @@ struct TerrainDesc {
   bool sizeGiven = false, heightRangeGiven = false;
   std::optional<glm::dvec3> albedo;       // constant albedo instead of the slope/height palette
   TerrainEdge edge = TerrainEdge::Skirt;  // beyond the map: flat ground at its lowest height
-  double textureScaleMetres = 24.0;       // metres covered by one tile of a material texture
+  MaterialRules materials;
+  double textureScaleMetres = 24.0;             // metres covered by one tile of a material texture
   std::array<std::string, 3> materialTextures;  // rock, grass, snow (resolved paths)
   // An orthophoto or satellite image draped over the map (resolved path; empty: none):
   // sRGB, any format OIIO reads, one texel per cell, so the image spans the map from

@@ -164,6 +164,11 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
     r.vec3("terrain.albedo", {}, 0.0, 1.0);
   t.textureScaleMetres = r.number("terrain.texture_scale", t.textureScaleMetres, 1e-3, 1e6);
   t.edge = readEnum(r, "terrain.edge", t.edge);
+  r.section("terrain.materials");
+  t.materials.snowLine = r.number("terrain.materials.snow_line", t.materials.snowLine, 0.0, 2.0);
+  t.materials.strata = r.number("terrain.materials.strata", t.materials.strata, 0.0, 1.0);
+  t.materials.wetness = r.number("terrain.materials.wetness", t.materials.wetness, 0.0, 1.0);
+  t.materials.scree = r.number("terrain.materials.scree", t.materials.scree, 0.0, 1.0);
   static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
                                          "terrain.snow_texture"};
   static const char* kMaterialFiles[3] = {"rock.png", "grass.png", "snow.png"};

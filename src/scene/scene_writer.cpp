@@ -54,6 +54,10 @@ json terrainJson(const TerrainDesc& t) {
   if (t.albedo) j["albedo"] = v3(*t.albedo);
   j["texture_scale"] = t.textureScaleMetres;
   j["edge"] = enumName(t.edge);
+  j["materials"] = {{"snow_line", t.materials.snowLine},
+                    {"strata", t.materials.strata},
+                    {"wetness", t.materials.wetness},
+                    {"scree", t.materials.scree}};
   j["rock_texture"] = absPath(t.materialTextures[0]);
   j["grass_texture"] = absPath(t.materialTextures[1]);
   j["snow_texture"] = absPath(t.materialTextures[2]);

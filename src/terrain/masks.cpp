@@ -1,0 +1,81 @@
+#include "terrain/masks.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace terra {
+
+TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TerrainMasks m;
+  m.width = hf.width;
+  m.height = hf.height;
+  const size_t n = size_t(hf.width) * hf.height;
+  m.values.assign(n, glm::vec2(0.0f));
+  auto height = [&](int x, int z) {
+    x = std::clamp(x, 0, hf.width - 1);
+    z = std::clamp(z, 0, hf.height - 1);
+    return frame.worldHeight(hf.at(x, z));
+  };
+  const double cx = frame.cellMetres.x, cz = frame.cellMetres.y;
+  for (int z = 0; z < hf.height; ++z)
+    for (int x = 0; x < hf.width; ++x) {
+      const double h = height(x, z);
+      const double curvature = (height(x - 1, z) + height(x + 1, z) - 2.0 * h) / cx +
+                               (height(x, z - 1) + height(x, z + 1) - 2.0 * h) / cz;
+      m.values[size_t(z) * hf.width + x].x = float(std::clamp(curvature, -60000.0, 60000.0));
+    }
+
+  // D8: from the highest sample down, each passes all that drains into it (itself
+  // included) to its steepest lower neighbour; pits and flats keep theirs.
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(),
+            [&](uint32_t a, uint32_t b) { return hf.values[a] > hf.values[b]; });
+  std::vector<float> area(n, 1.0f);
+  const double diagonal = std::hypot(cx, cz);
+  for (uint32_t i : order) {
+    const int x = int(i % uint32_t(hf.width)), z = int(i / uint32_t(hf.width));
+    const double h = frame.worldHeight(hf.values[i]);
+    double steepest = 0.0;
+    int target = -1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, nz = z + dz;
+        if ((dx == 0 && dz == 0) || nx < 0 || nz < 0 || nx >= hf.width || nz >= hf.height) continue;
+        const double run = dx == 0 ? cz : (dz == 0 ? cx : diagonal);
+        const double drop = (h - frame.worldHeight(hf.at(nx, nz))) / run;
+        if (drop > steepest) steepest = drop, target = nz * hf.width + nx;
+      }
+    if (target >= 0) area[size_t(target)] += area[i];
+  }
+  const double norm = 1.0 / std::log2(1.0 + double(n));
+  std::vector<float> flow(n);
+  for (size_t i = 0; i < n; ++i) flow[i] = float(std::log2(1.0 + area[i]) * norm);
+  // A channel is one sample wide, and the footprint's mip average would thin it away: it
+  // is widened by a 5x5 maximum (separable), as a valley floor is wider than its stream.
+  auto widen = [&](int dx, int dz) {
+    std::vector<float> out(n);
+    for (int z = 0; z < hf.height; ++z)
+      for (int x = 0; x < hf.width; ++x) {
+        float v = 0.0f;
+        for (int k = -2; k <= 2; ++k) {
+          const int sx = std::clamp(x + k * dx, 0, hf.width - 1);
+          const int sz = std::clamp(z + k * dz, 0, hf.height - 1);
+          v = std::max(v, flow[size_t(sz) * hf.width + sx]);
+        }
+        out[size_t(z) * hf.width + x] = v;
+      }
+    flow.swap(out);
+  };
+  widen(1, 0);
+  widen(0, 1);
+  for (size_t i = 0; i < n; ++i) m.values[i].y = flow[i];
+  m.bakeMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return m;
+}
+
+}  // namespace terra

@@ -1,0 +1,27 @@
+// The masks terrain tools compute from a heightmap's shape, baked once per map for the
+// materials (shaders/lighting/terrain_shading.glsl): curvature, which tells gullies and
+// the feet of cliffs (concave) from ridges (convex), and flow accumulation by the D8
+// rule (O'Callaghan & Mark 1984): how much of the map drains through each sample, which
+// finds valleys and wet gullies.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "terrain/heightfield.h"
+
+namespace terra {
+
+struct TerrainMasks {
+  int width = 0, height = 0;  // as the heightfield's samples
+  // Per sample: x = curvature, the change of slope across one sample, metres per metre
+  // (the Laplacian times the spacing; positive where concave); y = flow, log2(1 +
+  // samples that drain through it) / log2(1 + all samples), in [0, 1], widened by a 5x5
+  // maximum so that a channel survives the footprint's averaging.
+  std::vector<glm::vec2> values;
+  double bakeMs = 0.0;
+};
+
+TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame);
+
+}  // namespace terra
