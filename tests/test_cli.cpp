@@ -12,7 +12,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/image_io.h"
+#include "scene/scene.h"
+#include "terrain/heightfield.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -387,4 +391,47 @@ TEST_F(Cli, AStatsPathThatCannotBeWrittenLeavesTheImageAlone) {
   CliRun r = runCli("render " + scene_ + " -o " + out + " --stats " + dir_.path().string());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_EQ(fs::last_write_time(out), mtime) << "the PNG was replaced before the stats failed";
+}
+
+// terramarch convert: a DEM (an ESRI ASCII grid, 30 m cells, heights 10 ... 44 m) to a
+// 16-bit PNG and to float metres; the printed keys place each output where the input
+// was, to within 16 bits of its height range or exactly; bad outputs are refused.
+TEST_F(Cli, ConvertWritesAHeightmapAndTheKeysThatPlaceIt) {
+  const std::string grid = dir_.file("grid.asc");
+  std::ofstream(grid) << "ncols 5\nnrows 4\nxllcorner 0\nyllcorner 0\ncellsize 30\n"
+                         "10 11 12 13 14\n20 21 22 23 24\n30 31 32 33 34\n40 41 42 43 44\n";
+  const Heightfield source = loadHeightfield(grid);
+  for (const std::string ext : {"png", "r32"}) {
+    const std::string out = dir_.file("out." + ext);
+    CliRun r = runCli("convert " + grid + " -o " + out + " -q");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json keys = nlohmann::json::parse(r.out);
+    const nlohmann::json& t = keys.at("terrain");
+    EXPECT_EQ(t.at("size"), nlohmann::json({120.0, 90.0})) << r.out;
+    // The keys, read as a scene, give back the DEM's heights.
+    Scene scene = parseScene(keys.dump(), "keys.json", dir_.path().string());
+    const Heightfield back = loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
+    const TerrainFrame frame = TerrainFrame::from(scene.terrain, back);
+    ASSERT_EQ(back.values.size(), source.values.size());
+    // Half a 16-bit step of the 34 m range, and float32's rounding of the samples.
+    const double tolerance = ext == "png" ? 0.5 * 34.0 / 65535.0 + 1e-5 : 1e-5;
+    for (size_t i = 0; i < source.values.size(); ++i)
+      EXPECT_NEAR(frame.worldHeight(back.values[i]), source.values[i], tolerance)
+          << ext << " " << i;
+    EXPECT_NEAR(frame.cellMetres.x, 30.0, 1e-9);
+  }
+  auto refused = [&](const std::string& args, const std::string& needle,
+                     const std::string& output) {
+    CliRun r = runCli(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    if (!output.empty()) EXPECT_FALSE(fs::exists(output)) << args;
+  };
+  refused("convert " + grid + " -o " + dir_.file("out.jpg"), "unknown heightmap format 'jpg'",
+          dir_.file("out.jpg"));
+  refused("convert " + grid, "missing -o", "");
+  refused("convert " + dir_.file("none.asc") + " -o " + dir_.file("x.png"), "none.asc",
+          dir_.file("x.png"));
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -22,6 +23,7 @@
 #include "render/renderer.h"
 #include "render/session.h"
 #include "scene/enums.h"
+#include "scene/json_reader.h"
 #include "scene/scene.h"
 #include "scene/shot_list.h"
 #include "terrain/cone_map.h"
@@ -46,6 +48,11 @@ usage:
                                               compare the GPU march with the exact CPU
                                               reference at every primary ray
   terramarch bake SCENE.json|HEIGHTMAP        bake (and cache) the cone map ahead of time
+  terramarch convert SCENE.json|HEIGHTMAP -o OUT.png|OUT.r16|OUT.exr|OUT.r32
+                                              write the terrain as a heightmap that engines
+                                              and this renderer read (16-bit over its height
+                                              range, or float metres), and print the scene
+                                              keys that place it as the input was placed
   terramarch sky SCENE.json -o FOLDER [--format exr|png]
                                               write the scene's sky as six cube faces
   terramarch --help | --version
@@ -555,6 +562,76 @@ int cmdBake(const Args& a) {
   return kExitOk;
 }
 
+// The terrain of a scene (or a heightmap, placed by the defaults or its georeferencing)
+// as another heightmap: 16-bit formats hold the heights normalised over their range,
+// float formats the heights in metres. The scene keys that place the output as the
+// input was placed go to stdout, with the quantisation error of 16 bits.
+int cmdConvert(const Args& a) {
+  if (a.positional.size() != 1)
+    throw UsageError("convert", "expected one scene file or heightmap (see terramarch --help)");
+  const std::string out = opt(a, "-o");
+  if (out.empty()) throw UsageError("convert", "missing -o OUT.png|OUT.r16|OUT.exr|OUT.r32");
+  const std::string ext = imageExtension(out);
+  const bool sixteen = ext == "png" || ext == "r16";
+  if (!sixteen && ext != "exr" && ext != "r32")
+    throw InputError(out, "unknown heightmap format '" + ext + "', expected png, r16, exr or r32");
+  checkOutputPath(out);
+  const std::string& in = a.positional[0];
+  Scene scene = imageExtension(in) == "json" ? loadScene(in, a.sets) : Scene();
+  if (imageExtension(in) != "json") scene.terrain.heightmap = in;
+  if (scene.terrain.heightmap.empty())
+    throw InputError(in, "terrain.heightmap: the scene names no heightmap");
+  const Heightfield hf = loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
+  const TerrainFrame frame = TerrainFrame::from(scene.terrain, hf);
+  double lo = 1e300, hi = -1e300;
+  for (float v : hf.values)
+    lo = std::min(lo, frame.worldHeight(v)), hi = std::max(hi, frame.worldHeight(v));
+  const double span = hi - lo;
+  auto normalised = [&](float v) { return span > 0.0 ? (frame.worldHeight(v) - lo) / span : 0.0; };
+  const size_t n = hf.values.size();
+  if (ext == "png" || ext == "exr") {
+    Image img = makeImage(hf.width, hf.height, 1);
+    for (size_t i = 0; i < n; ++i)
+      img.pixels[i] =
+          ext == "png" ? float(normalised(hf.values[i])) : float(frame.worldHeight(hf.values[i]));
+    if (ext == "png")
+      writePng16(out, img);
+    else
+      writeExr(out, img, {}, ExrPixelType::Float);
+  } else {
+    // Raw, little-endian, rows of samples with no header (what engines export).
+    std::string bytes(n * (sixteen ? 2 : 4), '\0');
+    for (size_t i = 0; i < n; ++i) {
+      if (sixteen) {
+        const auto q = uint16_t(std::lround(normalised(hf.values[i]) * 65535.0));
+        bytes[2 * i] = char(q & 0xff);
+        bytes[2 * i + 1] = char(q >> 8);
+      } else {
+        const float metres = float(frame.worldHeight(hf.values[i]));
+        uint32_t u;
+        std::memcpy(&u, &metres, 4);
+        for (int k = 0; k < 4; ++k) bytes[4 * i + size_t(k)] = char((u >> (8 * k)) & 0xff);
+      }
+    }
+    writeFileAtomically(out, bytes);
+  }
+  const glm::dvec2 size = frame.cellMetres * glm::dvec2(hf.width - 1, hf.height - 1);
+  const glm::dvec2 centre = frame.minCorner + 0.5 * size;
+  json terrain = {{"heightmap", fs::absolute(out).string()},
+                  {"size", {size.x, size.y}},
+                  {"centre", {centre.x, centre.y}},
+                  {"height_range", sixteen ? json{lo, hi} : json{0.0, 1.0}}};
+  if (ext == "r16" || ext == "r32") terrain["raw_size"] = {hf.width, hf.height};
+  std::printf("%s\n", json{{"terrain", terrain}}.dump().c_str());
+  if (!a.quiet)
+    std::fprintf(stderr, "terramarch: %s: %dx%d samples, heights %.6g ... %.6g m%s\n", out.c_str(),
+                 hf.width, hf.height, lo, hi,
+                 sixteen
+                     ? (", 16 bits: within " + formatNumber(0.5 * span / 65535.0) + " m").c_str()
+                     : ", float metres: exact");
+  return kExitOk;
+}
+
 }  // namespace
 
 int run(const std::vector<std::string>& args) {
@@ -573,6 +650,7 @@ int run(const std::vector<std::string>& args) {
     if (cmd == "bake") return cmdBake(a);
     if (cmd == "accuracy") return cmdAccuracy(a);
     if (cmd == "sky") return cmdSky(a);
+    if (cmd == "convert") return cmdConvert(a);
     throw UsageError(cmd, "unknown command (see terramarch --help)");
   } catch (const InputError& e) {
     std::fprintf(stderr, "terramarch: %s\n", e.what());
