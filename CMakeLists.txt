@@ -168,6 +168,13 @@ install(DIRECTORY textures/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/text
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/terramarch/scenes)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Bash completion, found by bash-completion under the command's name.
+install(FILES tools/completion/terramarch.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME terramarch)
+foreach(alias terramarch-view terramarch-bench)
+  install(FILES tools/completion/terramarch.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+          RENAME ${alias})
+endforeach()
 # Man pages from each binary's --help and --version (Debian's help2man), gzipped as
 # Debian wants them, where help2man is installed.
 find_program(HELP2MAN help2man)

@@ -50,6 +50,11 @@ add_test(NAME Shots.ShardedOverGnuParallelEqualsOneRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_parallel_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Shots.ShardedOverGnuParallelEqualsOneRun PROPERTIES SKIP_RETURN_CODE 77 LABELS cli TIMEOUT 300)
 
+# Bash completion against the binary it completes.
+add_test(NAME Completion.CommandsOptionsAndMethodsComplete
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Completion.CommandsOptionsAndMethodsComplete PROPERTIES LABELS cli TIMEOUT 60)
+
 # cmake --install into a temporary prefix; the installed binary renders from it.
 add_test(NAME Install.RendersFromThePrefix
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
