@@ -2,6 +2,13 @@
 // Smith masking (k = alpha / 2) and Schlick's Fresnel; shared by the objects' metals
 // and every light's specular lobe.
 
+// Schlick's Fresnel for a dielectric of reflectance f0 at normal incidence, at cosTheta
+// between the direction and the normal (clamped to [0, 1]): the GGX lobe below, glass
+// and water.
+float schlickFresnel(float f0, float cosTheta) {
+  return f0 + (1.0 - f0) * pow(1.0 - clamp(cosTheta, 0.0, 1.0), 5.0);
+}
+
 float ggxD(float nh, float a) {
   float a2 = a * a, d = nh * nh * (a2 - 1.0) + 1.0;
   return a2 / (kPi * d * d);

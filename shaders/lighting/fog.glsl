@@ -31,37 +31,36 @@ float exponentialOpticalDepth(float logAtEye, float b, vec3 ro, vec3 rd, float t
 
 float fogOpticalDepth(vec3 ro, vec3 rd, float t) { return exponentialOpticalDepth(fogParams.x, fogParams.y, ro, rd, t); }
 
-vec3 airTransmittance(vec3 ro, vec3 rd, float t) {
 #if defined(HAS_AERIAL_PERSPECTIVE)
+vec3 airTransmittance(vec3 ro, vec3 rd, float t) {
   float rayleigh = exponentialOpticalDepth(airHeights.x, airHeights.y, ro, rd, t);
   float mie = exponentialOpticalDepth(airHeights.z, airHeights.w, ro, rd, t);
   return exp(-(airScattering.rgb * rayleigh + airScattering.w * mie));
-#else
-  return vec3(1.0);
-#endif
 }
+#endif
 
-// What the media leave of a segment's radiance over t metres, per channel. withAir:
-// false for the sky, whose radiance has its atmosphere in it already.
-vec3 mediaTransmittance(vec3 ro, vec3 rd, float t, bool withAir) {
+// What the media do to a segment of t metres: what they leave of its radiance, per
+// channel, and the light they scatter towards the eye over it, each medium evaluated
+// once. withAir: false for the sky, whose radiance has its atmosphere in it already.
+struct Media {
+  vec3 transmittance;
+  vec3 inscattered;
+};
+
+Media mediaAlong(vec3 ro, vec3 rd, float t, bool withAir) {
+  Media m = Media(vec3(1.0), vec3(0.0));
 #if defined(HAS_FOG)
   float fog = exp(-fogOpticalDepth(ro, rd, t));
-#else
-  float fog = 1.0;
-#endif
-  return withAir ? fog * airTransmittance(ro, rd, t) : vec3(fog);
-}
-
-// Light the media scatter towards the eye over the segment.
-vec3 mediaInscattered(vec3 ro, vec3 rd, float t, bool withAir) {
-  vec3 light = vec3(0.0);
-#if defined(HAS_FOG)
   float sunAmount = pow(max(dot(rd, sunDirection.xyz), 0.0), 8.0);
-  light += (fogColour.rgb + sunRadiance.rgb * (0.08 * sunAmount)) * (1.0 - exp(-fogOpticalDepth(ro, rd, t)));
+  m.transmittance = vec3(fog);
+  m.inscattered = (fogColour.rgb + sunRadiance.rgb * (0.08 * sunAmount)) * (1.0 - fog);
 #endif
 #if defined(HAS_AERIAL_PERSPECTIVE)
-  vec3 horizonward = normalize(vec3(rd.x, max(rd.y, 0.03), rd.z));
-  if (withAir) light += (1.0 - airTransmittance(ro, rd, t)) * skySpecular(horizonward, 0.5);
+  if (withAir) {
+    vec3 air = airTransmittance(ro, rd, t);
+    m.transmittance *= air;
+    m.inscattered += (1.0 - air) * skySpecular(normalize(vec3(rd.x, max(rd.y, 0.03), rd.z)), 0.5);
+  }
 #endif
-  return light;
+  return m;
 }

@@ -119,8 +119,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   float wobble = 2.0 * sin(0.011 * world.x + 0.007 * world.z);
   float band = 0.65 * sin(2.0 * kPi * world.y / 9.0 + wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 9.0)) +
                0.35 * sin(2.0 * kPi * world.y / 3.7 + 1.7 * wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 3.7));
-  float bandFade = 1.0;
-  stone *= 1.0 + 0.3 * materialRules.y * band * bandFade * (1.0 - smoothstep(0.5, 0.8, flatness));
+  stone *= 1.0 + 0.3 * materialRules.y * band * (1.0 - smoothstep(0.5, 0.8, flatness));
   // Snow settles on flat, concave and shaded ground, above a snow line that wavers.
   vec2 across = n.xz / max(length(n.xz), 1e-6), toSun = sunDirection.xz / max(length(sunDirection.xz), 1e-6);
   float shade = clamp(-dot(across, toSun), 0.0, 1.0) * smoothstep(0.02, 0.3, 1.0 - flatness);

@@ -100,7 +100,7 @@ int waterInteraction(float tWater, int iteration, vec3 rdDx, vec3 rdDy, inout ve
   float variance;
   vec3 n = waterNormal(p, f, variance);
   vec3 v = -rd;
-  float fresnel = kWaterF0 + (1.0 - kWaterF0) * pow(1.0 - clamp(dot(v, n), 0.0, 1.0), 5.0);
+  float fresnel = schlickFresnel(kWaterF0, dot(v, n));
   vec3 reflected = reflect(rd, n);
   reflected = normalize(vec3(reflected.x, max(abs(reflected.y), 1e-3), reflected.z));
   // GGX alpha of the unresolved slopes (alpha ~ sqrt(2) x their RMS), as perceptual roughness.
@@ -113,11 +113,11 @@ int waterInteraction(float tWater, int iteration, vec3 rdDx, vec3 rdDy, inout ve
     segment = transmitted + fresnel * skyRadiance(reflected) + glint;
     return kPathSegment;
   }
-  vec3 fogT = mediaTransmittance(ro, rd, tWater, true);
-  radiance += throughput * (transmitted * fogT + mediaInscattered(ro, rd, tWater, true));
+  Media media = mediaAlong(ro, rd, tWater, true);
+  radiance += throughput * (transmitted * media.transmittance + media.inscattered);
   // Relative to the reflected path's throughput, which the glint's own Fresnel is not.
   pendingGlint = glint / fresnel;
-  throughput *= fogT * fresnel;
+  throughput *= media.transmittance * fresnel;
   ro = p + vec3(0.0, 1e-3 + 2e-6 * length(p), 0.0);
   rd = reflected;
   ++bounce;

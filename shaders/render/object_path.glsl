@@ -43,11 +43,11 @@ int objectInteraction(SdfHit object, bool exiting, int iteration, vec3 rdDx, vec
   int type = materialIds[object.material].x;
   if ((type == kMaterialMirror || type == kMaterialGlass) && bounce < march.w) {
     // Fog over the segment so far, then continue along the new direction.
-    radiance += throughput * mediaInscattered(ro, rd, object.t, true);
-    throughput *= mediaTransmittance(ro, rd, object.t, true) * materialAlbedo[object.material].rgb;
-    float cosi = clamp(-dot(rd, n), 0.0, 1.0);
+    Media media = mediaAlong(ro, rd, object.t, true);
+    radiance += throughput * media.inscattered;
+    throughput *= media.transmittance * materialAlbedo[object.material].rgb;
     float f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
-    float fresnel = f0 + (1.0 - f0) * pow(1.0 - cosi, 5.0);
+    float fresnel = schlickFresnel(f0, -dot(rd, n));
     if (type == kMaterialMirror || hash13(vec3(gl_FragCoord.xy, float(march.y * 8 + bounce))) < fresnel) {
       ro = p + n * bias;
       rd = reflect(rd, n);

@@ -107,7 +107,8 @@ void main() {
     // One call site: the shading (its shadow rays, AO and lights) is compiled once.
     if (opaque) segment = shadeSurface(surface, -rd);
     segment = throughWater(segment, underwaterLength(ro, rd, tSegment));
-    radiance += throughput * (segment * mediaTransmittance(ro, rd, tSegment, !sky) + mediaInscattered(ro, rd, tSegment, !sky));
+    Media media = mediaAlong(ro, rd, tSegment, !sky);
+    radiance += throughput * (segment * media.transmittance + media.inscattered);
     break;
   }
 #if defined(DEBUG_NAN)

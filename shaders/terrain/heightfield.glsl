@@ -1,5 +1,5 @@
-// GPU access to the heightfield: the R32F sample texture, the RG32F cone map and the
-// RG16F shading slopes.
+// GPU access to the heightfield: the R32F sample texture, the RG32F cone map, the max-mip
+// pyramid, and the RG16F shading slopes and material masks.
 // The bilinear surface itself is computed by hand in float (surface.glsl) from the
 // four corner samples that one textureGather returns, so it is the same function the
 // CPU reference evaluates, whatever the hardware's filter precision.
@@ -9,9 +9,9 @@
 
 layout(binding = kUnitHeights) uniform sampler2D uHeights;  // samples, row z = texture row
 layout(binding = kUnitCones) uniform sampler2D uCones;    // per cell: (cone ratio, apex height), sample units
-layout(binding = kUnitMaxMip) uniform sampler2D uMaxMip;
-layout(binding = kUnitSlopes) uniform sampler2D uSlopes;
-layout(binding = kUnitMasks) uniform sampler2D uMasks;  // per sample: (curvature, flow), terrain/masks.h, mipmapped  // per sample: (dh/dx, dh/dz), metres per metre, mipmapped  // level L, node n: highest corner of cells n * 2^L ... (n + 1) * 2^L - 1, sample units
+layout(binding = kUnitMaxMip) uniform sampler2D uMaxMip;  // level L, node n: highest corner of cells n * 2^L ... (n + 1) * 2^L - 1, sample units
+layout(binding = kUnitSlopes) uniform sampler2D uSlopes;  // per sample: (dh/dx, dh/dz), metres per metre, mipmapped
+layout(binding = kUnitMasks) uniform sampler2D uMasks;    // per sample: (curvature, flow), terrain/masks.h, mipmapped
 
 ivec2 cellAt(vec2 xz) {
   vec2 g = floor((xz - terrainGrid.xy) / terrainGrid.zw);

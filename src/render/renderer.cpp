@@ -119,7 +119,6 @@ struct Renderer::Impl {
   gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
   gl::Texture colourMap, slopes, masks;
-  double masksBakeMs = 0.0;
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
   gl::Buffer lightUbo = gl::createUniformBuffer(sizeof(LightUniforms));
@@ -343,9 +342,7 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   // The shading slopes (terrain/heightfield.h sampleSlopes) and the material masks
   // (terrain/masks.h), read by the pixel's footprint.
   m.slopes = perSampleVec2(hf.width, hf.height, sampleSlopes(hf, t.frame));
-  const TerrainMasks masks = bakeTerrainMasks(hf, t.frame);
-  m.masks = perSampleVec2(hf.width, hf.height, masks.values);
-  m.masksBakeMs = masks.bakeMs;
+  m.masks = perSampleVec2(hf.width, hf.height, bakeTerrainMasks(hf, t.frame).values);
   m.terrain = &t;
   glFinish();
   m.uploadMs = msSince(t0);

@@ -1,14 +1,12 @@
 #include "terrain/masks.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 
 namespace terra {
 
 TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) {
-  const auto t0 = std::chrono::steady_clock::now();
   TerrainMasks m;
   m.width = hf.width;
   m.height = hf.height;
@@ -73,8 +71,6 @@ TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) 
   widen(1, 0);
   widen(0, 1);
   for (size_t i = 0; i < n; ++i) m.values[i].y = flow[i];
-  m.bakeMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return m;
 }
 

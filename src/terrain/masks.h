@@ -19,7 +19,6 @@ struct TerrainMasks {
   // samples that drain through it) / log2(1 + all samples), in [0, 1], widened by a 5x5
   // maximum so that a channel survives the footprint's averaging.
   std::vector<glm::vec2> values;
-  double bakeMs = 0.0;
 };
 
 TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame);
