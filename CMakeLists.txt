@@ -63,6 +63,7 @@ add_library(terramarch_core STATIC
   src/core/parallel.cpp
   src/core/hash.cpp
   src/core/progress.cpp
+  src/core/memory.cpp
   src/core/tonemap.cpp
   src/scene/scene.cpp
   src/scene/scene_reader.cpp

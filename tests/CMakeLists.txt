@@ -15,11 +15,32 @@ target_compile_definitions(test_core PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 
 # Needs a headless GL context (OSMesa, and EGL where tested).
-add_executable(test_gl test_gpu_known_answers.cpp test_gpu_vs_reference.cpp test_reference_images.cpp test_march_stress.cpp
+add_executable(test_gl test_gpu_known_answers.cpp test_gpu_vs_reference.cpp test_reference_images.cpp
   test_render_checks.cpp test_landscape.cpp)
 target_link_libraries(test_gl PRIVATE terramarch_render GTest::gtest_main)
 target_compile_definitions(test_gl PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_gl DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gl TIMEOUT 300)
+
+# The stress suite (tests/stress/): the march and the scene at the ends of every range,
+# against the exact references; the bad-input catalogue; the soak runs.
+add_executable(test_stress stress/test_march_stress.cpp stress/test_scene_stress.cpp)
+target_include_directories(test_stress PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_stress PRIVATE terramarch_render GTest::gtest_main)
+target_compile_definitions(test_stress PRIVATE ${TEST_DEFS})
+gtest_discover_tests(test_stress DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS stress TIMEOUT 600)
+add_executable(test_bad_input stress/test_bad_input.cpp)
+target_include_directories(test_bad_input PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_bad_input PRIVATE terramarch_core GTest::gtest_main)
+target_compile_definitions(test_bad_input PRIVATE ${TEST_DEFS})
+add_dependencies(test_bad_input terramarch)
+gtest_discover_tests(test_bad_input DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli TIMEOUT 600)
+
+# The soak: the viewer's 10,000 scripted frames with 200 swaps, then 100 shots in one
+# process; resident memory must stay flat (skips without xvfb-run).
+add_test(NAME Soak.ViewerAndShotListMemoryStaysFlat
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stress/soak_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Soak.ViewerAndShotListMemoryStaysFlat PROPERTIES SKIP_RETURN_CODE 77
+  LABELS stress TIMEOUT 900)
 
 # The command line as a user drives it: exit codes, messages, no partial output.
 add_executable(test_cli test_cli.cpp)

@@ -1,6 +1,7 @@
-// The command line as a user meets it: every bad input exits 2 with a one-line error
-// naming the file and what is wrong, and writes (or clobbers) nothing; internal failures
-// exit 1; both backends render the same image.
+// The command line as a user meets it: renders, stats, EXR metadata, AOVs, raw
+// heightmaps and convert; a failed render leaves the old output alone; internal failures
+// exit 1; both backends render the same image. The bad-input catalogue (exit 2, one line
+// naming the culprit, nothing written) is tests/stress/test_bad_input.cpp.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -17,6 +18,7 @@
 #include "core/image_io.h"
 #include "scene/scene.h"
 #include "terrain/heightfield.h"
+#include "cli_util.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -24,32 +26,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string err;
-  std::string out;
-};
-
-CliRun runCli(const std::string& args, const std::string& env = "") {
-  test::TempDir logs;
-  const std::string cmd = env + " " + std::string(TERRAMARCH_BINARY) + " " + args + " >" +
-                          logs.file("out") + " 2>" + logs.file("err") + " </dev/null";
-  int raw = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.err = slurp(logs.file("err"));
-  r.out = slurp(logs.file("out"));
-  return r;
-}
+using test::CliRun;
+using test::runCli;
 
 int lines(const std::string& s) {
-  return int(std::count(s.begin(), s.end(), '\n'));
+  return test::lineCount(s);
 }
 
 class Cli : public ::testing::Test {
@@ -117,55 +98,6 @@ TEST_F(Cli, ExrIsLinearWithMetadata) {
   EXPECT_EQ(img.channels, 3);
 }
 
-TEST_F(Cli, MissingScene) {
-  expectInputError("render " + dir_.file("nope.json"), "nope.json: no such scene file");
-}
-
-TEST_F(Cli, MalformedJson) {
-  std::ofstream(dir_.file("bad.json")) << "{\"render\": {";
-  expectInputError("render " + dir_.file("bad.json"), "bad.json: malformed JSON");
-}
-
-TEST_F(Cli, MissingHeightmap) {
-  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("gone.png"),
-                   "gone.png: no such file");
-}
-
-TEST_F(Cli, CorruptHeightmap) {
-  std::ofstream(dir_.file("corrupt.png"), std::ios::binary) << "\x89PNG\r\n\x1a\nnot really";
-  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("corrupt.png"),
-                   "corrupt.png:");
-}
-
-TEST_F(Cli, EmptyHeightmapFile) {
-  std::ofstream(dir_.file("empty.png")).close();
-  expectInputError("render " + scene_ + " --set terrain.heightmap=" + dir_.file("empty.png"),
-                   "empty.png:");
-}
-
-TEST_F(Cli, ZeroSizeImage) {
-  expectInputError("render " + scene_ + " --width 0", "render.width: value 0 is out of range");
-}
-
-TEST_F(Cli, UnknownSetKey) {
-  expectInputError("render " + scene_ + " --set render.colour=1",
-                   "--set render.colour: render.colour: unknown key");
-}
-
-TEST_F(Cli, BadOption) {
-  expectInputError("render " + scene_ + " --fast", "--fast: unknown option");
-}
-
-TEST_F(Cli, BadBackend) {
-  expectInputError("render " + scene_ + " --backend vulkan", "unknown backend");
-}
-
-TEST_F(Cli, BadOutputExtension) {
-  CliRun r = runCli("render " + scene_ + " -o " + dir_.file("x.jpg"));
-  EXPECT_EQ(r.status, 2);
-  EXPECT_FALSE(fs::exists(dir_.file("x.jpg")));
-}
-
 TEST_F(Cli, FailedRenderDoesNotClobberOldOutput) {
   const std::string out = dir_.file("out.png");
   ASSERT_EQ(runCli("render " + scene_ + " -o " + out + " -q").status, 0);
@@ -223,75 +155,6 @@ TEST_F(Cli, AccuracyReportsHolesAndDepthError) {
     EXPECT_NE(ss.str().find(key), std::string::npos) << key << " in " << ss.str();
   EXPECT_TRUE(fs::exists(img));
   EXPECT_EQ(runCli("accuracy " + scene_).status, 2);  // --json is required
-}
-
-// A catalogue of hostile inputs, each: exit 2, one line naming the file, key or value, and
-// no output written. (Devices that never end, symlink loops, overflowing numbers, values
-// out of their documented range, outputs that cannot be written.)
-TEST_F(Cli, HostileInputsAreRefusedByName) {
-  fs::create_symlink(dir_.file("loop_b"), dir_.file("loop_a"));
-  fs::create_symlink(dir_.file("loop_a"), dir_.file("loop_b"));
-  fs::create_directories(dir_.file("folder.json"));
-  std::ofstream(dir_.file("overflow.json")) << R"({"render": {"exposure": 1e309}})";
-  struct Case {
-    std::string args, needle;
-  };
-  const std::vector<Case> cases = {
-      {"render /dev/zero", "/dev/zero: is not a regular file"},
-      {"render " + scene_ + " --set terrain.heightmap=/dev/urandom",
-       "/dev/urandom: is not a regular file"},
-      {"render " + scene_ + " --set sky.cubemap=/dev/zero", "/dev/zero: is not a regular file"},
-      {"render " + dir_.file("loop_a"), "loop_a: too many levels of symbolic links"},
-      {"render " + dir_.file("folder.json"), "folder.json: is a folder, expected a scene file"},
-      {"render " + dir_.file("overflow.json"), "overflow.json: malformed JSON: number overflow"},
-      {"render " + scene_ + " --set render.exposure=1e309",
-       "--set render.exposure=1e309: number out of range"},
-      {"render " + scene_ + " --set sky.zenith=[1e308,0,0]",
-       "sky.zenith: element 0: value 1e+308 is out of range [0, 1e+06]"},
-      {"render " + scene_ + " --set fog.colour=[0,1e308,0]", "fog.colour: element 1"},
-      {"render " + scene_ + " --set sun.colour=[0,0,1e308]", "sun.colour: element 2"},
-      {"render " + scene_ + " --set terrain.height_range=[0,1e308]", "terrain.height_range"},
-      {"render " + scene_ + " --set terrain.size=[1e308,1e308]", "terrain.size"},
-      {"render " + scene_ + " --stats " + dir_.path().string(), "output path is a folder"},
-      {"render " + scene_ + " --spp 0", "--spp: render.spp: value 0 is out of range [1, 4096]"},
-      {"render " + scene_ + " --width 1e309", "--width 1e309: number out of range"},
-      {"render " + scene_ + " --set objects[0].radius=1",
-       "--set objects[0].radius=1: 'objects' has no element 0"},
-      {"render " + scene_ + " --stats " + dir_.file("no/such/folder/s.json"), "output folder"},
-      // The landscape's layers.
-      {"render " + scene_ + " --set terrain.colour_map=" + dir_.file("gone.png"),
-       "gone.png: no such file"},
-      {"render " + scene_ + " --set terrain.colour_map=/dev/zero",
-       "/dev/zero: is not a regular file"},
-      {"render " + scene_ + " --set terrain.colour_map=" + dir_.file("overflow.json"),
-       "overflow.json: cannot read image"},
-      {"render " + scene_ + " --set terrain.colour_map_weight=2",
-       "terrain.colour_map_weight: value 2 is out of range [0, 1]"},
-      {"render " + scene_ + " --set terrain.edge=clamp",
-       "terrain.edge: unknown value 'clamp', expected one of: void, skirt"},
-      {"render " + scene_ + " --set terrain.water_level=1e300",
-       "terrain.water_level: value 1e+300 is out of range"},
-      {"render " + scene_ + " --set terrain.water_absorption=[-1,0,0]",
-       "terrain.water_absorption: element 0: value -1 is out of range [0, 1000]"},
-      {"render " + scene_ + " --set terrain.water_colour=[0,2,0]",
-       "terrain.water_colour: element 1"},
-      {"render " + scene_ + " --set terrain.water_waves=-1", "terrain.water_waves"},
-      {"render " + scene_ + " --set atmosphere.density=1e9", "atmosphere.density"},
-      {"render " + scene_ + " --set atmosphere.aerial_perspective=3",
-       "atmosphere.aerial_perspective"},
-      {"render " + scene_ + " --set sun.through_atmosphere=yes", "sun.through_atmosphere"},
-      {"render " + scene_ + " --set render.tonemap=filmic",
-       "render.tonemap: unknown value 'filmic', expected one of: aces, linear, agx"},
-      {"render " + scene_ + " --set render.auto_exposure=1", "render.auto_exposure"},
-  };
-  for (const Case& c : cases) expectInputError(c.args, c.needle);
-  // A path of 100k characters is named, shortened: the message stays one short line.
-  const std::string longPath = "/" + std::string(100000, 'x') + ".json";
-  CliRun r = runCli("render " + longPath + " -o " + dir_.file("out.png"));
-  EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(lines(r.err), 1);
-  EXPECT_LT(r.err.size(), 2000u) << "the path was echoed whole";
-  EXPECT_NE(r.err.find("scene file"), std::string::npos) << r.err.substr(r.err.size() - 200);
 }
 
 // A raw 16-bit heightmap, as an engine exports it (129^2, little-endian): rendered with
@@ -371,17 +234,6 @@ TEST_F(Cli, AovsAreNamedChannelsWithKnownAnswers) {
                    "must end in .exr");
   expectInputError("render " + scene + " -o " + out + " --aov z,q",
                    "--aov z,q: render.aovs: unknown AOV 'q'");
-}
-
-TEST_F(Cli, ANaNSkyTexelIsNamed) {
-  fs::create_directories(dir_.file("sky"));
-  for (const char* face : {"px", "nx", "py", "ny", "pz", "nz"}) {
-    Image img = makeImage(8, 8, 3, 0.5f);
-    if (std::string(face) == "py") img.at(3, 5, 1) = std::nanf("");
-    writeExr(dir_.file(std::string("sky/") + face + ".exr"), img, ImageMetadata{});
-  }
-  expectInputError("render " + scene_ + " --set sky.cubemap=" + dir_.file("sky"),
-                   "py.exr: sky texel 3,5 channel 1 is not a finite number");
 }
 
 TEST_F(Cli, AStatsPathThatCannotBeWrittenLeavesTheImageAlone) {

@@ -87,3 +87,8 @@ TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input
 TM_ID kMaxSdfObjects = 32;
 TM_ID kMaxSdfMaterials = 16;
 TM_ID kMaxLights = 8;
+
+// The camera's world position reaches the shaders reduced modulo this many material-
+// texture tiles (render/frame_setup.cpp, in double), so that float keeps its precision
+// far from the origin: every pattern laid out in world x and z must repeat over it.
+TM_ID kMaterialFrameTiles = 256;

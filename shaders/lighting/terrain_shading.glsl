@@ -74,6 +74,14 @@ vec3 triplanarScaled(sampler2D tex, vec3 q, vec3 w, Footprint f, float s) {
 vec3 triplanar(sampler2D tex, vec3 q, vec3 w, Footprint f) { return triplanarScaled(tex, q, w, f, materialFrame.x); }
 #endif
 
+// The spatial frequency (radians per metre) nearest radPerMetre that repeats a whole
+// number of times over the world frame's period (common/ids.glsl), so that a pattern
+// laid out in world x, z has no seam where they wrap.
+float wrapped(float radPerMetre) {
+  float period = float(kMaterialFrameTiles) / materialFrame.x;
+  return max(1.0, round(radPerMetre * period / (2.0 * kPi))) * 2.0 * kPi / period;
+}
+
 TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   TerrainMaterial m;
   if (terrainAlbedo.w > 0.5) {  // the scene fixed a constant albedo
@@ -116,7 +124,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   // not read as contour lines, wavering, each faded where it spans less than about two
   // pixels.
   float footprintY = max(abs(f.dPdx.y), abs(f.dPdy.y));
-  float wobble = 2.0 * sin(0.011 * world.x + 0.007 * world.z);
+  float wobble = 2.0 * sin(wrapped(0.011) * world.x + wrapped(0.007) * world.z);
   float band = 0.65 * sin(2.0 * kPi * world.y / 9.0 + wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 9.0)) +
                0.35 * sin(2.0 * kPi * world.y / 3.7 + 1.7 * wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 3.7));
   stone *= 1.0 + 0.3 * materialRules.y * band * (1.0 - smoothstep(0.5, 0.8, flatness));
@@ -124,7 +132,8 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   vec2 across = n.xz / max(length(n.xz), 1e-6), toSun = sunDirection.xz / max(length(sunDirection.xz), 1e-6);
   float shade = clamp(-dot(across, toSun), 0.0, 1.0) * smoothstep(0.02, 0.3, 1.0 - flatness);
   float deposit = smoothstep(0.0, 0.1, concavity) * flatness;
-  float waver = sin(0.0023 * world.x + 1.7 * sin(0.0031 * world.z)) * sin(0.0029 * world.z + 1.3 * sin(0.0019 * world.x));
+  float waver = sin(wrapped(0.0023) * world.x + 1.7 * sin(wrapped(0.0031) * world.z)) *
+                sin(wrapped(0.0029) * world.z + 1.3 * sin(wrapped(0.0019) * world.x));
   float snowLine = materialRules.x + 0.1 * (1.0 - flatness) - 0.06 * deposit - 0.05 * shade + 0.04 * waver;
   float snowAmount = smoothstep(snowLine, snowLine + 0.08, heightFrac) * smoothstep(0.55, 0.75, flatness);
   vec3 plain = mix(mix(stone, ground, grassAmount), snow, snowAmount);

@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/memory.h"
 #include "core/input_file.h"
 #include "core/progress.h"
 #include "core/tonemap.h"
@@ -213,6 +214,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"budget_exhausted", s.budgetExhausted},
               {"terrain_pixels", s.terrainPixels},
               {"nan_pixels", s.nanPixels},
+              {"resident_mib", residentMebibytes()},
               {"heightmap", t.heightfield.source},
               {"heightmap_size", {t.heightfield.width, t.heightfield.height}},
               {"heightmap_downsampled_from", {t.downsampledFrom.x, t.downsampledFrom.y}},
@@ -409,6 +411,9 @@ int cmdRenderShots(const Args& a) {
 int cmdRender(const Args& a) {
   auto wall0 = std::chrono::steady_clock::now();
   if (a.options.count("--shots")) return cmdRenderShots(a);
+  if (a.options.count("--shard"))
+    throw UsageError("--shard", "shards a shot list: give --shots too");
+  if (a.list) throw UsageError("--list", "lists a shot list: give --shots too");
   if (a.positional.size() != 1)
     throw UsageError("render", "expected one scene file (see terramarch --help)");
   const std::string out = opt(a, "-o");

@@ -46,7 +46,14 @@ void checkOutputPath(const std::string& path) {
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec))
     throw InputError(path, "output folder '" + parent.string() + "' does not exist");
-  if (fs::is_directory(path, ec)) throw InputError(path, "output path is a folder");
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw InputError(path, "output path is a folder");
+  // A device, pipe or socket would be replaced by the rename, not written to.
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw InputError(path, "output path is not a regular file (a device, pipe or socket)");
+  const std::string folder = parent.empty() ? "." : parent.string();
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw InputError(path, "output folder '" + folder + "' is not writable");
 }
 
 void writeFileAtomically(const std::string& path,

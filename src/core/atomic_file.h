@@ -11,7 +11,8 @@
 
 namespace terra {
 
-// Throws InputError naming path when its folder does not exist or path is a folder.
+// Throws InputError naming path when its folder does not exist or cannot be written, or
+// path is a folder, a device, a pipe or a socket (which the rename would replace).
 void checkOutputPath(const std::string& path);
 
 // Calls write(tmp) to fill a temporary file beside path (with path's extension, so

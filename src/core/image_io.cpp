@@ -68,6 +68,10 @@ std::string decoderMessage(std::string oiio, const std::string& captured) {
   std::string msg = oiio.empty() ? captured : oiio;
   if (!oiio.empty() && !captured.empty() && oiio.find(captured) == std::string::npos)
     msg = captured + "; " + oiio;
+  // Decoders repeat themselves ("libpng error: IDAT: Read error: hit end of file; Read
+  // error: hit end of file PNG read error: ..."): the first clause says it.
+  msg = msg.substr(0, msg.find_first_of(";\n"));
+  while (!msg.empty() && msg.back() == ' ') msg.pop_back();
   return msg.empty() ? std::string() : ": " + msg;
 }
 

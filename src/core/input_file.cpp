@@ -9,6 +9,16 @@ namespace fs = std::filesystem;
 
 namespace terra {
 
+namespace {
+
+// "a scene file", "an image file".
+std::string withArticle(const std::string& noun) {
+  const bool vowel = !noun.empty() && std::string("aeiou").find(noun[0]) != std::string::npos;
+  return (vowel ? "an " : "a ") + noun;
+}
+
+}  // namespace
+
 void checkInputFile(const std::string& path, const std::string& noun, uintmax_t maxBytes,
                     const std::string& missing) {
   std::error_code ec;
@@ -20,9 +30,10 @@ void checkInputFile(const std::string& path, const std::string& noun, uintmax_t 
       throw InputError(path, "cannot open " + noun + ": " + ec.message());
     throw InputError(path, missing.empty() ? "no such " + noun : missing);
   }
-  if (fs::is_directory(st)) throw InputError(path, "is a folder, expected a " + noun);
+  if (fs::is_directory(st)) throw InputError(path, "is a folder, expected " + withArticle(noun));
   if (!fs::is_regular_file(st))
-    throw InputError(path, "is not a regular file (a device, pipe or socket), expected a " + noun);
+    throw InputError(
+        path, "is not a regular file (a device, pipe or socket), expected " + withArticle(noun));
   const uintmax_t size = fs::file_size(path, ec);
   if (ec) throw InputError(path, "cannot open " + noun + ": " + ec.message());
   if (size > maxBytes)

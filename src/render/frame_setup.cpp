@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/ids.h"
 #include "sdf/sdf_scene.h"
 #include "sky/atmosphere.h"
 #include "terrain/max_mip.h"
@@ -82,7 +83,7 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   // Texture coordinates are world position / tile size; the camera's part is reduced
   // modulo a whole number of tiles in double, so that float keeps its precision far
   // from the origin.
-  const double tile = s.terrain.textureScaleMetres, period = 256.0 * tile;
+  const double tile = s.terrain.textureScaleMetres, period = ids::kMaterialFrameTiles * tile;
   const glm::dvec3 eyeMod = glm::mod(eye, glm::dvec3(period));
   u.materialFrame = glm::vec4(float(1.0 / tile), float(eyeMod.x), float(eyeMod.y), float(eyeMod.z));
   // A point-like sun (radius 0) gives hard shadows: k large enough that the penumbra is

@@ -105,8 +105,15 @@ bool JsonReader::fromCommandLine(const std::string& path) const {
 
 std::string keyLocation(const std::string& file, const std::map<std::string, std::string>& origins,
                         const std::string& path) {
-  auto it = origins.find(path);
-  if (it != origins.end()) return it->second + ": " + path;
+  // The key itself, or the nearest enclosing one, was set: "--set lights=[...]" owns
+  // lights[0].type.
+  for (std::string key = path;;) {
+    auto it = origins.find(key);
+    if (it != origins.end()) return it->second + ": " + path;
+    const size_t cut = key.find_last_of(".[");
+    if (cut == std::string::npos || cut == 0) break;
+    key.resize(cut);
+  }
   return file + ": " + path;
 }
 

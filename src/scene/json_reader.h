@@ -68,7 +68,8 @@ std::string jsonTypeName(const nlohmann::json& v);
 // top-level type throws InputError naming fileLabel.
 nlohmann::json parseJsonObject(const std::string& text, const std::string& fileLabel);
 // Where a key's value came from, as errors name it: "--set key: key" for a key set on
-// the command line (origins maps it to "--set key"), else "FILE: key".
+// the command line (origins maps it to "--set key"), or inside one set whole ("--set
+// lights: lights[0].type"), else "FILE: key".
 std::string keyLocation(const std::string& file, const std::map<std::string, std::string>& origins,
                         const std::string& path);
 // A number as error messages show it: shortest round-trip form.

@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/memory.h"
 #include "render/frame_setup.h"
 #include "scene/enums.h"
 #include "terrain/heightfield.h"
@@ -460,7 +461,8 @@ void Viewer::writeStats(const std::string& path) const {
       {"heightmap", session_->scene().terrain.heightmap},
       {"sky", session_->sky().source},
       {"program_compiles_after_start", compilesAfterStart_},
-      {"last_error", message_}};
+      {"last_error", message_},
+      {"resident_mib_by_frame", residentCurve_}};
   writeFileAtomically(path, j.dump(2) + "\n");
 }
 
@@ -507,6 +509,8 @@ int Viewer::run() {
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     glfwSwapBuffers(window_);
     ++frame_;
+    // The soak's curve: resident memory every 100 frames (and at the first).
+    if (frame_ == 1 || frame_ % 100 == 0) residentCurve_.push_back({frame_, residentMebibytes()});
     if (options_.frames >= 0 && frame_ >= options_.frames) break;
   }
   if (!options_.screenshotPath.empty()) {

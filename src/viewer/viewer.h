@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gl/context.h"
@@ -99,6 +100,7 @@ class Viewer final : public ScriptTarget {
   int frame_ = 0;
   int compilesAfterStart_ = 0;
   std::vector<double> movingFrameMs_;
+  std::vector<std::pair<int, double>> residentCurve_;  // (frame, MiB), for soak runs
   std::vector<std::string> heightmaps_, skies_;
 };
 

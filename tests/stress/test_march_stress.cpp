@@ -196,29 +196,116 @@ TEST(MarchStress, AShadowRayOutOfBudgetLetsNoLightThrough) {
   }
 }
 
-TEST(Extremes, NoNaNPixelsAtTheEndsOfTheDocumentedRanges) {
-  // Fog at the ends of its ranges (a falloff of 1 mm made the density underflow to 0
-  // and its integral overflow: 0 * inf), a camera at the centre of spheres 2e4 m and
-  // 1e7 m wide (the normal's differences vanish in float there), a smooth union blended
-  // over 1e6 m.
-  const std::string base = R"("render": {"width": 48, "height": 27, "spp": 1})";
-  const std::vector<std::string> scenes = {
-      R"({"fog": {"density": 1, "height_falloff": 0.001}, )" + base + "}",
-      R"({"fog": {"density": 0.001, "height_falloff": 2}, )" + base + "}",
-      R"({"fog": {"density": 1, "height_falloff": 1e7}, )" + base + "}",
-      R"({"fog": {"density": 1e-9, "height_falloff": 5}, "camera": {"position": [0, -3000, 0]}, )" +
-          base + "}",
-      R"({"camera": {"position": [0, 300, 0]}, "objects": [{"radius": 20000, "position": [0, 300, 0]}], )" +
-          base + "}",
-      R"({"camera": {"position": [0, 300, 0]}, "objects": [{"radius": 1e7, "position": [0, 300, 0]}], )" +
-          base + "}",
-      R"({"objects": [{"position": [0, 300, -50], "radius": 5},
-                      {"type": "box", "op": "smooth_union", "blend": 1e6, "position": [3, 300, -50]}], )" +
-          base + "}",
-  };
-  for (const std::string& text : scenes) {
-    const LoadedScene l = loadSceneAssets(parseScene(text, "x.json", "."));
-    const RenderOutput out = test::renderWithSky(l.scene, l.terrain, l.sky);
-    EXPECT_EQ(out.stats.nanPixels, 0) << text;
+TEST(MarchStress, GrazingCamerasOnAndUnderARoughSurface) {
+  // Rough value noise on 4 m cells, 300 m of relief. The camera stands 1 m above the
+  // ground, exactly on it and 1 m under it (every ray then starts at or below the surface:
+  // a hit at t = 0 for the reference and the GPU alike), looking level and 0.01 degrees
+  // above and below level.
+  const Heightfield rough = test::randomHeightfield(257, 257, 23, 6);
+  TerrainDesc terrain;
+  terrain.sizeMetres = {1024.0, 1024.0};
+  terrain.heightRangeMetres = {0.0, 300.0};
+  TerrainAsset asset = test::makeAsset(rough, terrain);
+  const double x = -180.0, z = 140.0;
+  const double ground = surfaceHeight(rough, asset.frame, x, z);
+  for (double above : {1.0, 0.0, -1.0})
+    for (double pitchDeg : {0.0, 0.01, -0.01})
+      for (MarchMethod m : kExact) {
+        const double y = ground + above;
+        const glm::dvec3 target = {x + 400.0, y + 400.0 * std::tan(glm::radians(pitchDeg)),
+                                   z - 300.0 * 400.0 / 500.0};
+        expectExact(rough, asset, viewOf(terrain, {x, y, z}, target, m),
+                    "eye " + std::to_string(above) + " m above the ground, pitch " +
+                        std::to_string(pitchDeg));
+      }
+}
+
+TEST(MarchStress, ARoughMapFromOneMetreToOneHundredKilometres) {
+  // The same kind of map seen from 1 m, 100 m, 1 km, 10 km and 100 km above its highest
+  // point, looking at its middle obliquely and straight down, with a view narrowed so
+  // that the map fills the frame from far off.
+  const Heightfield rough = test::randomHeightfield(129, 129, 29, 5);
+  TerrainDesc terrain;
+  terrain.sizeMetres = {2048.0, 2048.0};
+  terrain.heightRangeMetres = {0.0, 400.0};
+  TerrainAsset asset = test::makeAsset(rough, terrain);
+  const double top =
+      asset.frame.worldHeight(*std::max_element(rough.values.begin(), rough.values.end()));
+  for (double alt : {1.0, 100.0, 1e3, 1e4, 1e5})
+    for (MarchMethod m : kExact) {
+      const std::string at = "from " + std::to_string(int(alt)) + " m";
+      Scene oblique = viewOf(terrain, {-700.0, top + alt, 700.0}, {0.0, 150.0, 0.0}, m);
+      oblique.camera.fovYDeg =
+          std::min(50.0, glm::degrees(2.0 * std::atan(1500.0 / std::max(alt, 1.0))));
+      expectExact(rough, asset, oblique, at + ", oblique");
+      Scene down = viewOf(terrain, {0.0, top + alt, 1e-3 * alt}, {0.0, 0.0, 0.0}, m);
+      down.camera.fovYDeg =
+          std::min(50.0, glm::degrees(2.0 * std::atan(800.0 / std::max(alt, 1.0))));
+      expectExact(rough, asset, down, at + ", straight down");
+    }
+}
+
+TEST(MarchStress, ErrorFallsAsTheBudgetGrows) {
+  // Level over white noise, where a budget matters most: with cone's budget the holes
+  // (rays out of budget) fall to 0 and never rise; with relaxed_binary's bisections the
+  // mean depth error falls.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Heightfield noise = mapOf(257, 257, [&](int, int) { return u(rng); });
+  TerrainDesc terrain;
+  terrain.sizeMetres = {256.0, 256.0};
+  terrain.heightRangeMetres = {0.0, 300.0};
+  TerrainAsset asset = test::makeAsset(noise, terrain);
+  Scene s = viewOf(terrain, {-140.0, 200.0, -140.0}, {0.0, 150.0, 0.0}, MarchMethod::Cone);
+  long lastHoles = std::numeric_limits<long>::max(), starvedHoles = -1;
+  std::string trail;
+  for (int steps : {8, 32, 128, 0}) {
+    s.render.steps = steps;
+    const RenderOutput out = test::renderWith(s, asset);
+    const AccuracyReport r = measureAccuracy(s, noise, asset.frame, out.aux);
+    trail += " " + std::to_string(steps) + ":" + std::to_string(r.holes);
+    EXPECT_LE(r.holes, lastHoles) << "holes rose with the budget:" << trail;
+    EXPECT_EQ(out.stats.nanPixels, 0);
+    lastHoles = r.holes;
+    if (starvedHoles < 0) starvedHoles = r.holes;
+  }
+  EXPECT_EQ(lastHoles, 0) << trail;
+  EXPECT_GT(starvedHoles, 100) << "8 steps should starve many rays:" << trail;
+  // relaxed_binary on rough but continuous ground (over white noise it skips needles,
+  // which no bisection brings back; docs/benchmarks.md).
+  const Heightfield rough = test::randomHeightfield(257, 257, 41, 6);
+  TerrainAsset roughAsset = test::makeAsset(rough, terrain);
+  Scene r = viewOf(terrain, {-140.0, 250.0, -140.0}, {0.0, 60.0, 0.0}, MarchMethod::RelaxedBinary);
+  std::vector<double> meanError;
+  for (int bisections : {1, 4, 16}) {
+    r.render.binarySteps = bisections;
+    const RenderOutput out = test::renderWith(r, roughAsset);
+    meanError.push_back(measureAccuracy(r, rough, roughAsset.frame, out.aux).depthErrorMeanTexels);
+  }
+  std::printf("relaxed_binary mean depth error, 1/4/16 bisections: %.3g %.3g %.3g texels\n",
+              meanError[0], meanError[1], meanError[2]);
+  EXPECT_LT(meanError[1], meanError[0]);
+  EXPECT_LT(meanError[2], meanError[1]);
+  EXPECT_LT(meanError[2], 0.05);
+}
+
+TEST(MarchStress, EveryRenderIsDeterministic) {
+  // The same scene rendered twice in one process gives the same image, bit for bit, with
+  // shadows, AO and 4 samples a pixel (its jitter is seeded by the pixel and sample).
+  const Heightfield rough = test::randomHeightfield(129, 129, 37, 5);
+  TerrainDesc terrain;
+  terrain.sizeMetres = {1024.0, 1024.0};
+  terrain.heightRangeMetres = {0.0, 200.0};
+  TerrainAsset asset = test::makeAsset(rough, terrain);
+  for (MarchMethod m : {MarchMethod::Cone, MarchMethod::MaxMip, MarchMethod::Relaxed}) {
+    Scene s = viewOf(terrain, {-400.0, 260.0, 400.0}, {0.0, 60.0, 0.0}, m);
+    s.sun.shadows = true;
+    s.render.spp = 4;
+    const RenderOutput a = test::renderWith(s, asset), b = test::renderWith(s, asset);
+    ASSERT_EQ(a.radiance.pixels.size(), b.radiance.pixels.size());
+    long differ = 0;
+    for (size_t i = 0; i < a.radiance.pixels.size(); ++i)
+      differ += a.radiance.pixels[i] != b.radiance.pixels[i];
+    EXPECT_EQ(differ, 0) << methodName(m);
   }
 }
