@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/image_io.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -86,4 +87,45 @@ TEST(Viewer, BadInputExitsTwoBeforeOpeningAWindow) {
           " --script " + dir.file("bad.txt") + " 2>/dev/null"),
       2);
   EXPECT_EQ(run(std::string(TERRAMARCH_VIEWER) + " --bogus 2>/dev/null"), 2);
+}
+
+TEST(Viewer, RecordsAPathThatAShotListRenders) {
+  if (run("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  test::TempDir dir;
+  const std::string cmd =
+      "cd " + dir.path().string() + " && xvfb-run -a -s '-screen 0 640x480x24' " +
+      TERRAMARCH_VIEWER + " " + test::sourcePath("tests/scenes/viewer_walk.json") + " --script " +
+      test::sourcePath("tests/scripts/record_path.txt") +
+      " --frames 75 --width 96 --height 54 --stats stats.json > out.txt 2> err.txt";
+  ASSERT_EQ(run(cmd), 0) << std::ifstream(dir.file("err.txt")).rdbuf();
+  nlohmann::json st = nlohmann::json::parse(std::ifstream(dir.file("stats.json")));
+  ASSERT_EQ(st["recorded_paths"].size(), 1u) << st.dump();
+  EXPECT_FALSE(bool(st["recording"]));
+  const std::string saved = dir.file(std::string(st["recorded_paths"][0]));
+  // Recorded from 0.1 s to 1.6 s of script time: a key every quarter second, the first
+  // where the camera stood, increasing in time, the look-at turning with the mouse.
+  const Scene s = loadScene(saved);
+  ASSERT_GE(s.camera.path.size(), 6u);
+  EXPECT_LE(s.camera.path.size(), 8u);
+  EXPECT_NEAR(s.camera.path.front().position.z, 600.0, 1e-6);
+  for (size_t i = 1; i < s.camera.path.size(); ++i)
+    EXPECT_GT(s.camera.path[i].timeSeconds, s.camera.path[i - 1].timeSeconds);
+  EXPECT_NEAR(s.camera.path.back().timeSeconds, 1.5, 0.05);
+  const CameraKey& first = s.camera.path.front();
+  const CameraKey& last = s.camera.path.back();
+  EXPECT_LT(last.position.z, first.position.z - 20.0) << "flew north while recording";
+  EXPECT_GT(last.lookAt.x - last.position.x, first.lookAt.x - first.position.x + 1.0)
+      << "the mouse turned the view east";
+  // The flight after the recording stopped (east, on D) is not on the path.
+  EXPECT_GT(double(st["camera_position"][0]), last.position.x + 5.0);
+  // A shot list renders the recorded path as frames.
+  std::ofstream(dir.file("shots.json"))
+      << R"({"output": "frames/{frame:04d}.png", "set": ["render.width=32", "render.height=18", "render.spp=1"],
+            "shots": [{"name": "rec", "scene": ")"
+      << saved << R"(", "frames": 3, "seconds": [0, 1.5]}]})";
+  ASSERT_EQ(run("cd " + dir.path().string() + " && " + TERRAMARCH_BINARY +
+                " render --shots shots.json -q"),
+            0);
+  for (const char* f : {"frames/0000.png", "frames/0001.png", "frames/0002.png"})
+    EXPECT_TRUE(fs::exists(dir.file(f))) << f;
 }

@@ -9,14 +9,16 @@
 # swapped, whose `resident_mib` must stay within TOLERANCE: each 12-shot cycle's peak
 # against the second cycle's. Prints each curve as "frame MiB" and "shot MiB" lines, then one verdict line for
 # each; exits 1 when either drifts.
-#   tools/soak.sh [BUILD_DIR] [FRAMES] [SWAPS] [OUT_CURVE.txt]
-#   defaults: build 10000 200 (no curve file); WARMUP=1000 TOLERANCE=0.10 SHOTS=100
+# With OUT_PREFIX, the curves are also written to OUT_PREFIX-viewer.txt and
+# OUT_PREFIX-shots.txt and, where gnuplot is installed, drawn into OUT_PREFIX.png.
+#   tools/soak.sh [BUILD_DIR] [FRAMES] [SWAPS] [OUT_PREFIX]
+#   defaults: build 10000 200 (no files); WARMUP=1000 TOLERANCE=0.10 SHOTS=100
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
 frames=${2:-10000}
 swaps=${3:-200}
-curve_out=${4:-}
+out_prefix=${4:-}
 warmup=${WARMUP:-1000}
 shots=${SHOTS:-100}
 tolerance=${TOLERANCE:-0.10}
@@ -86,7 +88,7 @@ start=$(date +%s)
 }
 elapsed=$(($(date +%s) - start))
 python3 - "$work/stats.json" "$work/err.txt" "$warmup" "$tolerance" "$swaps" "$elapsed" \
-  "$curve_out" "$(cat "$work/soak.txt.broken")" <<'PY'
+  "${out_prefix:+$out_prefix-viewer.txt}" "$(cat "$work/soak.txt.broken")" <<'PY'
 import json, sys
 stats = json.load(open(sys.argv[1]))
 errors = [l for l in open(sys.argv[2]) if l.startswith("terramarch-view: ")]
@@ -140,10 +142,12 @@ start=$(date +%s)
   exit 1
 }
 elapsed=$(($(date +%s) - start))
-python3 - "$work/shots" "$shots" "$tolerance" "$elapsed" <<'PY'
+python3 - "$work/shots" "$shots" "$tolerance" "$elapsed" "${out_prefix:+$out_prefix-shots.txt}" <<'PY'
 import json, sys
 folder, n, tol, elapsed = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 curve = [json.load(open(f"{folder}/{i:03d}.json"))["resident_mib"] for i in range(n)]
+if sys.argv[5]:
+    open(sys.argv[5], "w").write("".join(f"{i} {m:.1f}\n" for i, m in enumerate(curve)))
 for i, m in enumerate(curve):
     print(f"shot {i} {m:.1f}")
 # The list repeats its scenes, maps and skies every 12 shots, and what a shot holds
@@ -162,3 +166,18 @@ print(f"soak: {n} shots in one process in {elapsed} s; resident {curve[0]:.0f} M
       + ("flat" if ok else f"DRIFTS beyond {tol * 100:.0f}%"))
 sys.exit(0 if ok else 1)
 PY
+if [[ -n $out_prefix ]] && command -v gnuplot >/dev/null; then
+  gnuplot <<GP
+set terminal pngcairo size 900,360 font ",10"
+set output "$out_prefix.png"
+set multiplot layout 1,2
+set title "viewer: $frames frames, $swaps swaps"
+set xlabel "frame"; set ylabel "resident MiB"; set yrange [0:*]; set grid
+plot "$out_prefix-viewer.txt" using 1:2 with lines lw 2 notitle
+set title "shot list: $shots shots in one process"
+set xlabel "shot"
+plot "$out_prefix-shots.txt" using 1:2 with linespoints pt 7 ps 0.4 notitle
+unset multiplot
+GP
+  echo "soak: curves in $out_prefix-viewer.txt, $out_prefix-shots.txt and $out_prefix.png"
+fi

@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/memory.h"
+#include "render/camera.h"
 #include "render/frame_setup.h"
 #include "scene/enums.h"
 #include "terrain/heightfield.h"
@@ -245,6 +246,68 @@ void Viewer::saveScene(const std::string& path) {
   }
 }
 
+namespace {
+
+// A recorded key every quarter second: dense enough that the Catmull-Rom spline through
+// the keys follows a walk and a turn of the mouse (scene/camera_path.h).
+constexpr double kRecordIntervalSeconds = 0.25;
+// The look-at point of a key, this far along the view: far enough that the spline's
+// interpolation of it turns the view smoothly, near enough to keep float precision.
+constexpr double kLookAtMetres = 10.0;
+
+}  // namespace
+
+void Viewer::recordPath(double dtSeconds) {
+  if (!recording_) return;
+  recordSeconds_ += dtSeconds;
+  if (recordSeconds_ < nextKeySeconds_ - 1e-6) return;
+  nextKeySeconds_ += kRecordIntervalSeconds;
+  const CameraDesc desc = camera_.desc(session_->scene().camera.fovYDeg);
+  const CameraBasis basis = makeCamera(desc);
+  recordedKeys_.push_back(
+      {recordSeconds_, desc.position, desc.position + kLookAtMetres * basis.forward});
+}
+
+// R starts a recording (its first key is the camera now) and stops it: the path is saved
+// beside the shots as terramarch-path-FRAME.json, a scene whose camera.path a shot list
+// renders as frames (docs/batch.md) and which the viewer opens at camera.time 0.
+void Viewer::toggleRecording() {
+  if (!recording_) {
+    recording_ = true;
+    recordSeconds_ = nextKeySeconds_ = 0.0;  // a key at time 0
+    recordedKeys_.clear();
+    recordPath(0.0);
+    return;
+  }
+  // The last key where the camera stopped, unless one was taken there.
+  if (recordedKeys_.back().timeSeconds < recordSeconds_ - 1e-6) {
+    nextKeySeconds_ = recordSeconds_;
+    recordPath(0.0);
+  }
+  recording_ = false;
+  if (recordedKeys_.size() < 2) {
+    message_ = "path recording: too short to save (hold R longer than a quarter second)";
+    std::fprintf(stderr, "terramarch-view: %s\n", message_.c_str());
+    return;
+  }
+  Scene s = session_->scene();
+  s.camera = camera_.desc(s.camera.fovYDeg);
+  s.camera.path = recordedKeys_;
+  s.camera.timeSeconds = 0.0;
+  s.camera.position = recordedKeys_.front().position;
+  s.camera.hasLookAt = true;
+  s.camera.lookAt = recordedKeys_.front().lookAt;
+  const std::string path = "terramarch-path-" + std::to_string(frame_) + ".json";
+  try {
+    writeFileAtomically(path, sceneToJson(s));
+    recordedPaths_.push_back(path);
+    std::printf("terramarch-view: saved the path (%zu keys, %.2f s) as %s\n", recordedKeys_.size(),
+                recordedKeys_.back().timeSeconds, path.c_str());
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
 void Viewer::screenshot(const std::string& path) {
   int w, h;
   glfwGetFramebufferSize(window_, &w, &h);
@@ -315,6 +378,9 @@ void Viewer::keyPressed(int key) {
     case GLFW_KEY_F5:
       saveScene("terramarch-shot-" + std::to_string(frame_) + ".json");
       break;
+    case GLFW_KEY_R:
+      toggleRecording();
+      break;
     case GLFW_KEY_ESCAPE:
       glfwSetWindowShouldClose(window_, 1);
       break;
@@ -339,6 +405,9 @@ void Viewer::hud() {
               renderH_, samples_);
   ImGui::Text("camera %.1f %.1f %.1f  yaw %.1f  pitch %.1f  %s", p.x, p.y, p.z, camera_.yawDeg(),
               camera_.pitchDeg(), camera_.mode() == CameraController::Mode::Walk ? "walk" : "fly");
+  if (recording_)
+    ImGui::TextColored(ImVec4(1.0f, 0.3f, 0.3f, 1.0f), "REC %.1f s, %zu keys (R stops)",
+                       recordSeconds_, recordedKeys_.size());
   ImGui::Text("method %s, %d steps", enumName(scene.render.method),
               marchBudget(scene, session_->terrain().heightfield));
   ImGui::End();
@@ -392,7 +461,8 @@ void Viewer::panel() {
   if (!message_.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", message_.c_str());
   ImGui::TextDisabled(
       "WASD move, mouse look (Tab captures), Shift run, Ctrl slow, Space/C up/down,\n"
-      "F fly/walk, [ ] heightmaps, , . skies, F12 screenshot, F5 save scene, H panel");
+      "F fly/walk, [ ] heightmaps, , . skies, F12 screenshot, F5 save scene, R record path, H "
+      "panel");
   ImGui::End();
 }
 
@@ -462,7 +532,9 @@ void Viewer::writeStats(const std::string& path) const {
       {"sky", session_->sky().source},
       {"program_compiles_after_start", compilesAfterStart_},
       {"last_error", message_},
-      {"resident_mib_by_frame", residentCurve_}};
+      {"resident_mib_by_frame", residentCurve_},
+      {"recording", recording_},
+      {"recorded_paths", recordedPaths_}};
   writeFileAtomically(path, j.dump(2) + "\n");
 }
 
@@ -482,6 +554,7 @@ int Viewer::run() {
     if (!playScript(script_, nextEvent, scriptTime, *this)) break;
 
     if (camera_.update(input(), dt)) moved_ = true;
+    recordPath(dt);
     mouseDx_ = mouseDy_ = 0.0;
 
     auto r0 = std::chrono::steady_clock::now();

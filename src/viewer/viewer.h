@@ -74,6 +74,8 @@ class Viewer final : public ScriptTarget {
   void screenshot(const std::string& path);
   void saveScene(const std::string& path);
   void writeStats(const std::string& path) const;
+  void toggleRecording();
+  void recordPath(double dtSeconds);
 
   ViewerOptions options_;
   std::vector<ScriptEvent> script_;
@@ -102,6 +104,12 @@ class Viewer final : public ScriptTarget {
   std::vector<double> movingFrameMs_;
   std::vector<std::pair<int, double>> residentCurve_;  // (frame, MiB), for soak runs
   std::vector<std::string> heightmaps_, skies_;
+  // Path recording (R): keys every kRecordIntervalSeconds of the session's time while
+  // recording, saved as a scene with camera.path when it stops.
+  bool recording_ = false;
+  double recordSeconds_ = 0.0, nextKeySeconds_ = 0.0;
+  std::vector<CameraKey> recordedKeys_;
+  std::vector<std::string> recordedPaths_;
 };
 
 }  // namespace terra
