@@ -71,6 +71,12 @@ add_test(NAME Shots.ShardedOverGnuParallelEqualsOneRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_parallel_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Shots.ShardedOverGnuParallelEqualsOneRun PROPERTIES SKIP_RETURN_CODE 77 LABELS cli TIMEOUT 300)
 
+# A shot list as a job array on a private single-node Slurm that the script starts
+# (skips without slurm-wlm and munge, or without root).
+add_test(NAME Shots.ASlurmJobArrayEqualsOneRun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_slurm_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(Shots.ASlurmJobArrayEqualsOneRun PROPERTIES SKIP_RETURN_CODE 77 LABELS cli TIMEOUT 300)
+
 # Bash completion against the binary it completes.
 add_test(NAME Completion.CommandsOptionsAndMethodsComplete
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh $<TARGET_FILE:terramarch> ${CMAKE_SOURCE_DIR})

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A shot list sharded over GNU parallel: two shards at once must write exactly the
-# images of one unsharded run, byte for byte; a rerun skips the complete shots; and
-# where a Slurm controller answers (sbatch and squeue work), a job array does the same.
+# images of one unsharded run, byte for byte, and a rerun skips the complete shots (the
+# Slurm job array is tests/shots_slurm_test.sh).
 # Skips (exit 77) when GNU parallel is absent.
 #   tests/shots_parallel_test.sh TERRAMARCH_BINARY SOURCE_DIR
 set -euo pipefail
@@ -42,8 +42,3 @@ out=$(parallel --will-cite -j 2 "$bin" render --shots shots.json --shard {}/2 -o
 [[ $(grep -c "complete, skipped" <<<"$out") -eq 5 ]] || { echo "FAIL: rerun did not skip all 5: $out"; exit 1; }
 [[ $(stat -c %Y sharded/*.png | md5sum) == "$before" ]] || { echo "FAIL: a rerun rewrote an image"; exit 1; }
 echo "PASS: 2 shards over GNU parallel equal the whole run byte for byte; a rerun skips all"
-if command -v sbatch >/dev/null && squeue >/dev/null 2>&1; then
-  echo "NOTE: a Slurm controller answers; the job array of docs/batch.md is not submitted by this test"
-else
-  echo "NOTE: no Slurm controller (sbatch/squeue): the Slurm job array is not checked here"
-fi

@@ -12,7 +12,7 @@ packages=(
   python3 python3-glad python3-jinja2
   nlohmann-json3-dev libgtest-dev libgmock-dev
   libimgui-dev libstb-dev xvfb xauth
-  gnuplot-nox parallel ffmpeg help2man
+  gnuplot-nox parallel ffmpeg help2man slurm-wlm munge
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
 
