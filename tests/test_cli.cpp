@@ -272,6 +272,43 @@ TEST_F(Cli, ConvertWritesAHeightmapAndTheKeysThatPlaceIt) {
           << ext << " " << i;
     EXPECT_NEAR(frame.cellMetres.x, 30.0, 1e-9);
   }
+  // --crop keeps the spacing and moves the centre; --heights maps the crop's 21 ... 43 m
+  // onto 100 ... 200 m.
+  {
+    CliRun r = runCli("convert " + grid + " -o " + dir_.file("crop.exr") +
+                      " --crop 1,1,3,3 --heights 100,200 -q");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json keys = nlohmann::json::parse(r.out);
+    EXPECT_EQ(keys["terrain"]["size"], nlohmann::json({60.0, 60.0})) << r.out;
+    const glm::dvec2 was = TerrainFrame::from(TerrainDesc{}, source).minCorner;
+    EXPECT_NEAR(double(keys["terrain"]["centre"][0]), was.x + 30.0 + 30.0, 1e-9) << r.out;
+    EXPECT_NEAR(double(keys["terrain"]["centre"][1]), was.y + 30.0 + 30.0, 1e-9) << r.out;
+    const Heightfield back = loadHeightfield(dir_.file("crop.exr"));
+    ASSERT_EQ(back.width, 3);
+    ASSERT_EQ(back.height, 3);
+    float lo = 1e30f, hi = -1e30f;
+    for (int z = 1; z <= 3; ++z)
+      for (int x = 1; x <= 3; ++x)
+        lo = std::min(lo, source.at(x, z)), hi = std::max(hi, source.at(x, z));
+    for (int z = 0; z < 3; ++z)
+      for (int x = 0; x < 3; ++x)
+        EXPECT_NEAR(back.at(x, z), 100.0 + (source.at(x + 1, z + 1) - lo) * 100.0 / (hi - lo),
+                    1e-4);
+  }
+  // --resize resamples the bilinear surface over the same extent: corners kept, and the
+  // middle of 3 samples across 5 is the old middle.
+  {
+    CliRun r = runCli("convert " + grid + " -o " + dir_.file("small.r32") + " --resize 3,2 -q");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json keys = nlohmann::json::parse(r.out);
+    EXPECT_EQ(keys["terrain"]["size"], nlohmann::json({120.0, 90.0})) << r.out;
+    EXPECT_EQ(keys["terrain"]["raw_size"], nlohmann::json({3, 2})) << r.out;
+    Scene scene = parseScene(keys.dump(), "keys.json", dir_.path().string());
+    const Heightfield back = loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
+    EXPECT_NEAR(back.at(0, 0), source.at(0, 0), 1e-5);
+    EXPECT_NEAR(back.at(2, 1), source.at(4, 3), 1e-5);
+    EXPECT_NEAR(back.at(1, 0), source.at(2, 0), 1e-5);
+  }
   auto refused = [&](const std::string& args, const std::string& needle,
                      const std::string& output) {
     CliRun r = runCli(args);
@@ -284,6 +321,14 @@ TEST_F(Cli, ConvertWritesAHeightmapAndTheKeysThatPlaceIt) {
   refused("convert " + grid + " -o " + dir_.file("out.jpg"), "unknown heightmap format 'jpg'",
           dir_.file("out.jpg"));
   refused("convert " + grid, "missing -o", "");
+  refused("convert " + grid + " -o " + dir_.file("c.png") + " --crop 3,0,4,4",
+          "--crop 3,0,4,4: expected X,Z,W,H", dir_.file("c.png"));
+  refused("convert " + grid + " -o " + dir_.file("c.png") + " --crop 0,0,two,2",
+          "'two' is not a number", dir_.file("c.png"));
+  refused("convert " + grid + " -o " + dir_.file("c.png") + " --resize 1,5", "--resize 1,5",
+          dir_.file("c.png"));
+  refused("convert " + grid + " -o " + dir_.file("c.png") + " --heights 5,5", "--heights 5,5",
+          dir_.file("c.png"));
   refused("convert " + dir_.file("none.asc") + " -o " + dir_.file("x.png"), "none.asc",
           dir_.file("x.png"));
 }

@@ -240,6 +240,41 @@ TEST(Cubemap, EquirectConvertsToTheSameDirections) {
   }
 }
 
+TEST(Cubemap, WrittenLayoutsReadBackToTheSameCube) {
+  // terramarch sky's layouts: a cube written as a cross, a strip and a folder of faces
+  // reads back texel for texel (values a half float holds exactly); as a panorama it
+  // reads back as the same directions, within the two resamplings' blur.
+  test::TempDir dir;
+  Cubemap cube = colouredCube(16);
+  writeSkyImage(cubemapToCross(cube), dir.file("cross.exr"));
+  writeSkyImage(cubemapToStrip(cube), dir.file("strip.exr"));
+  writeCubemapFaces(cube, dir.file("faces"), "exr");
+  expectSameCube(loadCubemap(dir.file("cross.exr")), cube, 0.0f);
+  expectSameCube(loadCubemap(dir.file("strip.exr")), cube, 0.0f);
+  expectSameCube(loadCubemap(dir.file("faces")), cube, 0.0f);
+  const Image cross = cubemapToCross(cube);
+  EXPECT_EQ(cross.width, 64);
+  EXPECT_EQ(cross.height, 48);
+  // Colour = 0.5 + 0.5 direction (sky radiance is not negative), as a 2:1 panorama and
+  // back.
+  const Cubemap directions = fromFunction(32, [](const glm::dvec3& d) { return 0.5 + 0.5 * d; });
+  const Image eq = cubemapToEquirect(directions, 256);
+  ASSERT_EQ(eq.width, 256);
+  ASSERT_EQ(eq.height, 128);
+  EXPECT_NEAR(eq.at(128, 64, 2), 0.0f, 0.01f) << "the centre column looks north";
+  EXPECT_NEAR(eq.at(192, 64, 0), 1.0f, 0.01f) << "three quarters across looks east";
+  EXPECT_NEAR(eq.at(10, 0, 1), 1.0f, 0.01f) << "the top row looks up";
+  writeSkyImage(eq, dir.file("eq.exr"));
+  const Cubemap back = loadCubemap(dir.file("eq.exr"));
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 200; ++i) {
+    const glm::dvec3 d = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    if (std::abs(d.y) > 0.95) continue;  // the poles squeeze a whole row into a point
+    EXPECT_NEAR(glm::length(glm::dvec3(sampleCubemap(back, d)) - (0.5 + 0.5 * d)), 0.0, 0.015);
+  }
+}
+
 TEST(Cubemap, BadInputsNameTheFile) {
   test::TempDir dir;
   EXPECT_THROW(loadCubemap(dir.file("none")), InputError);

@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -27,6 +28,7 @@
 #include "scene/json_reader.h"
 #include "scene/scene.h"
 #include "scene/shot_list.h"
+#include "sky/cubemap.h"
 #include "terrain/cone_map.h"
 
 namespace fs = std::filesystem;
@@ -50,12 +52,21 @@ usage:
                                               reference at every primary ray
   terramarch bake SCENE.json|HEIGHTMAP        bake (and cache) the cone map ahead of time
   terramarch convert SCENE.json|HEIGHTMAP -o OUT.png|OUT.r16|OUT.exr|OUT.r32
+                    [--crop X,Z,W,H] [--resize W,H] [--heights LO,HI]
                                               write the terrain as a heightmap that engines
                                               and this renderer read (16-bit over its height
                                               range, or float metres), and print the scene
-                                              keys that place it as the input was placed
-  terramarch sky SCENE.json -o FOLDER [--format exr|png]
-                                              write the scene's sky as six cube faces
+                                              keys that place it as the input was placed;
+                                              --crop takes W x H samples from sample X, Z,
+                                              --resize resamples the surface to W x H samples
+                                              over the same extent, --heights maps the
+                                              heights onto LO ... HI metres
+  terramarch sky SCENE.json|SKY -o FOLDER|OUT.exr|OUT.png [--layout L] [--format exr|png]
+                                              write a scene's sky, or convert a sky (a folder
+                                              of faces or one image), as six cube faces
+                                              (--layout faces, the default), a 4:3 cross, a
+                                              6:1 strip or a 2:1 equirectangular panorama
+                                              (cross, strip, equirect)
   terramarch --help | --version
 
 render options:
@@ -105,6 +116,10 @@ const std::map<std::string, std::string> kValueOptions = {
     {"--set", ""},
     {"--shots", ""},
     {"--shard", ""},
+    {"--layout", ""},
+    {"--crop", ""},
+    {"--resize", ""},
+    {"--heights", ""},
     {"--width", "render.width"},
     {"--height", "render.height"},
     {"--spp", "render.spp"},
@@ -522,21 +537,53 @@ int cmdAccuracy(const Args& a) {
   return kExitOk;
 }
 
-// Writes a scene's sky (procedural, gradient or a converted image) as six cube faces.
+// Writes a scene's sky (procedural, gradient or a converted image), or any sky file or
+// folder, in one of the layouts loadCubemap reads back.
 int cmdSky(const Args& a) {
   if (a.positional.size() != 1)
-    throw UsageError("sky", "expected one scene file (see terramarch --help)");
-  const std::string folder = opt(a, "-o");
-  if (folder.empty()) throw UsageError("sky", "missing -o FOLDER");
+    throw UsageError("sky",
+                     "expected one scene file, sky image or sky folder (see terramarch --help)");
+  const std::string out = opt(a, "-o");
+  if (out.empty()) throw UsageError("sky", "missing -o FOLDER|OUT.exr|OUT.png");
+  const std::string layout = opt(a, "--layout", "faces");
+  if (layout != "faces" && layout != "cross" && layout != "strip" && layout != "equirect")
+    throw UsageError("--layout " + layout, "expected faces, cross, strip or equirect");
   const std::string format = opt(a, "--format", "exr");
   if (format != "exr" && format != "png")
     throw UsageError("--format " + format, "expected exr or png");
-  Scene scene = loadScene(a.positional[0], a.sets);
-  SkyAsset sky = loadSkyAsset(scene);
-  writeCubemapFaces(sky.cube, folder, format);
+  if (layout != "faces") {
+    const std::string ext = imageExtension(out);
+    if (ext != "exr" && ext != "png")
+      throw UsageError(out, "a " + layout + " is one image: the output must end in .exr or .png");
+    checkOutputPath(out);
+  }
+  const std::string& in = a.positional[0];
+  Cubemap cube;
+  std::string source;
+  if (imageExtension(in) == "json") {
+    Scene scene = loadScene(in, a.sets);
+    SkyAsset sky = loadSkyAsset(scene);
+    cube = std::move(sky.cube);
+    source = sky.source;
+  } else {
+    cube = loadCubemap(in, kMaxSkyFaceSize);
+    source = in;
+  }
+  if (layout == "faces") {
+    writeCubemapFaces(cube, out, format);
+  } else {
+    writeSkyImage(layout == "cross"   ? cubemapToCross(cube)
+                  : layout == "strip" ? cubemapToStrip(cube)
+                                      : cubemapToEquirect(cube, 4 * cube.size),
+                  out);
+  }
   if (!a.quiet)
-    std::printf("terramarch: wrote the %s sky (%d px faces) to %s/{px,nx,py,ny,pz,nz}.%s\n",
-                sky.source.c_str(), sky.cube.size, folder.c_str(), format.c_str());
+    std::printf("terramarch: wrote the %s sky (%d px faces) to %s%s\n", source.c_str(), cube.size,
+                out.c_str(),
+                layout == "faces" ? ("/{px,nx,py,ny,pz,nz}." + format).c_str()
+                                  : (layout == "cross"   ? " as a 4:3 cross"
+                                     : layout == "strip" ? " as a 6:1 strip"
+                                                         : " as a 2:1 panorama"));
   return kExitOk;
 }
 
@@ -567,6 +614,24 @@ int cmdBake(const Args& a) {
   return kExitOk;
 }
 
+// An option's comma-separated numbers ("--crop 0,0,64,64"), exactly count of them.
+std::vector<double> numbersOf(const Args& a, const std::string& option, size_t count) {
+  const std::string text = opt(a, option);
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError(option + " " + text, "'" + item + "' is not a number");
+    v.push_back(x);
+  }
+  if (v.size() != count)
+    throw UsageError(option + " " + text,
+                     "expected " + std::to_string(count) + " comma-separated numbers");
+  return v;
+}
+
 // The terrain of a scene (or a heightmap, placed by the defaults or its georeferencing)
 // as another heightmap: 16-bit formats hold the heights normalised over their range,
 // float formats the heights in metres. The scene keys that place the output as the
@@ -586,19 +651,54 @@ int cmdConvert(const Args& a) {
   if (imageExtension(in) != "json") scene.terrain.heightmap = in;
   if (scene.terrain.heightmap.empty())
     throw InputError(in, "terrain.heightmap: the scene names no heightmap");
-  const Heightfield hf = loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
+  Heightfield hf = loadHeightfield(scene.terrain.heightmap, scene.terrain.raw);
   const TerrainFrame frame = TerrainFrame::from(scene.terrain, hf);
+  glm::dvec2 minCorner = frame.minCorner, cell = frame.cellMetres;
+  if (a.options.count("--crop")) {
+    const std::vector<double> c = numbersOf(a, "--crop", 4);
+    const int x0 = int(c[0]), z0 = int(c[1]), w = int(c[2]), h = int(c[3]);
+    if (x0 < 0 || z0 < 0 || w < 2 || h < 2 || x0 + w > hf.width || z0 + h > hf.height)
+      throw UsageError("--crop " + opt(a, "--crop"),
+                       "expected X,Z,W,H with W, H >= 2 inside the map's " +
+                           std::to_string(hf.width) + "x" + std::to_string(hf.height) + " samples");
+    hf = cropHeightfield(hf, x0, z0, w, h);
+    minCorner += cell * glm::dvec2(x0, z0);
+  }
+  if (a.options.count("--resize")) {
+    const std::vector<double> r = numbersOf(a, "--resize", 2);
+    if (r[0] < 2 || r[1] < 2 || r[0] > kMaxHeightmapSamples || r[1] > kMaxHeightmapSamples)
+      throw UsageError(
+          "--resize " + opt(a, "--resize"),
+          "expected W,H of 2 ... " + std::to_string(kMaxHeightmapSamples) + " samples");
+    const glm::dvec2 cells(hf.width - 1, hf.height - 1);
+    hf = resampleHeightfield(hf, int(r[0]), int(r[1]));
+    cell *= cells / glm::dvec2(hf.width - 1, hf.height - 1);
+  }
   double lo = 1e300, hi = -1e300;
   for (float v : hf.values)
     lo = std::min(lo, frame.worldHeight(v)), hi = std::max(hi, frame.worldHeight(v));
+  // --heights maps [lo, hi] onto the given range (a flat map onto its low end).
+  double newLo = lo, newHi = hi;
+  if (a.options.count("--heights")) {
+    const std::vector<double> r = numbersOf(a, "--heights", 2);
+    if (!(r[0] < r[1]) || std::abs(r[0]) > 1e6 || std::abs(r[1]) > 1e6)
+      throw UsageError("--heights " + opt(a, "--heights"),
+                       "expected LO,HI metres with LO < HI, each within 1e6");
+    newLo = r[0], newHi = r[1];
+  }
+  const double srcLo = lo, srcHi = hi;
+  auto metres = [=](float v) {
+    const double y = frame.worldHeight(v);
+    return srcHi > srcLo ? newLo + (y - srcLo) * (newHi - newLo) / (srcHi - srcLo) : newLo;
+  };
+  lo = newLo, hi = srcHi > srcLo ? newHi : newLo;
   const double span = hi - lo;
-  auto normalised = [&](float v) { return span > 0.0 ? (frame.worldHeight(v) - lo) / span : 0.0; };
+  auto normalised = [&](float v) { return span > 0.0 ? (metres(v) - lo) / span : 0.0; };
   const size_t n = hf.values.size();
   if (ext == "png" || ext == "exr") {
     Image img = makeImage(hf.width, hf.height, 1);
     for (size_t i = 0; i < n; ++i)
-      img.pixels[i] =
-          ext == "png" ? float(normalised(hf.values[i])) : float(frame.worldHeight(hf.values[i]));
+      img.pixels[i] = ext == "png" ? float(normalised(hf.values[i])) : float(metres(hf.values[i]));
     if (ext == "png")
       writePng16(out, img);
     else
@@ -612,16 +712,16 @@ int cmdConvert(const Args& a) {
         bytes[2 * i] = char(q & 0xff);
         bytes[2 * i + 1] = char(q >> 8);
       } else {
-        const float metres = float(frame.worldHeight(hf.values[i]));
+        const float y = float(metres(hf.values[i]));
         uint32_t u;
-        std::memcpy(&u, &metres, 4);
+        std::memcpy(&u, &y, 4);
         for (int k = 0; k < 4; ++k) bytes[4 * i + size_t(k)] = char((u >> (8 * k)) & 0xff);
       }
     }
     writeFileAtomically(out, bytes);
   }
-  const glm::dvec2 size = frame.cellMetres * glm::dvec2(hf.width - 1, hf.height - 1);
-  const glm::dvec2 centre = frame.minCorner + 0.5 * size;
+  const glm::dvec2 size = cell * glm::dvec2(hf.width - 1, hf.height - 1);
+  const glm::dvec2 centre = minCorner + 0.5 * size;
   json terrain = {{"heightmap", fs::absolute(out).string()},
                   {"size", {size.x, size.y}},
                   {"centre", {centre.x, centre.y}},

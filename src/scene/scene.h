@@ -99,15 +99,18 @@ struct SunDesc {
 
 enum class SkyType { Procedural, Gradient, Cubemap };
 
+// The largest face sky.max_face_size allows, pixels.
+inline constexpr int kMaxSkyFaceSize = 8192;
+
 struct SkyDesc {
   SkyType type = SkyType::Procedural;
-  std::string cubemap;                   // resolved path: a folder of faces, or one image
-  std::array<std::string, 6> faces;      // resolved paths in GL order, when given as a list
-  double rotationDeg = 0.0;              // degrees, about +y, applied to the whole sky
-  int maxFaceSize = 1024;                // pixels; larger inputs are downsampled
-  int resolution = 128;                  // pixels, face size of the procedural and gradient skies
-  double turbidity = 2.0;                // procedural: aerosol amount (Mie scale), 1 = clean air
-  std::optional<bool> sunDisc;           // draw the sun's disc; default on for procedural/gradient
+  std::string cubemap;               // resolved path: a folder of faces, or one image
+  std::array<std::string, 6> faces;  // resolved paths in GL order, when given as a list
+  double rotationDeg = 0.0;          // degrees, about +y, applied to the whole sky
+  int maxFaceSize = 1024;       // pixels; larger inputs are downsampled (up to kMaxSkyFaceSize)
+  int resolution = 128;         // pixels, face size of the procedural and gradient skies
+  double turbidity = 2.0;       // procedural: aerosol amount (Mie scale), 1 = clean air
+  std::optional<bool> sunDisc;  // draw the sun's disc; default on for procedural/gradient
   glm::dvec3 zenith{0.18, 0.34, 0.62};   // linear RGB radiance
   glm::dvec3 horizon{0.62, 0.72, 0.82};  // linear RGB radiance
   glm::dvec3 ground{0.22, 0.2, 0.18};    // linear RGB radiance below the horizon

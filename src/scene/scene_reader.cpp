@@ -231,7 +231,7 @@ void readSky(ReadContext& ctx, SkyDesc& sky) {
   if (sky.type == SkyType::Cubemap && !hasCube)
     r.fail("sky.type", "'cubemap' needs sky.cubemap or sky.faces");
   sky.rotationDeg = r.number("sky.rotation", sky.rotationDeg, -3600.0, 3600.0);
-  sky.maxFaceSize = r.integer("sky.max_face_size", sky.maxFaceSize, 4, 8192);
+  sky.maxFaceSize = r.integer("sky.max_face_size", sky.maxFaceSize, 4, kMaxSkyFaceSize);
   sky.resolution = r.integer("sky.resolution", sky.resolution, 4, 2048);
   sky.turbidity = r.number("sky.turbidity", sky.turbidity, 0.0, 64.0);
   if (r.has("sky.sun_disc"))

@@ -481,20 +481,71 @@ Cubemap makeProceduralSky(const ProceduralSkyParams& p) {
   return c;
 }
 
+void writeSkyImage(const Image& linear, const std::string& path) {
+  if (imageExtension(path) == "exr") {
+    writeExr(path, linear, {}, ExrPixelType::Half);
+    return;
+  }
+  Image enc = linear;
+  for (float& v : enc.pixels) v = srgbEncode(v);
+  writePng8(path, enc);
+}
+
 void writeCubemapFaces(const Cubemap& cube, const std::string& folder, const std::string& ext) {
   static const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
   std::error_code ec;
   fs::create_directories(folder, ec);
-  for (int i = 0; i < 6; ++i) {
-    const std::string path = (fs::path(folder) / (std::string(names[i]) + "." + ext)).string();
-    if (ext == "exr") {
-      writeExr(path, cube.faces[size_t(i)], {}, ExrPixelType::Half);
-    } else {
-      Image enc = cube.faces[size_t(i)];
-      for (float& v : enc.pixels) v = srgbEncode(v);
-      writePng8(path, enc);
+  for (int i = 0; i < 6; ++i)
+    writeSkyImage(cube.faces[size_t(i)],
+                  (fs::path(folder) / (std::string(names[i]) + "." + ext)).string());
+}
+
+namespace {
+
+void paste(Image& dst, const Image& face, int x0, int y0) {
+  for (int y = 0; y < face.height; ++y)
+    for (int x = 0; x < face.width; ++x)
+      for (int c = 0; c < 3; ++c) dst.at(x0 + x, y0 + y, c) = face.at(x, y, c);
+}
+
+}  // namespace
+
+Image cubemapToCross(const Cubemap& cube) {
+  const int s = cube.size;
+  Image img = makeImage(4 * s, 3 * s, 3);
+  // Where loadCubemap crops each face from, in GL order.
+  const int cells[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
+  for (int f = 0; f < 6; ++f) paste(img, cube.faces[size_t(f)], cells[f][0] * s, cells[f][1] * s);
+  return img;
+}
+
+Image cubemapToStrip(const Cubemap& cube) {
+  const int s = cube.size;
+  Image img = makeImage(6 * s, s, 3);
+  for (int f = 0; f < 6; ++f) paste(img, cube.faces[size_t(f)], f * s, 0);
+  return img;
+}
+
+Image cubemapToEquirect(const Cubemap& cube, int width) {
+  const int w = std::max(width, 2), h = w / 2;
+  Image img = makeImage(w, h, 3);
+  parallelRows(h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      glm::dvec3 acc(0.0);
+      for (int sy = 0; sy < 2; ++sy)
+        for (int sx = 0; sx < 2; ++sx) {
+          // The inverse of cubemapFromEquirect's lookup: u = 0.5 + atan2(x, -z) / 2pi,
+          // v = acos(y) / pi.
+          const double phi = ((x + 0.25 + 0.5 * sx) / w - 0.5) * 2.0 * kPi;
+          const double theta = (y + 0.25 + 0.5 * sy) / h * kPi;
+          const glm::dvec3 d(std::sin(phi) * std::sin(theta), std::cos(theta),
+                             -std::cos(phi) * std::sin(theta));
+          acc += glm::dvec3(sampleCubemap(cube, d));
+        }
+      for (int c = 0; c < 3; ++c) img.at(x, y, c) = float(acc[c] * 0.25);
     }
-  }
+  });
+  return img;
 }
 
 uint64_t cubemapHash(const Cubemap& cube) {

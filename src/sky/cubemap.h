@@ -102,6 +102,17 @@ Cubemap downsampleCubemap(const Cubemap& cube, int maxSize);
 // Writes the six faces as FOLDER/{px,nx,py,ny,pz,nz}.EXT (exr: linear half; png: sRGB).
 void writeCubemapFaces(const Cubemap& cube, const std::string& folder, const std::string& ext);
 
+// The single-image layouts loadCubemap reads back to the same faces: a 4:3 horizontal
+// cross (-X +Z +X -Z across the middle row, +Y above +Z, -Y below it; the empty cells
+// black) and a 6:1 horizontal strip (+X -X +Y -Y +Z -Z).
+Image cubemapToCross(const Cubemap& cube);
+Image cubemapToStrip(const Cubemap& cube);
+// An equirectangular panorama, width x width/2, in cubemapFromEquirect's orientation
+// (centre column north, top row up), each pixel the mean of 2x2 bilinear taps.
+Image cubemapToEquirect(const Cubemap& cube, int width);
+// One sky image: exr as linear half, png as sRGB (8-bit).
+void writeSkyImage(const Image& linear, const std::string& path);
+
 uint64_t cubemapHash(const Cubemap& cube);
 
 }  // namespace terra

@@ -110,9 +110,15 @@ Heightfield resampleToFit(const Heightfield& hf, int maxSamples) {
   if (hf.width <= maxSamples && hf.height <= maxSamples) return hf;
   const double scale =
       double(maxSamples - 1) / double(std::max(hf.width, hf.height) - 1);  // new per old spacing
+  return resampleHeightfield(hf, std::max(2, int(std::floor((hf.width - 1) * scale)) + 1),
+                             std::max(2, int(std::floor((hf.height - 1) * scale)) + 1));
+}
+
+Heightfield resampleHeightfield(const Heightfield& hf, int width, int height) {
+  TM_CHECK(width >= 2 && height >= 2);
   Heightfield out;
-  out.width = std::max(2, int(std::floor((hf.width - 1) * scale)) + 1);
-  out.height = std::max(2, int(std::floor((hf.height - 1) * scale)) + 1);
+  out.width = width;
+  out.height = height;
   out.source = hf.source;
   out.heightsInMetres = hf.heightsInMetres;
   out.spacingMetres = hf.spacingMetres * (glm::dvec2(hf.width - 1, hf.height - 1) /
@@ -129,6 +135,20 @@ Heightfield resampleToFit(const Heightfield& hf, int maxSamples) {
                        (1 - fu) * fv * hf.at(i, j + 1) + fu * fv * hf.at(i + 1, j + 1);
       out.values[size_t(z) * out.width + x] = float(h);
     }
+  out.rehash();
+  return out;
+}
+
+Heightfield cropHeightfield(const Heightfield& hf, int x0, int z0, int width, int height) {
+  TM_CHECK(width >= 2 && height >= 2 && x0 >= 0 && z0 >= 0 && x0 + width <= hf.width &&
+           z0 + height <= hf.height);
+  Heightfield out = hf;
+  out.width = width;
+  out.height = height;
+  out.values.resize(size_t(width) * height);
+  for (int z = 0; z < height; ++z)
+    std::copy_n(hf.values.begin() + ptrdiff_t(size_t(z0 + z) * hf.width + x0), width,
+                out.values.begin() + ptrdiff_t(size_t(z) * width));
   out.rehash();
   return out;
 }

@@ -49,6 +49,12 @@ inline constexpr int kMaxHeightmapSamples = 16384;
 // bilinear surface at evenly spaced points, corners kept, so the map keeps its extent.
 // Returns hf itself when it fits.
 Heightfield resampleToFit(const Heightfield& hf, int maxSamples);
+// The same surface on a grid of width x height samples (each at least 2), corners kept.
+// Not OpenImageIO's resample: it aligns pixel centres, (x + 0.5) * scale, but a map's
+// samples are the grid's corners, and the map must keep its extent.
+Heightfield resampleHeightfield(const Heightfield& hf, int width, int height);
+// The width x height samples from (x0, z0); the spacing is kept, so the extent shrinks.
+Heightfield cropHeightfield(const Heightfield& hf, int x0, int z0, int width, int height);
 
 // World placement of a heightfield: sample (i, j) sits at
 // (minCorner.x + i * cell.x, lo + v * heightScale, minCorner.y + j * cell.y).

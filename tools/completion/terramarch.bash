@@ -18,12 +18,15 @@ _terramarch() {
   local bin=${COMP_WORDS[0]}
   local commands="render accuracy bake sky convert"
   local options="-o --output --width --height --spp --method --steps --set --stats --backend
-                 --half --aov --quiet --shots --shard --list --json --image --format --help --version"
+                 --half --aov --quiet --shots --shard --list --json --image --format --layout
+                 --crop --resize --heights --help --version"
   COMPREPLY=()
   case $prev in
     --method) mapfile -t COMPREPLY < <(compgen -W "$(_terramarch_help_values "$bin" --method)" -- "$cur"); return ;;
     --backend) mapfile -t COMPREPLY < <(compgen -W "osmesa egl" -- "$cur"); return ;;
     --format) mapfile -t COMPREPLY < <(compgen -W "exr png" -- "$cur"); return ;;
+    --layout) mapfile -t COMPREPLY < <(compgen -W "faces cross strip equirect" -- "$cur"); return ;;
+    --crop | --resize | --heights) return ;;  # comma-separated numbers
     --aov) mapfile -t COMPREPLY < <(compgen -W "z n p steps id albedo" -- "$cur"); return ;;
     --width | --height | --spp | --steps | --shard) return ;;
     --set) return ;;  # key.path=value: free text
