@@ -73,8 +73,12 @@ class EGLBackend final : public BackendContext {
     if (display_ != EGL_NO_DISPLAY) {
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
-      eglTerminate(display_);
+      // No eglTerminate: the display is the process's one per platform, which the next
+      // context reuses (eglInitialize on it again is a no-op) and exit releases. Mesa
+      // 22.3's terminate leaks two blocks and then unloads its driver, so that
+      // LeakSanitizer can neither attribute nor suppress them (tools/sanitize.sh).
     }
+    eglReleaseThread();
   }
   GLProcLoader loader() const override { return &loadProc; }
   std::string description() const override { return platform_; }

@@ -277,6 +277,16 @@ TEST(BadInput, EveryCaseExitsTwoNamesTheCulpritAndChangesNothing) {
       {"bake " + at("gone.png"), "gone.png: no such file", false},
       {"sky " + s + " -o " + at("sky_out") + " --format tiff", "--format tiff: expected exr or png",
        false},
+      {"sky " + s + " -o " + at("c.tif") + " --layout cross",
+       "a cross is one image: the output must end in .exr or .png", false},
+      {"sky " + s + " -o " + at("sky_out") + " --layout hex",
+       "--layout hex: expected faces, cross, strip or equirect", false},
+      {"sky " + at("sky_missing") + " -o " + at("c.exr") + " --layout strip",
+       "sky_missing: sky folder has no nz", false},
+      {"convert " + s + " -o " + at("c.png") + " --crop 0,0,1,1",
+       "--crop 0,0,1,1: expected X,Z,W,H", false},
+      {"convert " + s + " -o " + at("c.png") + " --resize 9,1e9", "--resize 9,1e9: expected W,H",
+       false},
   };
   if (haveJpeg)
     cases.push_back({set + "terrain.heightmap=" + at("trunc.jpg"), "trunc.jpg: cannot read image"});
