@@ -6,6 +6,9 @@
 #include <cmath>
 #include <fstream>
 
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+
 #include "core/error.h"
 #include "terrain/dem.h"
 #include "test_util.h"
@@ -41,6 +44,7 @@ TEST(Dem, AsciiGridLoadsInMetresWithItsSpacingAndNoDataFilled) {
   EXPECT_EQ(hf.spacingMetres, glm::dvec2(30.0, 30.0));
   EXPECT_FLOAT_EQ(hf.at(0, 0), 10.0f);  // the north-west corner
   EXPECT_FLOAT_EQ(hf.at(4, 3), 44.0f);
+  EXPECT_EQ(hf.noDataFilled, 1);  // reported in --stats as heightmap_no_data_filled
   // The hole is filled from its neighbours (12 and 32 above and below, 21 and 23 beside).
   EXPECT_GT(hf.at(2, 1), 15.0f);
   EXPECT_LT(hf.at(2, 1), 29.0f);
@@ -71,6 +75,47 @@ TEST(Dem, GeographicGridsAreScaledByTheLengthOfADegree) {
   // At latitude 60 a degree of longitude is half a degree of latitude's length.
   EXPECT_NEAR(hf.spacingMetres.x, 0.001 * 111320.0 * std::cos(60.0 * M_PI / 180.0), 0.05);
   EXPECT_NEAR(hf.spacingMetres.y, 110.574, 1e-6);
+}
+
+TEST(Dem, AGeoTiffInUtmHasItsPixelSpacingInMetres) {
+  // A GeoTIFF as GIS tools write it: UTM zone 10N (EPSG:32610), 25 m pixels, Float32
+  // elevations with a no-data value. The metres come from the geotransform.
+  test::TempDir dir;
+  const std::string path = dir.file("utm.tif");
+  GDALAllRegister();
+  {
+    GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
+    ASSERT_NE(driver, nullptr);
+    GDALDataset* ds = driver->Create(path.c_str(), 9, 7, 1, GDT_Float32, nullptr);
+    ASSERT_NE(ds, nullptr);
+    double transform[6] = {560000.0, 25.0, 0.0, 5120000.0, 0.0, -25.0};
+    ds->SetGeoTransform(transform);
+    OGRSpatialReference srs;
+    srs.importFromEPSG(32610);
+    ds->SetSpatialRef(&srs);
+    std::vector<float> heights(9 * 7);
+    for (int i = 0; i < 9 * 7; ++i) heights[size_t(i)] = 1200.0f + 3.0f * float(i);
+    heights[20] = -32768.0f;
+    GDALRasterBand* band = ds->GetRasterBand(1);
+    band->SetNoDataValue(-32768.0);
+    ASSERT_EQ(band->RasterIO(GF_Write, 0, 0, 9, 7, heights.data(), 9, 7, GDT_Float32, 0, 0),
+              CE_None);
+    GDALClose(ds);
+  }
+  ASSERT_TRUE(isDemFile(path));
+  const Heightfield hf = loadHeightfield(path);
+  ASSERT_EQ(hf.width, 9);
+  ASSERT_EQ(hf.height, 7);
+  EXPECT_TRUE(hf.heightsInMetres);
+  EXPECT_EQ(hf.spacingMetres, glm::dvec2(25.0, 25.0));
+  EXPECT_FLOAT_EQ(hf.at(0, 0), 1200.0f);
+  EXPECT_FLOAT_EQ(hf.at(8, 6), 1200.0f + 3.0f * 62.0f);
+  EXPECT_EQ(hf.noDataFilled, 1);
+  EXPECT_GT(hf.at(2, 2), 1200.0f);  // filled from its neighbours, not left at -32768
+  // Without size or height_range the scene takes the map as it is: 200 x 150 m.
+  const TerrainFrame f = TerrainFrame::from(TerrainDesc{}, hf);
+  EXPECT_DOUBLE_EQ(f.cellMetres.x * hf.cellsX(), 200.0);
+  EXPECT_DOUBLE_EQ(f.cellMetres.y * hf.cellsZ(), 150.0);
 }
 
 TEST(Dem, BadDemsAreNamed) {

@@ -233,6 +233,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"heightmap", t.heightfield.source},
               {"heightmap_size", {t.heightfield.width, t.heightfield.height}},
               {"heightmap_downsampled_from", {t.downsampledFrom.x, t.downsampledFrom.y}},
+              {"heightmap_no_data_filled", t.heightfield.noDataFilled},
               {"defines", s.defines}};
 }
 

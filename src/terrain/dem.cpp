@@ -148,6 +148,7 @@ Heightfield loadDem(const std::string& path) {
   }
   hf.heightsInMetres = true;
   hf.spacingMetres = spacingMetres(*d, path);
+  hf.noDataFilled = holes;
   hf.rehash();
   return hf;
 }

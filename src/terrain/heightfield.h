@@ -22,6 +22,7 @@ struct Heightfield {
   // not give terrain.height_range and terrain.size take these.
   bool heightsInMetres = false;
   glm::dvec2 spacingMetres{0.0};
+  long noDataFilled = 0;  // a DEM's no-data (or NaN) samples filled at load
 
   float at(int x, int z) const { return values[size_t(z) * width + x]; }
   int cellsX() const { return width - 1; }
