@@ -35,6 +35,8 @@ find_package(GDAL REQUIRED)  # DEMs: GeoTIFF, USGS DEM, SRTM, ESRI grids (terrai
 # Debian 12's OpenImageIO CMake config references opencv4 and PyImath paths that are not
 # installed; its pkg-config file is sound.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# OpenEXR directly only for its header limits (core/image_io.cpp); OIIO reads EXR through it.
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(OSMESA_HDR REQUIRED IMPORTED_TARGET osmesa)
 find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
@@ -98,7 +100,7 @@ target_compile_definitions(terramarch_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE
   TERRAMARCH_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders"
   TERRAMARCH_TEXTURE_DIR="${CMAKE_SOURCE_DIR}/textures"
   TERRAMARCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(terramarch_core PUBLIC glm::glm GDAL::GDAL PkgConfig::OIIO nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(terramarch_core PUBLIC glm::glm GDAL::GDAL PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json Threads::Threads)
 
 # --- GL-facing renderer library, linked by the CLI and the viewer.
 add_library(terramarch_render STATIC

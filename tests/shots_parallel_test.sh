@@ -12,30 +12,12 @@ if ! command -v parallel >/dev/null; then
 fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-cat >"$dir/shots.json" <<JSON
-{
-  "scene": "$src/scenes/default.json",
-  "output": "whole/{index:02d}_{shot}.png",
-  "set": ["render.width=48", "render.height=27", "render.spp=1"],
-  "shots": [
-    {"name": "north", "set": ["camera.position=[0,900,1800]"]},
-    {"name": "east", "set": ["camera.position=[1800,900,0]"]},
-    {"name": "south", "set": ["camera.position=[0,900,-1800]"]},
-    {"name": "west", "set": ["camera.position=[-1800,900,0]"]},
-    {"name": "above", "set": ["camera.position=[10,3000,10]"]}
-  ]
-}
-JSON
+source "$(dirname "$0")/shots_lib.sh"
+write_shot_list "$dir/shots.json" "$src"
 cd "$dir"
 "$bin" render --shots shots.json -q
 parallel --will-cite -j 2 "$bin" render --shots shots.json --shard {}/2 -o "sharded/{index:02d}_{shot}.png" -q ::: 0 1
-whole=$(cd whole && ls *.png | sort) sharded=$(cd sharded && ls *.png | sort)
-[[ "$whole" == "$sharded" ]] || { echo "FAIL: shards wrote $sharded, the whole run $whole"; exit 1; }
-[[ $(echo "$whole" | wc -l) -eq 5 ]] || { echo "FAIL: expected 5 images, got: $whole"; exit 1; }
-for f in $whole; do
-  cmp -s "whole/$f" "sharded/$f" || { echo "FAIL: $f differs between the sharded and whole runs"; exit 1; }
-  [[ -s "sharded/${f%.png}.json" ]] || { echo "FAIL: no stats for $f"; exit 1; }
-done
+expect_same_images whole sharded "the shards over GNU parallel"
 # A rerun renders nothing: every shot is complete.
 before=$(stat -c %Y sharded/*.png | md5sum)
 out=$(parallel --will-cite -j 2 "$bin" render --shots shots.json --shard {}/2 -o "sharded/{index:02d}_{shot}.png" ::: 0 1)

@@ -78,29 +78,13 @@ for _ in $(seq 50); do
 done
 sinfo -h -o %t 2>/dev/null | grep -q idle || skip "the Slurm node did not come up ($(tail -1 "$dir/slurmd.log"))"
 
-cat >"$dir/shots.json" <<JSON
-{
-  "scene": "$src/scenes/default.json",
-  "output": "whole/{index:02d}_{shot}.png",
-  "set": ["render.width=48", "render.height=27", "render.spp=1"],
-  "shots": [
-    {"name": "north", "set": ["camera.position=[0,900,1800]"]},
-    {"name": "east", "set": ["camera.position=[1800,900,0]"]},
-    {"name": "south", "set": ["camera.position=[0,900,-1800]"]},
-    {"name": "above", "set": ["camera.position=[10,3000,10]"]}
-  ]
-}
-JSON
+source "$(dirname "$0")/shots_lib.sh"
+write_shot_list "$dir/shots.json" "$src"
 cd "$dir"
 "$bin" render --shots shots.json -q
 # docs/batch.md's array job, two tasks, each its shard; --wait returns when both end.
 sbatch --array=0-1 --wait -o "$dir/task-%a.out" --chdir "$dir" \
   --wrap "\"$bin\" render --shots shots.json --shard \$SLURM_ARRAY_TASK_ID/2 -o 'slurm/{index:02d}_{shot}.png' -q" \
   >/dev/null || { echo "FAIL: the job array failed:"; cat "$dir"/task-*.out; exit 1; }
-whole=$(cd whole && ls *.png | sort) slurm=$(cd slurm && ls *.png | sort)
-[[ "$whole" == "$slurm" ]] || { echo "FAIL: the array wrote $slurm, the whole run $whole"; exit 1; }
-[[ $(echo "$whole" | wc -l) -eq 4 ]] || { echo "FAIL: expected 4 images, got: $whole"; exit 1; }
-for f in $whole; do
-  cmp -s "whole/$f" "slurm/$f" || { echo "FAIL: $f differs between the job array and the whole run"; exit 1; }
-done
+expect_same_images whole slurm "the job array"
 echo "PASS: a 2-task Slurm job array equals the whole run byte for byte"

@@ -1,5 +1,6 @@
 #include "core/image_io.h"
 
+#include <OpenEXR/ImfHeader.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -7,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <mutex>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -75,11 +78,67 @@ std::string decoderMessage(std::string oiio, const std::string& captured) {
   return msg.empty() ? std::string() : ": " + msg;
 }
 
+// Walks an OpenEXR file's header(s) (magic, version, then per part name\0 type\0
+// int32 size and value, until an empty name; multi-part files end with an empty header)
+// and throws InputError if an attribute declares more bytes than the file holds. Files
+// that are not EXR pass untouched.
+void checkExrHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char magic[8] = {};
+  if (!in.read(reinterpret_cast<char*>(magic), 8) || magic[0] != 0x76 || magic[1] != 0x2f ||
+      magic[2] != 0x31 || magic[3] != 0x01)
+    return;
+  const bool multipart = (magic[5] & 0x10) != 0;  // version bit 12
+  in.seekg(0, std::ios::end);
+  const std::streamoff fileSize = in.tellg();
+  in.seekg(8);
+  auto readName = [&](std::string& out) {
+    out.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (out.size() >= 255) return false;
+      out.push_back(c);
+    }
+    return false;
+  };
+  for (int part = 0; part < 1 << 16; ++part) {
+    std::string name, type;
+    int attributes = 0;
+    for (;; ++attributes) {
+      if (!readName(name)) throw InputError(path, "corrupt EXR header: an attribute name runs off");
+      if (name.empty()) break;
+      unsigned char sizeBytes[4];
+      if (!readName(type) || !in.read(reinterpret_cast<char*>(sizeBytes), 4))
+        throw InputError(path, "corrupt EXR header: attribute '" + name + "' is cut off");
+      const int32_t size = int32_t(uint32_t(sizeBytes[0]) | uint32_t(sizeBytes[1]) << 8 |
+                                   uint32_t(sizeBytes[2]) << 16 | uint32_t(sizeBytes[3]) << 24);
+      const std::streamoff at = in.tellg();
+      if (size < 0 || at + std::streamoff(size) > fileSize)
+        throw InputError(path, "corrupt EXR header: attribute '" + name + "' declares " +
+                                   std::to_string(size) + " bytes, the file has " +
+                                   std::to_string(fileSize - at) + " left");
+      in.seekg(at + std::streamoff(size));
+    }
+    if (!multipart || attributes == 0) return;  // one header, or the empty one that ends them
+  }
+}
+
 }  // namespace
 
 Image readImage(const std::string& path, ImageFileInfo* info) {
   std::error_code ec;
   checkInputFile(path, "image file", kMaxImageFileBytes, "no such file");
+  // OpenEXR 3.1 believes a header before it reads a pixel: its sizes for tables, and
+  // each attribute's declared size (a 300-byte file whose string attribute declares
+  // 2 GB took 7 s and 2 GB of memory to refuse; found by fuzz_image). The attributes are
+  // checked against the file's size first, and OpenEXR's own image-size limit (shared
+  // with OpenImageIO, which reads EXR through it) refuses an absurd data window.
+  checkExrHeader(path);
+  static std::once_flag exrLimits;
+  std::call_once(exrLimits, [] {
+    Imf::Header::setMaxImageSize(kMaxImageSide, kMaxImageSide);
+    Imf::Header::setMaxTileSize(kMaxImageSide, kMaxImageSide);
+  });
   StderrCapture capture;
   auto in = ImageInput::open(path);
   if (!in) {
@@ -89,6 +148,10 @@ Image readImage(const std::string& path, ImageFileInfo* info) {
   const ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw InputError(path, "image has zero size");
+  if (spec.width > kMaxImageSide || spec.height > kMaxImageSide)
+    throw InputError(path, "image of " + std::to_string(spec.width) + "x" +
+                               std::to_string(spec.height) + " pixels is larger than the " +
+                               std::to_string(kMaxImageSide) + " a side accepted");
   Image img = makeImage(spec.width, spec.height, spec.nchannels);
   if (!in->read_image(0, 0, 0, img.channels, TypeDesc::FLOAT, img.pixels.data())) {
     std::string err = in->geterror();

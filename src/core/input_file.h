@@ -19,6 +19,9 @@ void checkInputFile(const std::string& path, const std::string& noun, uintmax_t 
 // (a 32768^2 16-bit heightmap is 2 GiB uncompressed, but its file is compressed).
 inline constexpr uintmax_t kMaxSceneFileBytes = uintmax_t(64) << 20;
 inline constexpr uintmax_t kMaxImageFileBytes = uintmax_t(4) << 30;
+// The widest and tallest image accepted from a file, pixels: twice the largest heightmap
+// a texture holds (maps beyond it are resampled to fit), and far beyond any sky.
+inline constexpr int kMaxImageSide = 32768;
 
 // Values quoted in messages are cut to this many characters, with an ellipsis.
 std::string shortenForMessage(const std::string& s, size_t maxChars = 240);

@@ -74,6 +74,9 @@ TEST(BadInput, EveryCaseExitsTwoNamesTheCulpritAndChangesNothing) {
   writeBytes(at("empty.png"), "");
   writeBytes(at("trunc.exr"), exr.substr(0, 200));
   writeBytes(at("corrupt.exr"), "v/1\x01 not really an exr");
+  // A header whose attribute declares 2 GB: OpenEXR 3.1 allocated it before refusing.
+  writeBytes(at("bomb.exr"),
+             std::string("v/1\x01\x02\0\0\0comment\0string\0\xff\xff\xff\x7f", 28) + "abc");
   if (haveJpeg) {
     const std::string jpg = readBytes(at("good.jpg"));
     writeBytes(at("trunc.jpg"), jpg.substr(0, jpg.size() / 3));
@@ -153,17 +156,19 @@ TEST(BadInput, EveryCaseExitsTwoNamesTheCulpritAndChangesNothing) {
       {set + "terrain.heightmap=" + at("trunc.png"), "trunc.png: corrupt image"},
       {set + "terrain.heightmap=" + at("corrupt.png"), "corrupt.png:"},
       {set + "terrain.heightmap=" + at("empty.png"), "empty.png:"},
-      {set + "terrain.heightmap=" + at("trunc.exr"), "trunc.exr: cannot read image"},
-      {set + "terrain.heightmap=" + at("corrupt.exr"), "corrupt.exr: cannot read image"},
+      {set + "terrain.heightmap=" + at("trunc.exr"), "trunc.exr: corrupt EXR header"},
+      {set + "terrain.heightmap=" + at("corrupt.exr"), "corrupt.exr: corrupt EXR header"},
+      {set + "sky.cubemap=" + at("bomb.exr"),
+       "bomb.exr: corrupt EXR header: attribute 'comment' declares 2147483647 bytes"},
       {set + "terrain.heightmap=" + at("corrupt.jpg"), "corrupt.jpg: cannot read image"},
       {set + "terrain.heightmap=" + at("odd.r16"), "odd.r16"},
       {set + "terrain.colour_map=" + at("trunc.png"), "trunc.png: corrupt image"},
-      {set + "terrain.colour_map=" + at("corrupt.exr"), "corrupt.exr: cannot read image"},
+      {set + "terrain.colour_map=" + at("corrupt.exr"), "corrupt.exr: corrupt EXR header"},
       {set + "terrain.colour_map=" + at("overflow.json"), "overflow.json: cannot read image"},
       {set + "terrain.rock_texture=" + at("trunc.png"), "trunc.png: corrupt image"},
       {set + "terrain.grass_texture=" + at("corrupt.jpg"), "corrupt.jpg: cannot read image"},
-      {set + "sky.cubemap=" + at("trunc.exr"), "trunc.exr: cannot read image"},
-      {set + "sky.cubemap=" + at("sky_trunc"), "pz.exr: cannot read image"},
+      {set + "sky.cubemap=" + at("trunc.exr"), "trunc.exr: corrupt EXR header"},
+      {set + "sky.cubemap=" + at("sky_trunc"), "pz.exr: corrupt EXR header"},
       {set + "sky.cubemap=" + at("sky_missing"), "sky_missing: sky folder has no nz"},
       // NaN and infinity in every kind of image.
       {set + "terrain.heightmap=" + at("nan.exr"), "nan.exr"},
