@@ -286,7 +286,8 @@ void Viewer::toggleRecording() {
   }
   recording_ = false;
   if (recordedKeys_.size() < 2) {
-    message_ = "path recording: too short to save (hold R longer than a quarter second)";
+    message_ =
+        "path recording: too short to save (stop it a quarter second or more after starting)";
     std::fprintf(stderr, "terramarch-view: %s\n", message_.c_str());
     return;
   }
