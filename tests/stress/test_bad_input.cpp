@@ -2,11 +2,12 @@
 // table. Each case must exit 2 with one line on stderr that names the file, key, option
 // or value at fault, and must leave the folder it works in exactly as it was: no output
 // written (a fresh path stays absent, an existing output keeps its bytes) and no input
-// touched (TERRAMARCH_SHOW_MESSAGES=1 prints every message). Classes: devices, pipes, folders and
-// symlink loops where files belong; truncated and corrupt PNG, EXR and JPEG as heightmaps, colour
-// maps, material textures and sky faces; NaN and infinity in every kind of image; JSON that is
+// touched. Classes: devices, pipes, folders and symlink loops where files belong;
+// truncated and corrupt PNG, EXR and JPEG as heightmaps, colour maps, material
+// textures and sky faces; NaN and infinity in every kind of image; JSON that is
 // malformed, of the wrong types or overflowing; values out of their documented ranges;
 // outputs that cannot be written; options that do not apply.
+// TERRAMARCH_SHOW_MESSAGES=1 prints every message, to read them all at once.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
