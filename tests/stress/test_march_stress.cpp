@@ -58,6 +58,22 @@ Heightfield mapOf(int w, int h, const std::function<float(int, int)>& f) {
   return hf;
 }
 
+// Rough value noise (test::randomHeightfield) placed on a square of sizeMetres with
+// reliefMetres of height, its accelerations built.
+struct RoughMap {
+  Heightfield hf;
+  TerrainDesc terrain;
+  TerrainAsset asset;
+};
+RoughMap roughMap(int samples, uint32_t seed, int octaves, double sizeMetres, double reliefMetres) {
+  RoughMap r;
+  r.hf = test::randomHeightfield(samples, samples, seed, octaves);
+  r.terrain.sizeMetres = {sizeMetres, sizeMetres};
+  r.terrain.heightRangeMetres = {0.0, reliefMetres};
+  r.asset = test::makeAsset(r.hf, r.terrain);
+  return r;
+}
+
 }  // namespace
 
 TEST(MarchStress, FlatAndConstantMapsAreWholeFromAnyAltitude) {
@@ -201,20 +217,17 @@ TEST(MarchStress, GrazingCamerasOnAndUnderARoughSurface) {
   // ground, exactly on it and 1 m under it (every ray then starts at or below the surface:
   // a hit at t = 0 for the reference and the GPU alike), looking level and 0.01 degrees
   // above and below level.
-  const Heightfield rough = test::randomHeightfield(257, 257, 23, 6);
-  TerrainDesc terrain;
-  terrain.sizeMetres = {1024.0, 1024.0};
-  terrain.heightRangeMetres = {0.0, 300.0};
-  TerrainAsset asset = test::makeAsset(rough, terrain);
+  const RoughMap map = roughMap(257, 23, 6, 1024.0, 300.0);
   const double x = -180.0, z = 140.0;
-  const double ground = surfaceHeight(rough, asset.frame, x, z);
+  const double ground = surfaceHeight(map.hf, map.asset.frame, x, z);
+  const glm::dvec2 across(400.0, -240.0);  // to the target, metres in x and z
   for (double above : {1.0, 0.0, -1.0})
     for (double pitchDeg : {0.0, 0.01, -0.01})
       for (MarchMethod m : kExact) {
         const double y = ground + above;
-        const glm::dvec3 target = {x + 400.0, y + 400.0 * std::tan(glm::radians(pitchDeg)),
-                                   z - 300.0 * 400.0 / 500.0};
-        expectExact(rough, asset, viewOf(terrain, {x, y, z}, target, m),
+        const glm::dvec3 target = {
+            x + across.x, y + glm::length(across) * std::tan(glm::radians(pitchDeg)), z + across.y};
+        expectExact(map.hf, map.asset, viewOf(map.terrain, {x, y, z}, target, m),
                     "eye " + std::to_string(above) + " m above the ground, pitch " +
                         std::to_string(pitchDeg));
       }
@@ -224,11 +237,10 @@ TEST(MarchStress, ARoughMapFromOneMetreToOneHundredKilometres) {
   // The same kind of map seen from 1 m, 100 m, 1 km, 10 km and 100 km above its highest
   // point, looking at its middle obliquely and straight down, with a view narrowed so
   // that the map fills the frame from far off.
-  const Heightfield rough = test::randomHeightfield(129, 129, 29, 5);
-  TerrainDesc terrain;
-  terrain.sizeMetres = {2048.0, 2048.0};
-  terrain.heightRangeMetres = {0.0, 400.0};
-  TerrainAsset asset = test::makeAsset(rough, terrain);
+  const RoughMap map = roughMap(129, 29, 5, 2048.0, 400.0);
+  const Heightfield& rough = map.hf;
+  const TerrainDesc& terrain = map.terrain;
+  const TerrainAsset& asset = map.asset;
   const double top =
       asset.frame.worldHeight(*std::max_element(rough.values.begin(), rough.values.end()));
   for (double alt : {1.0, 100.0, 1e3, 1e4, 1e5})
@@ -273,14 +285,14 @@ TEST(MarchStress, ErrorFallsAsTheBudgetGrows) {
   EXPECT_GT(starvedHoles, 100) << "8 steps should starve many rays:" << trail;
   // relaxed_binary on rough but continuous ground (over white noise it skips needles,
   // which no bisection brings back; docs/benchmarks.md).
-  const Heightfield rough = test::randomHeightfield(257, 257, 41, 6);
-  TerrainAsset roughAsset = test::makeAsset(rough, terrain);
-  Scene r = viewOf(terrain, {-140.0, 250.0, -140.0}, {0.0, 60.0, 0.0}, MarchMethod::RelaxedBinary);
+  const RoughMap map = roughMap(257, 41, 6, 256.0, 300.0);
+  Scene r =
+      viewOf(map.terrain, {-140.0, 250.0, -140.0}, {0.0, 60.0, 0.0}, MarchMethod::RelaxedBinary);
   std::vector<double> meanError;
   for (int bisections : {1, 4, 16}) {
     r.render.binarySteps = bisections;
-    const RenderOutput out = test::renderWith(r, roughAsset);
-    meanError.push_back(measureAccuracy(r, rough, roughAsset.frame, out.aux).depthErrorMeanTexels);
+    const RenderOutput out = test::renderWith(r, map.asset);
+    meanError.push_back(measureAccuracy(r, map.hf, map.asset.frame, out.aux).depthErrorMeanTexels);
   }
   std::printf("relaxed_binary mean depth error, 1/4/16 bisections: %.3g %.3g %.3g texels\n",
               meanError[0], meanError[1], meanError[2]);
@@ -292,16 +304,12 @@ TEST(MarchStress, ErrorFallsAsTheBudgetGrows) {
 TEST(MarchStress, EveryRenderIsDeterministic) {
   // The same scene rendered twice in one process gives the same image, bit for bit, with
   // shadows, AO and 4 samples a pixel (its jitter is seeded by the pixel and sample).
-  const Heightfield rough = test::randomHeightfield(129, 129, 37, 5);
-  TerrainDesc terrain;
-  terrain.sizeMetres = {1024.0, 1024.0};
-  terrain.heightRangeMetres = {0.0, 200.0};
-  TerrainAsset asset = test::makeAsset(rough, terrain);
+  const RoughMap map = roughMap(129, 37, 5, 1024.0, 200.0);
   for (MarchMethod m : {MarchMethod::Cone, MarchMethod::MaxMip, MarchMethod::Relaxed}) {
-    Scene s = viewOf(terrain, {-400.0, 260.0, 400.0}, {0.0, 60.0, 0.0}, m);
+    Scene s = viewOf(map.terrain, {-400.0, 260.0, 400.0}, {0.0, 60.0, 0.0}, m);
     s.sun.shadows = true;
     s.render.spp = 4;
-    const RenderOutput a = test::renderWith(s, asset), b = test::renderWith(s, asset);
+    const RenderOutput a = test::renderWith(s, map.asset), b = test::renderWith(s, map.asset);
     ASSERT_EQ(a.radiance.pixels.size(), b.radiance.pixels.size());
     long differ = 0;
     for (size_t i = 0; i < a.radiance.pixels.size(); ++i)
