@@ -116,22 +116,6 @@ std::string num(double v) {
   return s.str();
 }
 
-// Runs body, mapping what it throws to the exit status and a one-line message: bad input
-// 2, anything else 1.
-template <typename Body>
-int exitCodeOf(Body&& body) {
-  try {
-    body();
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
-    return kExitInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "terramarch-bench: %s\n", e.what());
-    return kExitInternal;
-  }
-  return kExitOk;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,7 +178,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!profileScenes.empty())
-    return exitCodeOf([&] {
+    return exitStatusOf("terramarch-bench", [&] {
       auto context = createHeadlessContext(GLBackend::OSMesa);
       runProfile(*context, profileScenes, width ? width : 640, height ? height : 360,
                  reps ? reps : 5);
@@ -239,7 +223,7 @@ int main(int argc, char** argv) {
                {MarchMethod::Pom, 16},    {MarchMethod::Linear, 64},
                {MarchMethod::Relaxed, 0}, {MarchMethod::RelaxedBinary, 0, 8}};
   }
-  return exitCodeOf([&] {
+  return exitStatusOf("terramarch-bench", [&] {
     if (!csvPath.empty()) checkOutputPath(csvPath);
     if (!jsonPath.empty()) checkOutputPath(jsonPath);
     auto context = createHeadlessContext(GLBackend::OSMesa);

@@ -6,9 +6,11 @@
 //     compile). The CLI exits with status 1. GL-side detail comes from src/gl/debug.
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace terra {
 
@@ -29,6 +31,27 @@ class InternalError : public std::runtime_error {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitInput = 2;
+
+// Runs body (returning nothing, or an exit status) for a front end that has no error
+// handling of its own (the bench, the viewer), mapping what it throws to one line
+// "PROGRAM: what" on stderr and the status: InputError 2, anything else 1.
+template <typename Body>
+int exitStatusOf(const char* program, Body&& body) {
+  try {
+    if constexpr (std::is_void_v<decltype(body())>) {
+      body();
+      return kExitOk;
+    } else {
+      return body();
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitInternal;
+  }
+}
 
 }  // namespace terra
 

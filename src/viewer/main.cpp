@@ -66,14 +66,8 @@ int main(int argc, char** argv) {
     if (a == "--stats") o.statsPath = v;
   }
   if (o.scenePath.empty() || o.width < 16 || o.height < 16) return usage(stderr, kExitInput);
-  try {
+  return exitStatusOf("terramarch-view", [&] {
     Viewer viewer(o);
     return viewer.run();
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "terramarch-view: %s\n", e.what());
-    return kExitInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "terramarch-view: %s\n", e.what());
-    return kExitInternal;
-  }
+  });
 }
