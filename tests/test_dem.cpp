@@ -112,6 +112,12 @@ TEST(Dem, AGeoTiffInUtmHasItsPixelSpacingInMetres) {
   EXPECT_FLOAT_EQ(hf.at(8, 6), 1200.0f + 3.0f * 62.0f);
   EXPECT_EQ(hf.noDataFilled, 1);
   EXPECT_GT(hf.at(2, 2), 1200.0f);  // filled from its neighbours, not left at -32768
+  // Resampled or cropped (convert, a map too large for a texture), it is still the map
+  // whose hole was filled, in metres.
+  for (const Heightfield& part : {resampleHeightfield(hf, 5, 4), cropHeightfield(hf, 1, 1, 3, 3)}) {
+    EXPECT_EQ(part.noDataFilled, 1);
+    EXPECT_TRUE(part.heightsInMetres);
+  }
   // Without size or height_range the scene takes the map as it is: 200 x 150 m.
   const TerrainFrame f = TerrainFrame::from(TerrainDesc{}, hf);
   EXPECT_DOUBLE_EQ(f.cellMetres.x * hf.cellsX(), 200.0);

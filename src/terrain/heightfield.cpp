@@ -114,16 +114,28 @@ Heightfield resampleToFit(const Heightfield& hf, int maxSamples) {
                              std::max(2, int(std::floor((hf.height - 1) * scale)) + 1));
 }
 
-Heightfield resampleHeightfield(const Heightfield& hf, int width, int height) {
-  TM_CHECK(width >= 2 && height >= 2);
+namespace {
+
+// A width x height map of hf's kind: its source, units, spacing and no-data count, with
+// room for its samples.
+Heightfield sameKind(const Heightfield& hf, int width, int height) {
   Heightfield out;
   out.width = width;
   out.height = height;
   out.source = hf.source;
   out.heightsInMetres = hf.heightsInMetres;
-  out.spacingMetres = hf.spacingMetres * (glm::dvec2(hf.width - 1, hf.height - 1) /
-                                          glm::dvec2(out.width - 1, out.height - 1));
-  out.values.resize(size_t(out.width) * out.height);
+  out.spacingMetres = hf.spacingMetres;
+  out.noDataFilled = hf.noDataFilled;
+  out.values.resize(size_t(width) * height);
+  return out;
+}
+
+}  // namespace
+
+Heightfield resampleHeightfield(const Heightfield& hf, int width, int height) {
+  TM_CHECK(width >= 2 && height >= 2);
+  Heightfield out = sameKind(hf, width, height);
+  out.spacingMetres *= glm::dvec2(hf.width - 1, hf.height - 1) / glm::dvec2(width - 1, height - 1);
   for (int z = 0; z < out.height; ++z)
     for (int x = 0; x < out.width; ++x) {
       // Old-grid coordinates of the new sample: the ends map onto the ends.
@@ -142,10 +154,7 @@ Heightfield resampleHeightfield(const Heightfield& hf, int width, int height) {
 Heightfield cropHeightfield(const Heightfield& hf, int x0, int z0, int width, int height) {
   TM_CHECK(width >= 2 && height >= 2 && x0 >= 0 && z0 >= 0 && x0 + width <= hf.width &&
            z0 + height <= hf.height);
-  Heightfield out = hf;
-  out.width = width;
-  out.height = height;
-  out.values.resize(size_t(width) * height);
+  Heightfield out = sameKind(hf, width, height);
   for (int z = 0; z < height; ++z)
     std::copy_n(hf.values.begin() + ptrdiff_t(size_t(z0 + z) * hf.width + x0), width,
                 out.values.begin() + ptrdiff_t(size_t(z) * width));
