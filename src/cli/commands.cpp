@@ -675,25 +675,24 @@ int cmdConvert(const Args& a) {
     hf = resampleHeightfield(hf, int(r[0]), int(r[1]));
     cell *= cells / glm::dvec2(hf.width - 1, hf.height - 1);
   }
-  double lo = 1e300, hi = -1e300;
+  // The map's heights span [srcLo, srcHi]; the output's [lo, hi], which --heights sets
+  // (a flat map goes to its low end).
+  double srcLo = 1e300, srcHi = -1e300;
   for (float v : hf.values)
-    lo = std::min(lo, frame.worldHeight(v)), hi = std::max(hi, frame.worldHeight(v));
-  // --heights maps [lo, hi] onto the given range (a flat map onto its low end).
-  double newLo = lo, newHi = hi;
+    srcLo = std::min(srcLo, frame.worldHeight(v)), srcHi = std::max(srcHi, frame.worldHeight(v));
+  double lo = srcLo, hi = srcHi;
   if (a.options.count("--heights")) {
     const std::vector<double> r = numbersOf(a, "--heights", 2);
     if (!(r[0] < r[1]) || std::abs(r[0]) > 1e6 || std::abs(r[1]) > 1e6)
       throw UsageError("--heights " + opt(a, "--heights"),
                        "expected LO,HI metres with LO < HI, each within 1e6");
-    newLo = r[0], newHi = r[1];
+    lo = r[0];
+    hi = srcHi > srcLo ? r[1] : r[0];
   }
-  const double srcLo = lo, srcHi = hi;
-  auto metres = [=](float v) {
-    const double y = frame.worldHeight(v);
-    return srcHi > srcLo ? newLo + (y - srcLo) * (newHi - newLo) / (srcHi - srcLo) : newLo;
-  };
-  lo = newLo, hi = srcHi > srcLo ? newHi : newLo;
   const double span = hi - lo;
+  auto metres = [&](float v) {
+    return srcHi > srcLo ? lo + (frame.worldHeight(v) - srcLo) * span / (srcHi - srcLo) : lo;
+  };
   auto normalised = [&](float v) { return span > 0.0 ? (metres(v) - lo) / span : 0.0; };
   const size_t n = hf.values.size();
   if (ext == "png" || ext == "exr") {
