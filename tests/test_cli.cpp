@@ -186,6 +186,31 @@ TEST_F(Cli, RawHeightmapsRenderAndAWrongSizeIsNamed) {
                    "terrain.raw_byte_order");
 }
 
+// The committed real DEM (tests/data/dem/SOURCE.md) renders with nothing but its path:
+// GDAL's metres, its filled no-data counted in --stats, and exact against the reference.
+TEST_F(Cli, TheCommittedRealDemRendersExactlyWithItsNoDataCounted) {
+  const std::string scene = test::sourcePath("scenes/tests/luxembourg.json");
+  const std::string out = dir_.file("lux.png"), stats = dir_.file("lux.json");
+  CliRun r = runCli("render " + scene + " -o " + out + " --stats " + stats + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("3942 no-data samples filled"), std::string::npos) << r.err;
+  std::stringstream ss;
+  ss << std::ifstream(stats).rdbuf();
+  EXPECT_NE(ss.str().find("\"heightmap_no_data_filled\": 3942"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("\"nan_pixels\": 0"), std::string::npos);
+  const std::string json = dir_.file("acc.json");
+  r = runCli("accuracy " + scene + " --json " + json);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::stringstream acc;
+  acc << std::ifstream(json).rdbuf();
+  for (const char* key : {"\"holes\": 0,", "\"false_hits\": 0,"})
+    EXPECT_NE(acc.str().find(key), std::string::npos) << key << " in " << acc.str();
+  const std::string depthKey = "\"depth_error_max_texels\": ";
+  const size_t at = acc.str().find(depthKey);
+  ASSERT_NE(at, std::string::npos) << acc.str();
+  EXPECT_LT(std::stod(acc.str().substr(at + depthKey.size())), 0.05);  // the suite's tolerance
+}
+
 // AOVs read back by name, against what a flat plane 100 m below a camera looking
 // straight down must give at the centre pixel (odd sizes: its ray is the view axis),
 // and a sphere's ids; every channel OpenImageIO lists is one the docs name.

@@ -1,6 +1,7 @@
 // DEMs through GDAL (terrain/dem.h): heights in metres and the grid spacing from the
-// georeferencing, projected or geographic; no-data filled; bad files named; the real
-// USGS DEM of St Helens (shared asset) at its true scale.
+// georeferencing, projected or geographic; no-data filled; bad files named; a real DEM
+// of Luxembourg (committed, tests/data/dem/SOURCE.md) against its publisher's known
+// answers; the real USGS DEM of St Helens (shared asset) at its true scale.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,6 +30,17 @@ const char* kRows =
     "20 21 -9999 23 24\n"
     "30 31 32 33 34\n"
     "40 41 42 43 44\n";
+
+// The length of a degree on WGS 84 at a latitude, by the usual Fourier series (accurate
+// to about a centimetre): the test's own form, not the radii of curvature dem.cpp uses.
+double metresPerDegreeOfLatitude(double latitudeDegrees) {
+  const double p = glm::radians(latitudeDegrees);
+  return 111132.954 - 559.822 * std::cos(2.0 * p) + 1.175 * std::cos(4.0 * p);
+}
+double metresPerDegreeOfLongitude(double latitudeDegrees) {
+  const double p = glm::radians(latitudeDegrees);
+  return 111412.84 * std::cos(p) - 93.5 * std::cos(3.0 * p) + 0.118 * std::cos(5.0 * p);
+}
 
 }  // namespace
 
@@ -72,9 +84,12 @@ TEST(Dem, GeographicGridsAreScaledByTheLengthOfADegree) {
       << R"(GEOGCS["GCS_WGS_1984",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137,298.257223563]],)"
          R"(PRIMEM["Greenwich",0],UNIT["Degree",0.017453292519943295]])";
   const Heightfield hf = loadHeightfield(path);
-  // At latitude 60 a degree of longitude is half a degree of latitude's length.
-  EXPECT_NEAR(hf.spacingMetres.x, 0.001 * 111320.0 * std::cos(60.0 * M_PI / 180.0), 0.05);
-  EXPECT_NEAR(hf.spacingMetres.y, 110.574, 1e-6);
+  // At latitude 60 (the grid's middle row) a degree is 111412 m along the meridian and
+  // 55800 m along the parallel on WGS 84 (the textbook series below, an independent form).
+  EXPECT_NEAR(hf.spacingMetres.x, 0.001 * metresPerDegreeOfLongitude(60.0), 0.002);
+  EXPECT_NEAR(hf.spacingMetres.y, 0.001 * metresPerDegreeOfLatitude(60.0), 0.002);
+  EXPECT_NEAR(hf.spacingMetres.x, 55.800, 0.005);
+  EXPECT_NEAR(hf.spacingMetres.y, 111.412, 0.005);
 }
 
 TEST(Dem, AGeoTiffInUtmHasItsPixelSpacingInMetres) {
@@ -160,4 +175,79 @@ TEST(Dem, TheUsgsDemOfStHelensLoadsAtItsTrueScale) {
   EXPECT_NEAR(hi, 2543.0, 1.0);
   std::printf("St Helens DEM: %dx%d samples, %.2f x %.2f m, %.0f ... %.0f m\n", hf.width, hf.height,
               hf.spacingMetres.x, hf.spacingMetres.y, lo, hi);
+}
+
+TEST(Dem, TheCommittedDemOfLuxembourgMatchesItsPublishersKnownAnswers) {
+  // terra's elev.tif (tests/data/dem/SOURCE.md): 95 x 90 samples of 30 arc-seconds,
+  // geographic WGS 84, north edge 50.191667 N; no-data outside the border.
+  const std::string path = test::sourcePath("tests/data/dem/luxembourg_30s.tif");
+  ASSERT_TRUE(isDemFile(path));
+  const Heightfield hf = loadHeightfield(path);
+  ASSERT_EQ(hf.width, 95);
+  ASSERT_EQ(hf.height, 90);
+  EXPECT_TRUE(hf.heightsInMetres);
+  const double middleLatitude = 50.191667 - 45.0 / 120.0;  // 49.816667 N
+  EXPECT_NEAR(hf.spacingMetres.x, metresPerDegreeOfLongitude(middleLatitude) / 120.0, 0.01);
+  EXPECT_NEAR(hf.spacingMetres.y, metresPerDegreeOfLatitude(middleLatitude) / 120.0, 0.01);
+  EXPECT_NEAR(hf.spacingMetres.x, 599.73, 0.05);
+  EXPECT_NEAR(hf.spacingMetres.y, 926.88, 0.05);
+
+  // Which samples were no-data, read straight from the file.
+  GDALAllRegister();
+  std::vector<float> raw(95 * 90);
+  int hasNoData = 0;
+  {
+    GDALDataset* ds = GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY);
+    ASSERT_NE(ds, nullptr);
+    GDALRasterBand* band = ds->GetRasterBand(1);
+    const double noData = band->GetNoDataValue(&hasNoData);
+    ASSERT_EQ(band->RasterIO(GF_Read, 0, 0, 95, 90, raw.data(), 95, 90, GDT_Float32, 0, 0),
+              CE_None);
+    for (float& v : raw)
+      if (!std::isfinite(v) || (hasNoData && v == float(noData))) v = NAN;
+    GDALClose(ds);
+  }
+  ASSERT_TRUE(hasNoData);
+  long holes = 0;
+  for (float v : raw) holes += std::isnan(v);
+  EXPECT_EQ(holes, 3942);
+  EXPECT_EQ(hf.noDataFilled, holes);  // --stats: heightmap_no_data_filled
+
+  // terra's tinytest/test_global.R: rows 1 to 50 (1-based, from the north) set to NA, the
+  // rest sum to 717627 with mean 304.33715, minimum 141 and maximum 432. This checks the
+  // values, their units and the map's orientation (north is row 0) through our loader.
+  double sum = 0.0, lo = 1e9, hi = -1e9;
+  long count = 0;
+  for (int z = 50; z < 90; ++z)
+    for (int x = 0; x < 95; ++x) {
+      if (std::isnan(raw[size_t(z) * 95 + size_t(x)])) continue;
+      const double v = hf.at(x, z);
+      sum += v, ++count, lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  EXPECT_DOUBLE_EQ(sum, 717627.0);
+  EXPECT_NEAR(sum / double(count), 304.33715, 1e-5);
+  EXPECT_DOUBLE_EQ(lo, 141.0);
+  EXPECT_DOUBLE_EQ(hi, 432.0);
+
+  // Valid samples keep their values; filled ones lie between their neighbours' heights
+  // (inverse-distance weights are a convex combination), never at the no-data value.
+  float validLo = 1e9f, validHi = -1e9f;
+  for (size_t i = 0; i < raw.size(); ++i)
+    if (!std::isnan(raw[i]))
+      validLo = std::min(validLo, raw[i]), validHi = std::max(validHi, raw[i]);
+  EXPECT_FLOAT_EQ(validLo, 141.0f);
+  EXPECT_FLOAT_EQ(validHi, 547.0f);
+  for (size_t i = 0; i < raw.size(); ++i) {
+    if (!std::isnan(raw[i])) {
+      ASSERT_EQ(hf.values[i], raw[i]) << "sample " << i;
+    } else {
+      ASSERT_GE(hf.values[i], validLo) << "filled sample " << i;
+      ASSERT_LE(hf.values[i], validHi) << "filled sample " << i;
+    }
+  }
+
+  // A scene with nothing but the path gets the map's true extent: 56.4 x 82.5 km.
+  const TerrainFrame f = TerrainFrame::from(TerrainDesc{}, hf);
+  EXPECT_NEAR(f.cellMetres.x * hf.cellsX(), 94 * 599.73, 5.0);
+  EXPECT_NEAR(f.cellMetres.y * hf.cellsZ(), 89 * 926.88, 5.0);
 }

@@ -66,11 +66,19 @@ glm::dvec2 spacingMetres(GDALDataset& d, const std::string& path) {
   glm::dvec2 spacing(std::abs(gt[1]), std::abs(gt[5]));
   const OGRSpatialReference* srs = d.GetSpatialRef();
   if (srs && srs->IsGeographic()) {
-    // Degrees: a degree of latitude is about 110.57 km, one of longitude that times the
-    // cosine of the latitude (WGS 84, at the map's middle row).
+    // Degrees: the lengths of a degree along the meridian and along the parallel at the
+    // map's middle latitude, from the radii of curvature of the reference system's own
+    // ellipsoid (WGS 84: 111.13 km and 78.85 km at 45 degrees, 111.41 km and 55.80 km at 60).
     const double latitude = gt[3] + gt[5] * 0.5 * d.GetRasterYSize();
-    const double rad = latitude * 3.14159265358979323846 / 180.0;
-    spacing *= glm::dvec2(111320.0 * std::cos(rad), 110574.0);
+    const double rad = glm::radians(latitude);
+    const double a = srs->GetSemiMajor();
+    const double inverseFlattening = srs->GetInvFlattening();
+    const double f = inverseFlattening > 0.0 ? 1.0 / inverseFlattening : 0.0;  // 0: a sphere
+    const double e2 = f * (2.0 - f);
+    const double w = std::sqrt(1.0 - e2 * std::sin(rad) * std::sin(rad));
+    const double meridianRadius = a * (1.0 - e2) / (w * w * w);
+    const double primeVerticalRadius = a / w;
+    spacing *= glm::dvec2(primeVerticalRadius * std::cos(rad), meridianRadius) * glm::radians(1.0);
   } else if (srs && srs->IsProjected()) {
     spacing *= srs->GetLinearUnits();
   }
