@@ -177,6 +177,33 @@ TEST(Dem, TheUsgsDemOfStHelensLoadsAtItsTrueScale) {
               hf.spacingMetres.x, hf.spacingMetres.y, lo, hi);
 }
 
+TEST(Dem, AnSrtmTileIsPlacedByItsNameInArcSecondsAtItsLatitude) {
+  // SRTM 3 arc-second tiles carry no header: GDAL places N46E007.hgt by its name (46 to
+  // 47 N, 7 to 8 E; 1201 x 1201 big-endian int16, -32768 no-data).
+  test::TempDir dir;
+  const std::string path = dir.file("N46E007.hgt");
+  {
+    std::ofstream out(path, std::ios::binary);
+    for (int z = 0; z < 1201; ++z)
+      for (int x = 0; x < 1201; ++x) {
+        const int v = (x == 600 && z == 300) ? -32768 : 1000 + x + z;
+        const char b[2] = {char((v >> 8) & 0xff), char(v & 0xff)};
+        out.write(b, 2);
+      }
+  }
+  ASSERT_TRUE(isDemFile(path));
+  const Heightfield hf = loadHeightfield(path);
+  ASSERT_EQ(hf.width, 1201);
+  ASSERT_EQ(hf.height, 1201);
+  EXPECT_EQ(hf.noDataFilled, 1);
+  EXPECT_FLOAT_EQ(hf.at(0, 0), 1000.0f);  // the north-west corner, 47 N 7 E
+  EXPECT_FLOAT_EQ(hf.at(1200, 1200), 3400.0f);
+  EXPECT_NEAR(hf.at(600, 300), 1900.0f, 2.0f);  // filled from a plane's neighbours
+  // Its middle row is 46.5 N: 3 arc-seconds are 63.97 m east-west, 92.63 m north-south.
+  EXPECT_NEAR(hf.spacingMetres.x, metresPerDegreeOfLongitude(46.5) / 1200.0, 1e-3);
+  EXPECT_NEAR(hf.spacingMetres.y, metresPerDegreeOfLatitude(46.5) / 1200.0, 1e-3);
+}
+
 TEST(Dem, TheCommittedDemOfLuxembourgMatchesItsPublishersKnownAnswers) {
   // terra's elev.tif (tests/data/dem/SOURCE.md): 95 x 90 samples of 30 arc-seconds,
   // geographic WGS 84, north edge 50.191667 N; no-data outside the border.
