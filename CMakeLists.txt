@@ -80,6 +80,7 @@ add_library(terramarch_core STATIC
   src/terrain/max_mip.cpp
   src/terrain/reference.cpp
   src/sky/atmosphere.cpp
+  src/sky/clouds.cpp
   src/sky/cubemap.cpp
   src/sky/dfg.cpp
   src/sky/sky_asset.cpp

@@ -11,6 +11,7 @@
 #include "sky/atmosphere.h"
 #include "sky/cubemap.h"
 #include "sky/dfg.h"
+#include "sky/sky_asset.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -336,4 +337,113 @@ TEST(Atmosphere, SunTransmittanceAtTheZenithIsTheClosedFormAndRedAtSunset) {
   EXPECT_LT(sunset.z, zenith.z);
   EXPECT_GT(sunset.x / sunset.z, 5.0);
   EXPECT_EQ(sunTransmittance({1.0, -0.1, 0.0}, turbidity), glm::dvec3(0.0));
+}
+
+// The cloud layer (sky/clouds.h), rendered into the procedural sky's cube.
+namespace {
+
+ProceduralSkyParams cloudySky(double coverage) {
+  ProceduralSkyParams p;
+  p.sunDirection = glm::normalize(glm::dvec3(0.4, 0.5, -0.6));
+  p.size = 24;
+  p.clouds.coverage = coverage;
+  return p;
+}
+
+// The fraction of directions at least 20 degrees up whose view the layer mostly blocks.
+double coveredFraction(const CloudsDesc& clouds) {
+  CloudLighting light;
+  int covered = 0, total = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      const double azimuth = 2.0 * M_PI * (i + 0.5) / 40.0;
+      const double up =
+          std::sin(glm::radians(20.0)) + (1.0 - std::sin(glm::radians(20.0))) * (j + 0.5) / 40.0;
+      const double r = std::sqrt(1.0 - up * up);
+      const glm::dvec3 d(r * std::cos(azimuth), up, r * std::sin(azimuth));
+      covered += traceClouds(clouds, light, d, 0.5, 0.0).transmittance < 0.5;
+      ++total;
+    }
+  return double(covered) / total;
+}
+
+}  // namespace
+
+TEST(Clouds, NoCoverageIsTheClearSkyBitForBit) {
+  const Cubemap clear = makeProceduralSky(cloudySky(0.0));
+  ProceduralSkyParams none = cloudySky(0.6);
+  none.clouds.density = 0.0;  // a layer that does not scatter is no layer either
+  const Cubemap noLayer = makeProceduralSky(none);
+  for (int f = 0; f < 6; ++f)
+    EXPECT_EQ(noLayer.faces[size_t(f)].pixels, clear.faces[size_t(f)].pixels);
+  // Clouds change the sky above the horizon and nothing below it (the eye is under them).
+  const Cubemap cloudy = makeProceduralSky(cloudySky(0.6));
+  int changedAbove = 0, changedBelow = 0;
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < clear.size; ++y)
+      for (int x = 0; x < clear.size; ++x) {
+        const glm::dvec3 d =
+            worldFromCube(cubeDirection(f, (x + 0.5) / clear.size, (y + 0.5) / clear.size));
+        const bool changed = cloudy.texel(f, x, y) != clear.texel(f, x, y);
+        (d.y > 0.0 ? changedAbove : changedBelow) += changed;
+        for (int ch = 0; ch < 3; ++ch) ASSERT_TRUE(std::isfinite(cloudy.texel(f, x, y)[ch]));
+      }
+  EXPECT_GT(changedAbove, clear.size * clear.size);
+  EXPECT_EQ(changedBelow, 0);
+}
+
+TEST(Clouds, CoverageIsTheFractionOfTheSkyCovered) {
+  // Measured over the sky above 20 degrees, within 0.15 of the key, and never falling.
+  CloudsDesc clouds;
+  double previous = -1.0;
+  for (double coverage : {0.0, 0.2, 0.4, 0.6, 0.8, 1.0}) {
+    clouds.coverage = coverage;
+    const double covered = coveredFraction(clouds);
+    std::printf("coverage %.1f: %.3f of the sky above 20 degrees covered\n", coverage, covered);
+    EXPECT_NEAR(covered, coverage, 0.15) << "coverage " << coverage;
+    EXPECT_GE(covered, previous);
+    previous = covered;
+  }
+}
+
+TEST(Clouds, WindShiftsThePatternAndNothingElse) {
+  CloudsDesc still, windy;
+  still.coverage = windy.coverage = 0.5;
+  windy.windOffsetMetres = {1234.5, -678.0};
+  int inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double x = 97.0 * i - 20000.0, z = 31.0 * i - 5000.0, h = 1600.0 + 2.0 * i;
+    const double a = cloudExtinctionPerMetre(windy, x, z, h);
+    EXPECT_NEAR(a, cloudExtinctionPerMetre(still, x + 1234.5, z - 678.0, h), 1e-9);
+    inside += a > 0.0;
+  }
+  EXPECT_GT(inside, 40);  // the samples do meet clouds
+  EXPECT_EQ(cloudExtinctionPerMetre(still, 0.0, 0.0, still.altitudeMetres - 1.0), 0.0);
+  EXPECT_EQ(
+      cloudExtinctionPerMetre(still, 0.0, 0.0, still.altitudeMetres + still.thicknessMetres + 1.0),
+      0.0);
+}
+
+TEST(Clouds, TheImageBasedLightSeesThemAndTheSunsDiscHidesBehindThem) {
+  // An overcast sky lights the ground with whiter, dimmer light than the clear blue one.
+  const SH9 clear = projectSH9(makeProceduralSky(cloudySky(0.0)));
+  ProceduralSkyParams overcast = cloudySky(1.0);
+  overcast.clouds.density = 4.0;
+  const SH9 grey = projectSH9(makeProceduralSky(overcast));
+  const glm::dvec3 up(0.0, 1.0, 0.0);
+  const glm::dvec3 e0 = shIrradianceOverPi(clear, up), e1 = shIrradianceOverPi(grey, up);
+  EXPECT_LT(e1.z / e1.x, 0.8 * (e0.z / e0.x))
+      << "blue/red " << e1.z / e1.x << " vs " << e0.z / e0.x;
+  // The disc is the shader's, drawn over the cube: the clouds in front of it dim it.
+  const auto sky = [](const std::string& clouds) {
+    return loadSkyAsset(
+        parseScene(R"({"sun": {"direction": [0.2, 0.9, 0.1]}, "sky": {"clouds": )" + clouds + "}}",
+                   "clouds.json", "."));
+  };
+  EXPECT_EQ(sky(R"({"coverage": 0})").sunDiscVisibility, 1.0);
+  EXPECT_LT(sky(R"({"coverage": 1, "density": 4})").sunDiscVisibility, 0.01);
+  // The layer is the procedural sky's: a gradient sky with clouds is refused by key.
+  EXPECT_THROW(parseScene(R"({"sky": {"type": "gradient", "clouds": {"coverage": 0.5}}})",
+                          "clouds.json", "."),
+               InputError);
 }

@@ -37,7 +37,8 @@ vec3 skyBackground(vec3 d, vec3 dDx, vec3 dDy) {
   float footprint = max(length(dDx), length(dDy));
   float lod = log2(max(footprint * float(textureSize(uSky, 0).x) * 0.5, 1e-8));
   vec3 c = sampleSky(cubeLookup(d), max(lod, 0.0)) * skyParams.x;
-  if (skyParams.y > 0.5 && dot(d, sunDirection.xyz) >= sunDirection.w) c += sunRadiance.rgb * sunRadiance.w;
+  // skyParams.y: the disc's visibility through the sky's clouds, 0 when it is not drawn.
+  if (skyParams.y > 0.0 && dot(d, sunDirection.xyz) >= sunDirection.w) c += sunRadiance.rgb * (sunRadiance.w * skyParams.y);
   return c;
 }
 

@@ -71,9 +71,9 @@ static_assert(offsetof(FrameUniforms, materialRules) == 23 * 16);
 static_assert(sizeof(FrameUniforms) == 24 * 16);
 
 struct alignas(16) SkyUniforms {
-  glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding
-  glm::vec4 params;    // x = intensity; y = 1 to draw the sun disc; z = specular mip count;
-                       // w padding
+  glm::vec4 sh[9];   // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding
+  glm::vec4 params;  // x = intensity; y = the sun disc's visibility (0 = not drawn); z = specular
+                     // mip count; w padding
   glm::vec4 rotation;  // x = cos, y = sin of the sky's rotation about +y; zw padding
 };
 static_assert(offsetof(SkyUniforms, params) == 9 * 16);

@@ -448,7 +448,7 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   SkyUniforms u{};
   const auto sh = shShaderCoefficients(sky.sh);
   for (int i = 0; i < 9; ++i) u.sh[i] = sh[size_t(i)];
-  u.params = glm::vec4(float(scene.sky.intensity), sky.drawSunDisc ? 1.0f : 0.0f,
+  u.params = glm::vec4(float(scene.sky.intensity), sky.drawSunDisc ? float(sky.sunDiscVisibility) : 0.0f,
                        float(m.specularLevels), 0.0f);
   const double a = glm::radians(scene.sky.rotationDeg);
   u.rotation = glm::vec4(float(std::cos(a)), float(std::sin(a)), 0.0f, 0.0f);

@@ -71,8 +71,8 @@ void Session::swapSky(const std::string& path) {
   loaded_.sky = std::move(sky);
 }
 
-void Session::reloadSky() {
-  SkyAsset sky = loadSkyAsset(loaded_.scene);
+void Session::reloadSky(bool preview) {
+  SkyAsset sky = loadSkyAsset(loaded_.scene, preview);
   renderer_->setSky(sky, loaded_.scene);
   loaded_.sky = std::move(sky);
 }

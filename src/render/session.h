@@ -57,8 +57,8 @@ class Session {
   // A cubemap sky from a folder or image; an auto sun is found in it again.
   void swapSky(const std::string& path);
   // The scene's own sky again, after a change that it depends on (the sun of a
-  // procedural sky).
-  void reloadSky();
+  // procedural sky); a preview is quick and leaves out the clouds (loadSkyAsset).
+  void reloadSky(bool preview = false);
   // The terrain again for the scene's current method (the cone map, when switched to).
   void reloadTerrain();
 

@@ -102,6 +102,18 @@ enum class SkyType { Procedural, Gradient, Cubemap };
 // The largest face sky.max_face_size allows, pixels.
 inline constexpr int kMaxSkyFaceSize = 8192;
 
+// A layer of clouds in the procedural sky (sky/clouds.h), rendered into the sky cube with
+// it: a frame pays nothing for them, and the image-based lighting sees them.
+struct CloudsDesc {
+  double coverage = 0.0;             // fraction of the sky covered: 0 none, 1 overcast
+  double altitudeMetres = 1500.0;    // the layer's base above sea level
+  double thicknessMetres = 1000.0;   // from the base to the highest tops
+  double scaleMetres = 3000.0;       // size of the largest clouds
+  double density = 1.0;              // extinction scale: 1 is a cumulus's 0.03 per metre
+  glm::dvec2 windOffsetMetres{0.0};  // shifts the pattern along x and z (frame by frame)
+  bool any() const { return coverage > 0.0 && density > 0.0; }
+};
+
 struct SkyDesc {
   SkyType type = SkyType::Procedural;
   std::string cubemap;               // resolved path: a folder of faces, or one image
@@ -115,6 +127,7 @@ struct SkyDesc {
   glm::dvec3 horizon{0.62, 0.72, 0.82};  // linear RGB radiance
   glm::dvec3 ground{0.22, 0.2, 0.18};    // linear RGB radiance below the horizon
   double intensity = 1.0;
+  CloudsDesc clouds;  // procedural sky only
 };
 
 // Aerial perspective: the clear-sky atmosphere of sky/atmosphere.h between the eye and

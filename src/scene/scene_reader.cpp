@@ -242,6 +242,18 @@ void readSky(ReadContext& ctx, SkyDesc& sky) {
   sky.horizon = r.vec3("sky.horizon", sky.horizon, 0.0, kMaxRadiance);
   sky.ground = r.vec3("sky.ground", sky.ground, 0.0, kMaxRadiance);
   sky.intensity = r.number("sky.intensity", sky.intensity, 0.0, 1e6);
+
+  r.section("sky.clouds");
+  CloudsDesc& c = sky.clouds;
+  c.coverage = r.number("sky.clouds.coverage", c.coverage, 0.0, 1.0);
+  c.altitudeMetres = r.number("sky.clouds.altitude", c.altitudeMetres, 0.0, 20000.0);
+  c.thicknessMetres = r.number("sky.clouds.thickness", c.thicknessMetres, 10.0, 10000.0);
+  c.scaleMetres = r.number("sky.clouds.scale", c.scaleMetres, 10.0, 1e6);
+  c.density = r.number("sky.clouds.density", c.density, 0.0, 100.0);
+  c.windOffsetMetres = r.vec2("sky.clouds.wind_offset", c.windOffsetMetres, -1e9, 1e9);
+  if (c.any() && sky.type != SkyType::Procedural)
+    r.fail("sky.clouds.coverage",
+           std::string("clouds need the procedural sky, not '") + enumName(sky.type) + "'");
 }
 
 void readFog(JsonReader& r, FogDesc& fog) {

@@ -91,6 +91,13 @@ json skyJson(const SkyDesc& sky) {
   k["max_face_size"] = sky.maxFaceSize;
   k["resolution"] = sky.resolution;
   k["turbidity"] = sky.turbidity;
+  const CloudsDesc& c = sky.clouds;
+  k["clouds"] = {{"coverage", c.coverage},
+                 {"altitude", c.altitudeMetres},
+                 {"thickness", c.thicknessMetres},
+                 {"scale", c.scaleMetres},
+                 {"density", c.density},
+                 {"wind_offset", {c.windOffsetMetres.x, c.windOffsetMetres.y}}};
   if (sky.sunDisc) k["sun_disc"] = *sky.sunDisc;
   k["zenith"] = v3(sky.zenith);
   k["horizon"] = v3(sky.horizon);

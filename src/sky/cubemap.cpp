@@ -460,6 +460,13 @@ Cubemap makeProceduralSky(const ProceduralSkyParams& p) {
              : glm::dvec3(0.0)) +
       zenithRadiance;
   const glm::dvec3 groundRadiance = p.groundAlbedo * groundIrradianceOverPi;
+  const double texelRadians = 0.5 * kPi / p.size;
+  CloudLighting cloudLight;
+  cloudLight.sunDirection = sun;
+  cloudLight.sunIrradiance = p.sunIrradiance;
+  cloudLight.turbidity = p.turbidity;
+  cloudLight.skyRadiance = zenithRadiance;
+  cloudLight.groundRadiance = groundRadiance;
 
   Cubemap c;
   c.size = p.size;
@@ -474,6 +481,16 @@ Cubemap makeProceduralSky(const ProceduralSkyParams& p) {
         double tg;
         glm::dvec3 L = radiance(d, viewT, ground, tg);
         if (ground) L += viewT * groundRadiance;
+        if (p.clouds.any() && d.y > 0.0) {
+          // A hash of the texel (PCG; Jarzynski & Olano 2020) spreads the march's first
+          // step: fine noise with no pattern, where a fixed start would band.
+          uint32_t h =
+              uint32_t(x) + uint32_t(p.size) * (uint32_t(y) + uint32_t(p.size) * uint32_t(face));
+          h = h * 747796405u + 2891336453u;
+          h = ((h >> ((h >> 28u) + 4u)) ^ h) * 277803737u;
+          const double jitter = double((h >> 22u) ^ h) / 4294967296.0;
+          L = compositeClouds(L, traceClouds(p.clouds, cloudLight, d, jitter, texelRadians));
+        }
         for (int ch = 0; ch < 3; ++ch) c.faces[size_t(face)].at(x, y, ch) = float(L[ch]);
       }
     });

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/image_io.h"
+#include "sky/clouds.h"
 
 namespace terra {
 
@@ -86,13 +87,15 @@ Cubemap makeGradientSky(const glm::dvec3& zenith, const glm::dvec3& horizon,
 
 // Single-scattering sky (Rayleigh + Mie; Nishita et al. 1993, as in Preetham-style
 // daylight), sun disc excluded (the shader draws it), ground below the horizon lit by
-// the sun and sky. Radiance is scaled so that the sun's irradiance is sunIrradiance.
+// the sun and sky, with the layer of clouds (sky/clouds.h) if any. Radiance is scaled so
+// that the sun's irradiance is sunIrradiance.
 struct ProceduralSkyParams {
   glm::dvec3 sunDirection{0.4, 0.5, -0.6};  // towards the sun, world
   double sunIrradiance = 3.0;               // the scene's sun intensity
   double turbidity = 2.0;                   // aerosol amount, 1 = clean air (scales Mie)
   glm::dvec3 groundAlbedo{0.25, 0.23, 0.2};
   int size = 128;
+  CloudsDesc clouds;  // none by default
 };
 Cubemap makeProceduralSky(const ProceduralSkyParams& p);
 

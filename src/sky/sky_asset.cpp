@@ -1,9 +1,14 @@
 #include "sky/sky_asset.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <vector>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/hash.h"
 
 namespace terra {
 
@@ -17,7 +22,62 @@ glm::dvec3 worldFromSkyFrame(const Scene& s, const glm::dvec3& d) {
   return {c * d.x - sn * d.z, d.y, sn * d.x + c * d.z};
 }
 
-SkyAsset loadSkyAsset(const Scene& scene) {
+namespace {
+
+// Bump when the procedural sky or its clouds change what they compute.
+constexpr int kProceduralSkyVersion = 1;
+
+// The procedural sky is a pure function of its parameters, and with clouds it costs about
+// a second at 256-pixel faces: it is cached like the cone map, keyed by every parameter.
+Cubemap proceduralSkyCached(const ProceduralSkyParams& p) {
+  const CloudsDesc& c = p.clouds;
+  const double key[] = {double(kProceduralSkyVersion),
+                        p.sunDirection.x,
+                        p.sunDirection.y,
+                        p.sunDirection.z,
+                        p.sunIrradiance,
+                        p.turbidity,
+                        p.groundAlbedo.x,
+                        p.groundAlbedo.y,
+                        p.groundAlbedo.z,
+                        double(p.size),
+                        c.coverage,
+                        c.altitudeMetres,
+                        c.thicknessMetres,
+                        c.scaleMetres,
+                        c.density,
+                        c.windOffsetMetres.x,
+                        c.windOffsetMetres.y};
+  const std::string path =
+      (std::filesystem::path(cacheDirectory()) /
+       ("sky-procedural-v" + std::to_string(kProceduralSkyVersion) + "-" + std::to_string(p.size) +
+        "-" + hex64(fnv1a64(key, sizeof key)) + ".bin"))
+          .string();
+  const size_t faceFloats = size_t(p.size) * size_t(p.size) * 3;
+  std::vector<float> data(faceFloats * 6);
+  if (readCacheFile(path, data.data(), data.size() * sizeof(float)) &&
+      std::all_of(data.begin(), data.end(),
+                  [](float v) { return std::isfinite(v) && v >= 0.0f; })) {
+    Cubemap cube;
+    cube.size = p.size;
+    for (size_t f = 0; f < 6; ++f) {
+      cube.faces[f] = makeImage(p.size, p.size, 3);
+      std::copy_n(data.begin() + std::ptrdiff_t(f * faceFloats), faceFloats,
+                  cube.faces[f].pixels.begin());
+    }
+    return cube;
+  }
+  Cubemap cube = makeProceduralSky(p);
+  for (size_t f = 0; f < 6; ++f)
+    std::copy_n(cube.faces[f].pixels.begin(), faceFloats,
+                data.begin() + std::ptrdiff_t(f * faceFloats));
+  writeCacheFile(path, data.data(), data.size() * sizeof(float));
+  return cube;
+}
+
+}  // namespace
+
+SkyAsset loadSkyAsset(const Scene& scene, bool preview) {
   auto t0 = std::chrono::steady_clock::now();
   SkyAsset a;
   const SkyDesc& sky = scene.sky;
@@ -40,7 +100,14 @@ SkyAsset loadSkyAsset(const Scene& scene) {
       p.sunIrradiance = scene.sun.intensity;
       p.turbidity = sky.turbidity;
       p.size = sky.resolution;
-      a.cube = makeProceduralSky(p);
+      if (!preview) p.clouds = sky.clouds;
+      a.cube = preview ? makeProceduralSky(p) : proceduralSkyCached(p);
+      // The disc is drawn by the shader over the cube: a cloud in front of it hides it.
+      if (p.clouds.any())
+        a.sunDiscVisibility =
+            traceClouds(sky.clouds, {sunInSky, scene.sun.intensity, sky.turbidity, {}, {}},
+                        glm::normalize(sunInSky), 0.5, 0.0)
+                .transmittance;
       a.source = "procedural";
     }
     a.drawSunDisc = sky.sunDisc.value_or(true);

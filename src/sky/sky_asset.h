@@ -15,7 +15,8 @@ struct SkyAsset {
   Cubemap cube;
   SH9 sh;  // projected in the sky's own frame (before sky.rotation)
   bool drawSunDisc = true;
-  std::string source;  // file or "procedural"/"gradient"
+  double sunDiscVisibility = 1.0;  // what the clouds let through of the disc, 0 ... 1
+  std::string source;              // file or "procedural"/"gradient"
   // The brightest region's direction in the sky's frame, when the scene's sun is "auto"
   // (prepareScene turns it into the world sun direction).
   std::optional<glm::dvec3> foundSunDirection;
@@ -24,8 +25,10 @@ struct SkyAsset {
 };
 
 // Throws InputError naming the file for a missing or unreadable sky, or for an "auto"
-// sun without an image sky to find it in. Changes nothing in the scene.
-SkyAsset loadSkyAsset(const Scene& scene);
+// sun without an image sky to find it in. Changes nothing in the scene. A preview (the
+// viewer while its sun is dragged) leaves the clouds out and the procedural sky's disk
+// cache alone, so that it costs a clear sky's 0.15 s and leaves no entry per position.
+SkyAsset loadSkyAsset(const Scene& scene, bool preview = false);
 
 // A world direction expressed in the sky's frame (undoing sky.rotation about +y).
 glm::dvec3 skyFrameFromWorld(const Scene& scene, const glm::dvec3& d);

@@ -436,11 +436,20 @@ void Viewer::panel() {
   float az = float(glm::degrees(std::atan2(scene.sun.direction.x, -scene.sun.direction.z)));
   float el = float(glm::degrees(std::asin(std::clamp(scene.sun.direction.y, -1.0, 1.0))));
   bool sunChanged = ImGui::SliderFloat("sun azimuth", &az, -180.0f, 180.0f);
+  bool sunReleased = ImGui::IsItemDeactivatedAfterEdit();
   sunChanged |= ImGui::SliderFloat("sun elevation", &el, -10.0f, 90.0f);
+  sunReleased |= ImGui::IsItemDeactivatedAfterEdit();
+  const bool procedural = scene.sky.type == SkyType::Procedural;
   if (sunChanged) {
     const double a = glm::radians(double(az)), e = glm::radians(double(el));
     scene.sun.direction = {std::sin(a) * std::cos(e), std::sin(e), -std::cos(a) * std::cos(e)};
-    if (scene.sky.type == SkyType::Procedural) session_->reloadSky();
+    // While the sun is dragged the sky follows it without its clouds (a clear sky is
+    // quick); they come back when the slider is let go.
+    if (procedural) session_->reloadSky(/*preview=*/scene.sky.clouds.any());
+    moved_ = true;
+  }
+  if (sunReleased && procedural && scene.sky.clouds.any()) {
+    session_->reloadSky();
     moved_ = true;
   }
   float fog = float(scene.fog.densityPerMetre * 1e4);

@@ -1,0 +1,206 @@
+#include "sky/clouds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/noise.hpp>
+#include <numbers>
+
+#include "sky/atmosphere.h"
+
+namespace terra {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kEyeAltitudeMetres = 50.0;  // as the procedural sky's eye
+// A cumulus's extinction at sky.clouds.density 1, 1/m (droplet clouds: 0.01 ... 0.1).
+constexpr double kCumulusExtinctionPerMetre = 0.03;
+constexpr double kCloudAlbedo = 0.99;  // water droplets barely absorb
+// Clouds farther than this are not marched (they are within a few degrees of the horizon,
+// behind most of the air's haze); they fade out over the last half of it.
+constexpr double kMaxDistanceMetres = 60e3;
+// The march's steps: about one per 1/25 of the layer's thickness along the view, within
+// these bounds (the long grazing paths near the horizon are also the most hazed).
+constexpr int kMinViewSteps = 16, kMaxViewSteps = 64;
+constexpr int kSunSteps = 3;
+constexpr int kScatteringOctaves = 4;
+constexpr double kScatteringOctaveWeight = 0.65;
+
+double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+constexpr int kOctaves = 5;
+
+constexpr double kFbmNorm = 1.0 - 1.0 / (1 << kOctaves);  // the amplitudes' sum
+
+// Fractal simplex noise in about [-1, 1], summed an octave at a time up to any of
+// kOctaves (the octaves not summed, too fine for the footprint, count as their mean, 0);
+// octaves rotated against each other so that no axis shows.
+struct Fbm {
+  glm::vec3 p;
+  double sum = 0.0, amplitude = 0.5;
+  int octaves = 0;
+  explicit Fbm(const glm::dvec3& at) : p(at) {}
+  double to(int n) {
+    for (; octaves < n; ++octaves) {
+      sum += amplitude * double(glm::simplex(p));
+      p = glm::vec3(0.80f * p.x - 0.60f * p.z, p.y, 0.60f * p.x + 0.80f * p.z) * 2.03f +
+          glm::vec3(17.1f, 3.7f, 9.3f);
+      amplitude *= 0.5;
+    }
+    return sum / kFbmNorm;
+  }
+  // The most that the octaves not yet summed can add.
+  double tail() const { return (2.0 * amplitude - 1.0 / (1 << kOctaves)) / kFbmNorm; }
+};
+
+// The density's shape, 0 ... 1: noise above a threshold that the coverage lowers and that
+// rises towards the tops and the base, so that clouds have flat-ish bases and round tops.
+// heightFraction is 0 at the base and 1 at the top. Empty space is told from the first
+// octaves when the rest cannot lift it over the threshold.
+double cloudShape(const CloudsDesc& c, double x, double z, double heightFraction, int octaves,
+                  double sharpness = 4.0) {
+  if (heightFraction <= 0.0 || heightFraction >= 1.0) return 0.0;
+  const double profile =
+      smoothstep(0.0, 0.12, heightFraction) * smoothstep(1.0, 0.35, heightFraction);
+  const double threshold = (1.0 - c.coverage) + (1.0 - profile) * 0.6;
+  constexpr double kSpread = 0.5 / 0.45;  // noise to the 0 ... 1 scale of the threshold
+  Fbm noise(glm::dvec3(x + c.windOffsetMetres.x, heightFraction * c.thicknessMetres,
+                       z + c.windOffsetMetres.y) /
+            c.scaleMetres);
+  for (int n = 1; n < octaves; ++n)
+    if (0.5 + kSpread * (noise.to(n) + noise.tail()) <= threshold) return 0.0;
+  return std::clamp((0.5 + kSpread * noise.to(octaves) - threshold) * sharpness, 0.0, 1.0);
+}
+
+// How many octaves a footprint of footprintMetres resolves (at least two).
+int octavesFor(const CloudsDesc& c, double footprintMetres) {
+  int n = 2;
+  double wavelength = c.scaleMetres / (2.03 * 2.03);
+  while (n < kOctaves && wavelength > 2.0 * footprintMetres) ++n, wavelength /= 2.03;
+  return n;
+}
+
+double phaseHenyeyGreenstein(double cosTheta, double g) {
+  const double d = 1.0 + g * g - 2.0 * g * cosTheta;
+  return (1.0 - g * g) / (4.0 * kPi * d * std::sqrt(d));
+}
+
+// Distances along unit d from o to the sphere of radius r: false when it misses.
+bool raySphere(const glm::dvec3& o, const glm::dvec3& d, double r, double& t0, double& t1) {
+  const double b = glm::dot(o, d), c = glm::dot(o, o) - r * r, disc = b * b - c;
+  if (disc < 0.0) return false;
+  const double sq = std::sqrt(disc);
+  t0 = -b - sq;
+  t1 = -b + sq;
+  return true;
+}
+
+glm::dvec3 airTransmittance(const glm::dvec2& depth, double turbidity) {
+  using namespace atmosphere;
+  const double mie = kMieScatteringPerTurbidity * turbidity * kMieExtinctionPerScattering;
+  return glm::exp(-(kRayleighScattering * depth.x + glm::dvec3(mie * depth.y)));
+}
+
+}  // namespace
+
+double cloudExtinctionPerMetre(const CloudsDesc& c, double x, double z, double heightMetres) {
+  if (!c.any()) return 0.0;
+  const double f = (heightMetres - c.altitudeMetres) / c.thicknessMetres;
+  return cloudShape(c, x, z, f, kOctaves) * c.density * kCumulusExtinctionPerMetre;
+}
+
+CloudSample traceClouds(const CloudsDesc& c, const CloudLighting& light, const glm::dvec3& d,
+                        double jitter, double texelRadians) {
+  using namespace atmosphere;
+  CloudSample s;
+  if (!c.any() || d.y <= 0.0) return s;
+  const glm::dvec3 eye(0.0, kPlanetRadiusMetres + kEyeAltitudeMetres, 0.0);
+  const double base = kPlanetRadiusMetres + c.altitudeMetres;
+  const double top = base + c.thicknessMetres;
+  double unused = 0.0, tBase = 0.0, tTop = 0.0;
+  // The eye is below the layer, inside both spheres: their far roots are the way out.
+  if (!raySphere(eye, d, base, unused, tBase) || !raySphere(eye, d, top, unused, tTop)) return s;
+  tBase = std::max(tBase, 0.0);
+  if (tBase >= kMaxDistanceMetres) return s;
+  const double tEnd = std::min(tTop, kMaxDistanceMetres);
+
+  // The air in front of the layer (midpoint rule), and the sun's colour at the layer.
+  glm::dvec2 depth(0.0);
+  const int airSteps = 6;
+  for (int i = 0; i < airSteps; ++i) {
+    const double h = glm::length(eye + d * (tBase * (i + 0.5) / airSteps)) - kPlanetRadiusMetres;
+    depth += glm::dvec2(std::exp(-h / kRayleighScaleHeightMetres),
+                        std::exp(-h / kMieScaleHeightMetres)) *
+             (tBase / airSteps);
+  }
+  s.airTransmittance = airTransmittance(depth, light.turbidity);
+  const glm::dvec3 entry = eye + d * tBase;
+  glm::dvec2 sunDepth;
+  const glm::dvec3 sun = glm::normalize(light.sunDirection);
+  const glm::dvec3 sunAtLayer =
+      opticalDepthToSpace(entry, sun, 8, sunDepth)
+          ? light.sunIrradiance * airTransmittance(sunDepth, light.turbidity)
+          : glm::dvec3(0.0);
+
+  const double cosTheta = glm::dot(d, sun);
+  const int steps = std::clamp(int(std::ceil((tEnd - tBase) * 25.0 / c.thicknessMetres)),
+                               kMinViewSteps, kMaxViewSteps);
+  const double dt = (tEnd - tBase) / steps;
+  const double sunStep = c.thicknessMetres / kSunSteps;
+  double transmittance = 1.0;
+  glm::dvec3 radiance(0.0);
+  for (int i = 0; i < steps && transmittance > 0.003; ++i) {
+    const double t = tBase + dt * (i + jitter);
+    const glm::dvec3 q = eye + d * t;
+    const double h = glm::length(q) - kPlanetRadiusMetres;
+    const double f = (h - c.altitudeMetres) / c.thicknessMetres;
+    const double fade = smoothstep(kMaxDistanceMetres, 0.5 * kMaxDistanceMetres, t);
+    // A texel's footprint on the layer grows as the view grazes it. Detail finer than it is
+    // left out, and the clouds' edges soften, so that distant ones blur rather than alias.
+    const double footprint = t * texelRadians / std::max(d.y, 0.05);
+    const double sigma = cloudShape(c, q.x, q.z, f, octavesFor(c, footprint),
+                                    4.0 / (1.0 + 4.0 * footprint / c.scaleMetres)) *
+                         c.density * kCumulusExtinctionPerMetre * fade;
+    if (sigma <= 0.0) continue;
+    // Optical depth towards the sun through the layer, in a few growing steps.
+    double tauSun = 0.0;
+    for (int k = 0; k < kSunSteps; ++k) {
+      const glm::dvec3 p = q + sun * (sunStep * (k + 0.5));
+      const double fp = (glm::length(p) - base) / c.thicknessMetres;
+      tauSun += cloudShape(c, p.x, p.z, fp, 2) * sunStep;
+    }
+    tauSun *= c.density * kCumulusExtinctionPerMetre;
+    // Multiple scattering as octaves of ever weaker, wider and less attenuated single
+    // scattering (Wrenninge et al.'s a = c = 1/2; b, the weight, set so that a thick
+    // cloud's sunlit side reflects about three quarters of the light, as measured ones do).
+    double sunScatter = 0.0, weight = 1.0, attenuation = 1.0, eccentricity = 1.0;
+    for (int o = 0; o < kScatteringOctaves; ++o) {
+      const double phase = 0.8 * phaseHenyeyGreenstein(cosTheta, 0.6 * eccentricity) +
+                           0.2 * phaseHenyeyGreenstein(cosTheta, -0.25 * eccentricity);
+      sunScatter += weight * std::exp(-tauSun * attenuation) * phase;
+      weight *= kScatteringOctaveWeight, attenuation *= 0.5, eccentricity *= 0.5;
+    }
+    // Sky light from above on the tops, ground light from below on the bases.
+    const glm::dvec3 ambient = light.skyRadiance * (0.3 + 0.7 * f) + light.groundRadiance * 0.3;
+    const glm::dvec3 scattering = kCloudAlbedo * (sunAtLayer * sunScatter + ambient);
+    // Hillaire's step: the in-scattering integrated over the step's own extinction.
+    const double stepT = std::exp(-sigma * dt);
+    radiance += transmittance * scattering * (1.0 - stepT);
+    transmittance *= stepT;
+  }
+  s.radiance = radiance;
+  s.transmittance = transmittance;
+  return s;
+}
+
+glm::dvec3 compositeClouds(const glm::dvec3& clearSky, const CloudSample& s) {
+  // The air in front hazes the layer towards the clear sky's colour; where the layer lets
+  // light through, the clear sky behind shows.
+  return clearSky * (1.0 - s.airTransmittance * (1.0 - s.transmittance)) +
+         s.airTransmittance * s.radiance;
+}
+
+}  // namespace terra
