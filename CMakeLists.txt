@@ -91,6 +91,7 @@ add_library(terramarch_core STATIC
   src/render/camera.cpp
   src/render/frame_setup.cpp
   src/render/accuracy.cpp
+  src/render/adaptive.cpp
   src/render/render_stats.cpp
   src/render/terrain_asset.cpp
   src/render/prepare_scene.cpp

@@ -9,14 +9,15 @@ set(TEST_DEFS
 # CPU only: no GL context needed.
 add_executable(test_core
   test_scene.cpp test_image_io.cpp test_dem.cpp test_reference.cpp test_cone_map.cpp test_shader_source.cpp test_sky.cpp
-  test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp test_shot_list.cpp test_camera_path.cpp)
+  test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp test_shot_list.cpp test_camera_path.cpp
+  test_adaptive.cpp)
 target_link_libraries(test_core PRIVATE terramarch_core terramarch_viewer_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)
 
 # Needs a headless GL context (OSMesa, and EGL where tested).
 add_executable(test_gl test_gpu_known_answers.cpp test_gpu_vs_reference.cpp test_reference_images.cpp
-  test_render_checks.cpp test_landscape.cpp)
+  test_render_checks.cpp test_landscape.cpp test_adaptive_sampling.cpp)
 target_link_libraries(test_gl PRIVATE terramarch_render GTest::gtest_main)
 target_compile_definitions(test_gl PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_gl DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gl TIMEOUT 300)

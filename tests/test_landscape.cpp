@@ -309,3 +309,49 @@ TEST(Landscape, AerialPerspectiveIsTheClosedFormTransmittanceAndTheSkysLight) {
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(nearWet.radiance.at(4, 4, c), nearDry.radiance.at(4, 4, c), 1e-4);
 }
+
+// terrain.materials.detail: micro-relief in the shading only. Seen from far enough that
+// every octave is finer than the pixels, it is gone; close up it changes most pixels
+// but not their mean brightness, and never where the rays hit.
+TEST(Landscape, MicroReliefFadesWithTheFootprintAndLeavesTheSurfaceAlone) {
+  Scene far = topDownScene(0.0, 0.0, 30000.0, 1400.0, 48);  // about 58 m a pixel
+  far.terrain.sizeMetres = {3000.0, 3000.0};                // 46.9 m cells
+  far.terrain.heightRangeMetres = {0.0, 400.0};
+  const Heightfield hf = test::randomHeightfield(65, 65, 11);
+  const TerrainAsset asset = test::makeAsset(hf, far.terrain);
+  auto render = [&](Scene s, double detail) {
+    s.terrain.materials.detail = detail;
+    return test::renderWith(s, asset);
+  };
+  const RenderOutput farPlain = render(far, 0.0), farDetail = render(far, 0.5);
+  double worst = 0.0;
+  for (size_t i = 0; i < farPlain.radiance.pixels.size(); ++i)
+    worst = std::max(worst,
+                     double(std::abs(farPlain.radiance.pixels[i] - farDetail.radiance.pixels[i])));
+  EXPECT_LT(worst, 1e-6) << "the relief should have faded out at this footprint";
+
+  Scene near = far;
+  near.camera.position = {0.0, 600.0, 400.0};
+  near.camera.lookAt = {0.0, 200.0, -200.0};
+  near.camera.hasLookAt = true;
+  near.camera.fovYDeg = 40.0;
+  near.render.width = 96;
+  near.render.height = 54;
+  const RenderOutput plain = render(near, 0.0), bumpy = render(near, 0.5);
+  EXPECT_EQ(plain.aux.pixels, bumpy.aux.pixels);  // the same hits, steps and distances
+  int changed = 0, terrain = 0;
+  double sumPlain = 0.0, sumBumpy = 0.0;
+  for (int y = 0; y < near.render.height; ++y)
+    for (int x = 0; x < near.render.width; ++x) {
+      if (plain.aux.at(x, y, kAuxTerrainT) < 0.0f) continue;
+      ++terrain;
+      double a = 0.0, b = 0.0;
+      for (int c = 0; c < 3; ++c) a += plain.radiance.at(x, y, c), b += bumpy.radiance.at(x, y, c);
+      sumPlain += a, sumBumpy += b;
+      changed += std::abs(a - b) > 0.01 * a;
+    }
+  ASSERT_GT(terrain, 1000);
+  EXPECT_GT(changed, terrain / 3);  // measured 42%: the far half has faded
+  EXPECT_NEAR(sumBumpy / sumPlain, 1.0, 0.05);
+  EXPECT_EQ(bumpy.stats.nanPixels, 0);
+}

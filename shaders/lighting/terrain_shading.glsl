@@ -4,7 +4,8 @@
 // cliffs, snow in hollows; D8 flow: wet valleys and gullies), rock strata on cliffs, and
 // snow on ground shaded from the sun, above a wavering snow line; the strengths are the
 // scene's (terrain.materials). Textured triplanar (HAS_MATERIAL_TEXTURES), optionally
-// under a colour map; lit by lighting/surface.glsl like every other surface.
+// under a colour map, with micro-relief in its normal (HAS_DETAIL); lit by
+// lighting/surface.glsl like every other surface.
 
 struct TerrainMaterial {
   vec3 albedo;
@@ -43,6 +44,71 @@ vec3 terrainShadingNormal(TerrainHit hit, Footprint f) {
   if (hit.part != kTerrainSurface) return hit.faceNormal;
   return terrainShadingNormal(hit.cell, hit.uv, f.dPdx.xz / terrainGrid.zw, f.dPdy.xz / terrainGrid.zw);
 }
+
+#if defined(HAS_DETAIL)
+// Micro-relief below the heightmap's resolution (terrain.materials.detail): bump mapping
+// (Blinn 1978) by a solid value noise with analytic derivatives (Quilez, "Value noise
+// derivatives", 2008), four octaves a third of each other, from the map's cell size
+// down. Each octave fades out where it is finer than about two pixels' footprint, so
+// nothing aliases; the intersection and the materials keep the smooth surface.
+
+// A hash of a lattice point (PCG3D; Jarzynski & Olano 2020), to [0, 1).
+float latticeHash(uvec3 v) {
+  v = v * 1664525u + 1013904223u;
+  v.x += v.y * v.z;
+  v.y += v.z * v.x;
+  v.z += v.x * v.y;
+  v ^= v >> 16u;
+  v.x += v.y * v.z;
+  return float(v.x >> 8u) * (1.0 / 16777216.0);
+}
+
+// Value noise in [0, 1] at x (lattice units) and its gradient, repeating every `period`
+// lattice cells (a whole number), so that it wraps with the world frame (common/ids.glsl).
+vec4 valueNoiseGrad(vec3 x, float period) {
+  vec3 i = floor(x), f = x - i;
+  vec3 u = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
+  vec3 du = 30.0 * f * f * (f * (f - 2.0) + 1.0);
+  uvec3 lo = uvec3(mod(i, period)), hi = uvec3(mod(i + 1.0, period));
+  float a = latticeHash(uvec3(lo.x, lo.y, lo.z)), b = latticeHash(uvec3(hi.x, lo.y, lo.z));
+  float cc = latticeHash(uvec3(lo.x, hi.y, lo.z)), d = latticeHash(uvec3(hi.x, hi.y, lo.z));
+  float e = latticeHash(uvec3(lo.x, lo.y, hi.z)), g = latticeHash(uvec3(hi.x, lo.y, hi.z));
+  float h = latticeHash(uvec3(lo.x, hi.y, hi.z)), k = latticeHash(uvec3(hi.x, hi.y, hi.z));
+  float k1 = b - a, k2 = cc - a, k3 = e - a, k4 = a - b - cc + d, k5 = a - cc - e + h, k6 = a - b - e + g;
+  float k7 = -a + b + cc - d + e - g - h + k;
+  float value = a + k1 * u.x + k2 * u.y + k3 * u.z + k4 * u.x * u.y + k5 * u.y * u.z + k6 * u.z * u.x +
+                k7 * u.x * u.y * u.z;
+  vec3 grad = du * vec3(k1 + k4 * u.y + k6 * u.z + k7 * u.y * u.z, k2 + k5 * u.z + k4 * u.x + k7 * u.z * u.x,
+                        k3 + k6 * u.x + k5 * u.y + k7 * u.x * u.y);
+  return vec4(value, grad);
+}
+
+// The shading normal n bumped by the micro-relief at p (camera-relative), for a pixel
+// whose footprint on the surface is f.
+vec3 terrainDetailNormal(vec3 p, vec3 n, Footprint f) {
+  float footprint = max(length(f.dPdx), length(f.dPdy));  // metres
+  // Lattice cells per world-frame period for the first octave: about one per map cell.
+  float period = float(kMaterialFrameTiles) / materialFrame.x;
+  float cells = clamp(round(period / min(terrainGrid.z, terrainGrid.w)), 1.0, 1e5);
+  vec3 world = vec3(p.x + materialFrame.y, p.y + materialFrame.z, p.z + materialFrame.w);
+  vec3 slope = vec3(0.0);
+  float amplitude = 1.0;
+  for (int octave = 0; octave < 4; ++octave) {
+    float perMetre = cells / period;
+    float fade = 1.0 - smoothstep(0.25, 0.5, footprint * perMetre);
+    if (fade <= 0.0) break;
+    // The noise's height is amplitude / perMetre metres, so its slope is amplitude.
+    slope += (fade * amplitude) * valueNoiseGrad(world * perMetre, cells).yzw;
+    cells *= 3.0;
+    amplitude *= 0.7;
+  }
+  slope *= terrainLayers.y;
+  // Faded out entirely (a distant pixel), the normal is left exactly as it was.
+  return dot(slope, slope) > 0.0 ? normalize(n - (slope - dot(slope, n) * n)) : n;
+}
+#else
+vec3 terrainDetailNormal(vec3 p, vec3 n, Footprint f) { return n; }
+#endif
 
 #if defined(HAS_COLOUR_MAP)
 // terrain.colour_map: sRGB, mipmapped, one texel per cell.
@@ -166,6 +232,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
 // The terrain as a Surface (lighting/surface.glsl): a rough dielectric. p: camera-relative
 // hit point; n: shading normal; f: the pixel's footprint on the surface.
 Surface terrainSurface(vec3 p, vec3 n, Footprint f) {
+  // The materials follow the smooth surface; the light sees its micro-relief.
   TerrainMaterial m = terrainMaterial(p, n, f);
-  return Surface(p, n, m.albedo, vec3(0.04), m.roughness, true);
+  return Surface(p, terrainDetailNormal(p, n, f), m.albedo, vec3(0.04), m.roughness, true);
 }

@@ -41,6 +41,16 @@ layout(location = 2) out vec4 outAovNormal;
 layout(location = 3) out vec4 outAovAlbedo;
 #endif
 
+#if defined(HAS_ADAPTIVE)
+// Adaptive sampling (src/render/adaptive.h): the depth test, before shading, stops the
+// pixels that have converged (by whole 2x2 quads). Output 0's w sums the squared
+// luminance that judges them.
+layout(early_fragment_tests) in;
+const bool kSumSquaredLuminance = true;
+#else
+const bool kSumSquaredLuminance = false;
+#endif
+
 void main() {
   vec2 pixel = gl_FragCoord.xy - 0.5 + viewport.zw;  // gl_FragCoord is the pixel centre
   vec2 ndc = pixel / viewport.xy * 2.0 - 1.0;
@@ -114,7 +124,9 @@ void main() {
 #if defined(DEBUG_NAN)
   if (any(isnan(radiance)) || any(isinf(radiance))) radiance = vec3(1e4, 0.0, 1e4);
 #endif
-  outRadiance = vec4(radiance, 1.0);
+  // Rec. 709 luminance, as src/render/adaptive.h weighs it.
+  const float luminance = dot(radiance, vec3(0.2126, 0.7152, 0.0722));
+  outRadiance = vec4(radiance, kSumSquaredLuminance ? luminance * luminance : 1.0);
 #if defined(HAS_AOV)
   vec4 aovNormal = vec4(0.0, 0.0, 0.0, -2.0), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
   if (primaryObject.hit) {

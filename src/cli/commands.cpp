@@ -229,6 +229,11 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"budget_exhausted", s.budgetExhausted},
               {"terrain_pixels", s.terrainPixels},
               {"nan_pixels", s.nanPixels},
+              {"noise_threshold", scene.render.noiseThreshold},
+              {"samples_taken", s.samplesTaken},
+              {"samples_per_pixel_mean", s.samplesPerPixelMean},
+              {"samples_per_pixel_min", s.samplesPerPixelMin},
+              {"samples_per_pixel_max", s.samplesPerPixelMax},
               {"resident_mib", residentMebibytes()},
               {"heightmap", t.heightfield.source},
               {"heightmap_size", {t.heightfield.width, t.heightfield.height}},
@@ -373,10 +378,16 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
     stats["sun_direction"] = {scene.sun.direction.x, scene.sun.direction.y, scene.sun.direction.z};
     writeJson(statsPath, stats);
   }
-  if (!a.quiet)
-    std::printf("terramarch: wrote %s (%dx%d, %d spp, %s, frame %.0f ms, wall %.0f ms)\n",
-                out.c_str(), result.stats.width, result.stats.height, result.stats.spp,
+  if (!a.quiet) {
+    // Adaptive sampling says how many samples it took of the budget.
+    char taken[64] = "";
+    if (scene.render.noiseThreshold > 0.0)
+      std::snprintf(taken, sizeof taken, " (adaptive: %.1f taken)",
+                    result.stats.samplesPerPixelMean);
+    std::printf("terramarch: wrote %s (%dx%d, %d spp%s, %s, frame %.0f ms, wall %.0f ms)\n",
+                out.c_str(), result.stats.width, result.stats.height, result.stats.spp, taken,
                 result.stats.method.c_str(), result.stats.frameMs, wallMs);
+  }
 }
 
 // A shot list, or one shard of it, in one process and one GL context. Every shot's

@@ -1,5 +1,7 @@
 #include "render/features.h"
 
+#include "render/adaptive.h"
+
 namespace terra {
 
 namespace {
@@ -27,6 +29,8 @@ constexpr FeatureName kNames[] = {
     {kDebugNoObjectBounds, "NO_OBJECT_BOUNDS"},
     {kDebugNan, "DEBUG_NAN"},
     {kFeatureAerialPerspective, "HAS_AERIAL_PERSPECTIVE"},
+    {kFeatureAdaptive, "HAS_ADAPTIVE"},
+    {kFeatureDetail, "HAS_DETAIL"},
 };
 }  // namespace
 
@@ -43,6 +47,10 @@ FeatureMask featuresFor(const Scene& s) {
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;
+  if (s.terrain.materials.detail > 0.0 && !s.terrain.albedo) m |= kFeatureDetail;
+  // Only when some pixel could stop: a budget within the minimum is rendered in full.
+  if (s.render.noiseThreshold > 0.0 && s.render.spp > AdaptiveSampler::minimumSamples(s.render.spp))
+    m |= kFeatureAdaptive;
   if (s.render.aovs & (aovBit(Aov::N) | aovBit(Aov::Id) | aovBit(Aov::Albedo))) m |= kFeatureAov;
   if (!s.render.objectBounds) m |= kDebugNoObjectBounds;
   if (s.render.debugNan) m |= kDebugNan;

@@ -95,7 +95,7 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const MaterialRules& rules = s.terrain.materials;
   u.materialRules = glm::vec4(float(rules.snowLine), float(rules.strata), float(rules.wetness),
                               float(rules.scree));
-  u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), 0.0f, 0.0f, 0.0f);
+  u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), float(rules.detail), 0.0f, 0.0f);
   // Without water the plane lies far below everything (a ray never reaches it).
   const double waterY = s.terrain.waterLevelMetres ? *s.terrain.waterLevelMetres - eye.y : -1e30;
   u.waterLevel = glm::vec4(float(waterY), glm::vec3(s.terrain.waterAbsorptionPerMetre));

@@ -40,7 +40,8 @@ struct alignas(16) FrameUniforms {
   glm::vec4 shadowParams;    // x = sharpness k of the sun's soft object shadows,
                              // 1 / tan(angular radius); yzw padding
   glm::ivec4 terrainLevels;  // x = top level of the max-mip pyramid (its 1x1 node); yzw padding
-  glm::vec4 terrainLayers;   // x = the colour map's weight over the palette, [0, 1]; yzw padding
+  glm::vec4 terrainLayers;   // x = the colour map's weight over the palette, [0, 1]; y = the
+                             // micro-relief's slope (terrain.materials.detail); zw padding
   glm::vec4 waterLevel;      // x = the water plane's height; yzw = the water's absorption per
                              // channel, 1/m
   glm::vec4 waterColour;     // rgb = albedo of the water body's scattering; w = wave slope
@@ -71,9 +72,9 @@ static_assert(offsetof(FrameUniforms, materialRules) == 23 * 16);
 static_assert(sizeof(FrameUniforms) == 24 * 16);
 
 struct alignas(16) SkyUniforms {
-  glm::vec4 sh[9];   // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding
-  glm::vec4 params;  // x = intensity; y = the sun disc's visibility (0 = not drawn); z = specular
-                     // mip count; w padding
+  glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding
+  glm::vec4 params;    // x = intensity; y = the sun disc's visibility (0 = not drawn); z = specular
+                       // mip count; w padding
   glm::vec4 rotation;  // x = cos, y = sin of the sky's rotation about +y; zw padding
 };
 static_assert(offsetof(SkyUniforms, params) == 9 * 16);

@@ -3,15 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
+
 namespace terra {
 
-void finishRenderOutput(RenderOutput& out, int spp) {
+void finishRenderOutput(RenderOutput& out, int spp, const std::vector<float>* samplesPerPixel) {
   RenderStats& st = out.stats;
   const size_t pixels = size_t(out.radiance.width) * out.radiance.height;
-  const float inv = 1.0f / float(spp);
+  TM_CHECK(!samplesPerPixel || samplesPerPixel->size() == pixels);
   double stepSum = 0.0, stepSumBox = 0.0;
   long inBox = 0;
+  st.samplesTaken = 0;
+  st.samplesPerPixelMin = spp;
+  st.samplesPerPixelMax = 0;
   for (size_t p = 0; p < pixels; ++p) {
+    const int n = samplesPerPixel ? int((*samplesPerPixel)[p]) : spp;
+    TM_CHECK(n >= 1);
+    st.samplesTaken += n;
+    st.samplesPerPixelMin = std::min(st.samplesPerPixelMin, n);
+    st.samplesPerPixelMax = std::max(st.samplesPerPixelMax, n);
+    const float inv = 1.0f / float(n);
     bool bad = false;
     for (int c = 0; c < 3; ++c) {
       float& v = out.radiance.pixels[p * 3 + c];
@@ -30,6 +41,7 @@ void finishRenderOutput(RenderOutput& out, int spp) {
     if (aux[kAuxExhausted] > 0.5f) ++st.budgetExhausted;
     if (aux[kAuxTerrainT] >= 0.0f) ++st.terrainPixels;
   }
+  st.samplesPerPixelMean = double(st.samplesTaken) / double(pixels);
   st.stepsMean = stepSum / double(pixels);
   st.stepsMeanInBox = inBox ? stepSumBox / double(inBox) : 0.0;
 }

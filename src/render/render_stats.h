@@ -26,6 +26,10 @@ struct RenderStats {
   long nanPixels = 0;
   long budgetExhausted = 0;  // primary rays that ran out of steps
   long terrainPixels = 0;
+  // Samples actually taken (render.noise_threshold stops pixels early; else spp each).
+  long samplesTaken = 0;
+  double samplesPerPixelMean = 0.0;
+  int samplesPerPixelMin = 0, samplesPerPixelMax = 0;
   std::vector<std::string> defines;
 };
 
@@ -44,8 +48,11 @@ struct RenderOutput {
   RenderStats stats;
 };
 
-// Divides the summed radiance by spp and fills the pixel statistics (NaN pixels, steps,
-// exhausted budgets, terrain pixels) of stats from the radiance and aux images.
-void finishRenderOutput(RenderOutput& out, int spp);
+// Divides the summed radiance by each pixel's sample count (spp, or samplesPerPixel in the
+// images' row order when adaptive sampling stopped pixels early) and fills the pixel
+// statistics (NaN pixels, steps, exhausted budgets, terrain pixels, samples taken) of
+// stats from the radiance and aux images.
+void finishRenderOutput(RenderOutput& out, int spp,
+                        const std::vector<float>* samplesPerPixel = nullptr);
 
 }  // namespace terra

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/error.h"
 #include "core/ids.h"
@@ -11,6 +12,7 @@
 #include "gl/gl.h"
 #include "gl/objects.h"
 #include "gl/program.h"
+#include "render/adaptive.h"
 #include "render/camera.h"
 #include "render/features.h"
 #include "render/frame_setup.h"
@@ -210,8 +212,10 @@ struct Renderer::Impl {
   }
 
   // One jittered sample of the whole image, tile by tile; afterTile runs after each draw.
+  // With an adaptive sampler, tiles whose pixels have all stopped are not drawn.
   void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex,
-                  int tile, const std::function<void()>& afterTile) {
+                  int tile, const std::function<void()>& afterTile,
+                  const AdaptiveSampler* adaptive = nullptr) {
     FrameUniforms u =
         makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
     glNamedBufferSubData(frameUbo.get(), 0, sizeof u, &u);
@@ -230,6 +234,11 @@ struct Renderer::Impl {
     const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
+        if (adaptive &&
+            !adaptive->anyActiveIn(tx * tile, ty * tile, (tx + 1) * tile, (ty + 1) * tile)) {
+          if (afterTile) afterTile();
+          continue;
+        }
         glScissor(tx * tile, ty * tile, std::min(tile, w - tx * tile),
                   std::min(tile, h - ty * tile));
         glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -268,11 +277,17 @@ struct Renderer::Impl {
   }
 
   // Reads attachment back into a channels-wide image, flipping GL's bottom-up rows.
-  Image readTarget(int attachment, int w, int h, int channels) {
+  // RGBA floats in GL's row order (row 0 at the bottom).
+  std::vector<float> readTargetRaw(int attachment, int w, int h) {
     std::vector<float> rgba(size_t(w) * h * 4);
     glNamedFramebufferReadBuffer(fbo.get(), GLenum(GL_COLOR_ATTACHMENT0 + attachment));
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+    return rgba;
+  }
+
+  Image readTarget(int attachment, int w, int h, int channels) {
+    const std::vector<float> rgba = readTargetRaw(attachment, w, h);
     Image img = makeImage(w, h, channels);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
@@ -448,8 +463,9 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   SkyUniforms u{};
   const auto sh = shShaderCoefficients(sky.sh);
   for (int i = 0; i < 9; ++i) u.sh[i] = sh[size_t(i)];
-  u.params = glm::vec4(float(scene.sky.intensity), sky.drawSunDisc ? float(sky.sunDiscVisibility) : 0.0f,
-                       float(m.specularLevels), 0.0f);
+  u.params =
+      glm::vec4(float(scene.sky.intensity), sky.drawSunDisc ? float(sky.sunDiscVisibility) : 0.0f,
+                float(m.specularLevels), 0.0f);
   const double a = glm::radians(scene.sky.rotationDeg);
   u.rotation = glm::vec4(float(std::cos(a)), float(std::sin(a)), 0.0f, 0.0f);
   glNamedBufferSubData(m.skyUbo.get(), 0, sizeof u, &u);
@@ -459,7 +475,9 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
 void Renderer::renderSample(const Scene& scene, int width, int height, int sampleIndex) {
   Impl& m = *impl_;
   TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
-  const TerrainProgram& prog = m.terrainProgram(featuresFor(scene));
+  // The viewer's progressive samples take every pixel: adaptive sampling is render()'s.
+  const TerrainProgram& prog =
+      m.terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive));
   m.beginPass(prog.program, scene, width, height, sampleIndex == 0);
   m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
                {});
@@ -511,6 +529,27 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   st.skyPrefilterFromCache = m.prefilterFromCache;
   st.defines = prog.defines;
 
+  // Adaptive sampling (render/adaptive.h): from the minimum on, each pass first asks which
+  // pixels go on, and the depth test stops the rest before they are shaded (depth 1 lets
+  // the full-screen triangle's 0.5 through, 0 does not). A test, not a discard: llvmpipe
+  // skips a block whose every pixel fails it, where a discarded pixel would still run as
+  // a helper for its quad's derivatives. Set up before the warm-up, whose draws then JIT
+  // the depth-tested variant too.
+  std::optional<AdaptiveSampler> sampler;
+  gl::Texture stopped;
+  std::vector<float> depths;
+  if (mask & kFeatureAdaptive) {
+    sampler.emplace(W, H, scene.render.noiseThreshold, std::exp2(scene.render.exposure));
+    stopped = gl::Texture::create(GL_TEXTURE_2D);
+    glTextureStorage2D(stopped.get(), 1, GL_DEPTH_COMPONENT32F, W, H);
+    depths.assign(size_t(W) * H, 1.0f);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(stopped.get(), 0, 0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depths.data());
+    glNamedFramebufferTexture(m.fbo.get(), GL_DEPTH_ATTACHMENT, stopped.get(), 0);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_FALSE);
+  }
   m.beginPass(prog.program, scene, W, H, true);
   const CameraBasis cam = makeCamera(scene.camera);
   {
@@ -527,17 +566,31 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   const int totalDraws = ((W + tile - 1) / tile) * ((H + tile - 1) / tile) * spp;
   int draws = 0;
 
+  const int minSamples = sampler ? AdaptiveSampler::minimumSamples(spp) : spp;
+
   gl::Query query = gl::Query::create(GL_TIME_ELAPSED);
   glFinish();
   auto t0 = Clock::now();
   glBeginQuery(GL_TIME_ELAPSED, query.get());
-  for (int s = 0; s < spp; ++s)
-    m.drawSample(scene, cam, W, H, s, tile, [&] {
-      // Finishing each tile keeps the progress bar honest and bounds the work queued.
-      glFinish();
-      ++draws;
-      if (progress) progress(draws, totalDraws);
-    });
+  for (int s = 0; s < spp; ++s) {
+    if (sampler && s >= minSamples) {
+      if (sampler->update(m.readTargetRaw(0, W, H)) == 0) break;
+      for (size_t p = 0; p < depths.size(); ++p) depths[p] = sampler->active()[p] ? 1.0f : 0.0f;
+      glTextureSubImage2D(stopped.get(), 0, 0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT,
+                          depths.data());
+    }
+    m.drawSample(
+        scene, cam, W, H, s, tile,
+        [&] {
+          // Finishing each tile keeps the progress bar honest and bounds the work queued.
+          glFinish();
+          ++draws;
+          if (progress) progress(draws, totalDraws);
+        },
+        sampler ? &*sampler : nullptr);
+    if (sampler) sampler->countPass();
+  }
+  if (progress && draws < totalDraws) progress(totalDraws, totalDraws);
   glEndQuery(GL_TIME_ELAPSED);
   glFinish();
   st.frameMs = msSince(t0);
@@ -552,7 +605,19 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
     out.aovAlbedo = m.readTarget(3, W, H, 4);
   }
   m.endPass();
-  finishRenderOutput(out, spp);
+  if (sampler) {
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glNamedFramebufferTexture(m.fbo.get(), GL_DEPTH_ATTACHMENT, 0, 0);
+    // The per-pixel counts, flipped to the images' row order (row 0 at the top).
+    std::vector<float> samples(size_t(W) * H);
+    for (int y = 0; y < H; ++y)
+      std::copy_n(sampler->samples().begin() + std::ptrdiff_t(size_t(H - 1 - y) * W), W,
+                  samples.begin() + std::ptrdiff_t(size_t(y) * W));
+    finishRenderOutput(out, spp, &samples);
+  } else {
+    finishRenderOutput(out, spp);
+  }
   return out;
 }
 

@@ -55,6 +55,9 @@ struct MaterialRules {
   double strata = 0.35;    // rock banding on cliffs
   double wetness = 0.5;    // darker, greener ground where flow gathers
   double scree = 0.5;      // scree where slopes turn concave at the feet of cliffs
+  // Micro-relief below the heightmap's resolution, in the shading only: the slope of its
+  // bumps (0 = none, compiled out; up to 1).
+  double detail = 0.2;
 };
 
 struct TerrainDesc {
@@ -261,6 +264,9 @@ struct RenderDesc {
   int width = 960;
   int height = 540;
   int spp = 4;
+  // Adaptive sampling (render/adaptive.h): a pixel stops once the standard error of its
+  // mean luminance is below this fraction of it; spp is then the cap. 0 = off.
+  double noiseThreshold = 0.0;
   MarchMethod method = MarchMethod::Cone;
   int steps = 0;  // iteration budget; 0 means the method's default (marchBudget, frame_setup.h)
   int binarySteps = 8;    // relaxed_binary: bisections of the last relaxed step

@@ -167,6 +167,7 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   r.section("terrain.materials");
   t.materials.snowLine = r.number("terrain.materials.snow_line", t.materials.snowLine, 0.0, 2.0);
   t.materials.strata = r.number("terrain.materials.strata", t.materials.strata, 0.0, 1.0);
+  t.materials.detail = r.number("terrain.materials.detail", t.materials.detail, 0.0, 1.0);
   t.materials.wetness = r.number("terrain.materials.wetness", t.materials.wetness, 0.0, 1.0);
   t.materials.scree = r.number("terrain.materials.scree", t.materials.scree, 0.0, 1.0);
   static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
@@ -274,6 +275,7 @@ void readRender(JsonReader& r, RenderDesc& rd) {
   rd.width = r.integer("render.width", rd.width, 1, 16384);
   rd.height = r.integer("render.height", rd.height, 1, 16384);
   rd.spp = r.integer("render.spp", rd.spp, 1, 4096);
+  rd.noiseThreshold = r.number("render.noise_threshold", rd.noiseThreshold, 0.0, 1.0);
   rd.method = readEnum(r, "render.method", rd.method);
   rd.steps = r.integer("render.steps", rd.steps, 0, 1 << 20);
   rd.binarySteps = r.integer("render.binary_steps", rd.binarySteps, 1, 32);

@@ -57,7 +57,8 @@ json terrainJson(const TerrainDesc& t) {
   j["materials"] = {{"snow_line", t.materials.snowLine},
                     {"strata", t.materials.strata},
                     {"wetness", t.materials.wetness},
-                    {"scree", t.materials.scree}};
+                    {"scree", t.materials.scree},
+                    {"detail", t.materials.detail}};
   j["rock_texture"] = absPath(t.materialTextures[0]);
   j["grass_texture"] = absPath(t.materialTextures[1]);
   j["snow_texture"] = absPath(t.materialTextures[2]);
@@ -117,6 +118,7 @@ json renderJson(const RenderDesc& r) {
   return {{"width", r.width},
           {"height", r.height},
           {"spp", r.spp},
+          {"noise_threshold", r.noiseThreshold},
           {"method", enumName(r.method)},
           {"steps", r.steps},
           {"binary_steps", r.binarySteps},

@@ -1,0 +1,60 @@
+// Adaptive sampling (render.noise_threshold), in the manner of Cycles' adaptive sampling
+// and of Pharr, Jakob & Humphreys, "Physically Based Rendering" 4th ed., sec. 2.1.3: each
+// pixel keeps the sum of its samples' radiance and of their squared luminance; from
+// these, the standard error of its mean luminance. A pixel whose error is below the
+// threshold, relative to its own brightness, stops taking samples, unless a neighbour
+// still takes them: the active set is dilated by one pixel (a rare bright sample in a
+// neighbour is a warning) and kept whole over 4x4 blocks. Blocks, because llvmpipe shades
+// 4x4 blocks and skips one only when all of its pixels are stopped: a block with one
+// pixel going on costs as much as a full one, so all of it may as well improve (and a
+// GPU's 2x2 quads lie within it). No GL here: the renderer reads the sums back, asks
+// which pixels go on, and stops the rest by the depth test.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace terra {
+
+// Rec. 709 luminance, as the shader squares it (shaders/render/terrain.frag).
+inline constexpr float kLuminanceWeights[3] = {0.2126f, 0.7152f, 0.0722f};
+
+// The side of the blocks that stop together, pixels.
+inline constexpr int kAdaptiveBlock = 4;
+
+// The dark floor of the relative error: pixels darker than this (exposed linear
+// luminance) are held to the error this brightness would be allowed.
+inline constexpr double kAdaptiveDarkFloor = 0.02;
+
+class AdaptiveSampler {
+ public:
+  // threshold: the largest relative standard error of a pixel's mean luminance (0.01:
+  // 1%); exposureScale: 2^exposure, so that the error is judged as it will be seen.
+  AdaptiveSampler(int width, int height, double threshold, double exposureScale);
+
+  // The samples a pixel takes before it may stop, for a budget of spp: a sixteenth of
+  // it, at least 4 (never more than spp).
+  static int minimumSamples(int spp);
+
+  // Judges every active pixel from the summed targets: RGBA per pixel, rgb = summed
+  // radiance, a = summed squared luminance, in GL's row order (row 0 at the bottom).
+  // Pixels stop by whole blocks, and stay stopped. Returns the pixels still active.
+  long update(const std::vector<float>& sumsRgba);
+
+  // Records one pass over the active pixels.
+  void countPass();
+
+  const std::vector<uint8_t>& active() const { return active_; }  // 1 = takes samples
+  const std::vector<float>& samples() const { return samples_; }  // per pixel, taken so far
+  long activeCount() const { return activeCount_; }
+  bool anyActiveIn(int x0, int y0, int x1, int y1) const;  // pixels [x0, x1) x [y0, y1)
+
+ private:
+  int width_, height_;
+  double threshold_, exposureScale_;
+  std::vector<uint8_t> active_, unconverged_;
+  std::vector<float> samples_;
+  long activeCount_;
+};
+
+}  // namespace terra

@@ -1,0 +1,92 @@
+// Adaptive sampling end to end (render.noise_threshold; render/adaptive.h): a threshold
+// no pixel meets is the fixed-spp image bit for bit, a scene without noise stops every
+// pixel at the minimum with the minimum's image, and on the default scene it takes fewer
+// samples than its cap and, for the samples it takes, lands nearer the converged image
+// than fixed sampling does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/tonemap.h"
+#include "gl_fixture.h"
+#include "render/adaptive.h"
+#include "test_util.h"
+
+using namespace terra;
+
+namespace {
+
+// Mean squared error of the displayed images, in 8-bit steps squared.
+double displayedMse(const Scene& scene, const Image& a, const Image& b) {
+  const Image da = toDisplay(a, float(scene.render.exposure), scene.render.toneMap);
+  const Image db = toDisplay(b, float(scene.render.exposure), scene.render.toneMap);
+  double sum = 0.0;
+  for (size_t i = 0; i < da.pixels.size(); ++i) {
+    const double d = 255.0 * (da.pixels[i] - db.pixels[i]);
+    sum += d * d;
+  }
+  return sum / double(da.pixels.size());
+}
+
+RenderOutput renderAt(const LoadedScene& loaded, int spp, double threshold) {
+  Scene s = loaded.scene;
+  s.render.spp = spp;
+  s.render.noiseThreshold = threshold;
+  return test::renderWithSky(s, loaded.terrain, loaded.sky);
+}
+
+}  // namespace
+
+TEST(AdaptiveSampling, AThresholdNoPixelMeetsIsTheFixedImageBitForBit) {
+  Scene authored = loadScene(test::sourcePath("scenes/default.json"));
+  authored.render.width = 96;
+  authored.render.height = 54;
+  const LoadedScene loaded = loadSceneAssets(authored);
+  const RenderOutput fixed = renderAt(loaded, 8, 0.0);
+  const RenderOutput adaptive = renderAt(loaded, 8, 1e-9);
+  EXPECT_EQ(adaptive.radiance.pixels, fixed.radiance.pixels);
+  EXPECT_EQ(adaptive.stats.samplesTaken, 8L * 96 * 54);
+  EXPECT_EQ(fixed.stats.samplesTaken, 8L * 96 * 54);
+  const auto& defines = adaptive.stats.defines;
+  EXPECT_NE(std::find(defines.begin(), defines.end(), "HAS_ADAPTIVE 1"), defines.end());
+  EXPECT_EQ(std::find(fixed.stats.defines.begin(), fixed.stats.defines.end(), "HAS_ADAPTIVE 1"),
+            fixed.stats.defines.end());
+}
+
+TEST(AdaptiveSampling, ASceneWithoutNoiseStopsEveryPixelAtTheMinimum) {
+  // Flat grey ground from straight above, no shadows, AO, fog or textures: every sample of
+  // a pixel sees the same colour.
+  const LoadedScene loaded = loadSceneAssets(parseScene(
+      R"({"camera": {"position": [0, 100, 0], "look_at": [0, 0, -0.001], "fov": 40},
+          "terrain": {"albedo": [0.5, 0.5, 0.5]}, "sun": {"shadows": false},
+          "sky": {"type": "gradient"},
+          "render": {"width": 64, "height": 40, "ao": false}})",
+      "flat.json", test::sourcePath("scenes")));
+  const int minimum = AdaptiveSampler::minimumSamples(64);
+  const RenderOutput adaptive = renderAt(loaded, 64, 0.01);
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMax, minimum);
+  EXPECT_EQ(adaptive.stats.samplesTaken, long(minimum) * 64 * 40);
+  EXPECT_EQ(adaptive.radiance.pixels, renderAt(loaded, minimum, 0.0).radiance.pixels);
+}
+
+TEST(AdaptiveSampling, OnTheDefaultSceneItBeatsFixedSamplingForTheSamplesItTakes) {
+  Scene authored = loadScene(test::sourcePath("scenes/default.json"));
+  authored.render.width = 160;
+  authored.render.height = 90;
+  const LoadedScene loaded = loadSceneAssets(authored);
+  const RenderOutput reference = renderAt(loaded, 256, 0.0);
+  const RenderOutput adaptive = renderAt(loaded, 32, 0.02);
+  const double mean = adaptive.stats.samplesPerPixelMean;
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMin, AdaptiveSampler::minimumSamples(32));
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMax, 32);
+  EXPECT_LT(mean, 0.75 * 32);  // measured 16.2 at this size (small images are mostly edges)
+  EXPECT_EQ(adaptive.stats.nanPixels, 0);
+  // Fixed sampling with as many samples as adaptive took on average, rounded up.
+  const RenderOutput fixed = renderAt(loaded, int(std::ceil(mean)), 0.0);
+  const double adaptiveMse = displayedMse(loaded.scene, adaptive.radiance, reference.radiance);
+  const double fixedMse = displayedMse(loaded.scene, fixed.radiance, reference.radiance);
+  std::printf(
+      "adaptive: %.2f samples per pixel, MSE %.3f; fixed %d spp: MSE %.3f (8-bit steps^2)\n", mean,
+      adaptiveMse, int(std::ceil(mean)), fixedMse);
+  EXPECT_LT(adaptiveMse, fixedMse);
+}
