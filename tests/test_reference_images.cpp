@@ -77,7 +77,10 @@ TEST_P(ReferenceImage, MatchesWithinTolerance) {
   const LoadedScene loaded = loadSceneAssets(authored);
   const Scene& scene = loaded.scene;
   RenderOutput out = test::renderWithSky(scene, loaded.terrain, loaded.sky);
-  Image display = toDisplay(out.radiance, float(scene.render.exposure), scene.render.toneMap);
+  // As the CLI writes it: render.auto_exposure adds its stops to render.exposure.
+  const double stops =
+      scene.render.exposure + (scene.render.autoExposure ? autoExposureStops(out.radiance) : 0.0);
+  Image display = toDisplay(out.radiance, float(stops), scene.render.toneMap);
   const std::string refPath = test::sourcePath("tests/references/" + name + ".png");
   ASSERT_TRUE(fs::exists(refPath))
       << "no reference " << refPath << "; run tools/update-references.sh";

@@ -447,3 +447,73 @@ TEST(Clouds, TheImageBasedLightSeesThemAndTheSunsDiscHidesBehindThem) {
                           "clouds.json", "."),
                InputError);
 }
+
+// The sun of an image sky (estimateSun, removeSun): known answers on made-up cubes.
+namespace {
+
+// A uniform grey sky with a sun of excess radiance `sun` in the texels within 1 degree
+// of direction d; returns the excess irradiance it adds (the sum over those texels).
+glm::dvec3 paintSun(Cubemap& cube, const glm::dvec3& d, const glm::dvec3& sky,
+                    const glm::dvec3& sun, double clipAt = 1e30) {
+  glm::dvec3 irradiance(0.0);
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < cube.size; ++y)
+      for (int x = 0; x < cube.size; ++x) {
+        const glm::dvec3 dir = glm::normalize(
+            worldFromCube(cubeDirection(f, (x + 0.5) / cube.size, (y + 0.5) / cube.size)));
+        glm::dvec3 c = sky;
+        if (glm::dot(dir, d) >= std::cos(glm::radians(1.0))) {
+          c = glm::min(sky + sun, glm::dvec3(clipAt));
+          irradiance += (c - sky) * texelSolidAngle(x, y, cube.size);
+        }
+        for (int ch = 0; ch < 3; ++ch) cube.faces[size_t(f)].at(x, y, ch) = float(c[ch]);
+      }
+  return irradiance;
+}
+
+}  // namespace
+
+TEST(SunEstimate, AnHdrSunIsMeasuredAndRemovedFromTheSky) {
+  Cubemap cube = makeGradientSky(glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0), 128);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(0.3, 0.6, -0.5)), sky(0.4, 0.5, 0.6);
+  const glm::dvec3 excess = paintSun(cube, d, sky, glm::dvec3(2000.0, 1800.0, 1500.0));
+  const SunEstimate e = estimateSun(cube, d, projectSH9(cube));
+  EXPECT_TRUE(e.measured);
+  const double expected = 0.2126 * excess.x + 0.7152 * excess.y + 0.0722 * excess.z;
+  EXPECT_NEAR(e.irradiance, expected, 1e-6 * expected);
+  EXPECT_NEAR(e.colour.x / e.colour.z, 2000.0 / 1500.0, 1e-6);
+  // Without its sun the sky is the uniform grey again, and so is its light.
+  removeSun(cube, d);
+  for (int f = 0; f < 6; ++f)
+    for (float v : cube.faces[size_t(f)].pixels) ASSERT_LE(v, 0.6f + 1e-6f);
+  const glm::dvec3 e0 = shIrradianceOverPi(projectSH9(cube), {0.0, 1.0, 0.0});
+  EXPECT_NEAR(e0.y, 0.5, 1e-3);
+}
+
+TEST(SunEstimate, AClippedSunIsFourTimesTheSkysLightAndAutoNeedsAnImageSky) {
+  Cubemap cube = makeGradientSky(glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0), 64);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(-0.5, 0.5, 0.2)), sky(0.3, 0.35, 0.45);
+  paintSun(cube, d, sky, glm::dvec3(5.0), 1.0);  // an 8-bit image: the sun is white, 1
+  const SH9 sh = projectSH9(cube);
+  const SunEstimate e = estimateSun(cube, d, sh);
+  EXPECT_FALSE(e.measured);
+  const glm::dvec3 level = shIrradianceOverPi(sh, {0.0, 1.0, 0.0});
+  EXPECT_NEAR(e.irradiance,
+              kClippedSunToSky * M_PI * (0.2126 * level.x + 0.7152 * level.y + 0.0722 * level.z),
+              1e-9);
+  EXPECT_NEAR(0.2126 * e.colour.x + 0.7152 * e.colour.y + 0.0722 * e.colour.z, 1.0, 1e-9);
+  // "auto" is for image skies; anything else is refused by its key.
+  for (const char* key : {"intensity", "colour"}) {
+    const std::string text = std::string(R"({"sun": {")") + key + R"(": "auto"}})";
+    try {
+      loadSkyAsset(parseScene(text, "auto.json", "."));
+      ADD_FAILURE() << key << ": a procedural sky has no sun to measure";
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find(std::string("sun.") + key), std::string::npos)
+          << err.what();
+    }
+    EXPECT_THROW(
+        parseScene(std::string(R"({"sun": {")") + key + R"(": "bright"}})", "auto.json", "."),
+        InputError);
+  }
+}

@@ -376,6 +376,9 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
     stats["sky_prefilter_ms"] = result.stats.skyPrefilterMs;
     stats["sky_prefilter_from_cache"] = result.stats.skyPrefilterFromCache;
     stats["sun_direction"] = {scene.sun.direction.x, scene.sun.direction.y, scene.sun.direction.z};
+    stats["sun_intensity"] = scene.sun.intensity;
+    stats["sun_colour"] = {scene.sun.colour.x, scene.sun.colour.y, scene.sun.colour.z};
+    stats["sun_measured_in_sky"] = sky.foundSun ? json(sky.foundSun->measured) : json(nullptr);
     writeJson(statsPath, stats);
   }
   if (!a.quiet) {

@@ -6,9 +6,17 @@
 namespace terra {
 
 void resolveAutoSun(Scene& scene, const SkyAsset& sky) {
-  if (!scene.sun.autoDirection) return;
-  TM_CHECK_MSG(sky.foundSunDirection.has_value(), "an auto sun needs the sky's sun direction");
-  scene.sun.direction = worldFromSkyFrame(scene, *sky.foundSunDirection);
+  SunDesc& sun = scene.sun;
+  if (sun.autoDirection) {
+    TM_CHECK_MSG(sky.foundSunDirection.has_value(), "an auto sun needs the sky's sun direction");
+    sun.direction = worldFromSkyFrame(scene, *sky.foundSunDirection);
+  }
+  if (sun.autoIntensity || sun.autoColour) {
+    TM_CHECK_MSG(sky.foundSun.has_value(), "an auto sun needs the sky's measured sun");
+    // The image is scaled by sky.intensity in the shader, so its sun is too.
+    if (sun.autoIntensity) sun.intensity = sky.foundSun->irradiance * scene.sky.intensity;
+    if (sun.autoColour) sun.colour = sky.foundSun->colour;
+  }
 }
 
 void prepareScene(Scene& scene, const SkyAsset& sky, const TerrainAsset& terrain) {

@@ -16,8 +16,8 @@
 
 namespace terra {
 
-// Step 3a alone: the sun direction of an "auto" sun from the sky (a sky swap needs
-// only this). Nothing happens for a sun given as a direction.
+// Step 3a alone: the direction, intensity and colour of an "auto" sun from the sky (a
+// sky swap needs only this). Nothing happens for a sun given in numbers.
 void resolveAutoSun(Scene& scene, const SkyAsset& sky);
 
 // Step 3: resolveAutoSun, then placeOnGround (sdf/sdf_scene.h).

@@ -91,6 +91,8 @@ struct SunDesc {
   bool autoDirection = false;            // "auto": found from the sky's brightest region
   glm::dvec3 colour{1.0, 0.95, 0.85};    // linear RGB
   double intensity = 3.0;                // irradiance scale (radiance units)
+  // "auto": measured in the sky image (sky/cubemap.h estimateSun), in balance with it.
+  bool autoIntensity = false, autoColour = false;
   // The sun's light at the ground is what the atmosphere (sky/atmosphere.h) leaves of
   // colour x intensity along its direction, as seen from sea level: red and dim at sunset.
   bool throughAtmosphere = false;

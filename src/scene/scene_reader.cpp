@@ -201,8 +201,20 @@ void readSun(JsonReader& r, SunDesc& sun) {
   } else {
     sun.direction = normalised(r, "sun.direction", r.vec3("sun.direction", sun.direction));
   }
-  sun.colour = r.vec3("sun.colour", sun.colour, 0.0, kMaxRadiance);
-  sun.intensity = r.number("sun.intensity", sun.intensity, 0.0, 1e6);
+  if (auto word = r.stringIfString("sun.colour")) {
+    if (*word != "auto")
+      r.fail("sun.colour", "expected [r, g, b] or \"auto\", got '" + *word + "'");
+    sun.autoColour = true;
+  } else {
+    sun.colour = r.vec3("sun.colour", sun.colour, 0.0, kMaxRadiance);
+  }
+  if (auto word = r.stringIfString("sun.intensity")) {
+    if (*word != "auto")
+      r.fail("sun.intensity", "expected a number or \"auto\", got '" + *word + "'");
+    sun.autoIntensity = true;
+  } else {
+    sun.intensity = r.number("sun.intensity", sun.intensity, 0.0, 1e6);
+  }
   sun.shadows = r.boolean("sun.shadows", sun.shadows);
   sun.throughAtmosphere = r.boolean("sun.through_atmosphere", sun.throughAtmosphere);
   sun.shadowAngularRadiusDeg =

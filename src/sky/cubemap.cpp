@@ -259,6 +259,82 @@ glm::dvec3 findSunDirection(const Cubemap& cube) {
   return glm::length(sum) > 0.0 ? glm::normalize(sum) : bestDir;
 }
 
+namespace {
+
+double luminanceOf(const glm::dvec3& c) {
+  return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+}
+
+// The sky around the sun: the texel of median luminance in the ring 6 to 10 degrees out.
+glm::dvec3 skyAroundSun(const Cubemap& cube, const glm::dvec3& sun) {
+  const double inner = std::cos(glm::radians(6.0)), outer = std::cos(glm::radians(10.0));
+  std::vector<std::pair<double, glm::dvec3>> ring;
+  for (int face = 0; face < 6; ++face)
+    for (int y = 0; y < cube.size; ++y)
+      for (int x = 0; x < cube.size; ++x) {
+        const double c = glm::dot(glm::normalize(worldFromCube(cubeDirection(
+                                      face, (x + 0.5) / cube.size, (y + 0.5) / cube.size))),
+                                  sun);
+        if (c > inner || c < outer) continue;
+        const glm::dvec3 t(cube.texel(face, x, y));
+        ring.push_back({luminanceOf(t), t});
+      }
+  if (ring.empty()) return glm::dvec3(0.0);
+  std::nth_element(ring.begin(), ring.begin() + std::ptrdiff_t(ring.size() / 2), ring.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return ring[ring.size() / 2].second;
+}
+
+// Calls fn(face, x, y, texel) for every texel within kSunRegionDegrees of sun.
+template <typename Fn>
+void forEachSunTexel(const Cubemap& cube, const glm::dvec3& sun, Fn&& fn) {
+  const double region = std::cos(glm::radians(kSunRegionDegrees));
+  for (int face = 0; face < 6; ++face)
+    for (int y = 0; y < cube.size; ++y)
+      for (int x = 0; x < cube.size; ++x)
+        if (glm::dot(glm::normalize(worldFromCube(
+                         cubeDirection(face, (x + 0.5) / cube.size, (y + 0.5) / cube.size))),
+                     sun) >= region)
+          fn(face, x, y, glm::dvec3(cube.texel(face, x, y)));
+}
+
+// Above this luminance a texel cannot come from an 8-bit image (decoded to [0, 1]).
+constexpr double kClippedLuminance = 1.001;
+
+}  // namespace
+
+SunEstimate estimateSun(const Cubemap& cube, const glm::dvec3& sunDirection, const SH9& sh) {
+  const glm::dvec3 sun = glm::normalize(sunDirection);
+  const glm::dvec3 around = skyAroundSun(cube, sun);
+  glm::dvec3 excess(0.0), sum(0.0);
+  double peak = 0.0;
+  int count = 0;
+  forEachSunTexel(cube, sun, [&](int, int x, int y, const glm::dvec3& t) {
+    excess += glm::max(t - around, glm::dvec3(0.0)) * texelSolidAngle(x, y, cube.size);
+    sum += t;
+    peak = std::max(peak, luminanceOf(t));
+    ++count;
+  });
+  SunEstimate e;
+  e.measured = peak > kClippedLuminance;
+  const glm::dvec3 colour = e.measured ? excess : sum / double(std::max(count, 1));
+  const double lum = luminanceOf(colour);
+  e.colour = lum > 0.0 ? colour / lum : glm::dvec3(1.0);
+  e.irradiance = e.measured
+                     ? luminanceOf(excess)
+                     : kClippedSunToSky * kPi * luminanceOf(shIrradianceOverPi(sh, {0, 1, 0}));
+  return e;
+}
+
+void removeSun(Cubemap& cube, const glm::dvec3& sunDirection) {
+  const glm::dvec3 sun = glm::normalize(sunDirection);
+  const glm::dvec3 around = skyAroundSun(cube, sun);
+  forEachSunTexel(cube, sun, [&](int face, int x, int y, const glm::dvec3& t) {
+    for (int ch = 0; ch < 3; ++ch)
+      cube.faces[size_t(face)].at(x, y, ch) = float(std::min(t[ch], around[ch]));
+  });
+}
+
 Cubemap cubemapFromEquirect(const Image& eq, int faceSize) {
   Cubemap c;
   c.size = faceSize;

@@ -67,6 +67,27 @@ std::array<glm::vec4, 9> shShaderCoefficients(const SH9& sh);
 // luminance-weighted copy, refined by the centroid around it.
 glm::dvec3 findSunDirection(const Cubemap& cube);
 
+// The sun of an image sky, for a scene whose sun.intensity or sun.colour is "auto", so
+// that the sun and the sky's light are in balance. An HDR sky holds the sun's radiance:
+// its irradiance is the excess over the surrounding sky (the median of the ring 6 to 10
+// degrees out) summed over the texels within kSunRegionDegrees, its colour that excess's.
+// An 8-bit sky clips the sun, so its irradiance cannot be read: it is taken as
+// kClippedSunToSky times the sky's own irradiance on level ground (a clear day's ratio of
+// direct to diffuse light), its colour the mean of the clipped region's.
+inline constexpr double kSunRegionDegrees = 4.0;
+inline constexpr double kClippedSunToSky = 4.0;
+struct SunEstimate {
+  glm::dvec3 colour{1.0};   // linear RGB, luminance 1
+  double irradiance = 0.0;  // at normal incidence, as sun.intensity (radiance x steradians)
+  bool measured = false;    // true: read from an HDR sun; false: the image clips it
+};
+SunEstimate estimateSun(const Cubemap& cube, const glm::dvec3& sunDirection, const SH9& sh);
+
+// An HDR sky less its sun: within kSunRegionDegrees of sunDirection, texels brighter than
+// the surrounding sky are set to it, so that a scene that lights with the measured sun
+// does not count it twice (once as the sun, once in the image-based light).
+void removeSun(Cubemap& cube, const glm::dvec3& sunDirection);
+
 // --- Making cubemaps ---------------------------------------------------------------
 
 // Reads a sky: a folder of six faces (px/nx/py/ny/pz/nz, posx/negx/..., or

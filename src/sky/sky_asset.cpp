@@ -90,6 +90,9 @@ SkyAsset loadSkyAsset(const Scene& scene, bool preview) {
     if (scene.sun.autoDirection)
       throw InputError(scene.file + ": sun.direction",
                        "'auto' needs a cubemap sky to find the sun in");
+    if (scene.sun.autoIntensity || scene.sun.autoColour)
+      throw InputError(scene.file + (scene.sun.autoIntensity ? ": sun.intensity" : ": sun.colour"),
+                       "'auto' needs a cubemap sky to measure the sun in");
     const glm::dvec3 sunInSky = skyFrameFromWorld(scene, scene.sun.direction);
     if (sky.type == SkyType::Gradient) {
       a.cube = makeGradientSky(sky.zenith, sky.horizon, sky.ground, sky.resolution);
@@ -116,6 +119,18 @@ SkyAsset loadSkyAsset(const Scene& scene, bool preview) {
   // SH9 holds only bands 0-2: a 32-pixel copy of the sky gives the same coefficients to
   // a few parts in a thousand at a fraction of the cost of the full faces.
   a.sh = projectSH9(downsampleCubemap(a.cube, 32));
+  if (sky.type == SkyType::Cubemap && (scene.sun.autoIntensity || scene.sun.autoColour)) {
+    const glm::dvec3 sunInSky = a.foundSunDirection
+                                    ? *a.foundSunDirection
+                                    : skyFrameFromWorld(scene, glm::normalize(scene.sun.direction));
+    a.foundSun = estimateSun(a.cube, sunInSky, a.sh);
+    // The measured sun lights the scene as the sun: left in the image, the image-based
+    // light would count it a second time.
+    if (a.foundSun->measured && scene.sun.autoIntensity) {
+      removeSun(a.cube, sunInSky);
+      a.sh = projectSH9(downsampleCubemap(a.cube, 32));
+    }
+  }
   a.hash = cubemapHash(a.cube);
   a.loadMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

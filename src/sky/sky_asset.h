@@ -20,6 +20,9 @@ struct SkyAsset {
   // The brightest region's direction in the sky's frame, when the scene's sun is "auto"
   // (prepareScene turns it into the world sun direction).
   std::optional<glm::dvec3> foundSunDirection;
+  // The sun measured in the image, when the scene's sun.intensity or sun.colour is "auto"
+  // (estimateSun; its irradiance before sky.intensity).
+  std::optional<SunEstimate> foundSun;
   uint64_t hash = 0;
   double loadMs = 0.0;
 };
