@@ -28,6 +28,14 @@ double displayedMse(const Scene& scene, const Image& a, const Image& b) {
   return sum / double(da.pixels.size());
 }
 
+// The default scene at a small size, with its assets.
+LoadedScene defaultSceneAt(int width, int height) {
+  Scene authored = loadScene(test::sourcePath("scenes/default.json"));
+  authored.render.width = width;
+  authored.render.height = height;
+  return loadSceneAssets(authored);
+}
+
 RenderOutput renderAt(const LoadedScene& loaded, int spp, double threshold) {
   Scene s = loaded.scene;
   s.render.spp = spp;
@@ -38,10 +46,7 @@ RenderOutput renderAt(const LoadedScene& loaded, int spp, double threshold) {
 }  // namespace
 
 TEST(AdaptiveSampling, AThresholdNoPixelMeetsIsTheFixedImageBitForBit) {
-  Scene authored = loadScene(test::sourcePath("scenes/default.json"));
-  authored.render.width = 96;
-  authored.render.height = 54;
-  const LoadedScene loaded = loadSceneAssets(authored);
+  const LoadedScene loaded = defaultSceneAt(96, 54);
   const RenderOutput fixed = renderAt(loaded, 8, 0.0);
   const RenderOutput adaptive = renderAt(loaded, 8, 1e-9);
   EXPECT_EQ(adaptive.radiance.pixels, fixed.radiance.pixels);
@@ -70,10 +75,7 @@ TEST(AdaptiveSampling, ASceneWithoutNoiseStopsEveryPixelAtTheMinimum) {
 }
 
 TEST(AdaptiveSampling, OnTheDefaultSceneItBeatsFixedSamplingForTheSamplesItTakes) {
-  Scene authored = loadScene(test::sourcePath("scenes/default.json"));
-  authored.render.width = 160;
-  authored.render.height = 90;
-  const LoadedScene loaded = loadSceneAssets(authored);
+  const LoadedScene loaded = defaultSceneAt(160, 90);
   const RenderOutput reference = renderAt(loaded, 256, 0.0);
   const RenderOutput adaptive = renderAt(loaded, 32, 0.02);
   const double mean = adaptive.stats.samplesPerPixelMean;

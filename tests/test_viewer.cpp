@@ -129,3 +129,33 @@ TEST(Viewer, RecordsAPathThatAShotListRenders) {
   for (const char* f : {"frames/0000.png", "frames/0001.png", "frames/0002.png"})
     EXPECT_TRUE(fs::exists(dir.file(f))) << f;
 }
+
+// render.auto_exposure in the viewer: the exposure it settles on, looking at a still
+// view, is the one the headless render of the same view adds (both measure the image's
+// log-average luminance).
+TEST(Viewer, AutoExposureSettlesWhereTheHeadlessRenderPutsIt) {
+  if (run("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  test::TempDir dir;
+  std::ofstream(dir.file("dim.json"))
+      << R"({"camera": {"position": [0, 300, 600], "yaw": 0, "pitch": 12, "fov": 60},
+             "terrain": {"heightmap": ")"
+      << test::sourcePath("textures/hills_1025.png")
+      << R"(", "size": [4096, 4096], "height_range": [0, 420]},
+             "sun": {"direction": [-0.72, 0.42, -0.25], "intensity": 0.3},
+             "sky": {"intensity": 0.1},
+             "render": {"width": 96, "height": 54, "spp": 8, "auto_exposure": true}})";
+  ASSERT_EQ(run("cd " + dir.path().string() + " && xvfb-run -a -s '-screen 0 640x480x24' " +
+                TERRAMARCH_VIEWER + " dim.json --frames 40 --width 96 --height 54 --stats view.json" +
+                " > out.txt 2> err.txt"),
+            0)
+      << std::ifstream(dir.file("err.txt")).rdbuf();
+  ASSERT_EQ(run("cd " + dir.path().string() + " && " + TERRAMARCH_BINARY +
+                " render dim.json -o dim.png --stats cli.json -q"),
+            0);
+  const nlohmann::json view = nlohmann::json::parse(std::ifstream(dir.file("view.json")));
+  const nlohmann::json cli = nlohmann::json::parse(std::ifstream(dir.file("cli.json")));
+  const double viewerStops = double(view["auto_exposure_stops"]);
+  const double cliStops = double(cli["auto_exposure_stops"]);
+  EXPECT_GT(cliStops, 2.0) << "a dim scene is brightened";
+  EXPECT_NEAR(viewerStops, cliStops, 0.2);
+}

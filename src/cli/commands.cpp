@@ -355,8 +355,10 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
     bar->advance();
   });
   if (bar) bar->finish();
+  // render.auto_exposure: the stops that bring the image to middle grey (PNG output; an
+  // EXR stays linear and unscaled). Reported in the stats either way.
+  const double autoStops = scene.render.autoExposure ? autoExposureStops(result.radiance) : 0.0;
   if (imageExtension(out) == "png") {
-    const double autoStops = scene.render.autoExposure ? autoExposureStops(result.radiance) : 0.0;
     Image display =
         toDisplay(result.radiance, float(scene.render.exposure + autoStops), scene.render.toneMap);
     writePng8(out, display);
@@ -379,6 +381,7 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
     stats["sun_intensity"] = scene.sun.intensity;
     stats["sun_colour"] = {scene.sun.colour.x, scene.sun.colour.y, scene.sun.colour.z};
     stats["sun_measured_in_sky"] = sky.foundSun ? json(sky.foundSun->measured) : json(nullptr);
+    stats["auto_exposure_stops"] = autoStops;
     writeJson(statsPath, stats);
   }
   if (!a.quiet) {

@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/memory.h"
+#include "core/tonemap.h"
 #include "render/camera.h"
 #include "render/frame_setup.h"
 #include "scene/enums.h"
@@ -459,6 +460,8 @@ void Viewer::panel() {
   }
   float exposure = float(scene.render.exposure);
   if (ImGui::SliderFloat("exposure", &exposure, -4.0f, 4.0f)) scene.render.exposure = exposure;
+  ImGui::SameLine();
+  ImGui::Checkbox("auto", &scene.render.autoExposure);  // adds the measured stops
   ImGui::SliderFloat("target fps", &targetFps_, 5.0f, 60.0f);
   if (ImGui::CollapsingHeader("heightmaps ([ ])"))
     for (const auto& h : heightmaps_)
@@ -502,6 +505,33 @@ void Viewer::renderFrame() {
   ++samples_;
 }
 
+// The accumulated image is measured every kAutoExposureSeconds (a read-back of the
+// rendered region, a few milliseconds at 640x360), and the exposure moves towards its
+// autoExposureStops with a time constant of kAutoExposureAdaptSeconds, so that walking
+// from shade into sun brightens and darkens the view smoothly rather than at once.
+void Viewer::adaptExposure(double dt) {
+  constexpr double kAutoExposureSeconds = 0.1, kAutoExposureAdaptSeconds = 0.4;
+  const Scene& scene = session_->scene();
+  sinceAutoExposure_ += dt;
+  if (!scene.render.autoExposure || samples_ == 0 || renderW_ <= 0 || renderH_ <= 0) return;
+  if (haveAutoStops_ && sinceAutoExposure_ < kAutoExposureSeconds) return;
+  std::vector<float> rgba(size_t(renderW_) * renderH_ * 4);
+  glGetTextureSubImage(session_->renderer().radianceTexture(), 0, 0, 0, 0, renderW_, renderH_, 1,
+                       GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)), rgba.data());
+  Image mean = makeImage(renderW_, renderH_, 3);
+  const float inv = 1.0f / float(samples_);
+  for (size_t p = 0; p < size_t(renderW_) * renderH_; ++p)
+    for (int c = 0; c < 3; ++c) mean.pixels[p * 3 + c] = rgba[p * 4 + c] * inv;
+  const double target = autoExposureStops(mean);
+  autoStops_ =
+      haveAutoStops_
+          ? autoStops_ + (target - autoStops_) *
+                             (1.0 - std::exp(-sinceAutoExposure_ / kAutoExposureAdaptSeconds))
+          : target;
+  haveAutoStops_ = true;
+  sinceAutoExposure_ = 0.0;
+}
+
 void Viewer::display() {
   int w, h;
   glfwGetFramebufferSize(window_, &w, &h);
@@ -514,7 +544,8 @@ void Viewer::display() {
   glBindVertexArray(vao_);
   glBindTextureUnit(ids::kUnitDisplayInput, session_->renderer().radianceTexture());
   glProgramUniform1f(displayProgram_, 0, 1.0f / float(std::max(samples_, 1)));
-  glProgramUniform1f(displayProgram_, 1, float(std::exp2(scene.render.exposure)));
+  const double stops = scene.render.exposure + (scene.render.autoExposure ? autoStops_ : 0.0);
+  glProgramUniform1f(displayProgram_, 1, float(std::exp2(stops)));
   glProgramUniform1i(displayProgram_, 2, int(scene.render.toneMap));
   glProgramUniform2f(displayProgram_, 3, float(w), float(h));
   glProgramUniform2f(displayProgram_, 4, 1.0f, 1.0f);
@@ -527,6 +558,7 @@ void Viewer::writeStats(const std::string& path) const {
   const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
   const glm::dvec3 p = camera_.position();
   const TerrainAsset& terrain = session_->terrain();
+  const Scene& scene = session_->scene();
   nlohmann::json j = {
       {"frames", frame_},
       {"camera_position", {p.x, p.y, p.z}},
@@ -537,6 +569,7 @@ void Viewer::writeStats(const std::string& path) const {
       {"moving_frame_ms_median", median},
       {"moving_fps_median", median > 0 ? 1000.0 / median : 0.0},
       {"resolution_scale", scale_},
+      {"auto_exposure_stops", scene.render.autoExposure ? autoStops_ : 0.0},
       {"samples", samples_},
       {"heightmap", session_->scene().terrain.heightmap},
       {"sky", session_->sky().source},
@@ -570,6 +603,7 @@ int Viewer::run() {
     auto r0 = std::chrono::steady_clock::now();
     const bool wasMoving = moved_;
     renderFrame();
+    adaptExposure(dt);
     display();
     glFinish();
     lastFrameMs_ = msSince(r0);

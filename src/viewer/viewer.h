@@ -69,6 +69,7 @@ class Viewer final : public ScriptTarget {
   MoveInput input() const;
   void renderFrame();
   void display();
+  void adaptExposure(double dt);
   void hud();
   void panel();
   void screenshot(const std::string& path);
@@ -97,6 +98,11 @@ class Viewer final : public ScriptTarget {
   double scale_ = 1.0;  // render resolution / window resolution
   float targetFps_ = 20.0f;
   double lastFrameMs_ = 0.0, fps_ = 0.0;
+  // render.auto_exposure in the viewer: the stops added to render.exposure, adapting to
+  // the image's log-average luminance as an eye does (adaptExposure).
+  double autoStops_ = 0.0;
+  bool haveAutoStops_ = false;
+  double sinceAutoExposure_ = 0.0;  // seconds since the image was last measured
   int renderW_ = 0, renderH_ = 0;
   std::string message_;  // the last load error, shown in the panel
   int frame_ = 0;
