@@ -57,7 +57,12 @@ TEST(Viewer, ScriptedWalkSwapAndSavedShot) {
       << err.str();
   EXPECT_NE(std::string(st["sky"]).find("textures/skies/sunset"), std::string::npos);
   EXPECT_EQ(int(st["program_compiles_after_start"]), 0);
-  EXPECT_GT(int(st["samples"]), 4);  // refined progressively once still
+  EXPECT_GT(int(st["samples"]), 4);  // refined progressively once still, a few tiles a frame
+  // The frame-time distributions, moving and still, and the least resolution scale used.
+  for (const char* k : {"moving_frame_ms", "still_frame_ms"})
+    for (const char* q : {"median", "p95", "max"}) EXPECT_GE(double(st[k][q]), 0.0) << k << q;
+  EXPECT_TRUE(st["still_frame_ms"].contains("frames"));  // after the first second only
+  EXPECT_LE(double(st["resolution_scale_min"]), 1.0);
 
   Image before = readImage(dir.file("before_swap.png")), after = readImage(dir.file("after.png"));
   ASSERT_EQ(before.pixels.size(), after.pixels.size());
@@ -144,10 +149,11 @@ TEST(Viewer, AutoExposureSettlesWhereTheHeadlessRenderPutsIt) {
              "sun": {"direction": [-0.72, 0.42, -0.25], "intensity": 0.3},
              "sky": {"intensity": 0.1},
              "render": {"width": 96, "height": 54, "spp": 8, "auto_exposure": true}})";
-  ASSERT_EQ(run("cd " + dir.path().string() + " && xvfb-run -a -s '-screen 0 640x480x24' " +
-                TERRAMARCH_VIEWER + " dim.json --frames 40 --width 96 --height 54 --stats view.json" +
-                " > out.txt 2> err.txt"),
-            0)
+  ASSERT_EQ(
+      run("cd " + dir.path().string() + " && xvfb-run -a -s '-screen 0 640x480x24' " +
+          TERRAMARCH_VIEWER + " dim.json --frames 40 --width 96 --height 54 --stats view.json" +
+          " > out.txt 2> err.txt"),
+      0)
       << std::ifstream(dir.file("err.txt")).rdbuf();
   ASSERT_EQ(run("cd " + dir.path().string() + " && " + TERRAMARCH_BINARY +
                 " render dim.json -o dim.png --stats cli.json -q"),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -213,9 +214,12 @@ struct Renderer::Impl {
 
   // One jittered sample of the whole image, tile by tile; afterTile runs after each draw.
   // With an adaptive sampler, tiles whose pixels have all stopped are not drawn.
+  // tileBegin, tileEnd: the tiles drawn, in row-major order from the bottom left (the
+  // viewer's sliced refinement draws a few each frame).
   void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex,
                   int tile, const std::function<void()>& afterTile,
-                  const AdaptiveSampler* adaptive = nullptr) {
+                  const AdaptiveSampler* adaptive = nullptr, int tileBegin = 0,
+                  int tileEnd = std::numeric_limits<int>::max()) {
     FrameUniforms u =
         makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
     glNamedBufferSubData(frameUbo.get(), 0, sizeof u, &u);
@@ -234,6 +238,8 @@ struct Renderer::Impl {
     const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
+        const int index = ty * tilesX + tx;
+        if (index < tileBegin || index >= tileEnd) continue;
         if (adaptive &&
             !adaptive->anyActiveIn(tx * tile, ty * tile, (tx + 1) * tile, (ty + 1) * tile)) {
           if (afterTile) afterTile();
@@ -481,6 +487,35 @@ void Renderer::renderSample(const Scene& scene, int width, int height, int sampl
   m.beginPass(prog.program, scene, width, height, sampleIndex == 0);
   m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
                {});
+  m.endPass();
+}
+
+void Renderer::warmUp(const Scene& scene, int width, int height) {
+  Impl& m = *impl_;
+  TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before warmUp");
+  const TerrainProgram& prog =
+      m.terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive));
+  m.beginPass(prog.program, scene, width, height, true);
+  const CameraBasis cam = makeCamera(scene.camera);
+  for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
+  m.endPass();
+  glFinish();
+}
+
+int Renderer::tileCount(int width, int height, int tile) {
+  return ((width + tile - 1) / tile) * ((height + tile - 1) / tile);
+}
+
+void Renderer::renderSampleTiles(const Scene& scene, int width, int height, int sampleIndex,
+                                 int tileBegin, int tileEnd, int tile) {
+  Impl& m = *impl_;
+  TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
+  TM_CHECK(tile > 0 && tileBegin >= 0 && tileBegin < tileEnd);
+  const TerrainProgram& prog =
+      m.terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive));
+  m.beginPass(prog.program, scene, width, height, sampleIndex == 0 && tileBegin == 0);
+  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, tile, {}, nullptr,
+               tileBegin, tileEnd);
   m.endPass();
 }
 

@@ -115,6 +115,7 @@ Viewer::~Viewer() {
   }
   // GL objects before the window that holds their context.
   if (vao_) glDeleteVertexArrays(1, &vao_);
+  if (preview_) glDeleteTextures(1, &preview_);
   displayPrograms_.reset();
   session_.reset();
   if (window_) glfwDestroyWindow(window_);
@@ -481,6 +482,11 @@ void Viewer::panel() {
 
 // Renders one frame: a new sample of the current view, or a fresh low-resolution
 // image while moving.
+// Still refinement: tiles of this many pixels square (several of llvmpipe's 64-pixel
+// bins, so both threads work), as many a frame as fit in the budget.
+constexpr int kRefineTilePixels = 96;
+constexpr double kRefineBudgetMs = 35.0;
+
 void Viewer::renderFrame() {
   int w, h;
   glfwGetFramebufferSize(window_, &w, &h);
@@ -494,15 +500,56 @@ void Viewer::renderFrame() {
   // a new accumulation: samples of another size must not be summed with these (they
   // were, after a sky swap on a loaded machine, and the image came out too dark).
   if (moved_ || renderW != renderW_ || renderH != renderH_) {
+    // Stopping after a move: the moving frame stands in for the pixels that the first
+    // full-size sample has not reached yet (display.frag).
+    previewInvSamples_ = 0.0f;
+    if (!moved_ && samples_ > 0) {
+      if (preview_) glDeleteTextures(1, &preview_);
+      glCreateTextures(GL_TEXTURE_2D, 1, &preview_);
+      glTextureStorage2D(preview_, 1, GL_RGBA32F, renderW_, renderH_);
+      glTextureParameteri(preview_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTextureParameteri(preview_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(preview_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glCopyImageSubData(session_->renderer().radianceTexture(), GL_TEXTURE_2D, 0, 0, 0, 0,
+                         preview_, GL_TEXTURE_2D, 0, 0, 0, 0, renderW_, renderH_, 1);
+      previewInvSamples_ = 1.0f / float(samples_);
+    }
     samples_ = 0;
+    tileCursor_ = 0;
   } else if (samples_ >= maxSamples_) {
     return;
   }
   renderW_ = renderW;
   renderH_ = renderH;
-  session_->renderer().renderSample(scene, renderW_, renderH_, samples_);
-  if (session_->renderer().lastCompileMs() > 0.0 && frame_ > 0) ++compilesAfterStart_;
-  ++samples_;
+  Renderer& renderer = session_->renderer();
+  // Both of the program's states compiled up front: the refinement's first sample after
+  // a stop would otherwise wait for the driver's JIT (about a second on llvmpipe).
+  if (warmedProgram_ != featuresFor(scene)) {
+    renderer.warmUp(scene, renderW_, renderH_);
+    warmedProgram_ = featuresFor(scene);
+    samples_ = 0;
+    tileCursor_ = 0;
+  }
+  if (moved_) {
+    renderer.renderSample(scene, renderW_, renderH_, samples_);
+    ++samples_;
+  } else {
+    // Still: refinement a tile at a time, as many as fit the frame's budget, so that
+    // input is read between them however slow a full sample is.
+    const int tiles = Renderer::tileCount(renderW_, renderH_, kRefineTilePixels);
+    const auto t0 = std::chrono::steady_clock::now();
+    do {
+      renderer.renderSampleTiles(scene, renderW_, renderH_, samples_, tileCursor_, tileCursor_ + 1,
+                                 kRefineTilePixels);
+      glFinish();
+      if (++tileCursor_ == tiles) {
+        tileCursor_ = 0;
+        ++samples_;
+        previewInvSamples_ = 0.0f;  // every pixel has a sample of its own now
+      }
+    } while (samples_ < maxSamples_ && msSince(t0) < kRefineBudgetMs);
+  }
+  if (renderer.lastCompileMs() > 0.0 && frame_ > 0) ++compilesAfterStart_;
 }
 
 // The accumulated image is measured every kAutoExposureSeconds (a read-back of the
@@ -519,9 +566,10 @@ void Viewer::adaptExposure(double dt) {
   glGetTextureSubImage(session_->renderer().radianceTexture(), 0, 0, 0, 0, renderW_, renderH_, 1,
                        GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)), rgba.data());
   Image mean = makeImage(renderW_, renderH_, 3);
-  const float inv = 1.0f / float(samples_);
-  for (size_t p = 0; p < size_t(renderW_) * renderH_; ++p)
+  for (size_t p = 0; p < size_t(renderW_) * renderH_; ++p) {
+    const float inv = rgba[p * 4 + 3] > 0.5f ? 1.0f / rgba[p * 4 + 3] : 0.0f;  // per-pixel count
     for (int c = 0; c < 3; ++c) mean.pixels[p * 3 + c] = rgba[p * 4 + c] * inv;
+  }
   const double target = autoExposureStops(mean);
   autoStops_ =
       haveAutoStops_
@@ -543,7 +591,10 @@ void Viewer::display() {
   glUseProgram(displayProgram_);
   glBindVertexArray(vao_);
   glBindTextureUnit(ids::kUnitDisplayInput, session_->renderer().radianceTexture());
-  glProgramUniform1f(displayProgram_, 0, 1.0f / float(std::max(samples_, 1)));
+  // Unit 1 must hold a texture even without a preview; the uniform then ignores it.
+  glBindTextureUnit(ids::kUnitDisplayPreview,
+                    preview_ ? preview_ : session_->renderer().radianceTexture());
+  glProgramUniform1f(displayProgram_, 0, preview_ ? previewInvSamples_ : 0.0f);
   const double stops = scene.render.exposure + (scene.render.autoExposure ? autoStops_ : 0.0);
   glProgramUniform1f(displayProgram_, 1, float(std::exp2(stops)));
   glProgramUniform1i(displayProgram_, 2, int(scene.render.toneMap));
@@ -552,8 +603,22 @@ void Viewer::display() {
   glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
+namespace {
+
+// The median, 95th percentile and maximum of frame times, ms (zeros for none).
+nlohmann::json frameTimeSummary(std::vector<double> ms) {
+  if (ms.empty()) return {{"median", 0.0}, {"p95", 0.0}, {"max", 0.0}, {"frames", 0}};
+  std::sort(ms.begin(), ms.end());
+  return {{"median", ms[ms.size() / 2]},
+          {"p95", ms[std::min(ms.size() - 1, ms.size() * 95 / 100)]},
+          {"max", ms.back()},
+          {"frames", ms.size()}};
+}
+
+}  // namespace
+
 void Viewer::writeStats(const std::string& path) const {
-  std::vector<double> sorted = movingFrameMs_;
+  std::vector<double> sorted = allMovingFrameMs_;
   std::sort(sorted.begin(), sorted.end());
   const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
   const glm::dvec3 p = camera_.position();
@@ -569,6 +634,9 @@ void Viewer::writeStats(const std::string& path) const {
       {"moving_frame_ms_median", median},
       {"moving_fps_median", median > 0 ? 1000.0 / median : 0.0},
       {"resolution_scale", scale_},
+      {"resolution_scale_min", minScale_},
+      {"moving_frame_ms", frameTimeSummary(movingFrameMs_)},
+      {"still_frame_ms", frameTimeSummary(stillFrameMs_)},
       {"auto_exposure_stops", scene.render.autoExposure ? autoStops_ : 0.0},
       {"samples", samples_},
       {"heightmap", session_->scene().terrain.heightmap},
@@ -607,12 +675,16 @@ int Viewer::run() {
     display();
     glFinish();
     lastFrameMs_ = msSince(r0);
+    sessionMs_ += lastFrameMs_;
+    // The distributions leave out the first second (start-up: loading, the driver's JIT).
+    if (sessionMs_ > 1000.0) (wasMoving ? movingFrameMs_ : stillFrameMs_).push_back(lastFrameMs_);
+    if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     if (wasMoving) {
-      movingFrameMs_.push_back(lastFrameMs_);
       // Hold the target rate: pixel count scales with scale^2. Aim 15% above the
       // target so that the median frame, not just the mean, makes it.
       const double want = 1000.0 / (double(targetFps_) * 1.15);
       scale_ = std::clamp(scale_ * std::sqrt(want / std::max(lastFrameMs_, 1.0)), 0.15, 1.0);
+      minScale_ = std::min(minScale_, scale_);
     }
     moved_ = false;
     fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(lastFrameMs_, 0.1));

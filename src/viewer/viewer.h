@@ -14,6 +14,7 @@
 
 #include "gl/context.h"
 #include "gl/program.h"
+#include "render/features.h"
 #include "render/session.h"
 #include "viewer/camera_controller.h"
 #include "viewer/script.h"
@@ -92,8 +93,12 @@ class Viewer final : public ScriptTarget {
   std::map<int, bool> keys_;  // GLFW key -> held
   double mouseDx_ = 0.0, mouseDy_ = 0.0, lastX_ = 0.0, lastY_ = 0.0;
   bool haveMouse_ = false;
-  bool moved_ = true;  // restart the accumulation
-  int samples_ = 0;    // accumulated at the current view
+  bool moved_ = true;   // restart the accumulation
+  int samples_ = 0;     // complete samples accumulated at the current view
+  int tileCursor_ = 0;  // the next tile of the sample being refined, when still
+  // The last moving frame, shown where the first full-size sample has not arrived yet.
+  unsigned preview_ = 0;            // a GL texture
+  float previewInvSamples_ = 0.0f;  // 0: no preview
   int maxSamples_ = 64;
   double scale_ = 1.0;  // render resolution / window resolution
   float targetFps_ = 20.0f;
@@ -107,7 +112,11 @@ class Viewer final : public ScriptTarget {
   std::string message_;  // the last load error, shown in the panel
   int frame_ = 0;
   int compilesAfterStart_ = 0;
-  std::vector<double> movingFrameMs_;
+  std::vector<double> allMovingFrameMs_;              // every moving frame
+  std::vector<double> movingFrameMs_, stillFrameMs_;  // after the first second
+  double sessionMs_ = 0.0;
+  FeatureMask warmedProgram_ = ~FeatureMask(0);  // the program warmUp last compiled
+  double minScale_ = 1.0;                        // the least resolution scale used while moving
   std::vector<std::pair<int, double>> residentCurve_;  // (frame, MiB), for soak runs
   std::vector<std::string> heightmaps_, skies_;
   // Path recording (R): keys every kRecordIntervalSeconds of the session's time while
