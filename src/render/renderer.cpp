@@ -175,6 +175,13 @@ struct Renderer::Impl {
 
   void prefilter(const SkyAsset& sky);
 
+  // The viewer's program: its progressive samples take every pixel (adaptive sampling
+  // is render()'s alone).
+  GLuint interactiveProgram(const Scene& scene) {
+    TM_CHECK_MSG(terrain != nullptr && haveSky, "setTerrain and setSky before renderSample");
+    return terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive)).program;
+  }
+
   // Binds the terrain program, its inputs and the accumulation targets; clears them
   // when starting a new accumulation.
   void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear) {
@@ -479,23 +486,12 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
 }
 
 void Renderer::renderSample(const Scene& scene, int width, int height, int sampleIndex) {
-  Impl& m = *impl_;
-  TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
-  // The viewer's progressive samples take every pixel: adaptive sampling is render()'s.
-  const TerrainProgram& prog =
-      m.terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive));
-  m.beginPass(prog.program, scene, width, height, sampleIndex == 0);
-  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, std::max(width, height),
-               {});
-  m.endPass();
+  renderSampleTiles(scene, width, height, sampleIndex, 0, 1, std::max(width, height));
 }
 
 void Renderer::warmUp(const Scene& scene, int width, int height) {
   Impl& m = *impl_;
-  TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before warmUp");
-  const TerrainProgram& prog =
-      m.terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive));
-  m.beginPass(prog.program, scene, width, height, true);
+  m.beginPass(m.interactiveProgram(scene), scene, width, height, true);
   const CameraBasis cam = makeCamera(scene.camera);
   for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
   m.endPass();
@@ -509,11 +505,9 @@ int Renderer::tileCount(int width, int height, int tile) {
 void Renderer::renderSampleTiles(const Scene& scene, int width, int height, int sampleIndex,
                                  int tileBegin, int tileEnd, int tile) {
   Impl& m = *impl_;
-  TM_CHECK_MSG(m.terrain != nullptr && m.haveSky, "setTerrain and setSky before renderSample");
   TM_CHECK(tile > 0 && tileBegin >= 0 && tileBegin < tileEnd);
-  const TerrainProgram& prog =
-      m.terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive));
-  m.beginPass(prog.program, scene, width, height, sampleIndex == 0 && tileBegin == 0);
+  m.beginPass(m.interactiveProgram(scene), scene, width, height,
+              sampleIndex == 0 && tileBegin == 0);
   m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, tile, {}, nullptr,
                tileBegin, tileEnd);
   m.endPass();
