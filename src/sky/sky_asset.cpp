@@ -27,9 +27,13 @@ namespace {
 // Bump when the procedural sky or its clouds change what they compute.
 constexpr int kProceduralSkyVersion = 1;
 
+// Larger procedural skies are not cached: an entry of 1024-pixel faces would take 75 MB.
+constexpr int kMaxCachedSkyFace = 512;
+
 // The procedural sky is a pure function of its parameters, and with clouds it costs about
 // a second at 256-pixel faces: it is cached like the cone map, keyed by every parameter.
 Cubemap proceduralSkyCached(const ProceduralSkyParams& p) {
+  if (p.size > kMaxCachedSkyFace) return makeProceduralSky(p);
   const CloudsDesc& c = p.clouds;
   const double key[] = {double(kProceduralSkyVersion),
                         p.sunDirection.x,
