@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "terrain/masks.h"
@@ -250,6 +251,26 @@ TEST(Surface, PatchFirstHitMatchesDenseSampling) {
     }
   }
   EXPECT_GT(roots, 1000);
+}
+
+TEST(Masks, TheCacheReturnsTheBakeAndKeysTheFrame) {
+  test::TempDir dir;
+  setenv("TERRAMARCH_CACHE_DIR", dir.path().c_str(), 1);
+  Heightfield hf = test::randomHeightfield(40, 30, 8);
+  const TerrainFrame f = TerrainFrame::from(squareDesc(400.0, 0.0, 100.0), hf);
+  bool cached = true;
+  const TerrainMasks first = loadOrBakeTerrainMasks(hf, f, &cached);
+  EXPECT_FALSE(cached);
+  const TerrainMasks second = loadOrBakeTerrainMasks(hf, f, &cached);
+  EXPECT_TRUE(cached);
+  EXPECT_EQ(first.values, second.values);
+  EXPECT_EQ(first.values, bakeTerrainMasks(hf, f).values);
+  // Curvature is in metres per metre: another frame (taller heights) is another entry.
+  const TerrainFrame taller = TerrainFrame::from(squareDesc(400.0, 0.0, 300.0), hf);
+  const TerrainMasks third = loadOrBakeTerrainMasks(hf, taller, &cached);
+  unsetenv("TERRAMARCH_CACHE_DIR");
+  EXPECT_FALSE(cached);
+  EXPECT_EQ(third.values, bakeTerrainMasks(hf, taller).values);
 }
 
 TEST(Masks, AValleyGathersTheFlowAndIsConcave) {

@@ -370,7 +370,7 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   // The shading slopes (terrain/heightfield.h sampleSlopes) and the material masks
   // (terrain/masks.h), read by the pixel's footprint.
   m.slopes = perSampleVec2(hf.width, hf.height, sampleSlopes(hf, t.frame));
-  m.masks = perSampleVec2(hf.width, hf.height, bakeTerrainMasks(hf, t.frame).values);
+  m.masks = perSampleVec2(hf.width, hf.height, loadOrBakeTerrainMasks(hf, t.frame).values);
   m.terrain = &t;
   glFinish();
   m.uploadMs = msSince(t0);

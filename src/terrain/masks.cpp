@@ -2,9 +2,43 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 
+#include "core/atomic_file.h"
+#include "core/hash.h"
+
 namespace terra {
+
+namespace {
+// Bump when bakeTerrainMasks changes what it computes.
+constexpr int kMasksVersion = 1;
+}  // namespace
+
+TerrainMasks loadOrBakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame,
+                                    bool* fromCache) {
+  const double key[] = {
+      double(kMasksVersion),  double(hf.contentHash >> 32), double(hf.contentHash & 0xffffffffu),
+      frame.cellMetres.x,     frame.cellMetres.y,           frame.worldHeight(0.0f),
+      frame.worldHeight(1.0f)};
+  const std::string path =
+      (std::filesystem::path(cacheDirectory()) /
+       ("masks-v" + std::to_string(kMasksVersion) + "-" + hex64(fnv1a64(key, sizeof key)) + ".bin"))
+          .string();
+  TerrainMasks m;
+  m.width = hf.width;
+  m.height = hf.height;
+  m.values.resize(size_t(hf.width) * hf.height);
+  const bool hit = readCacheFile(path, m.values.data(), m.values.size() * sizeof(glm::vec2)) &&
+                   std::all_of(m.values.begin(), m.values.end(), [](const glm::vec2& v) {
+                     return std::isfinite(v.x) && std::isfinite(v.y);
+                   });
+  if (fromCache) *fromCache = hit;
+  if (hit) return m;
+  m = bakeTerrainMasks(hf, frame);
+  writeCacheFile(path, m.values.data(), m.values.size() * sizeof(glm::vec2));
+  return m;
+}
 
 TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) {
   TerrainMasks m;

@@ -23,4 +23,10 @@ struct TerrainMasks {
 
 TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame);
 
+// The same through the disk cache (core/atomic_file.h cacheDirectory), keyed by the map's
+// content hash and the frame's cell size and height mapping: the bake takes about 0.2 s
+// for 1025^2 samples, a read a few milliseconds. fromCache, if given, says which.
+TerrainMasks loadOrBakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame,
+                                    bool* fromCache = nullptr);
+
 }  // namespace terra
