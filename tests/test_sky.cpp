@@ -483,7 +483,7 @@ TEST(SunEstimate, AnHdrSunIsMeasuredAndRemovedFromTheSky) {
   EXPECT_NEAR(e.irradiance, expected, 1e-6 * expected);
   EXPECT_NEAR(e.colour.x / e.colour.z, 2000.0 / 1500.0, 1e-6);
   // Without its sun the sky is the uniform grey again, and so is its light.
-  removeSun(cube, d);
+  removeSun(cube, d, e);
   for (int f = 0; f < 6; ++f)
     for (float v : cube.faces[size_t(f)].pixels) ASSERT_LE(v, 0.6f + 1e-6f);
   const glm::dvec3 e0 = shIrradianceOverPi(projectSH9(cube), {0.0, 1.0, 0.0});

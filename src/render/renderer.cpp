@@ -259,6 +259,14 @@ struct Renderer::Impl {
       }
   }
 
+  // llvmpipe compiles a program's machine code at its first draw in each state (the aux
+  // output's write mask differs between sample 0 and the rest), which can take seconds:
+  // one-pixel draws in both states move that out of the frames that are timed or seen.
+  void warmUpDraws(const Scene& scene, const CameraBasis& cam) {
+    for (int s = 0; s < 2; ++s) drawSample(scene, cam, 1, 1, s, 1, {});
+    glFinish();
+  }
+
   void endPass() {
     glDisable(GL_SCISSOR_TEST);
     glDisablei(GL_BLEND, 0);
@@ -492,10 +500,8 @@ void Renderer::renderSample(const Scene& scene, int width, int height, int sampl
 void Renderer::warmUp(const Scene& scene, int width, int height) {
   Impl& m = *impl_;
   m.beginPass(m.interactiveProgram(scene), scene, width, height, true);
-  const CameraBasis cam = makeCamera(scene.camera);
-  for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
+  m.warmUpDraws(scene, makeCamera(scene.camera));
   m.endPass();
-  glFinish();
 }
 
 int Renderer::tileCount(int width, int height, int tile) {
@@ -582,17 +588,13 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
   m.beginPass(prog.program, scene, W, H, true);
   const CameraBasis cam = makeCamera(scene.camera);
   {
-    // llvmpipe compiles a program's machine code at its first draw in each state (the
-    // aux output's write mask differs between sample 0 and the rest), which can take
-    // seconds. One-pixel draws in both states move that out of frameMs.
     auto tw = Clock::now();
-    for (int s = 0; s < 2; ++s) m.drawSample(scene, cam, 1, 1, s, 1, {});
-    glFinish();
+    m.warmUpDraws(scene, cam);  // out of frameMs
     st.warmupMs = msSince(tw);
     m.beginPass(prog.program, scene, W, H, true);
   }
   const int tile = scene.render.tileSize;
-  const int totalDraws = ((W + tile - 1) / tile) * ((H + tile - 1) / tile) * spp;
+  const int totalDraws = tileCount(W, H, tile) * spp;
   int draws = 0;
 
   const int minSamples = sampler ? AdaptiveSampler::minimumSamples(spp) : spp;

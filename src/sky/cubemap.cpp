@@ -221,39 +221,49 @@ Cubemap downsampleCubemap(const Cubemap& cube, int maxSize) {
   return small;
 }
 
+namespace {
+
+double luminanceOf(const glm::dvec3& c) {
+  return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+}
+
+// Calls fn(face, x, y, d) for every texel of the cube, d its centre's unit world direction.
+template <typename Fn>
+void forEachTexelDirection(const Cubemap& cube, Fn&& fn) {
+  for (int face = 0; face < 6; ++face)
+    for (int y = 0; y < cube.size; ++y)
+      for (int x = 0; x < cube.size; ++x)
+        fn(face, x, y,
+           glm::normalize(
+               worldFromCube(cubeDirection(face, (x + 0.5) / cube.size, (y + 0.5) / cube.size))));
+}
+
+}  // namespace
+
 glm::dvec3 findSunDirection(const Cubemap& cube) {
   // Work on a small copy: the sun spans a few texels at most, and blurring it into a
   // region makes a bright cloud edge lose to a genuinely bright area.
   const Cubemap small = downsampleCubemap(cube, 32);
   double best = -1.0;
   glm::dvec3 bestDir(0, 1, 0);
-  for (int face = 0; face < 6; ++face)
-    for (int y = 0; y < small.size; ++y)
-      for (int x = 0; x < small.size; ++x) {
-        glm::vec3 c = small.texel(face, x, y);
-        double lum = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
-        if (lum > best) {
-          best = lum;
-          bestDir = glm::normalize(
-              worldFromCube(cubeDirection(face, (x + 0.5) / small.size, (y + 0.5) / small.size)));
-        }
-      }
+  forEachTexelDirection(small, [&](int face, int x, int y, const glm::dvec3& d) {
+    const double lum = luminanceOf(small.texel(face, x, y));
+    if (lum > best) {
+      best = lum;
+      bestDir = d;
+    }
+  });
   // Centroid of the full-resolution texels near the peak that are at least half as
   // bright as the brightest of them.
   glm::dvec3 sum(0.0);
   double peak = 0.0;
   std::vector<std::pair<glm::dvec3, double>> near;
-  for (int face = 0; face < 6; ++face)
-    for (int y = 0; y < cube.size; ++y)
-      for (int x = 0; x < cube.size; ++x) {
-        glm::dvec3 d = glm::normalize(
-            worldFromCube(cubeDirection(face, (x + 0.5) / cube.size, (y + 0.5) / cube.size)));
-        if (glm::dot(d, bestDir) < 0.985) continue;  // within about 10 degrees
-        glm::vec3 c = cube.texel(face, x, y);
-        double lum = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
-        peak = std::max(peak, lum);
-        near.push_back({d, lum});
-      }
+  forEachTexelDirection(cube, [&](int face, int x, int y, const glm::dvec3& d) {
+    if (glm::dot(d, bestDir) < 0.985) return;  // within about 10 degrees
+    const double lum = luminanceOf(cube.texel(face, x, y));
+    peak = std::max(peak, lum);
+    near.push_back({d, lum});
+  });
   for (const auto& [d, lum] : near)
     if (lum >= 0.5 * peak) sum += d * lum;
   return glm::length(sum) > 0.0 ? glm::normalize(sum) : bestDir;
@@ -261,24 +271,16 @@ glm::dvec3 findSunDirection(const Cubemap& cube) {
 
 namespace {
 
-double luminanceOf(const glm::dvec3& c) {
-  return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
-}
-
 // The sky around the sun: the texel of median luminance in the ring 6 to 10 degrees out.
 glm::dvec3 skyAroundSun(const Cubemap& cube, const glm::dvec3& sun) {
   const double inner = std::cos(glm::radians(6.0)), outer = std::cos(glm::radians(10.0));
   std::vector<std::pair<double, glm::dvec3>> ring;
-  for (int face = 0; face < 6; ++face)
-    for (int y = 0; y < cube.size; ++y)
-      for (int x = 0; x < cube.size; ++x) {
-        const double c = glm::dot(glm::normalize(worldFromCube(cubeDirection(
-                                      face, (x + 0.5) / cube.size, (y + 0.5) / cube.size))),
-                                  sun);
-        if (c > inner || c < outer) continue;
-        const glm::dvec3 t(cube.texel(face, x, y));
-        ring.push_back({luminanceOf(t), t});
-      }
+  forEachTexelDirection(cube, [&](int face, int x, int y, const glm::dvec3& d) {
+    const double c = glm::dot(d, sun);
+    if (c > inner || c < outer) return;
+    const glm::dvec3 t(cube.texel(face, x, y));
+    ring.push_back({luminanceOf(t), t});
+  });
   if (ring.empty()) return glm::dvec3(0.0);
   std::nth_element(ring.begin(), ring.begin() + std::ptrdiff_t(ring.size() / 2), ring.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -289,13 +291,9 @@ glm::dvec3 skyAroundSun(const Cubemap& cube, const glm::dvec3& sun) {
 template <typename Fn>
 void forEachSunTexel(const Cubemap& cube, const glm::dvec3& sun, Fn&& fn) {
   const double region = std::cos(glm::radians(kSunRegionDegrees));
-  for (int face = 0; face < 6; ++face)
-    for (int y = 0; y < cube.size; ++y)
-      for (int x = 0; x < cube.size; ++x)
-        if (glm::dot(glm::normalize(worldFromCube(
-                         cubeDirection(face, (x + 0.5) / cube.size, (y + 0.5) / cube.size))),
-                     sun) >= region)
-          fn(face, x, y, glm::dvec3(cube.texel(face, x, y)));
+  forEachTexelDirection(cube, [&](int face, int x, int y, const glm::dvec3& d) {
+    if (glm::dot(d, sun) >= region) fn(face, x, y, glm::dvec3(cube.texel(face, x, y)));
+  });
 }
 
 // Above this luminance a texel cannot come from an 8-bit image (decoded to [0, 1]).
@@ -316,6 +314,7 @@ SunEstimate estimateSun(const Cubemap& cube, const glm::dvec3& sunDirection, con
     ++count;
   });
   SunEstimate e;
+  e.skyAround = around;
   e.measured = peak > kClippedLuminance;
   const glm::dvec3 colour = e.measured ? excess : sum / double(std::max(count, 1));
   const double lum = luminanceOf(colour);
@@ -326,13 +325,12 @@ SunEstimate estimateSun(const Cubemap& cube, const glm::dvec3& sunDirection, con
   return e;
 }
 
-void removeSun(Cubemap& cube, const glm::dvec3& sunDirection) {
-  const glm::dvec3 sun = glm::normalize(sunDirection);
-  const glm::dvec3 around = skyAroundSun(cube, sun);
-  forEachSunTexel(cube, sun, [&](int face, int x, int y, const glm::dvec3& t) {
-    for (int ch = 0; ch < 3; ++ch)
-      cube.faces[size_t(face)].at(x, y, ch) = float(std::min(t[ch], around[ch]));
-  });
+void removeSun(Cubemap& cube, const glm::dvec3& sunDirection, const SunEstimate& estimate) {
+  forEachSunTexel(
+      cube, glm::normalize(sunDirection), [&](int face, int x, int y, const glm::dvec3& t) {
+        for (int ch = 0; ch < 3; ++ch)
+          cube.faces[size_t(face)].at(x, y, ch) = float(std::min(t[ch], estimate.skyAround[ch]));
+      });
 }
 
 Cubemap cubemapFromEquirect(const Image& eq, int faceSize) {

@@ -77,16 +77,18 @@ glm::dvec3 findSunDirection(const Cubemap& cube);
 inline constexpr double kSunRegionDegrees = 4.0;
 inline constexpr double kClippedSunToSky = 4.0;
 struct SunEstimate {
-  glm::dvec3 colour{1.0};   // linear RGB, luminance 1
-  double irradiance = 0.0;  // at normal incidence, as sun.intensity (radiance x steradians)
-  bool measured = false;    // true: read from an HDR sun; false: the image clips it
+  glm::dvec3 colour{1.0};     // linear RGB, luminance 1
+  double irradiance = 0.0;    // at normal incidence, as sun.intensity (radiance x steradians)
+  bool measured = false;      // true: read from an HDR sun; false: the image clips it
+  glm::dvec3 skyAround{0.0};  // the surrounding sky's radiance (the ring's median)
 };
 SunEstimate estimateSun(const Cubemap& cube, const glm::dvec3& sunDirection, const SH9& sh);
 
 // An HDR sky less its sun: within kSunRegionDegrees of sunDirection, texels brighter than
-// the surrounding sky are set to it, so that a scene that lights with the measured sun
-// does not count it twice (once as the sun, once in the image-based light).
-void removeSun(Cubemap& cube, const glm::dvec3& sunDirection);
+// the surrounding sky (estimate.skyAround, from estimateSun on this cube) are set to it,
+// so that a scene that lights with the measured sun does not count it twice (once as the
+// sun, once in the image-based light).
+void removeSun(Cubemap& cube, const glm::dvec3& sunDirection, const SunEstimate& estimate);
 
 // --- Making cubemaps ---------------------------------------------------------------
 

@@ -131,7 +131,7 @@ SkyAsset loadSkyAsset(const Scene& scene, bool preview) {
     // The measured sun lights the scene as the sun: left in the image, the image-based
     // light would count it a second time.
     if (a.foundSun->measured && scene.sun.autoIntensity) {
-      removeSun(a.cube, sunInSky);
+      removeSun(a.cube, sunInSky, *a.foundSun);
       a.sh = projectSH9(downsampleCubemap(a.cube, 32));
     }
   }

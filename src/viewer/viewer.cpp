@@ -480,13 +480,13 @@ void Viewer::panel() {
   ImGui::End();
 }
 
-// Renders one frame: a new sample of the current view, or a fresh low-resolution
-// image while moving.
 // Still refinement: tiles of this many pixels square (several of llvmpipe's 64-pixel
 // bins, so both threads work), as many a frame as fit in the budget.
 constexpr int kRefineTilePixels = 96;
 constexpr double kRefineBudgetMs = 35.0;
 
+// Renders one frame: more tiles of the current view's samples while still, or a fresh
+// low-resolution image while moving.
 void Viewer::renderFrame() {
   int w, h;
   glfwGetFramebufferSize(window_, &w, &h);
@@ -524,9 +524,9 @@ void Viewer::renderFrame() {
   Renderer& renderer = session_->renderer();
   // Both of the program's states compiled up front: the refinement's first sample after
   // a stop would otherwise wait for the driver's JIT (about a second on llvmpipe).
-  if (warmedProgram_ != featuresFor(scene)) {
+  if (const FeatureMask features = featuresFor(scene); warmedProgram_ != features) {
     renderer.warmUp(scene, renderW_, renderH_);
-    warmedProgram_ = featuresFor(scene);
+    warmedProgram_ = features;
     samples_ = 0;
     tileCursor_ = 0;
   }
