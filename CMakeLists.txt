@@ -76,6 +76,7 @@ add_library(terramarch_core STATIC
   src/terrain/dem.cpp
   src/terrain/heightfield.cpp
   src/terrain/masks.cpp
+  src/terrain/sun_shadow.cpp
   src/terrain/cone_map.cpp
   src/terrain/max_mip.cpp
   src/terrain/reference.cpp
@@ -138,7 +139,7 @@ if(TERRAMARCH_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-add_executable(terramarch-bench bench/terrain_bench.cpp bench/profile.cpp)
+add_executable(terramarch-bench bench/terrain_bench.cpp bench/profile.cpp bench/scaling.cpp)
 target_compile_options(terramarch-bench PRIVATE ${TERRAMARCH_WARNINGS})
 target_compile_definitions(terramarch-bench PRIVATE TERRAMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(terramarch-bench PRIVATE terramarch_render)

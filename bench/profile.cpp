@@ -29,10 +29,11 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
                 int height, int reps) {
   // The features worth their own line, in the order the table lists them.
   const std::vector<Variant> candidates = {
-      {"sun shadows (terrain shadow rays)", kFeatureShadows},
+      {"sun shadows (terrain shadow map or rays)", kFeatureShadows},
       {"point and spot lights, with shadows", kFeatureLights},
       {"ambient occlusion", kFeatureAo},
       {"material textures", kFeatureMaterialTextures},
+      {"micro-relief", kFeatureDetail},
       {"colour map", kFeatureColourMap},
       {"fog", kFeatureFog},
       {"aerial perspective", kFeatureAerialPerspective},

@@ -7,9 +7,11 @@
 //   build/terramarch-bench [--width 320] [--height 180] [--reps 3] [--json out/bench.json]
 //                          [--csv out/bench.csv] [--quick]
 //   build/terramarch-bench --profile SCENE... [--width 640] [--height 360] [--reps 5]
+//   build/terramarch-bench --scaling [--reps 3] [--csv out/scaling.csv] [--work DIR]
 //
 // --profile instead reports where each scene's frame time goes, feature by feature
-// (bench/profile.h).
+// (bench/profile.h); --scaling, how the frame time grows with resolution, heightmap size,
+// objects, lights and bounces (bench/scaling.h).
 // --csv writes one row per (shot, method, budget) and, beside it, FILE-summary.csv: one
 // row per (method, budget) over all shots (time summed, holes per megapixel over all
 // pixels, depth error the worst), with the Pareto front of time against both errors
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "profile.h"
+#include "scaling.h"
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -120,9 +123,9 @@ std::string num(double v) {
 
 int main(int argc, char** argv) {
   int width = 0, height = 0, reps = 0;
-  bool quick = false;
+  bool quick = false, scaling = false;
   std::vector<std::string> profileScenes;
-  std::string jsonPath, csvPath;
+  std::string jsonPath, csvPath, workDir;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&] {
@@ -140,7 +143,11 @@ int main(int argc, char** argv) {
           "  --quick      one shot and a few configurations\n"
           "       terramarch-bench --profile SCENE... [--width W] [--height H] [--reps N]\n"
           "Each scene's frame time, feature by feature: the cost of each feature it uses,\n"
-          "compiled out in turn (default 640x360, 5 alternated rounds).\n");
+          "compiled out in turn (default 640x360, 5 alternated rounds).\n"
+          "       terramarch-bench --scaling [--reps N] [--csv FILE] [--work DIR]\n"
+          "The default scene's frame time against resolution, heightmap size (resampled maps\n"
+          "written to DIR, default the system's temporary folder), objects, lights and the\n"
+          "hero's bounce depth.\n");
       return kExitOk;
     }
     if (a == "--version") {
@@ -160,6 +167,10 @@ int main(int argc, char** argv) {
         csvPath = next();
       else if (a == "--quick")
         quick = true;
+      else if (a == "--scaling")
+        scaling = true;
+      else if (a == "--work")
+        workDir = next();
       else if (a == "--profile")
         profileScenes.push_back(next());
       else if (!profileScenes.empty() && !a.starts_with("-"))
@@ -177,6 +188,15 @@ int main(int argc, char** argv) {
       return kExitInput;
     }
   }
+  if (scaling)
+    return exitStatusOf("terramarch-bench", [&] {
+      auto context = createHeadlessContext(GLBackend::OSMesa);
+      runScaling(*context, TERRAMARCH_SOURCE_DIR,
+                 workDir.empty()
+                     ? (std::filesystem::temp_directory_path() / "terramarch-scaling").string()
+                     : workDir,
+                 reps ? reps : 3, csvPath);
+    });
   if (!profileScenes.empty())
     return exitStatusOf("terramarch-bench", [&] {
       auto context = createHeadlessContext(GLBackend::OSMesa);

@@ -355,3 +355,51 @@ TEST(Landscape, MicroReliefFadesWithTheFootprintAndLeavesTheSurfaceAlone) {
   EXPECT_NEAR(sumBumpy / sumPlain, 1.0, 0.05);
   EXPECT_EQ(bumpy.stats.nanPixels, 0);
 }
+
+// The sun's shadow from the baked map (sun.shadow_method = map, terrain/sun_shadow.h)
+// against the exact shadow ray per pixel, under a low sun over rough terrain: the same
+// image but where a shadow's edge crosses a pixel. (The map's visibility against the exact
+// ray at points, on the CPU: tests/test_sun_shadow.cpp.)
+TEST(Landscape, TheSunsShadowMapShadowsAsTheExactRayDoes) {
+  Scene s;
+  s.camera.position = {-700.0, 1400.0, 700.0};
+  s.camera.lookAt = {150.0, 700.0, -150.0};
+  s.camera.hasLookAt = true;
+  s.terrain.sizeMetres = {3000.0, 3000.0};
+  s.terrain.heightRangeMetres = {0.0, 1500.0};
+  s.sun.direction = glm::normalize(glm::dvec3(-0.8, 0.15, 0.3));
+  s.render.width = 160;
+  s.render.height = 90;
+  s.render.spp = 1;
+  s.sky.resolution = 32;
+  const Heightfield hf = test::randomHeightfield(129, 129, 23, 5);
+  const TerrainAsset asset = test::makeAsset(hf, s.terrain);
+  auto render = [&](ShadowMethod method, bool shadows) {
+    Scene v = s;
+    v.sun.shadowMethod = method;
+    v.sun.shadows = shadows;
+    return test::renderWith(v, asset);
+  };
+  const RenderOutput ray = render(ShadowMethod::Ray, true), map = render(ShadowMethod::Map, true);
+  const RenderOutput unshadowed = render(ShadowMethod::Ray, false);
+  EXPECT_EQ(ray.aux.pixels, map.aux.pixels);  // the same primary hits
+  auto luminance = [](const RenderOutput& o, int x, int y) {
+    return o.radiance.at(x, y, 0) + o.radiance.at(x, y, 1) + o.radiance.at(x, y, 2);
+  };
+  int differ = 0, shadowed = 0, terrain = 0;
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      if (ray.aux.at(x, y, kAuxTerrainT) < 0.0f) continue;
+      ++terrain;
+      const float a = luminance(ray, x, y), b = luminance(map, x, y);
+      differ += std::abs(a - b) > 0.02f * a;
+      shadowed += luminance(unshadowed, x, y) > 1.2f * a;
+    }
+  std::printf("sun shadow map: %d of %d terrain pixels differ from the exact ray's, %d shadowed\n",
+              differ, terrain, shadowed);
+  ASSERT_GT(terrain, 8000);
+  EXPECT_GT(shadowed, terrain / 10);  // the view must hold shadows to compare
+  EXPECT_LT(differ, terrain / 100);
+  EXPECT_GT(map.stats.sunShadowMs, 0.0);
+  EXPECT_EQ(map.stats.nanPixels, 0);
+}

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <random>
 
@@ -295,8 +296,33 @@ TEST(Masks, AValleyGathersTheFlowAndIsConcave) {
   }
   // The floor drains far more than the far flanks; the mask stays in [0, 1].
   EXPECT_GT(at(16, n - 2).y, at(3, n - 2).y + 0.2f);
-  for (const glm::vec2& v : m.values) {
+  for (const glm::vec3& v : m.values) {
     EXPECT_GE(v.y, 0.0f);
     EXPECT_LE(v.y, 1.0f);
   }
+}
+
+TEST(Masks, SkyVisibilityOnAPlaneIsItsKnownHorizonAndFlatGroundSeesAllTheSky) {
+  // A plane rising along +x with slope a: from any sample 12 cells from the edges, the
+  // directions towards +x see the horizon at sin = a cos(theta) / sqrt(1 + (a cos)^2),
+  // the others nothing above level ground.
+  const int n = 65;
+  Heightfield hf = makeFlatHeightfield(n, n, 0.0f);
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x) hf.values[size_t(z) * n + x] = float(x) / float(n - 1);
+  hf.rehash();
+  const TerrainFrame f = TerrainFrame::from(squareDesc(640.0, 0.0, 320.0), hf);  // slope 0.5
+  double expected = 1.0;
+  for (int i = 0; i < 6; ++i) {
+    const double c = std::cos(i * (std::numbers::pi / 3.0) + 0.3);
+    if (c > 0.0) expected -= (0.5 * c / std::sqrt(1.0 + 0.25 * c * c)) / 6.0;
+  }
+  const TerrainMasks m = bakeTerrainMasks(hf, f);
+  for (int z = 13; z < n - 13; z += 7)
+    for (int x = 13; x < n - 13; x += 7)
+      EXPECT_NEAR(m.values[size_t(z) * n + x].z, expected, 1e-5) << x << "," << z;
+  const Heightfield flat = makeFlatHeightfield(17, 17, 0.3f);
+  for (const glm::vec3& v :
+       bakeTerrainMasks(flat, TerrainFrame::from(squareDesc(160.0, 0.0, 50.0), flat)).values)
+    EXPECT_EQ(v.z, 1.0f);
 }

@@ -18,8 +18,7 @@ Surface objectSurface(vec3 p, vec3 n, int material, int group, Footprint f) {
     mat3 localFromWorld = transpose(mat3(o.rot0.xyz, o.rot1.xyz, o.rot2.xyz));
     float perMetre = materialTexture[material].x;
     vec3 q = localFromWorld * (p - o.positionScale.xyz) * perMetre;
-    vec3 w = pow(abs(localFromWorld * n), vec3(4.0));
-    w /= (w.x + w.y + w.z);
+    vec3 w = triplanarWeights(localFromWorld * n);
     Footprint local = Footprint(localFromWorld * f.dPdx, localFromWorld * f.dPdy);
     vec3 t = texture == kTextureRock    ? triplanarScaled(uRockTexture, q, w, local, perMetre) / kRockMean
              : texture == kTextureGrass ? triplanarScaled(uGrassTexture, q, w, local, perMetre) / kGrassMean

@@ -54,7 +54,7 @@ vec3 shadeSurface(Surface s, vec3 v) {
 #endif
     float nl = dot(s.n, l);
     if (nl <= 0.0) continue;
-    float vis = lightVisibility(s.p, s.n, l, reach, k, s.onTerrain ? 0.02 : 0.01, terrainShadows);
+    float vis = lightVisibility(s.p, s.n, l, reach, k, s.onTerrain ? 0.02 : 0.01, terrainShadows, i < 0);
     if (vis <= 0.0) continue;
     direct += (base * (nl / kPi) + ggxSpecular(s.n, v, l, s.f0, s.roughness)) * radiance * vis;
   }

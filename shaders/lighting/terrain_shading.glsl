@@ -130,11 +130,22 @@ const vec3 kSnowMean = vec3(0.84, 0.88, 0.92);
 // Triplanar mapping (weights |n|^4): no stretching on cliffs. Each projection is filtered
 // with its own analytic gradients. q is in tiles; s converts the footprint's metres to
 // tiles.
+// A projection of weight 0 (triplanarWeights) is not read.
 vec3 triplanarScaled(sampler2D tex, vec3 q, vec3 w, Footprint f, float s) {
-  vec3 cx = textureGrad(tex, q.zy, f.dPdx.zy * s, f.dPdy.zy * s).rgb;
-  vec3 cy = textureGrad(tex, q.xz, f.dPdx.xz * s, f.dPdy.xz * s).rgb;
-  vec3 cz = textureGrad(tex, q.xy, f.dPdx.xy * s, f.dPdy.xy * s).rgb;
-  return cx * w.x + cy * w.y + cz * w.z;
+  vec3 c = vec3(0.0);
+  if (w.x > 0.0) c += w.x * textureGrad(tex, q.zy, f.dPdx.zy * s, f.dPdy.zy * s).rgb;
+  if (w.y > 0.0) c += w.y * textureGrad(tex, q.xz, f.dPdx.xz * s, f.dPdy.xz * s).rgb;
+  if (w.z > 0.0) c += w.z * textureGrad(tex, q.xy, f.dPdx.xy * s, f.dPdy.xy * s).rgb;
+  return c;
+}
+
+// The weights |n|^4, normalised, with those under 1/256 of the largest dropped (and the
+// rest normalised again): they change a texel by less than a quantisation step of an
+// 8-bit texture, and cost a filtered read each.
+vec3 triplanarWeights(vec3 n) {
+  vec3 w = pow(abs(n), vec3(4.0));
+  w *= step(max(w.x, max(w.y, w.z)) * (1.0 / 256.0), w);
+  return w / (w.x + w.y + w.z);
 }
 
 vec3 triplanar(sampler2D tex, vec3 q, vec3 w, Footprint f) { return triplanarScaled(tex, q, w, f, materialFrame.x); }
@@ -205,15 +216,12 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   vec3 plain = mix(mix(stone, ground, grassAmount), snow, snowAmount);
 #if defined(HAS_MATERIAL_TEXTURES)
   vec3 q = (p + materialFrame.yzw) * materialFrame.x;
-  vec3 w = pow(abs(n), vec3(4.0));
-  w /= (w.x + w.y + w.z);
-  vec3 rockTex = triplanar(uRockTexture, q, w, f);
-  vec3 grassTex = triplanar(uGrassTexture, q, w, f);
-  vec3 snowTex = triplanar(uSnowTexture, q, w, f);
-  // The palette sets the large-scale colour, the textures the detail around it.
-  stone *= rockTex / kRockMean;
-  ground *= grassTex / kGrassMean;
-  snow *= snowTex / kSnowMean;
+  vec3 w = triplanarWeights(n);
+  // The palette sets the large-scale colour, the textures the detail around it. A layer
+  // that the mix below weighs 0 is not read.
+  if ((1.0 - grassAmount) * (1.0 - snowAmount) > 0.0) stone *= triplanar(uRockTexture, q, w, f) / kRockMean;
+  if (grassAmount * (1.0 - snowAmount) > 0.0) ground *= triplanar(uGrassTexture, q, w, f) / kGrassMean;
+  if (snowAmount > 0.0) snow *= triplanar(uSnowTexture, q, w, f) / kSnowMean;
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
 #if defined(HAS_COLOUR_MAP)

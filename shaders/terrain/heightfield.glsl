@@ -11,7 +11,10 @@ layout(binding = kUnitHeights) uniform sampler2D uHeights;  // samples, row z = 
 layout(binding = kUnitCones) uniform sampler2D uCones;    // per cell: (cone ratio, apex height), sample units
 layout(binding = kUnitMaxMip) uniform sampler2D uMaxMip;  // level L, node n: highest corner of cells n * 2^L ... (n + 1) * 2^L - 1, sample units
 layout(binding = kUnitSlopes) uniform sampler2D uSlopes;  // per sample: (dh/dx, dh/dz), metres per metre, mipmapped
-layout(binding = kUnitMasks) uniform sampler2D uMasks;    // per sample: (curvature, flow), terrain/masks.h, mipmapped
+layout(binding = kUnitMasks) uniform sampler2D uMasks;    // per sample: (curvature, flow, sky visibility), terrain/masks.h, mipmapped
+#if defined(HAS_SHADOW_MAP)
+layout(binding = kUnitSunShadow) uniform sampler2D uSunShadow;  // per sample: L of terrain/sun_shadow.h, sample units
+#endif
 
 ivec2 cellAt(vec2 xz) {
   vec2 g = floor((xz - terrainGrid.xy) / terrainGrid.zw);
@@ -65,4 +68,24 @@ vec3 terrainShadingNormal(ivec2 c, vec2 uv, vec2 gridDx, vec2 gridDy) {
   float footprint = max(length(gridDx), length(gridDy));
   vec2 slope = mix(bspline, filtered, clamp(footprint - 1.0, 0.0, 1.0));
   return normalize(vec3(-slope.x, 1.0, -slope.y));
+}
+
+// The terrain's shadow of the sun at o from the baked height map (terrain/sun_shadow.h):
+// shadowed below L, interpolated bilinearly by hand as sunShadowHeight does on the CPU.
+// overMap is false where o lies beyond the map's x,z rectangle (or there is no map), and
+// the caller traces a ray instead.
+bool sunShadowedByMap(vec3 o, out bool overMap) {
+#if defined(HAS_SHADOW_MAP)
+  vec2 g = (o.xz - terrainGrid.xy) / terrainGrid.zw;
+  overMap = all(greaterThanEqual(g, vec2(0.0))) && all(lessThanEqual(g, vec2(terrainSize.zw)));
+  ivec2 c = min(ivec2(g), terrainSize.zw - 1);
+  vec2 f = clamp(g - vec2(c), 0.0, 1.0);
+  vec4 l = textureGather(uSunShadow, (vec2(c) + 1.0) / vec2(terrainSize.xy), 0);
+  // Gather order: (i0,j1), (i1,j1), (i1,j0), (i0,j0).
+  float v = mix(mix(l.w, l.z, f.x), mix(l.x, l.y, f.x), f.y);
+  return overMap && o.y < v * terrainMax.w + terrainMin.w;
+#else
+  overMap = false;
+  return false;
+#endif
 }

@@ -217,6 +217,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"compile_ms", s.compileMs},
               {"warmup_ms", s.warmupMs},
               {"upload_ms", s.uploadMs},
+              {"sun_shadow_map_ms", s.sunShadowMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},
               {"shader_dir", shaderRoot()},

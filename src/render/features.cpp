@@ -31,6 +31,7 @@ constexpr FeatureName kNames[] = {
     {kFeatureAerialPerspective, "HAS_AERIAL_PERSPECTIVE"},
     {kFeatureAdaptive, "HAS_ADAPTIVE"},
     {kFeatureDetail, "HAS_DETAIL"},
+    {kFeatureShadowMap, "HAS_SHADOW_MAP"},
 };
 }  // namespace
 
@@ -54,6 +55,10 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.render.aovs & (aovBit(Aov::N) | aovBit(Aov::Id) | aovBit(Aov::Albedo))) m |= kFeatureAov;
   if (!s.render.objectBounds) m |= kDebugNoObjectBounds;
   if (s.render.debugNan) m |= kDebugNan;
+  // The map serves the sun's shadow alone: a profile that compiles the shadows out
+  // removes it too.
+  if (s.sun.shadowMethod == ShadowMethod::Map && (m & ~s.render.disabledFeatures & kFeatureShadows))
+    m |= kFeatureShadowMap;
   m &= ~s.render.disabledFeatures;
   switch (s.render.method) {
     case MarchMethod::Cone:

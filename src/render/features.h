@@ -40,6 +40,9 @@ enum Feature : FeatureMask {
   // fail an early depth test.
   kFeatureAdaptive = 1u << 19,
   kFeatureDetail = 1u << 20,  // micro-relief in the terrain's shading (terrain.materials.detail)
+  // The terrain's shadow of the sun from a height map baked for its direction
+  // (terrain/sun_shadow.h; sun.shadow_method = map) instead of a shadow ray.
+  kFeatureShadowMap = 1u << 21,
 };
 
 FeatureMask featuresFor(const Scene& scene);

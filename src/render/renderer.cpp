@@ -21,6 +21,7 @@
 #include "sky/dfg.h"
 #include "sky/specular_cache.h"
 #include "terrain/masks.h"
+#include "terrain/sun_shadow.h"
 
 namespace terra {
 
@@ -92,13 +93,18 @@ gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
   return texture;
 }
 
-// Two numbers per heightfield sample as half floats with a box-filtered mip chain,
-// trilinear and clamped: the shading reads them by the pixel's footprint.
-gl::Texture perSampleVec2(int width, int height, const std::vector<glm::vec2>& values) {
+// Two or three numbers per heightfield sample as half floats with a box-filtered mip
+// chain, trilinear and clamped: the shading reads them by the pixel's footprint.
+template <typename Vec>
+gl::Texture perSample(int width, int height, const std::vector<Vec>& values) {
+  static_assert(Vec::length() == 2 || Vec::length() == 3);
+  const bool rgb = Vec::length() == 3;
   gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
   const GLuint tex = texture.get();
-  glTextureStorage2D(tex, mipLevelCount(std::max(width, height)), GL_RG16F, width, height);
-  glTextureSubImage2D(tex, 0, 0, 0, width, height, GL_RG, GL_FLOAT, values.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureStorage2D(tex, mipLevelCount(std::max(width, height)), rgb ? GL_RGB16F : GL_RG16F, width,
+                     height);
+  glTextureSubImage2D(tex, 0, 0, 0, width, height, rgb ? GL_RGB : GL_RG, GL_FLOAT, values.data());
   glGenerateTextureMipmap(tex);
   glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -122,6 +128,11 @@ struct Renderer::Impl {
   gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
   gl::Texture colourMap, slopes, masks;
+  // The sun's shadow height map (terrain/sun_shadow.h), baked on first use for the
+  // direction it was baked for, and again whenever the sun moves.
+  gl::Texture sunShadow;
+  glm::dvec3 sunShadowFor{0.0};
+  double sunShadowMs = 0.0;  // its last bake and upload
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
   gl::Buffer lightUbo = gl::createUniformBuffer(sizeof(LightUniforms));
@@ -175,6 +186,28 @@ struct Renderer::Impl {
 
   void prefilter(const SkyAsset& sky);
 
+  void ensureSunShadow(const Scene& scene) {
+    const glm::dvec3 toSun = glm::normalize(scene.sun.direction);
+    if (sunShadow && toSun == sunShadowFor) return;
+    const auto t0 = Clock::now();
+    const Heightfield& hf = terrain->heightfield;
+    const SunShadowMap map = bakeSunShadowMap(hf, terrain->frame, toSun);
+    if (!sunShadow) {
+      sunShadow = gl::Texture::create(GL_TEXTURE_2D);
+      // Gathered and interpolated by hand, as the heights are.
+      glTextureStorage2D(sunShadow.get(), 1, GL_R32F, hf.width, hf.height);
+      glTextureParameteri(sunShadow.get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTextureParameteri(sunShadow.get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glTextureParameteri(sunShadow.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(sunShadow.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(sunShadow.get(), 0, 0, 0, hf.width, hf.height, GL_RED, GL_FLOAT,
+                        map.values.data());
+    sunShadowFor = toSun;
+    sunShadowMs = msSince(t0);
+  }
+
   // The viewer's program: its progressive samples take every pixel (adaptive sampling
   // is render()'s alone).
   GLuint interactiveProgram(const Scene& scene) {
@@ -186,7 +219,9 @@ struct Renderer::Impl {
   // when starting a new accumulation.
   void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear) {
     const MarchMethod method = scene.render.method;
-    const bool aovs = (featuresFor(scene) & kFeatureAov) != 0;
+    const FeatureMask features = featuresFor(scene);
+    const bool aovs = (features & kFeatureAov) != 0;
+    if (features & kFeatureShadowMap) ensureSunShadow(scene);
     ensureTargets(w, h);
     setDrawBuffers(aovs);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
@@ -213,6 +248,7 @@ struct Renderer::Impl {
     glBindTextureUnit(ids::kUnitColourMap, colourMap.get());
     glBindTextureUnit(ids::kUnitSlopes, slopes.get());
     glBindTextureUnit(ids::kUnitMasks, masks.get());
+    glBindTextureUnit(ids::kUnitSunShadow, sunShadow.get());
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE);
     glDisablei(GL_BLEND, 1);
@@ -377,9 +413,10 @@ void Renderer::setTerrain(const TerrainAsset& t) {
 
   // The shading slopes (terrain/heightfield.h sampleSlopes) and the material masks
   // (terrain/masks.h), read by the pixel's footprint.
-  m.slopes = perSampleVec2(hf.width, hf.height, sampleSlopes(hf, t.frame));
-  m.masks = perSampleVec2(hf.width, hf.height, loadOrBakeTerrainMasks(hf, t.frame).values);
+  m.slopes = perSample(hf.width, hf.height, sampleSlopes(hf, t.frame));
+  m.masks = perSample(hf.width, hf.height, loadOrBakeTerrainMasks(hf, t.frame).values);
   m.terrain = &t;
+  m.sunShadow = gl::Texture();  // another map: baked again on first use
   glFinish();
   m.uploadMs = msSince(t0);
 }
@@ -585,7 +622,9 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
     glDepthFunc(GL_LESS);
     glDepthMask(GL_FALSE);
   }
-  m.beginPass(prog.program, scene, W, H, true);
+  m.sunShadowMs = 0.0;
+  m.beginPass(prog.program, scene, W, H, true);  // bakes the sun's shadow map if it must
+  st.sunShadowMs = m.sunShadowMs;
   const CameraBasis cam = makeCamera(scene.camera);
   {
     auto tw = Clock::now();

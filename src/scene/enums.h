@@ -42,6 +42,10 @@ struct EnumNames<TerrainEdge> {
   static constexpr std::array<const char*, ids::kEdgeCount> names = {"void", "skirt"};
 };
 template <>
+struct EnumNames<ShadowMethod> {
+  static constexpr std::array<const char*, 2> names = {"map", "ray"};
+};
+template <>
 struct EnumNames<ToneMap> {
   static constexpr std::array<const char*, ids::kToneMapCount> names = {"aces", "linear", "agx"};
 };

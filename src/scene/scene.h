@@ -86,6 +86,11 @@ struct TerrainDesc {
   double waveStrength = 1.0;                    // slope of the small waves; 0 is a mirror
 };
 
+// How the terrain shadows the sun: a height map baked for the sun's direction
+// (terrain/sun_shadow.h), one lookup per point, or an exact shadow ray through the
+// terrain intersector per point.
+enum class ShadowMethod { Map, Ray };
+
 struct SunDesc {
   glm::dvec3 direction{0.4, 0.5, -0.6};  // towards the sun, normalised on read
   bool autoDirection = false;            // "auto": found from the sky's brightest region
@@ -97,6 +102,7 @@ struct SunDesc {
   // colour x intensity along its direction, as seen from sea level: red and dim at sunset.
   bool throughAtmosphere = false;
   bool shadows = true;
+  ShadowMethod shadowMethod = ShadowMethod::Map;  // for the terrain's shadow of the sun
   // Angular radius whose penumbra the objects' soft shadows imitate, degrees (0 = hard).
   // Wider than the real sun's 0.27 by default, for a softer look.
   double shadowAngularRadiusDeg = 4.8;

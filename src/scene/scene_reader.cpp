@@ -216,6 +216,7 @@ void readSun(JsonReader& r, SunDesc& sun) {
     sun.intensity = r.number("sun.intensity", sun.intensity, 0.0, 1e6);
   }
   sun.shadows = r.boolean("sun.shadows", sun.shadows);
+  sun.shadowMethod = readEnum(r, "sun.shadow_method", sun.shadowMethod);
   sun.throughAtmosphere = r.boolean("sun.through_atmosphere", sun.throughAtmosphere);
   sun.shadowAngularRadiusDeg =
       r.number("sun.shadow_softness", sun.shadowAngularRadiusDeg, 0.0, 45.0);

@@ -76,6 +76,7 @@ json sunJson(const SunDesc& s) {
           {"colour", v3(s.colour)},
           {"intensity", s.intensity},
           {"shadows", s.shadows},
+          {"shadow_method", enumName(s.shadowMethod)},
           {"through_atmosphere", s.throughAtmosphere},
           {"shadow_softness", s.shadowAngularRadiusDeg}};
 }

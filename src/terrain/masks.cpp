@@ -1,18 +1,21 @@
 #include "terrain/masks.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <numeric>
 
 #include "core/atomic_file.h"
 #include "core/hash.h"
+#include "core/parallel.h"
 
 namespace terra {
 
 namespace {
 // Bump when bakeTerrainMasks changes what it computes.
-constexpr int kMasksVersion = 1;
+constexpr int kMasksVersion = 2;
 }  // namespace
 
 TerrainMasks loadOrBakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame,
@@ -29,14 +32,14 @@ TerrainMasks loadOrBakeTerrainMasks(const Heightfield& hf, const TerrainFrame& f
   m.width = hf.width;
   m.height = hf.height;
   m.values.resize(size_t(hf.width) * hf.height);
-  const bool hit = readCacheFile(path, m.values.data(), m.values.size() * sizeof(glm::vec2)) &&
-                   std::all_of(m.values.begin(), m.values.end(), [](const glm::vec2& v) {
-                     return std::isfinite(v.x) && std::isfinite(v.y);
+  const bool hit = readCacheFile(path, m.values.data(), m.values.size() * sizeof(glm::vec3)) &&
+                   std::all_of(m.values.begin(), m.values.end(), [](const glm::vec3& v) {
+                     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
                    });
   if (fromCache) *fromCache = hit;
   if (hit) return m;
   m = bakeTerrainMasks(hf, frame);
-  writeCacheFile(path, m.values.data(), m.values.size() * sizeof(glm::vec2));
+  writeCacheFile(path, m.values.data(), m.values.size() * sizeof(glm::vec3));
   return m;
 }
 
@@ -45,7 +48,7 @@ TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) 
   m.width = hf.width;
   m.height = hf.height;
   const size_t n = size_t(hf.width) * hf.height;
-  m.values.assign(n, glm::vec2(0.0f));
+  m.values.assign(n, glm::vec3(0.0f));
   auto height = [&](int x, int z) {
     x = std::clamp(x, 0, hf.width - 1);
     z = std::clamp(z, 0, hf.height - 1);
@@ -105,7 +108,43 @@ TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) 
   widen(1, 0);
   widen(0, 1);
   for (size_t i = 0; i < n; ++i) m.values[i].y = flow[i];
+  parallelRows(hf.height, [&](int z) {
+    for (int x = 0; x < hf.width; ++x)
+      m.values[size_t(z) * hf.width + x].z =
+          float(skyVisibilityAt(hf, frame, frame.minCorner.x + x * cx, frame.minCorner.y + z * cz));
+  });
   return m;
+}
+
+double skyVisibilityAt(const Heightfield& hf, const TerrainFrame& frame, double x, double z) {
+  // The 6 directions, i pi / 3 + 0.3 radians from +x towards +z, as in lighting/ao.glsl.
+  static const std::array<glm::dvec2, 6> kDirections = [] {
+    std::array<glm::dvec2, 6> d;
+    for (int i = 0; i < 6; ++i) {
+      const double a = i * (std::numbers::pi / 3.0) + 0.3;
+      d[size_t(i)] = {std::cos(a), std::sin(a)};
+    }
+    return d;
+  }();
+  const double cell = std::min(frame.cellMetres.x, frame.cellMetres.y);
+  // In the grid's own units: cells along x and z, and sample values v.
+  const double gx = (x - frame.minCorner.x) / frame.cellMetres.x;
+  const double gz = (z - frame.minCorner.y) / frame.cellMetres.y;
+  const double v = gridHeight(hf, gx, gz);
+  double occlusion = 0.0;
+  for (const glm::dvec2& d : kDirections) {
+    double horizon = 0.0;
+    for (double cells : {3.0, 12.0}) {
+      const double r = cell * cells;
+      const double rise =
+          (gridHeight(hf, gx + d.x * r / frame.cellMetres.x, gz + d.y * r / frame.cellMetres.y) -
+           v) *
+          frame.heightScale;
+      horizon = std::max(horizon, rise / std::sqrt(rise * rise + r * r));
+    }
+    occlusion += horizon;
+  }
+  return std::clamp(1.0 - occlusion / 6.0, 0.0, 1.0);
 }
 
 }  // namespace terra

@@ -192,6 +192,7 @@ TEST(MarchStress, AShadowRayOutOfBudgetLetsNoLightThrough) {
     Scene s = viewOf(terrain, {0.0, 400.0, 0.1}, {0.0, 0.0, 0.0}, m);
     s.camera.fovYDeg = 15.0;
     s.sun.shadows = true;
+    s.sun.shadowMethod = ShadowMethod::Ray;  // the baked map has no budget to run out of
     s.sun.direction = glm::normalize(glm::dvec3(1.0, 0.15, 0.3));
     s.render.ao = false;
     const RenderOutput full = test::renderWith(s, asset);
