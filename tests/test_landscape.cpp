@@ -10,6 +10,7 @@
 #include "gl_fixture.h"
 #include "render/accuracy.h"
 #include "render/camera.h"
+#include "scene/enums.h"
 #include "sky/atmosphere.h"
 #include "test_util.h"
 
@@ -402,4 +403,66 @@ TEST(Landscape, TheSunsShadowMapShadowsAsTheExactRayDoes) {
   EXPECT_LT(differ, terrain / 100);
   EXPECT_GT(map.stats.sunShadowMs, 0.0);
   EXPECT_EQ(map.stats.nanPixels, 0);
+}
+
+// terrain.edge = clamp: beyond the map the border's heights continue outwards. Known
+// answers first: a ramp rising along z, seen straight down from beyond its +x side and
+// beyond its corner, lies at the border's height of that z (and the corner's); void
+// shows nothing there. Then every ray of views from outside, grazing and from under the
+// clamped ground against the exact CPU reference (terrain/reference.h intersectClamp).
+TEST(Landscape, TheClampedEdgeContinuesTheBorderAndMatchesTheReference) {
+  TerrainDesc terrain;
+  terrain.sizeMetres = {640.0, 640.0};  // x, z in -320 ... 320, 10 m cells
+  terrain.heightRangeMetres = {0.0, 200.0};
+  terrain.edge = TerrainEdge::Clamp;
+  Heightfield ramp = makeFlatHeightfield(65, 65, 0.0f);
+  for (int z = 0; z < 65; ++z)
+    for (int x = 0; x < 65; ++x) ramp.values[size_t(z) * 65 + x] = float(z) / 64.0f;
+  ramp.rehash();
+  const TerrainAsset rampAsset = test::makeAsset(ramp, terrain);
+  for (const glm::dvec2& at :
+       {glm::dvec2(900.0, 100.0), glm::dvec2(-700.0, -250.0), glm::dvec2(800.0, 900.0)}) {
+    Scene s = topDownScene(at.x, at.y, 1000.0, 2.0, 9);
+    s.terrain = terrain;
+    const RenderOutput out = test::renderWith(s, rampAsset);
+    // The ramp's height at the border: 200 m x (z + 320) / 640, z clamped to the map.
+    const double ground = 200.0 * (std::clamp(at.y, -320.0, 320.0) + 320.0) / 640.0;
+    EXPECT_NEAR(out.aux.at(4, 4, kAuxTerrainT), 1000.0 - ground, 1e-2)
+        << "beyond the map at " << at.x << ", " << at.y;
+    s.terrain.edge = TerrainEdge::Void;
+    EXPECT_LT(test::renderWith(s, rampAsset).aux.at(4, 4, kAuxTerrainT), 0.0f)
+        << "void shows nothing";
+  }
+
+  const Heightfield rough = test::randomHeightfield(129, 129, 31, 6);
+  terrain.heightRangeMetres = {0.0, 300.0};
+  const TerrainAsset asset = test::makeAsset(rough, terrain);
+  struct View {
+    glm::dvec3 from, to;
+    const char* name;
+  };
+  for (const View& v :
+       {View{{-1200.0, 420.0, 900.0}, {0.0, 100.0, 0.0}, "from outside, oblique"},
+        View{{0.0, 250.0, 0.0}, {3000.0, 240.0, -2500.0}, "from over the map, grazing"},
+        View{{900.0, 5.0, -100.0}, {2000.0, 30.0, 400.0}, "low down outside"},
+        View{{1500.0, -20.0, 40.0}, {0.0, 0.0, 0.0}, "under the clamped ground"}})
+    for (MarchMethod m : {MarchMethod::Cone, MarchMethod::MaxMip}) {
+      Scene s;
+      s.terrain = terrain;
+      s.camera.position = v.from;
+      s.camera.lookAt = v.to;
+      s.camera.hasLookAt = true;
+      s.render.method = m;
+      s.render.width = 96;
+      s.render.height = 54;
+      s.render.spp = 1;
+      s.sky.resolution = 32;
+      const RenderOutput out = test::renderWith(s, asset);
+      const AccuracyReport r = measureAccuracy(s, rough, asset.frame, out.aux);
+      EXPECT_EQ(r.holes, 0) << v.name << " " << enumName(m);
+      EXPECT_EQ(r.falseHits, 0) << v.name << " " << enumName(m);
+      EXPECT_GT(r.referenceHits, 500) << v.name;
+      EXPECT_EQ(out.stats.budgetExhausted, 0) << v.name;
+      EXPECT_EQ(out.stats.nanPixels, 0) << v.name;
+    }
 }

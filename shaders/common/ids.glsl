@@ -49,13 +49,15 @@ TM_ID kTextureCount = 4;
 // What lies beyond the heightmap (terrain.edge).
 TM_ID kEdgeVoid = 0;   // nothing: the sky's lower half
 TM_ID kEdgeSkirt = 1;  // flat ground at the map's lowest height
-TM_ID kEdgeCount = 2;
+TM_ID kEdgeClamp = 2;  // the border's heights continued outwards
+TM_ID kEdgeCount = 3;
 
 // Which part of the terrain a hit is on: the heightmap's surface, a wall of its box
 // (where a ray enters through a side below the border), or the apron beyond it.
 TM_ID kTerrainSurface = 0;
 TM_ID kTerrainWall = 1;
 TM_ID kTerrainApron = 2;
+TM_ID kTerrainClamp = 3;  // the ground beyond the map, terrain.edge = clamp
 
 // Display transforms (render.tonemap; common/tonemap.glsl).
 TM_ID kToneMapAces = 0;

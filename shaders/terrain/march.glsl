@@ -31,7 +31,7 @@ struct TerrainHit {
   int steps;       // loop iterations spent
   ivec2 cell;
   vec2 uv;         // cell-local position of the hit
-  int part;        // kTerrainSurface, kTerrainWall or kTerrainApron
+  int part;        // kTerrainSurface, kTerrainWall, kTerrainApron or kTerrainClamp
   vec3 faceNormal; // a wall's or the apron's normal (unset on the surface)
 };
 
@@ -307,6 +307,91 @@ TerrainHit apronHit(vec3 ro, vec3 rd, float tMax, int steps) {
 }
 #endif
 
+#if defined(HAS_CLAMP_EDGE)
+// terrain.edge = clamp: beyond the map each border sample's height continues outwards,
+// and the corner's beyond a corner (src/terrain/reference.cpp intersectClamp, the same
+// walk in double). The ray's stretch outside the map is cut where it crosses the lines
+// through the map's sides: in a corner quadrant the ground is flat; in a strip beside a
+// side it is the border's profile, linear across each border cell, where the ray's
+// height above it is linear too and crosses zero at most once. Finite: a strip's walk
+// ends within the border's cells.
+float borderHeight(ivec2 texel) {
+  return texelFetch(uHeights, texel, 0).r * terrainMax.w + terrainMin.w;
+}
+
+const float kNoRoot = 3e38;  // beyond any tMax, kBig included
+
+TerrainHit clampHit(vec3 ro, vec3 rd, float tMax, int steps) {
+  vec2 lo = terrainGrid.xy, hi = terrainGrid.xy + terrainGrid.zw * vec2(terrainSize.zw);
+  // Where the ray crosses the four lines through the sides (kNoRoot where it does not
+  // ahead), sorted by a comparator network: no dynamically indexed arrays, which
+  // llvmpipe miscompiled here.
+  vec4 c4 = vec4(kNoRoot);
+  if (rd.x != 0.0) c4.xy = (vec2(lo.x, hi.x) - ro.x) / rd.x;
+  if (rd.z != 0.0) c4.zw = (vec2(lo.y, hi.y) - ro.z) / rd.z;
+  c4 = mix(c4, vec4(kNoRoot), lessThanEqual(c4, vec4(0.0)));
+  c4 = vec4(min(c4.x, c4.y), max(c4.x, c4.y), min(c4.z, c4.w), max(c4.z, c4.w));
+  c4 = vec4(min(c4.x, c4.z), min(c4.y, c4.w), max(c4.x, c4.z), max(c4.y, c4.w));
+  c4 = vec4(c4.x, min(c4.y, c4.z), max(c4.y, c4.z), c4.w);
+  c4 = min(c4, vec4(tMax));
+  for (int k = 0; k < 5; ++k) {
+    float t0 = k == 0 ? 0.0 : (k == 1 ? c4.x : (k == 2 ? c4.y : (k == 3 ? c4.z : c4.w)));
+    float t1 = k == 0 ? c4.x : (k == 1 ? c4.y : (k == 2 ? c4.z : (k == 3 ? c4.w : tMax)));
+    if (t1 < t0 || (t1 == t0 && k > 0)) continue;
+    vec2 mid = ro.xz + rd.xz * (0.5 * t0 + 0.5 * t1);
+    // Nothing beyond the map is higher than the map's top: the stretch above it is
+    // skipped (a rising ray's whole stretch, once it is above).
+    if (rd.y < 0.0) t0 = max(t0, (terrainMax.y - ro.y) / rd.y);
+    else if (ro.y + rd.y * t0 > terrainMax.y) continue;
+    if (t0 > t1) continue;
+    bool outX = mid.x < lo.x || mid.x > hi.x, outZ = mid.y < lo.y || mid.y > hi.y;
+    if (!outX && !outZ) continue;  // over the map: the march's
+    if (outX && outZ) {
+      ivec2 corner = ivec2(mid.x < lo.x ? 0 : terrainSize.z, mid.y < lo.y ? 0 : terrainSize.w);
+      float fa = ro.y + rd.y * t0 - borderHeight(corner);
+      float t = fa <= 0.0 ? t0 : (rd.y < 0.0 ? t0 + fa / -rd.y : kNoRoot);
+      if (t <= t1) {
+        TerrainHit h = terrainHitAt(t, ro, rd, steps + 1);
+        h.part = kTerrainClamp;
+        h.faceNormal = vec3(0.0, 1.0, 0.0);
+        return h;
+      }
+      continue;
+    }
+    // A strip: the profile runs along z beside the x sides, along x beside the z sides.
+    int cells = outX ? terrainSize.w : terrainSize.z;
+    int fixedIndex = outX ? (mid.x < lo.x ? 0 : terrainSize.z) : (mid.y < lo.y ? 0 : terrainSize.w);
+    float cell = outX ? terrainGrid.w : terrainGrid.z;
+    float ua = ((outX ? ro.z : ro.x) - (outX ? lo.y : lo.x)) / cell, du = (outX ? rd.z : rd.x) / cell;
+    float ta = t0;
+    int c = clamp(int(floor(ua + du * t0)), 0, cells - 1);
+    if (du < 0.0 && ua + du * t0 == float(c) && c > 0) --c;
+    for (int i = 0; i <= cells; ++i) {
+      ++steps;
+      float u = clamp(ua + du * ta, float(c), float(c + 1));
+      float h0 = borderHeight(outX ? ivec2(fixedIndex, c) : ivec2(c, fixedIndex));
+      float h1 = borderHeight(outX ? ivec2(fixedIndex, c + 1) : ivec2(c + 1, fixedIndex));
+      float fa = ro.y + rd.y * ta - mix(h0, h1, u - float(c));
+      float tNext = du > 0.0 ? (float(c + 1) - ua) / du : (du < 0.0 ? (float(c) - ua) / du : kBig);
+      float tb = min(tNext, t1);
+      float slope = rd.y - (h1 - h0) * du;  // d(height above the ground)/dt in the cell
+      float t = fa <= 0.0 ? ta : (slope < 0.0 ? ta + fa / -slope : kNoRoot);
+      if (t <= tb) {
+        TerrainHit h = terrainHitAt(t, ro, rd, steps);
+        h.part = kTerrainClamp;
+        h.faceNormal = normalize(outX ? vec3(0.0, 1.0, -(h1 - h0) / cell) : vec3(-(h1 - h0) / cell, 1.0, 0.0));
+        return h;
+      }
+      if (tb >= t1) break;
+      ta = tb;
+      c += du > 0.0 ? 1 : -1;
+      if (c < 0 || c >= cells) break;
+    }
+  }
+  return terrainMiss(steps);
+}
+#endif
+
 // The first point at or below the surface with t in [0, tMax].
 TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget) {
   vec3 invRd = safeInverse(rd);
@@ -328,6 +413,15 @@ TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget) {
   }
 #if defined(HAS_SKIRT)
   if (!h.hit && !h.exhausted) h = apronHit(ro, rd, tMax, h.steps);
+#endif
+#if defined(HAS_CLAMP_EDGE)
+  // Up to the map's own hit: a ray that enters a side below the border meets the clamped
+  // ground first.
+  if (!h.exhausted) {
+    TerrainHit beyond = clampHit(ro, rd, h.hit ? h.t : tMax, h.steps);
+    if (beyond.hit) h = beyond;
+    else h.steps = beyond.steps;
+  }
 #endif
   return h;
 }

@@ -32,6 +32,7 @@ constexpr FeatureName kNames[] = {
     {kFeatureAdaptive, "HAS_ADAPTIVE"},
     {kFeatureDetail, "HAS_DETAIL"},
     {kFeatureShadowMap, "HAS_SHADOW_MAP"},
+    {kFeatureClampEdge, "HAS_CLAMP_EDGE"},
 };
 }  // namespace
 
@@ -44,6 +45,7 @@ FeatureMask featuresFor(const Scene& s) {
     m |= kFeatureColourMap;
   if (s.terrain.waterLevelMetres) m |= kFeatureWater;
   if (s.terrain.edge == TerrainEdge::Skirt) m |= kFeatureSkirt;
+  if (s.terrain.edge == TerrainEdge::Clamp) m |= kFeatureClampEdge;
   if (s.atmosphere.aerialPerspective && s.atmosphere.density > 0.0) m |= kFeatureAerialPerspective;
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;

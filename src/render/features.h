@@ -43,6 +43,8 @@ enum Feature : FeatureMask {
   // The terrain's shadow of the sun from a height map baked for its direction
   // (terrain/sun_shadow.h; sun.shadow_method = map) instead of a shadow ray.
   kFeatureShadowMap = 1u << 21,
+  kFeatureClampEdge =
+      1u << 22,  // the border's heights continued beyond the map (terrain.edge = clamp)
 };
 
 FeatureMask featuresFor(const Scene& scene);

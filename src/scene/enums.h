@@ -39,7 +39,7 @@ struct EnumNames<ByteOrder> {
 };
 template <>
 struct EnumNames<TerrainEdge> {
-  static constexpr std::array<const char*, ids::kEdgeCount> names = {"void", "skirt"};
+  static constexpr std::array<const char*, ids::kEdgeCount> names = {"void", "skirt", "clamp"};
 };
 template <>
 struct EnumNames<ShadowMethod> {

@@ -46,7 +46,7 @@ struct RawLayout {
 
 // What lies beyond the heightmap's edge. Either way a ray entering the map's box
 // through a side, below the border's height, meets a wall down to the map's lowest point.
-enum class TerrainEdge { Void = ids::kEdgeVoid, Skirt = ids::kEdgeSkirt };
+enum class TerrainEdge { Void = ids::kEdgeVoid, Skirt = ids::kEdgeSkirt, Clamp = ids::kEdgeClamp };
 
 // How the terrain's shape drives its materials (terrain.materials.*; the rules are
 // documented in docs/scene-format.md). Strengths are 0 (off) ... 1.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "terrain/surface.h"
 
@@ -116,11 +118,95 @@ RayHit intersectApron(const TerrainFrame& f, const glm::dvec3& o, const glm::dve
   return result;
 }
 
+// terrain.edge = clamp: beyond the map each border sample's height continues outwards
+// (the bilinear surface clamped to the map: surfaceHeight's rule), and the corner's in
+// the quadrants beyond a corner. The ray's stretch outside the map is cut where it
+// crosses the lines through the map's sides; in a corner quadrant the ground is flat, in
+// a strip beside a side it is the border's profile, linear across each border cell, so
+// the ray meets it on each cell's stretch where a linear function crosses zero.
+RayHit intersectClamp(const Heightfield& hf, const TerrainFrame& f, const glm::dvec3& o,
+                      const glm::dvec3& d, double tMin, double tMax) {
+  RayHit result;
+  const glm::dvec2 lo = f.minCorner;
+  const glm::dvec2 hi = f.minCorner + f.cellMetres * glm::dvec2(hf.cellsX(), hf.cellsZ());
+  std::vector<double> cuts = {tMin};
+  for (int a = 0; a < 2; ++a) {
+    const double oa = a == 0 ? o.x : o.z, da = a == 0 ? d.x : d.z;
+    if (da == 0.0) continue;
+    for (double bound : {lo[a], hi[a]}) {
+      const double t = (bound - oa) / da;
+      if (t > tMin && t < tMax) cuts.push_back(t);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.push_back(tMax);
+  auto hitAt = [&](double t, const glm::dvec3& normal) {
+    result.hit = true;
+    result.t = t;
+    result.onClamp = true;
+    result.clampNormal = glm::normalize(normal);
+    return result;
+  };
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const double t0 = cuts[k], t1 = cuts[k + 1];
+    if (!(t1 > t0) && !(k == 0 && t1 == t0)) continue;
+    const double tMid = std::isinf(t1) ? t0 + 1.0 : 0.5 * (t0 + t1);
+    const double mx = o.x + d.x * tMid, mz = o.z + d.z * tMid;
+    const bool outX = mx < lo.x || mx > hi.x, outZ = mz < lo.y || mz > hi.y;
+    if (!outX && !outZ) continue;  // over the map: intersectMap's
+    if (outX && outZ) {
+      const int i = mx < lo.x ? 0 : hf.cellsX(), j = mz < lo.y ? 0 : hf.cellsZ();
+      const double fa = o.y + d.y * t0 - f.worldHeight(hf.at(i, j));
+      if (fa <= 0.0) return hitAt(t0, {0.0, 1.0, 0.0});
+      if (d.y < 0.0 && t0 + fa / -d.y <= t1) return hitAt(t0 + fa / -d.y, {0.0, 1.0, 0.0});
+      continue;
+    }
+    // A strip: the profile runs along axis a (z beside the x sides, x beside the z sides).
+    const int a = outX ? 1 : 0;
+    const int cells = a == 1 ? hf.cellsZ() : hf.cellsX();
+    const int fixedIndex = outX ? (mx < lo.x ? 0 : hf.cellsX()) : (mz < lo.y ? 0 : hf.cellsZ());
+    auto height = [&](int n) {
+      return f.worldHeight(a == 1 ? hf.at(fixedIndex, n) : hf.at(n, fixedIndex));
+    };
+    const double cell = f.cellMetres[a];
+    const double ua = ((a == 1 ? o.z : o.x) - lo[a]) / cell, du = (a == 1 ? d.z : d.x) / cell;
+    double ta = t0;
+    int c = std::clamp(int(std::floor(ua + du * t0)), 0, cells - 1);
+    if (du < 0.0 && ua + du * t0 == double(c) && c > 0) --c;  // leaving the cell below
+    for (;;) {
+      const double u = std::clamp(ua + du * ta, double(c), double(c + 1));
+      const double h0 = height(c), h1 = height(c + 1);
+      const double fa = o.y + d.y * ta - (h0 + (h1 - h0) * (u - c));
+      const glm::dvec3 normal = a == 1 ? glm::dvec3(0.0, 1.0, -(h1 - h0) / cell)
+                                       : glm::dvec3(-(h1 - h0) / cell, 1.0, 0.0);
+      if (fa <= 0.0) return hitAt(ta, normal);
+      const double tNext = du > 0.0   ? (double(c + 1) - ua) / du
+                           : du < 0.0 ? (double(c) - ua) / du
+                                      : std::numeric_limits<double>::infinity();
+      const double tb = std::min(tNext, t1);
+      const double slope = d.y - (h1 - h0) * du;  // df/dt within the cell
+      if (slope < 0.0 && ta + fa / -slope <= tb) return hitAt(ta + fa / -slope, normal);
+      if (tb >= t1) break;
+      ta = tb;
+      c += du > 0.0 ? 1 : -1;
+      if (c < 0 || c >= cells) break;
+    }
+  }
+  return result;
+}
+
 }  // namespace
 
 RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& f, const glm::dvec3& o,
                                  const glm::dvec3& d, double tMin, double tMax) {
   RayHit hit = intersectMap(hf, f, o, d, tMin, tMax);
+  if (f.edge == TerrainEdge::Clamp) {
+    // Beyond the map, up to the map's own hit: the ray may meet the clamped ground first
+    // (a ray entering a side below the border has).
+    RayHit beyond = intersectClamp(hf, f, o, d, tMin, hit.hit ? hit.t : tMax);
+    beyond.cellsVisited = hit.cellsVisited;
+    return beyond.hit ? beyond : hit;
+  }
   if (hit.hit || f.edge != TerrainEdge::Skirt) return hit;
   RayHit apron = intersectApron(f, o, d, tMin, tMax);
   apron.cellsVisited = hit.cellsVisited;
@@ -129,6 +215,7 @@ RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& f, c
 
 glm::dvec3 referenceNormal(const Heightfield& hf, const TerrainFrame& f, const RayHit& hit) {
   if (hit.onApron) return {0.0, 1.0, 0.0};
+  if (hit.onClamp) return hit.clampNormal;
   glm::dvec2 grad = surface::patchGradient(cornerHeights(hf, f, hit.cellX, hit.cellZ), hit.uv);
   return glm::normalize(glm::dvec3(-grad.x / f.cellMetres.x, 1.0, -grad.y / f.cellMetres.y));
 }

@@ -17,6 +17,8 @@ struct RayHit {
   glm::dvec2 uv{0.0};  // cell-local position of the hit
   int cellsVisited = 0;
   bool onApron = false;  // on the skirt's apron beyond the map (cellX, cellZ unset)
+  bool onClamp = false;  // on the clamped ground beyond the map (terrain.edge = clamp)
+  glm::dvec3 clampNormal{0.0, 1.0, 0.0};  // its normal there
 };
 
 // Slab test against an axis-aligned box. Returns false for a miss; handles zero
@@ -26,7 +28,8 @@ bool rayBox(const glm::dvec3& origin, const glm::dvec3& dir, const glm::dvec3& b
 
 // dir must be unit length. The first point of the ray with t in [tMin, tMax] that is on
 // or below the surface; a ray that starts below the surface hits at tMin. With a skirt
-// (frame.edge), the apron beyond the map is ground too.
+// (frame.edge), the apron beyond the map is ground too; with clamp, the border's heights
+// continued outwards.
 RayHit intersectTerrainReference(const Heightfield& hf, const TerrainFrame& frame,
                                  const glm::dvec3& origin, const glm::dvec3& dir, double tMin = 0.0,
                                  double tMax = std::numeric_limits<double>::infinity());
