@@ -77,6 +77,7 @@ add_library(terramarch_core STATIC
   src/terrain/heightfield.cpp
   src/terrain/masks.cpp
   src/terrain/sun_shadow.cpp
+  src/terrain/scatter.cpp
   src/terrain/cone_map.cpp
   src/terrain/max_mip.cpp
   src/terrain/reference.cpp

@@ -39,6 +39,7 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       {"aerial perspective", kFeatureAerialPerspective},
       {"water", kFeatureWater},
       {"apron beyond the edge", kFeatureSkirt},
+      {"vegetation (terrain.scatter: trace, shadows, AO)", kFeatureScatter},
       {"SDF objects (trace, shading, soft shadows)", kFeatureSdf},
   };
   // Every scene is read before anything is printed: a bad one is refused first.

@@ -466,3 +466,85 @@ TEST(Landscape, TheClampedEdgeContinuesTheBorderAndMatchesTheReference) {
       EXPECT_EQ(out.stats.nanPixels, 0) << v.name;
     }
 }
+
+// Vegetation (terrain.scatter): the GPU's crowns against the exact CPU reference
+// (terrain/scatter.h) through terramarch accuracy's own check, from above and grazing;
+// and a layer that finds no ground to stand on (its altitude band above the map) or has
+// density 0 changes nothing.
+TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothing) {
+  TerrainDesc terrain;
+  terrain.sizeMetres = {1280.0, 1280.0};
+  terrain.heightRangeMetres = {0.0, 150.0};
+  ScatterLayerDesc conifers, broadleaves;
+  conifers.spacingMetres = 9.0;
+  conifers.heightMetres = 14.0;
+  conifers.maxSlope = 1.5;
+  broadleaves.kind = TreeKind::Broadleaf;
+  broadleaves.spacingMetres = 13.0;
+  broadleaves.heightMetres = 10.0;
+  broadleaves.density = 0.5;
+  broadleaves.seed = 4;
+  terrain.scatter = {conifers, broadleaves};
+  const Heightfield hf = test::randomHeightfield(129, 129, 17, 5);
+  const TerrainAsset asset = test::makeAsset(hf, terrain);
+  struct View {
+    glm::dvec3 from, to;
+    const char* name;
+  };
+  for (const View& v : {View{{-300.0, 260.0, 300.0}, {100.0, 60.0, -100.0}, "oblique"},
+                        View{{-500.0, 95.0, 0.0}, {400.0, 70.0, 50.0}, "grazing over the canopy"},
+                        View{{0.0, 600.0, 0.1}, {0.0, 0.0, 0.0}, "from above"}}) {
+    Scene s;
+    s.terrain = terrain;
+    s.camera.position = v.from;
+    s.camera.lookAt = v.to;
+    s.camera.hasLookAt = true;
+    s.render.width = 96;
+    s.render.height = 54;
+    s.render.spp = 1;
+    s.sky.resolution = 32;
+    const RenderOutput out = test::renderWith(s, asset);
+    const AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
+    EXPECT_EQ(r.holes, 0) << v.name;
+    EXPECT_EQ(r.falseHits, 0) << v.name;
+    EXPECT_LT(r.depthErrorMaxTexels, 0.05) << v.name;
+    EXPECT_EQ(out.stats.nanPixels, 0) << v.name;
+    // The trees are there: without them the view's hits are farther.
+    Scene bare = s;
+    bare.terrain.scatter.clear();
+    const RenderOutput without = test::renderWith(bare, asset);
+    int nearer = 0;
+    for (int y = 0; y < s.render.height; ++y)
+      for (int x = 0; x < s.render.width; ++x)
+        nearer += out.aux.at(x, y, kAuxTerrainT) < without.aux.at(x, y, kAuxTerrainT) - 0.5f;
+    EXPECT_GT(nearer, 200) << v.name;
+  }
+
+  Scene s;
+  s.terrain = terrain;
+  s.camera.position = {-300.0, 260.0, 300.0};
+  s.camera.lookAt = {100.0, 60.0, -100.0};
+  s.camera.hasLookAt = true;
+  s.render.width = 96;
+  s.render.height = 54;
+  s.render.spp = 1;
+  s.sky.resolution = 32;
+  Scene bare = s;
+  bare.terrain.scatter.clear();
+  const RenderOutput plain = test::renderWith(bare, asset);
+  for (int variant = 0; variant < 2; ++variant) {
+    Scene none = s;
+    for (ScatterLayerDesc& l : none.terrain.scatter) {
+      if (variant == 0)
+        l.density = 0.0;
+      else
+        l.altitudeMetres = {1000.0, 2000.0};
+    }
+    const RenderOutput out = test::renderWith(none, asset);
+    EXPECT_EQ(out.aux.pixels, plain.aux.pixels) << variant;
+    double worst = 0.0;
+    for (size_t i = 0; i < plain.radiance.pixels.size(); ++i)
+      worst = std::max(worst, double(std::abs(plain.radiance.pixels[i] - out.radiance.pixels[i])));
+    EXPECT_LT(worst, 1e-5) << (variant == 0 ? "density 0" : "no ground in the band");
+  }
+}

@@ -27,4 +27,11 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 airScattering;
   vec4 airHeights;
   vec4 materialRules;
+  ivec4 scatterCount;
+  vec4 scatterView;
+  vec4 scatterShape[kMaxScatterLayers];
+  vec4 scatterLook[kMaxScatterLayers];
+  vec4 scatterGround[kMaxScatterLayers];
+  ivec4 scatterEyeCell[kMaxScatterLayers];
+  vec4 scatterEyeOffset[kMaxScatterLayers];
 };

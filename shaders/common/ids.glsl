@@ -52,6 +52,13 @@ TM_ID kEdgeSkirt = 1;  // flat ground at the map's lowest height
 TM_ID kEdgeClamp = 2;  // the border's heights continued outwards
 TM_ID kEdgeCount = 3;
 
+// Vegetation layers (terrain.scatter, terrain/scatter.glsl): tree shapes, and how many
+// layers the frame block holds.
+TM_ID kTreeConifer = 0;    // a tall, narrow crown
+TM_ID kTreeBroadleaf = 1;  // a round, wide one
+TM_ID kTreeKindCount = 2;
+TM_ID kMaxScatterLayers = 2;
+
 // Which part of the terrain a hit is on: the heightmap's surface, a wall of its box
 // (where a ray enters through a side below the border), or the apron beyond it.
 TM_ID kTerrainSurface = 0;

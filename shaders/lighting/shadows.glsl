@@ -30,6 +30,7 @@ float lightVisibility(vec3 p, vec3 n, vec3 l, float reach, float k, float minBia
     if (sunShadowedByMap(o + l * tSplit, overMap)) return 0.0;
     if (overMap) break;
   }
+  if (treeShadowed(o, l, reach)) return 0.0;
 #if defined(HAS_SDF)
   return sdfSoftShadow(o, l, k, reach);
 #else

@@ -224,6 +224,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   if (snowAmount > 0.0) snow *= triplanar(uSnowTexture, q, w, f) / kSnowMean;
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
+  m.albedo = forestTint(p, sqrt(max(1.0 - n.y * n.y, 0.0)) / max(n.y, 1e-3), m.albedo);
 #if defined(HAS_COLOUR_MAP)
   // The image sets the colour; the material textures keep their detail on it, as the
   // ratio of the textured palette's luminance to the plain one's.

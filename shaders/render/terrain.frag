@@ -1,12 +1,14 @@
 #version 450 core
 // The landscape pass: one primary ray per pixel and sample, against the heightfield and
 // the SDF objects, followed through mirrors and glass, shaded and fogged; the sky where
-// it misses. Output 0 accumulates radiance additively over samples; output 1 records
-// the centre ray's hit for stats and accuracy checks.
+// it misses; the trees of terrain.scatter before all of them. Output 0 accumulates radiance
+// additively over samples; output 1 records the centre ray's hit for stats and accuracy
+// checks.
 #include "common/frame.glsl"
 #include "common/math.glsl"
 #include "terrain/heightfield.glsl"
 #include "terrain/march.glsl"
+#include "terrain/trees.glsl"
 #include "sky/cubemap.glsl"
 #include "lighting/fog.glsl"
 // Before any #if: the resolver includes each file once, wherever it first appears, and
@@ -22,6 +24,7 @@
 #include "lighting/lights.glsl"
 #endif
 #include "lighting/surface.glsl"
+#include "lighting/tree_shading.glsl"
 #include "lighting/terrain_shading.glsl"
 #include "lighting/water.glsl"
 #if defined(HAS_SDF)
@@ -32,7 +35,7 @@
 #endif
 
 layout(location = 0) out vec4 outRadiance;
-layout(location = 1) out vec4 outAux;  // x = terrain hit t (metres) or -1; y = steps; z = 1 if budget ran out;
+layout(location = 1) out vec4 outAux;  // x = terrain (or nearer crown) hit t, metres, or -1; y = steps; z = 1 if budget ran out;
                                        // w = SDF object hit t or -1
 #if defined(HAS_AOV)
 // The centre ray's first surface, for the AOVs: world normal, w = the object's group or
@@ -66,6 +69,7 @@ void main() {
   SdfHit primaryObject = SdfHit(false, kBig, 0, 0, 0);
   vec3 primaryRd = rd;
   float primaryObjectT = -1.0;
+  float primaryTreeT = -1.0;  // a crown nearer than the terrain (terrain/trees.glsl)
   int insideGroup = -1;  // the glass group the path is crossing, or -1
   int insideMaterial = 0;
   int bounce = 0;
@@ -82,6 +86,12 @@ void main() {
     bool exiting = insideGroup >= 0;
     TerrainHit hit = exiting ? terrainMiss(0) : marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
     SdfHit object = traceObjects(ro, rd, hit.hit ? hit.t : kBig, exiting ? 160 : 192, insideGroup);
+    float tWater = exiting ? kBig : waterSurfaceT(ro, rd);
+    // Trees before everything else the ray meets (none inside glass).
+    TreeHit tree = exiting ? treeMiss()
+                           : traceTrees(ro, rd, min(tWater, object.hit ? object.t : (hit.hit ? hit.t : kBig)),
+                                        bounce == 0 ? march.x : march.z);
+    if (iteration == 0 && tree.hit) primaryTreeT = tree.t;
     if (exiting) {
       object.group = insideGroup;
       object.material = insideMaterial;
@@ -91,8 +101,11 @@ void main() {
       primaryObjectT = object.t;
       primaryObject = object;
     }
-    float tWater = exiting ? kBig : waterSurfaceT(ro, rd);
-    if (tWater < (object.hit ? object.t : (hit.hit ? hit.t : kBig))) {
+    if (tree.hit) {
+      surface = treeSurface(tree, ro, rd);
+      opaque = true;
+      tSegment = tree.t;
+    } else if (tWater < (object.hit ? object.t : (hit.hit ? hit.t : kBig))) {
       if (waterInteraction(tWater, iteration, rdDx, rdDy, ro, rd, radiance, throughput, bounce, pendingGlint,
                            segment, tSegment) == kPathContinues)
         continue;
@@ -144,6 +157,7 @@ void main() {
   outAovNormal = aovNormal;
   outAovAlbedo = aovAlbedo;
 #endif
-  outAux = vec4(primary.hit ? primary.t : -1.0, float(primary.steps),
+  // The landscape's first surface, terrain or crown: what terramarch accuracy checks.
+  outAux = vec4(primaryTreeT >= 0.0 ? primaryTreeT : (primary.hit ? primary.t : -1.0), float(primary.steps),
                 primary.exhausted ? 1.0 : 0.0, primaryObjectT);
 }

@@ -9,6 +9,7 @@
 #include "core/parallel.h"
 #include "sdf/sdf_scene.h"
 #include "terrain/reference.h"
+#include "terrain/scatter.h"
 
 namespace terra {
 
@@ -56,6 +57,19 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
   const CameraBasis cam = makeCamera(scene.camera);
   const double cell = std::min(frame.cellMetres.x, frame.cellMetres.y);
   if (errorImage) *errorImage = makeImage(W, H, 3);
+  // The landscape's first surface: the terrain, or a crown of its vegetation before it.
+  auto landscape = [&](const glm::dvec3& o, const glm::dvec3& d) {
+    RayHit hit = intersectTerrainReference(hf, frame, o, d);
+    if (scene.terrain.scatter.empty()) return hit;
+    const TreeRayHit tree =
+        intersectTreesReference(scene.terrain, hf, frame, o, d, hit.hit ? hit.t : 1e30);
+    if (tree.hit) {
+      hit = RayHit{};
+      hit.hit = true;
+      hit.t = tree.t;
+    }
+    return hit;
+  };
   struct Partial {
     AccuracyReport r;
     double sumM = 0, sumRel = 0;
@@ -70,7 +84,7 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
       const glm::dvec3 o = cam.position;
       const float gpuT = aux.at(x, y, 0);
       const bool gpuHit = gpuT >= 0.0f;
-      RayHit ref = intersectTerrainReference(hf, frame, o, d);
+      RayHit ref = landscape(o, d);
       const double eps = 1e-4 + 1e-5 * (ref.hit ? ref.t : std::max(double(gpuT), 0.0));
       // Two unit directions across the ray.
       const glm::dvec3 across =
@@ -80,7 +94,7 @@ AccuracyReport measureAccuracy(const Scene& scene, const Heightfield& hf, const 
       int shiftedHits = 0;
       double tLo = ref.hit ? ref.t : 1e300, tHi = ref.hit ? ref.t : -1e300;
       for (const glm::dvec3& s : shifts) {
-        const RayHit h = intersectTerrainReference(hf, frame, o + s * eps, d);
+        const RayHit h = landscape(o + s * eps, d);
         if (!h.hit) continue;
         ++shiftedHits;
         tLo = std::min(tLo, h.t);

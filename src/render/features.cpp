@@ -33,6 +33,7 @@ constexpr FeatureName kNames[] = {
     {kFeatureDetail, "HAS_DETAIL"},
     {kFeatureShadowMap, "HAS_SHADOW_MAP"},
     {kFeatureClampEdge, "HAS_CLAMP_EDGE"},
+    {kFeatureScatter, "HAS_SCATTER"},
 };
 }  // namespace
 
@@ -46,6 +47,8 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.terrain.waterLevelMetres) m |= kFeatureWater;
   if (s.terrain.edge == TerrainEdge::Skirt) m |= kFeatureSkirt;
   if (s.terrain.edge == TerrainEdge::Clamp) m |= kFeatureClampEdge;
+  for (const ScatterLayerDesc& l : s.terrain.scatter)
+    if (l.density > 0.0 && s.terrain.scatterDistanceMetres > 0.0) m |= kFeatureScatter;
   if (s.atmosphere.aerialPerspective && s.atmosphere.density > 0.0) m |= kFeatureAerialPerspective;
   if (!s.objects.empty()) m |= kFeatureSdf;
   if (s.render.ao) m |= kFeatureAo;

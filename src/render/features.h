@@ -45,6 +45,7 @@ enum Feature : FeatureMask {
   kFeatureShadowMap = 1u << 21,
   kFeatureClampEdge =
       1u << 22,  // the border's heights continued beyond the map (terrain.edge = clamp)
+  kFeatureScatter = 1u << 23,  // vegetation scattered on the terrain (terrain.scatter)
 };
 
 FeatureMask featuresFor(const Scene& scene);

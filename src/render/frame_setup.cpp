@@ -96,6 +96,30 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.materialRules = glm::vec4(float(rules.snowLine), float(rules.strata), float(rules.wetness),
                               float(rules.scree));
   u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), float(rules.detail), 0.0f, 0.0f);
+  // The trees' cells are numbered in world metres, so they stay put as the eye moves;
+  // the eye's cell is split off in double, so float keeps their positions' precision.
+  u.scatterCount = glm::ivec4(int(s.terrain.scatter.size()), 0, 0, 0);
+  double highestCrown = 0.0;
+  for (size_t i = 0; i < s.terrain.scatter.size(); ++i) {
+    const ScatterLayerDesc& l = s.terrain.scatter[i];
+    // A crown reaches its height over its foot, and on a slope its side hangs over ground
+    // lower than its foot: by the slope over the crown's radius, which the layer's
+    // maximum slope (plus a margin, for ground that steepens beyond the foot) bounds.
+    const double largest = 1.0 + l.variation;
+    highestCrown = std::max(highestCrown, l.heightMetres * largest +
+                                              (l.maxSlope + 1.0) * 0.5 * l.crownWidth() * largest);
+    u.scatterShape[i] = glm::vec4(float(l.spacingMetres), float(l.density), float(l.heightMetres),
+                                  float(l.crownWidth()));
+    u.scatterLook[i] = glm::vec4(glm::vec3(l.colour), float(l.variation));
+    u.scatterGround[i] = glm::vec4(float(l.maxSlope), float(l.altitudeMetres.x - eye.y),
+                                   float(l.altitudeMetres.y - eye.y), float(int(l.kind)));
+    const glm::dvec2 cell = glm::floor(glm::dvec2(eye.x, eye.z) / l.spacingMetres);
+    u.scatterEyeCell[i] = glm::ivec4(int(cell.x), int(cell.y), l.seed, 0);
+    u.scatterEyeOffset[i] =
+        glm::vec4(glm::vec2(glm::dvec2(eye.x, eye.z) - cell * l.spacingMetres), 0.0f, 0.0f);
+  }
+  u.scatterView =
+      glm::vec4(float(s.terrain.scatterDistanceMetres), float(highestCrown), 0.0f, 0.0f);
   // Without water the plane lies far below everything (a ray never reaches it).
   const double waterY = s.terrain.waterLevelMetres ? *s.terrain.waterLevelMetres - eye.y : -1e30;
   u.waterLevel = glm::vec4(float(waterY), glm::vec3(s.terrain.waterAbsorptionPerMetre));

@@ -52,6 +52,17 @@ struct alignas(16) FrameUniforms {
                              // level; y = 1 / its scale height, 1/m; zw = the same for Mie
   glm::vec4 materialRules;   // terrain.materials: x = snow line, fraction of the height
                              // range; y = strata, z = wetness, w = scree strengths, [0, 1]
+  // Vegetation (terrain.scatter; shaders/terrain/scatter.glsl), per layer:
+  glm::ivec4 scatterCount;  // x = layers; yzw padding
+  glm::vec4 scatterView;    // x = distance traced from the eye, metres; y = the most a
+                            // crown rises over the ground below it, metres; zw padding
+  glm::vec4 scatterShape[ids::kMaxScatterLayers];      // spacing, density, height, crown width (m)
+  glm::vec4 scatterLook[ids::kMaxScatterLayers];       // rgb = foliage albedo; w = size variation
+  glm::vec4 scatterGround[ids::kMaxScatterLayers];     // x = max slope, m/m; y, z = altitude band,
+                                                       // camera-relative metres; w = kind (kTree*)
+  glm::ivec4 scatterEyeCell[ids::kMaxScatterLayers];   // xy = the eye's cell; z = seed; w padding
+  glm::vec4 scatterEyeOffset[ids::kMaxScatterLayers];  // xy = the eye's x, z from its cell's low
+                                                       // corner, metres; zw padding
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -69,7 +80,10 @@ static_assert(offsetof(FrameUniforms, terrainLayers) == 18 * 16);
 static_assert(offsetof(FrameUniforms, waterColour) == 20 * 16);
 static_assert(offsetof(FrameUniforms, airHeights) == 22 * 16);
 static_assert(offsetof(FrameUniforms, materialRules) == 23 * 16);
-static_assert(sizeof(FrameUniforms) == 24 * 16);
+static_assert(offsetof(FrameUniforms, scatterCount) == 24 * 16);
+static_assert(offsetof(FrameUniforms, scatterShape) == 26 * 16);
+static_assert(offsetof(FrameUniforms, scatterEyeCell) == 32 * 16);
+static_assert(sizeof(FrameUniforms) == 36 * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

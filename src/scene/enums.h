@@ -46,6 +46,10 @@ struct EnumNames<ShadowMethod> {
   static constexpr std::array<const char*, 2> names = {"map", "ray"};
 };
 template <>
+struct EnumNames<TreeKind> {
+  static constexpr std::array<const char*, ids::kTreeKindCount> names = {"conifer", "broadleaf"};
+};
+template <>
 struct EnumNames<ToneMap> {
   static constexpr std::array<const char*, ids::kToneMapCount> names = {"aces", "linear", "agx"};
 };

@@ -46,6 +46,29 @@ struct RawLayout {
 
 // What lies beyond the heightmap's edge. Either way a ray entering the map's box
 // through a side, below the border's height, meets a wall down to the map's lowest point.
+enum class TreeKind { Conifer = ids::kTreeConifer, Broadleaf = ids::kTreeBroadleaf };
+
+// One layer of vegetation scattered on the terrain (terrain/scatter.glsl): at most one
+// tree per cell of a world-aligned grid, jittered within it, on suitable ground.
+inline constexpr size_t kMaxScatterLayers = size_t(ids::kMaxScatterLayers);
+struct ScatterLayerDesc {
+  TreeKind kind = TreeKind::Conifer;
+  double spacingMetres = 12.0;            // the grid's cell: about the distance between trees
+  double density = 0.7;                   // the chance that a suitable cell holds a tree, [0, 1]
+  double heightMetres = 16.0;             // a tree's height, ground to crown top
+  double crownWidthMetres = 0.0;          // the crown's diameter; 0: by kind (0.35 / 0.7 x height)
+  double variation = 0.3;                 // sizes vary by +- this fraction
+  glm::dvec3 colour{0.045, 0.085, 0.03};  // the foliage's albedo, linear
+  int seed = 1;
+  double maxSlope = 0.8;                 // metres per metre: none on steeper ground
+  glm::dvec2 altitudeMetres{-1e6, 1e6};  // world heights between which they grow
+  // The crown's diameter this layer uses.
+  double crownWidth() const {
+    return crownWidthMetres > 0.0 ? crownWidthMetres
+                                  : heightMetres * (kind == TreeKind::Conifer ? 0.35 : 0.7);
+  }
+};
+
 enum class TerrainEdge { Void = ids::kEdgeVoid, Skirt = ids::kEdgeSkirt, Clamp = ids::kEdgeClamp };
 
 // How the terrain's shape drives its materials (terrain.materials.*; the rules are
@@ -84,6 +107,10 @@ struct TerrainDesc {
   glm::dvec3 waterAbsorptionPerMetre{0.30, 0.07, 0.05};  // 1/m per channel: clear coastal water
   glm::dvec3 waterColour{0.015, 0.045, 0.055};  // albedo of the water body's single scattering
   double waveStrength = 1.0;                    // slope of the small waves; 0 is a mirror
+  // Vegetation (terrain/scatter.glsl), traced out to scatterDistanceMetres from the eye;
+  // beyond, the ground takes the colour the trees average to.
+  std::vector<ScatterLayerDesc> scatter;
+  double scatterDistanceMetres = 1200.0;
 };
 
 // How the terrain shadows the sun: a height map baked for the sun's direction

@@ -164,6 +164,34 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
     r.vec3("terrain.albedo", {}, 0.0, 1.0);
   t.textureScaleMetres = r.number("terrain.texture_scale", t.textureScaleMetres, 1e-3, 1e6);
   t.edge = readEnum(r, "terrain.edge", t.edge);
+  t.scatterDistanceMetres =
+      r.number("terrain.scatter_distance", t.scatterDistanceMetres, 0.0, kMaxExtentMetres);
+  const size_t layers = r.objectArray("terrain.scatter");
+  if (layers > kMaxScatterLayers)
+    r.fail("terrain.scatter", "at most " + std::to_string(kMaxScatterLayers) + " layers, got " +
+                                  std::to_string(layers));
+  for (size_t i = 0; i < layers; ++i) {
+    const std::string k = "terrain.scatter[" + std::to_string(i) + "]";
+    ScatterLayerDesc l;
+    l.kind = readEnum(r, k + ".kind", l.kind);
+    l.spacingMetres = r.number(k + ".spacing", l.spacingMetres, 0.5, 1e4);
+    l.density = r.number(k + ".density", l.density, 0.0, 1.0);
+    l.heightMetres = r.number(k + ".height", l.heightMetres, 0.1, 500.0);
+    l.crownWidthMetres = r.number(k + ".crown_width", l.crownWidthMetres, 0.0, 1000.0);
+    l.variation = r.number(k + ".variation", l.variation, 0.0, 0.9);
+    l.colour = r.vec3(k + ".colour", l.colour, 0.0, 1.0);
+    l.seed = r.integer(k + ".seed", l.seed, 0, 1 << 30);
+    l.maxSlope = r.number(k + ".max_slope", l.maxSlope, 0.0, 100.0);
+    l.altitudeMetres = r.vec2(k + ".altitude", l.altitudeMetres, -1e6, 1e6);
+    if (l.altitudeMetres.y < l.altitudeMetres.x)
+      r.fail(k + ".altitude", "expected [low, high] with low <= high");
+    if (l.crownWidth() * (1.0 + l.variation) > l.spacingMetres)
+      r.fail(k + ".crown_width", "a crown of " +
+                                     std::to_string(l.crownWidth() * (1.0 + l.variation)) +
+                                     " m at its largest does not fit its " +
+                                     std::to_string(l.spacingMetres) + " m cell (spacing)");
+    t.scatter.push_back(l);
+  }
   r.section("terrain.materials");
   t.materials.snowLine = r.number("terrain.materials.snow_line", t.materials.snowLine, 0.0, 2.0);
   t.materials.strata = r.number("terrain.materials.strata", t.materials.strata, 0.0, 1.0);

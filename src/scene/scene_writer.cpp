@@ -68,6 +68,20 @@ json terrainJson(const TerrainDesc& t) {
   j["water_absorption"] = v3(t.waterAbsorptionPerMetre);
   j["water_colour"] = v3(t.waterColour);
   j["water_waves"] = t.waveStrength;
+  j["scatter_distance"] = t.scatterDistanceMetres;
+  json layers = json::array();
+  for (const ScatterLayerDesc& l : t.scatter)
+    layers.push_back({{"kind", enumName(l.kind)},
+                      {"spacing", l.spacingMetres},
+                      {"density", l.density},
+                      {"height", l.heightMetres},
+                      {"crown_width", l.crownWidthMetres},
+                      {"variation", l.variation},
+                      {"colour", v3(l.colour)},
+                      {"seed", l.seed},
+                      {"max_slope", l.maxSlope},
+                      {"altitude", {l.altitudeMetres.x, l.altitudeMetres.y}}});
+  j["scatter"] = layers;
   return j;
 }
 

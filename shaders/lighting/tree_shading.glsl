@@ -1,0 +1,40 @@
+// The vegetation's looks (terrain/trees.glsl traces it): a crown as a Surface, and the
+// colour a forest averages to beyond the distance its trees are traced to.
+#if defined(HAS_SCATTER)
+// A crown as a Surface (lighting/surface.glsl): the ellipsoid's normal, roughened by
+// clumps of foliage (a few octaves of waves in world space), darker towards the crown's
+// underside, which sees less of the sky.
+Surface treeSurface(TreeHit tree, vec3 ro, vec3 rd) {
+  vec3 p = ro + rd * tree.t;
+  vec3 n = normalize((p - tree.centre) / (tree.radii * tree.radii));
+  vec3 world = p + materialFrame.yzw;
+  vec3 bump = sin(world * 4.3 + sin(world.zxy * 2.1) * 2.0) + 0.6 * sin(world.yzx * 9.7 + world.zxy * 3.1);
+  n = normalize(n + 0.3 * bump);
+  float up = clamp(0.5 + 0.5 * (p.y - tree.centre.y) / tree.radii.y, 0.0, 1.0);
+  float tone = 0.8 + 0.4 * scatterHash(uint(int(floor(tree.centre.x + materialFrame.y))), uint(int(floor(tree.centre.z + materialFrame.w))), 7u);
+  vec3 albedo = scatterLook[tree.layer].rgb * tone * mix(0.45, 1.0, up);
+  return Surface(p, n, albedo, vec3(0.03), 0.85, false);
+}
+
+// The ground where a layer grows: a floor of litter and undergrowth between the trees,
+// and beyond terrain.scatter_distance the colour the trees average to (the crowns' share
+// of the ground, their foliage half in shade), so that a forest does not end at a line.
+// slope: the ground's, metres per metre.
+vec3 forestTint(vec3 p, float slope, vec3 albedo) {
+  float far = smoothstep(0.8, 1.0, length(p) / max(scatterView.x, 1e-3));
+  for (int L = 0; L < scatterCount.x; ++L) {
+    vec4 shape = scatterShape[L];
+    vec4 rule = scatterGround[L];
+    float grows = p.y < waterLevel.x ? 0.0 : shape.y * scatterSuitability(slope, p.y, rule.x, rule.y, rule.z);
+    albedo = mix(albedo, vec3(0.05, 0.065, 0.025), 0.8 * grows);
+    float crownShare = min(1.0, 3.14159 * 0.25 * shape.w * shape.w / (shape.x * shape.x));
+    albedo = mix(albedo, scatterLook[L].rgb * 0.6, far * crownShare * grows);
+  }
+  return albedo;
+}
+#else
+Surface treeSurface(TreeHit tree, vec3 ro, vec3 rd) {
+  return Surface(vec3(0.0), vec3(0.0, 1.0, 0.0), vec3(0.0), vec3(0.0), 1.0, false);
+}
+vec3 forestTint(vec3 p, float slope, vec3 albedo) { return albedo; }
+#endif

@@ -1,0 +1,130 @@
+// The vegetation of terrain.scatter on the GPU: where terrain/scatter.glsl puts the trees,
+// a ray walks the cells of each layer's grid that it crosses (a 2D DDA, Amanatides & Woo
+// 1987) from where it first comes within the highest crown's height of the ground
+// (found by the terrain march itself, on the ray lowered by that height) and solves each
+// cell's crown exactly; a crown stays within its cell, so the first crown met in a cell
+// is the layer's nearest. src/terrain/scatter.h walks the same cells in double for the
+// tests. Beyond terrain.scatter_distance no tree is traced: the ground there takes the
+// colour they average to (lighting/tree_shading.glsl forestTint).
+
+struct TreeHit {
+  bool hit;
+  float t;
+  vec3 centre, radii;  // the crown's, camera-relative metres
+  int layer;
+  int cells;  // cells visited, for the stats
+};
+
+TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0, 0); }
+
+#if defined(HAS_SCATTER)
+#define real float
+#include "terrain/scatter.glsl"
+#undef real
+
+// The most cells a shadow ray walks per layer (a primary ray walks all its span's).
+const int kMaxShadowTreeCells = 24;
+
+// The crown in cell lc of layer L (cells counted from the eye's), camera-relative; false
+// where the cell has no tree (none beyond the map, under water, or where the ground does
+// not suit the layer).
+bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
+  vec4 shape = scatterShape[L];  // spacing, density, height, crown width
+  float variation = scatterLook[L].w;
+  ivec2 gc = scatterEyeCell[L].xy + lc;
+  vec4 tree = scatterCellTree(gc.x, gc.y, uint(scatterEyeCell[L].z), 0.5 * shape.w * (1.0 + variation) / shape.x,
+                              variation);
+  if (tree.w >= shape.y) return false;
+  vec2 xz = (vec2(lc) + tree.xz) * shape.x - scatterEyeOffset[L].xy;
+  vec2 g = (xz - terrainGrid.xy) / terrainGrid.zw;
+  if (any(lessThan(g, vec2(0.0))) || any(greaterThan(g, vec2(terrainSize.zw)))) return false;
+  ivec2 c = min(ivec2(g), terrainSize.zw - 1);
+  vec4 corners = cellCorners(c);
+  float ground = patchHeight(corners, g - vec2(c));
+  vec2 slope = patchGradient(corners, g - vec2(c)) / terrainGrid.zw;
+  vec4 rule = scatterGround[L];
+  if (tree.w >= shape.y * scatterSuitability(length(slope), ground, rule.x, rule.y, rule.z)) return false;
+  if (ground < waterLevel.x) return false;
+  vec2 crown = scatterCrownShape(int(rule.w));
+  float h = shape.z * tree.y;
+  centre = vec3(xz.x, ground + crown.x * h, xz.y);
+  radii = vec3(0.5 * shape.w * tree.y, crown.y * h, 0.5 * shape.w * tree.y);
+  return true;
+}
+
+// The nearest crown on the ray with t in [tStart, tEnd], walking at most maxCells cells
+// of each layer (the span crosses at most its extent in cells along x and z, plus one).
+TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
+  TreeHit best = treeMiss();
+  best.t = tEnd;
+  for (int L = 0; L < scatterCount.x; ++L) {
+    float spacing = scatterShape[L].x;
+    vec2 o = (ro.xz + scatterEyeOffset[L].xy) / spacing;  // in cells from the eye's cell's corner
+    vec2 d = rd.xz / spacing;
+    ivec2 cell = ivec2(floor(o + d * tStart));
+    vec2 inv = safeInverse(d);
+    ivec2 stepDir = ivec2(d.x >= 0.0 ? 1 : -1, d.y >= 0.0 ? 1 : -1);
+    vec2 next = (vec2(cell) + step(0.0, d) - o) * inv;  // t of the next cell boundary per axis
+    vec2 delta = abs(inv);
+    int spanCells = int(min(ceil((best.t - tStart) * (abs(d.x) + abs(d.y))), 4096.0)) + 2;
+    for (int i = 0; i < min(maxCells, spanCells); ++i) {
+      ++best.cells;
+      vec3 c, r;
+      if (treeInCell(L, cell, c, r)) {
+        float te = ellipsoidEntry(ro, rd, c, r);
+        if (te >= tStart && te < best.t) best = TreeHit(true, te, c, r, L, best.cells);
+      }
+      float tExit = min(next.x, next.y);
+      if (tExit >= best.t) break;  // the crown met here, or the end of the span
+      if (next.x < next.y) {
+        next.x += delta.x;
+        cell.x += stepDir.x;
+      } else {
+        next.y += delta.y;
+        cell.y += stepDir.y;
+      }
+    }
+  }
+  return best;
+}
+
+// A primary or reflected ray's trees before tEnd (the nearest other surface's t).
+TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) {
+  tEnd = min(tEnd, scatterView.x);
+  // No crown rises more than scatterView.y over its foot: the span before the ray comes
+  // that close to the terrain holds none.
+  TerrainHit band = marchTerrain(ro - vec3(0.0, scatterView.y, 0.0), rd, tEnd, budget);
+  if (!band.hit && !band.exhausted) return treeMiss();
+  TreeHit h = walkTrees(ro, rd, band.hit ? band.t : 0.0, tEnd, 4096);
+  h.cells += band.steps;
+  return h;
+}
+
+// Whether a crown blocks the light from o (a point near the ground) along l within reach:
+// the cells up to where the ray has climbed the highest crown over o's ground.
+bool treeShadowed(vec3 o, vec3 l, float reach) {
+  if (o.y - terrainHeightAt(o.xz) > scatterView.y) return false;
+  float tEnd = min(reach, 2.0 * scatterView.y / max(l.y, 0.05));
+  return walkTrees(o, l, 0.0, tEnd, kMaxShadowTreeCells).hit;
+}
+
+// The occlusion of the sky at a point on the ground by the crown of its own cell: as
+// much as half the sky under the crown's middle, falling off with the distance from its
+// axis over the crown's radius.
+float treeAO(vec3 p) {
+  float ao = 1.0;
+  for (int L = 0; L < scatterCount.x; ++L) {
+    ivec2 cell = ivec2(floor((p.xz + scatterEyeOffset[L].xy) / scatterShape[L].x));
+    vec3 c, r;
+    if (!treeInCell(L, cell, c, r)) continue;
+    vec2 off = (p.xz - c.xz) / (1.5 * r.x);
+    ao *= 1.0 - 0.5 * exp(-dot(off, off)) * clamp(1.0 - (p.y - c.y) / r.y, 0.0, 1.0);
+  }
+  return ao;
+}
+
+#else
+TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) { return treeMiss(); }
+bool treeShadowed(vec3 o, vec3 l, float reach) { return false; }
+float treeAO(vec3 p) { return 1.0; }
+#endif

@@ -1,0 +1,119 @@
+// Vegetation placement (terrain/scatter.h, the C++ instance of shaders/terrain/
+// scatter.glsl): known answers on flat ground, every crown inside its cell, and the exact
+// reference's walk against brute force over every cell near the ray.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "terrain/scatter.h"
+#include "test_util.h"
+
+using namespace terra;
+
+namespace {
+
+TerrainDesc flatDesc() {
+  TerrainDesc d;
+  d.sizeMetres = {640.0, 640.0};
+  d.heightRangeMetres = {100.0, 200.0};
+  return d;
+}
+
+}  // namespace
+
+TEST(Scatter, OnFlatGroundEveryCellHoldsItsTreeAtItsKnownHeight) {
+  const Heightfield hf = makeFlatHeightfield(65, 65, 0.5f);  // 150 m everywhere
+  TerrainDesc d = flatDesc();
+  ScatterLayerDesc layer;
+  layer.density = 1.0;
+  layer.variation = 0.0;
+  layer.spacingMetres = 10.0;
+  layer.heightMetres = 12.0;
+  d.scatter = {layer};
+  const TerrainFrame f = TerrainFrame::from(d, hf);
+  for (int i = -30; i < 30; i += 7)
+    for (int j = -30; j < 30; j += 5) {
+      const auto crown = treeInCell(layer, hf, f, std::nullopt, i, j);
+      ASSERT_TRUE(crown) << i << "," << j;
+      // A conifer's crown: centre 0.55 h over the ground, vertical radius 0.45 h, so
+      // its top at the tree's height; its width 0.35 h.
+      EXPECT_NEAR(crown->centre.y, 150.0 + 0.55 * 12.0, 1e-9);
+      EXPECT_NEAR(crown->radii.y, 0.45 * 12.0, 1e-9);
+      EXPECT_NEAR(crown->radii.x, 0.5 * 0.35 * 12.0, 1e-9);
+      // Straight down onto the crown's axis: its top.
+      const glm::dvec3 above(crown->centre.x, 400.0, crown->centre.z);
+      const TreeRayHit hit = intersectTreesReference(d, hf, f, above, {0.0, -1.0, 0.0}, 1e9);
+      ASSERT_TRUE(hit.hit);
+      EXPECT_NEAR(hit.t, 400.0 - 162.0, 1e-6);
+    }
+  // Beyond the map, under water and on ground outside the altitude band: none.
+  EXPECT_FALSE(treeInCell(layer, hf, f, std::nullopt, 40, 0));
+  EXPECT_FALSE(treeInCell(layer, hf, f, 151.0, 0, 0));
+  layer.altitudeMetres = {200.0, 300.0};
+  EXPECT_FALSE(treeInCell(layer, hf, f, std::nullopt, 0, 0));
+}
+
+TEST(Scatter, CrownsStayInTheirCellsAndDensityIsTheShareOfCellsWithATree) {
+  const Heightfield hf = test::randomHeightfield(65, 65, 4);
+  TerrainDesc d = flatDesc();
+  ScatterLayerDesc layer;
+  layer.kind = TreeKind::Broadleaf;
+  layer.density = 0.4;
+  layer.maxSlope = 100.0;  // every slope suits it
+  layer.spacingMetres = 9.0;
+  layer.heightMetres = 7.0;  // crowns of up to 0.7 x 7 x 1.3 = 6.4 m across
+  const TerrainFrame f = TerrainFrame::from(d, hf);
+  int cells = 0, trees = 0;
+  for (int i = -35; i < 35; ++i)
+    for (int j = -35; j < 35; ++j) {
+      ++cells;
+      const auto crown = treeInCell(layer, hf, f, std::nullopt, i, j);
+      if (!crown) continue;
+      ++trees;
+      EXPECT_GE(crown->centre.x - crown->radii.x, i * 9.0 - 1e-9);
+      EXPECT_LE(crown->centre.x + crown->radii.x, (i + 1) * 9.0 + 1e-9);
+      EXPECT_GE(crown->centre.z - crown->radii.z, j * 9.0 - 1e-9);
+      EXPECT_LE(crown->centre.z + crown->radii.z, (j + 1) * 9.0 + 1e-9);
+    }
+  EXPECT_NEAR(double(trees) / cells, 0.4, 0.03);
+}
+
+TEST(Scatter, TheReferenceWalkFindsTheNearestCrownOfAllCells) {
+  const Heightfield hf = test::randomHeightfield(65, 65, 9);
+  TerrainDesc d = flatDesc();
+  ScatterLayerDesc a, b;
+  a.density = 0.8;
+  a.maxSlope = 100.0;
+  b.kind = TreeKind::Broadleaf;
+  b.spacingMetres = 17.0;
+  b.heightMetres = 11.0;
+  b.maxSlope = 100.0;
+  b.seed = 3;
+  d.scatter = {a, b};
+  const TerrainFrame f = TerrainFrame::from(d, hf);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int hits = 0;
+  for (int n = 0; n < 300; ++n) {
+    const glm::dvec3 o(200.0 * u(rng), 230.0 + 20.0 * u(rng), 200.0 * u(rng));
+    const glm::dvec3 dir =
+        glm::normalize(glm::dvec3(u(rng), -0.15 - 0.3 * std::abs(u(rng)), u(rng)));
+    const TreeRayHit walk = intersectTreesReference(d, hf, f, o, dir, 1e9);
+    // Brute force: every cell of both layers within the map.
+    double best = 1e30;
+    for (const ScatterLayerDesc& l : d.scatter)
+      for (int i = -40; i <= 40; ++i)
+        for (int j = -40; j <= 40; ++j)
+          if (auto crown = treeInCell(l, hf, f, std::nullopt, i, j)) {
+            const double t = scatter::ellipsoidEntry(o, dir, crown->centre, crown->radii);
+            if (t >= 0.0) best = std::min(best, t);
+          }
+    ASSERT_EQ(walk.hit, best < 1e30) << n;
+    if (walk.hit) {
+      ++hits;
+      EXPECT_NEAR(walk.t, best, 1e-9) << n;
+    }
+  }
+  EXPECT_GT(hits, 100);
+}
