@@ -36,16 +36,29 @@ TEST(Scatter, OnFlatGroundEveryCellHoldsItsTreeAtItsKnownHeight) {
     for (int j = -30; j < 30; j += 5) {
       const auto crown = treeInCell(layer, hf, f, std::nullopt, i, j);
       ASSERT_TRUE(crown) << i << "," << j;
-      // A conifer's crown: centre 0.55 h over the ground, vertical radius 0.45 h, so
-      // its top at the tree's height; its width 0.35 h.
-      EXPECT_NEAR(crown->centre.y, 150.0 + 0.55 * 12.0, 1e-9);
-      EXPECT_NEAR(crown->radii.y, 0.45 * 12.0, 1e-9);
-      EXPECT_NEAR(crown->radii.x, 0.5 * 0.35 * 12.0, 1e-9);
-      // Straight down onto the crown's axis: its top.
+      // A conifer's crown: a cone from 0.15 h over the ground up to the tree's height,
+      // 0.4 h across at its base.
+      EXPECT_NEAR(crown->centre.y, 150.0 + 0.15 * 12.0, 1e-9);
+      EXPECT_NEAR(crown->radii.y, 0.85 * 12.0, 1e-9);
+      EXPECT_NEAR(crown->radii.x, 0.5 * 0.4 * 12.0, 1e-9);
+      // Straight down onto the crown's axis: its apex; 2 m off the axis, the cone's
+      // flank, where its radius is 2 m: 2 / 2.4 of the way down its 10.2 m.
       const glm::dvec3 above(crown->centre.x, 400.0, crown->centre.z);
       const TreeRayHit hit = intersectTreesReference(d, hf, f, above, {0.0, -1.0, 0.0}, 1e9);
       ASSERT_TRUE(hit.hit);
       EXPECT_NEAR(hit.t, 400.0 - 162.0, 1e-6);
+      const TreeRayHit flank = intersectTreesReference(d, hf, f, above + glm::dvec3(2.0, 0.0, 0.0),
+                                                       {0.0, -1.0, 0.0}, 1e9);
+      ASSERT_TRUE(flank.hit);
+      EXPECT_NEAR(flank.t, 400.0 - (162.0 - 10.2 * 2.0 / 2.4), 1e-6);
+      // This crown alone from the side, 1 m over its base: the flank where the radius is
+      // 2.4 (1 - 1 / 10.2); from below, the base disc.
+      const glm::dvec3 side(crown->centre.x - 30.0, crown->centre.y + 1.0, crown->centre.z);
+      EXPECT_NEAR(scatter::crownEntry(0, side, {1.0, 0.0, 0.0}, crown->centre, crown->radii),
+                  30.0 - 2.4 * (1.0 - 1.0 / 10.2), 1e-6);
+      const glm::dvec3 below(crown->centre.x + 1.0, crown->centre.y - 1.0, crown->centre.z);
+      EXPECT_NEAR(scatter::crownEntry(0, below, {0.0, 1.0, 0.0}, crown->centre, crown->radii), 1.0,
+                  1e-9);
     }
   // Beyond the map, under water and on ground outside the altitude band: none.
   EXPECT_FALSE(treeInCell(layer, hf, f, std::nullopt, 40, 0));
@@ -106,7 +119,7 @@ TEST(Scatter, TheReferenceWalkFindsTheNearestCrownOfAllCells) {
       for (int i = -40; i <= 40; ++i)
         for (int j = -40; j <= 40; ++j)
           if (auto crown = treeInCell(l, hf, f, std::nullopt, i, j)) {
-            const double t = scatter::ellipsoidEntry(o, dir, crown->centre, crown->radii);
+            const double t = scatter::crownEntry(int(l.kind), o, dir, crown->centre, crown->radii);
             if (t >= 0.0) best = std::min(best, t);
           }
     ASSERT_EQ(walk.hit, best < 1e30) << n;

@@ -6,11 +6,20 @@
 // underside, which sees less of the sky.
 Surface treeSurface(TreeHit tree, vec3 ro, vec3 rd) {
   vec3 p = ro + rd * tree.t;
-  vec3 n = normalize((p - tree.centre) / (tree.radii * tree.radii));
+  vec3 n;
+  float up;  // 0 at the crown's underside, 1 at its top
+  if (scatterGround[tree.layer].w == 0.0) {  // a cone: (x, k^2 (apex - y), z), or its base
+    vec3 q = p - tree.centre;
+    float k2 = (tree.radii.x / tree.radii.y) * (tree.radii.x / tree.radii.y);
+    n = q.y < 1e-3 * tree.radii.y ? vec3(0.0, -1.0, 0.0) : normalize(vec3(q.x, k2 * (tree.radii.y - q.y), q.z));
+    up = clamp(q.y / tree.radii.y, 0.0, 1.0);
+  } else {
+    n = normalize((p - tree.centre) / (tree.radii * tree.radii));
+    up = clamp(0.5 + 0.5 * (p.y - tree.centre.y) / tree.radii.y, 0.0, 1.0);
+  }
   vec3 world = p + materialFrame.yzw;
   vec3 bump = sin(world * 4.3 + sin(world.zxy * 2.1) * 2.0) + 0.6 * sin(world.yzx * 9.7 + world.zxy * 3.1);
   n = normalize(n + 0.3 * bump);
-  float up = clamp(0.5 + 0.5 * (p.y - tree.centre.y) / tree.radii.y, 0.0, 1.0);
   float tone = 0.8 + 0.4 * scatterHash(uint(int(floor(tree.centre.x + materialFrame.y))), uint(int(floor(tree.centre.z + materialFrame.w))), 7u);
   vec3 albedo = scatterLook[tree.layer].rgb * tone * mix(0.45, 1.0, up);
   return Surface(p, n, albedo, vec3(0.03), 0.85, false);

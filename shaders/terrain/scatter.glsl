@@ -1,7 +1,7 @@
 // Vegetation scattered on the terrain (terrain.scatter): per-cell jittered domain
 // repetition, as in Quilez's "Rainforest", but traced exactly: each cell of a layer's
-// world-aligned grid holds at most one tree, an ellipsoidal crown standing on the ground
-// at its jittered centre, kept inside its cell, so a ray meets only the trees of the
+// world-aligned grid holds at most one tree, a crown (a cone or an ellipsoid) standing on
+// the ground at its jittered centre, kept inside its cell, so a ray meets only the trees of the
 // cells it crosses and solves each one's quadric in closed form. This file is the single
 // definition of where the trees are and what they are. It is compiled twice: as GLSL in
 // the terrain shaders (real = float) and as C++ in src/terrain/scatter.h (real =
@@ -41,9 +41,12 @@ TM_FN vec4 scatterCellTree(int i, int j, uint seed, real maxCrownFraction, real 
   return vec4(x, size, z, scatterHash(ui, uj, s));
 }
 
-// The crown's shape by kind (ids kTree*): its centre's height over the foot and its
-// vertical radius, as fractions of the tree's height.
-TM_FN vec2 scatterCrownShape(int kind) { return kind == 0 ? vec2(0.55, 0.45) : vec2(0.6, 0.37); }
+// The crown's shape by kind (ids kTree*), as fractions of the tree's height: a conifer's
+// (0) is a cone whose base is x over the foot and whose apex is y above its base (at the
+// tree's top); a broadleaf's (1) an ellipsoid whose centre is x over the foot and whose
+// vertical radius is y. A crown is then (centre, radii): the cone's base centre, its
+// base radius and height; or the ellipsoid's centre and radii.
+TM_FN vec2 scatterCrownShape(int kind) { return kind == 0 ? vec2(0.15, 0.85) : vec2(0.6, 0.37); }
 
 // How much the ground at a tree's foot suits it, in [0, 1]: none on slopes steeper than
 // maxSlope (metres per metre), fading in over the lower fifth; within the altitude band
@@ -69,4 +72,44 @@ TM_FN real ellipsoidEntry(vec3 o, vec3 d, vec3 c, vec3 r) {
   real h = 1.0 - dot(q, q);
   if (h < 0.0) return -1.0;
   return tc - sqrt(h / a);
+}
+
+// The first t >= 0 at which the ray o + t d (d unit) enters the upright cone of base
+// centre c, base radius r.x and height r.y (apex at c + (0, r.y, 0)), base disc
+// included, or -1. Solved about the ray's closest approach to the apex, so that the
+// quadric's terms are of the crown's size however far the eye is.
+TM_FN real coneEntry(vec3 o, vec3 d, vec3 c, vec3 r) {
+  vec3 apex = c + vec3(0.0, r.y, 0.0);
+  real t0 = dot(apex - o, d);
+  vec3 p = o + d * t0 - apex;  // the ray's closest point to the apex, from it
+  real k2 = (r.x / r.y) * (r.x / r.y);
+  // x^2 + z^2 = k2 y^2 with y <= 0 below the apex: a s^2 + 2 b s + e = 0 in s = t - t0.
+  real a = d.x * d.x + d.z * d.z - k2 * d.y * d.y;
+  real b = p.x * d.x + p.z * d.z - k2 * p.y * d.y;
+  real e = p.x * p.x + p.z * p.z - k2 * p.y * p.y;
+  real best = -1.0;
+  real disc = b * b - a * e;
+  if (disc >= 0.0 && abs(a) > 1e-12) {
+    real q = sqrt(disc);
+    real s1 = (-b - q) / a, s2 = (-b + q) / a;
+    real lo = min(s1, s2), hi = max(s1, s2);
+    real y1 = p.y + d.y * lo, y2 = p.y + d.y * hi;
+    if (y1 <= 0.0 && y1 >= -r.y && t0 + lo >= 0.0) best = t0 + lo;
+    else if (y2 <= 0.0 && y2 >= -r.y && t0 + hi >= 0.0) best = t0 + hi;
+  }
+  // The base disc, seen from below or through it.
+  if (d.y != 0.0) {
+    real tb = (c.y - o.y) / d.y;
+    vec3 q = o + d * tb - c;
+    if (tb >= 0.0 && q.x * q.x + q.z * q.z <= r.x * r.x && (best < 0.0 || tb < best)) best = tb;
+  }
+  // Starting inside: below the apex, above the base, within the radius there.
+  vec3 s = o - apex;
+  if (s.y <= 0.0 && s.y >= -r.y && s.x * s.x + s.z * s.z <= k2 * s.y * s.y) return 0.0;
+  return best;
+}
+
+// The crown of a tree of the given kind (scatterCrownShape) first met by the ray, or -1.
+TM_FN real crownEntry(int kind, vec3 o, vec3 d, vec3 c, vec3 r) {
+  return kind == 0 ? coneEntry(o, d, c, r) : ellipsoidEntry(o, d, c, r);
 }

@@ -48,7 +48,7 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   vec2 crown = scatterCrownShape(int(rule.w));
   float h = shape.z * tree.y;
   centre = vec3(xz.x, ground + crown.x * h, xz.y);
-  radii = vec3(0.5 * shape.w * tree.y, crown.y * h, 0.5 * shape.w * tree.y);
+  radii = vec3(0.5 * shape.w * tree.y, crown.y * h, 0.5 * shape.w * tree.y);  // see scatterCrownShape
   return true;
 }
 
@@ -71,7 +71,7 @@ TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
       ++best.cells;
       vec3 c, r;
       if (treeInCell(L, cell, c, r)) {
-        float te = ellipsoidEntry(ro, rd, c, r);
+        float te = crownEntry(int(scatterGround[L].w), ro, rd, c, r);
         if (te >= tStart && te < best.t) best = TreeHit(true, te, c, r, L, best.cells);
       }
       float tExit = min(next.x, next.y);
@@ -118,7 +118,9 @@ float treeAO(vec3 p) {
     vec3 c, r;
     if (!treeInCell(L, cell, c, r)) continue;
     vec2 off = (p.xz - c.xz) / (1.5 * r.x);
-    ao *= 1.0 - 0.5 * exp(-dot(off, off)) * clamp(1.0 - (p.y - c.y) / r.y, 0.0, 1.0);
+    // The crown's top (the cone's apex, the ellipsoid's) and its depth.
+    float top = c.y + r.y, depth = scatterGround[L].w == 0.0 ? r.y : 2.0 * r.y;
+    ao *= 1.0 - 0.5 * exp(-dot(off, off)) * clamp((top - p.y) / depth, 0.0, 1.0);
   }
   return ao;
 }

@@ -56,7 +56,7 @@ struct ScatterLayerDesc {
   double spacingMetres = 12.0;            // the grid's cell: about the distance between trees
   double density = 0.7;                   // the chance that a suitable cell holds a tree, [0, 1]
   double heightMetres = 16.0;             // a tree's height, ground to crown top
-  double crownWidthMetres = 0.0;          // the crown's diameter; 0: by kind (0.35 / 0.7 x height)
+  double crownWidthMetres = 0.0;          // the crown's diameter; 0: by kind (0.4 / 0.7 x height)
   double variation = 0.3;                 // sizes vary by +- this fraction
   glm::dvec3 colour{0.045, 0.085, 0.03};  // the foliage's albedo, linear
   int seed = 1;
@@ -65,7 +65,7 @@ struct ScatterLayerDesc {
   // The crown's diameter this layer uses.
   double crownWidth() const {
     return crownWidthMetres > 0.0 ? crownWidthMetres
-                                  : heightMetres * (kind == TreeKind::Conifer ? 0.35 : 0.7);
+                                  : heightMetres * (kind == TreeKind::Conifer ? 0.4 : 0.7);
   }
 };
 

@@ -20,6 +20,7 @@ using uint = uint32_t;
 using vec2 = glm::dvec2;
 using vec3 = glm::dvec3;
 using vec4 = glm::dvec4;
+using glm::abs;
 using glm::clamp;
 using glm::dot;
 using glm::max;

@@ -125,6 +125,10 @@ TEST(BadInput, EveryCaseExitsTwoNamesTheCulpritAndChangesNothing) {
   writeBytes(at("binary.json"), std::string("\x00\x01\xfe\xff\x80 binary", 12));
   writeBytes(at("wrongtype.json"), R"({"render": [16, 9]})");
   writeBytes(at("typo.json"), R"({"rendr": {"width": 16}})");
+  writeBytes(at("wide_crowns.json"),
+             R"({"terrain": {"scatter": [{"spacing": 5, "height": 20, "crown_width": 8}]}})");
+  writeBytes(at("many_layers.json"), R"({"terrain": {"scatter": [{}, {}, {}]}})");
+  writeBytes(at("bad_band.json"), R"({"terrain": {"scatter": [{"altitude": [300, 100]}]}})");
   writeBytes(at("deep.json"),
              "{\"x\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
   writeBytes(at("shots_dupe.json"), R"({"scene": "s.json", "output": "o/{shot}.png",
@@ -188,6 +192,12 @@ TEST(BadInput, EveryCaseExitsTwoNamesTheCulpritAndChangesNothing) {
       {"render " + at("overflow.json"), "overflow.json: malformed JSON: number overflow"},
       {"render " + at("wrongtype.json"), "wrongtype.json: render: expected object, got array"},
       {"render " + at("typo.json"), "typo.json: rendr: unknown key"},
+      {"render " + at("wide_crowns.json"),
+       "wide_crowns.json: terrain.scatter[0].crown_width: a crown of 10.4"},
+      {"render " + at("many_layers.json"),
+       "many_layers.json: terrain.scatter: at most 2 layers, got 3"},
+      {"render " + at("bad_band.json"),
+       "bad_band.json: terrain.scatter[0].altitude: expected [low, high] with low <= high"},
       {"render " + at("deep.json"), "deep.json: x: unknown key"},
       // Wrong JSON types and shapes through --set.
       {set + "render.width='\"abc\"'",
@@ -226,6 +236,9 @@ TEST(BadInput, EveryCaseExitsTwoNamesTheCulpritAndChangesNothing) {
       {set + "camera.look_at=[0,120,300]", "camera.look_at: must differ from camera.position"},
       {set + "terrain.colour_map_weight=2",
        "terrain.colour_map_weight: value 2 is out of range [0, 1]"},
+      {set + "sun.shadow_method=soft",
+       "sun.shadow_method: unknown value 'soft', expected one of: map, ray"},
+      {set + "terrain.scatter_distance=-5", "terrain.scatter_distance: value -5 is out of range"},
       {set + "terrain.edge=wrap",
        "terrain.edge: unknown value 'wrap', expected one of: void, skirt, clamp"},
       {set + "terrain.water_level=1e300", "terrain.water_level: value 1e+300 is out of range"},
