@@ -1,9 +1,10 @@
 // Visibility of a light from a surface point, shared by the sun, the point and spot
 // lights, the terrain and the objects: a hard shadow through the same terrain intersector
 // as the primary rays (for the sun, with HAS_SHADOW_MAP, the baked height map of
-// terrain/sun_shadow.h beyond the first cells: sunMap), then the objects' soft shadow
-// (Quilez's penumbra estimate, whose sharpness k is the light's distance over its radius,
-// or 1 / tan of the sun's angular radius). The ray starts off the surface by minBias metres plus an offset that grows
+// terrain/sun_shadow.h beyond the first cells: sunMap), the trees' hard shadow
+// (terrain/trees.glsl), then the objects' soft shadow (Quilez's penumbra estimate, whose
+// sharpness k is the light's distance over its radius, or 1 / tan of the sun's angular
+// radius). The ray starts off the surface by minBias metres plus an offset that grows
 // with distance from the eye, where float positions are coarser, and ends at reach.
 const float kSunMapExactCells = 2.0;
 

@@ -1,5 +1,6 @@
 // GPU access to the heightfield: the R32F sample texture, the RG32F cone map, the max-mip
-// pyramid, and the RG16F shading slopes and material masks.
+// pyramid, the RG16F shading slopes, the RGB16F material masks, and the R32F sun shadow
+// map.
 // The bilinear surface itself is computed by hand in float (surface.glsl) from the
 // four corner samples that one textureGather returns, so it is the same function the
 // CPU reference evaluates, whatever the hardware's filter precision.

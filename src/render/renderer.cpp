@@ -128,8 +128,8 @@ struct Renderer::Impl {
   gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
   gl::Texture colourMap, slopes, masks;
-  // The sun's shadow height map (terrain/sun_shadow.h), baked on first use for the
-  // direction it was baked for, and again whenever the sun moves.
+  // The sun's shadow height map (terrain/sun_shadow.h), baked on first use and again
+  // whenever the sun's direction is not the one it was baked for (sunShadowFor).
   gl::Texture sunShadow;
   glm::dvec3 sunShadowFor{0.0};
   double sunShadowMs = 0.0;  // its last bake and upload
