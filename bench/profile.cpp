@@ -1,5 +1,7 @@
 #include "profile.h"
 
+#include "median.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -17,11 +19,6 @@ struct Variant {
   FeatureMask disabled = 0;
   bool noBounces = false;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 }  // namespace
 

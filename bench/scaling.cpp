@@ -1,5 +1,7 @@
 #include "scaling.h"
 
+#include "median.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -22,11 +24,6 @@ namespace terra {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 // The median frames of several variants on one renderer (1 spp each), alternated within
 // each of reps rounds after a warm-up render of every one (compile, JIT, bakes on first

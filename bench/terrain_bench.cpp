@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "median.h"
 #include "profile.h"
 #include "scaling.h"
 
@@ -279,12 +280,11 @@ int main(int argc, char** argv) {
           times.push_back(o.stats.frameMs);
           if (r == 0) first = std::move(o);
         }
-        std::sort(times.begin(), times.end());
         Result res;
         res.shot = label;
         res.config = c;
         res.budget = first.stats.steps;
-        res.medianMs = times[times.size() / 2];
+        res.medianMs = median(times);
         res.stepsMean = first.stats.stepsMean;
         res.stepsMax = first.stats.stepsMax;
         res.exhausted = first.stats.budgetExhausted;

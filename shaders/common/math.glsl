@@ -21,4 +21,7 @@ vec2 rayBox(vec3 ro, vec3 invRd, vec3 bmin, vec3 bmax) {
   return vec2(max(max(tn.x, tn.y), tn.z), min(min(tf.x, tf.y), tf.z));
 }
 
+// Rec. 709 luminance of linear RGB (core/tonemap.h kRec709Luminance).
+float luminance709(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
+
 float maxOf(vec4 v) { return max(max(v.x, v.y), max(v.z, v.w)); }

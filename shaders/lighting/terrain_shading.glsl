@@ -52,17 +52,6 @@ vec3 terrainShadingNormal(TerrainHit hit, Footprint f) {
 // down. Each octave fades out where it is finer than about two pixels' footprint, so
 // nothing aliases; the intersection and the materials keep the smooth surface.
 
-// A hash of a lattice point (PCG3D; Jarzynski & Olano 2020), to [0, 1).
-float latticeHash(uvec3 v) {
-  v = v * 1664525u + 1013904223u;
-  v.x += v.y * v.z;
-  v.y += v.z * v.x;
-  v.z += v.x * v.y;
-  v ^= v >> 16u;
-  v.x += v.y * v.z;
-  return float(v.x >> 8u) * (1.0 / 16777216.0);
-}
-
 // Value noise in [0, 1] at x (lattice units) and its gradient, repeating every `period`
 // lattice cells (a whole number), so that it wraps with the world frame (common/ids.glsl).
 vec4 valueNoiseGrad(vec3 x, float period) {
@@ -70,10 +59,10 @@ vec4 valueNoiseGrad(vec3 x, float period) {
   vec3 u = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
   vec3 du = 30.0 * f * f * (f * (f - 2.0) + 1.0);
   uvec3 lo = uvec3(mod(i, period)), hi = uvec3(mod(i + 1.0, period));
-  float a = latticeHash(uvec3(lo.x, lo.y, lo.z)), b = latticeHash(uvec3(hi.x, lo.y, lo.z));
-  float cc = latticeHash(uvec3(lo.x, hi.y, lo.z)), d = latticeHash(uvec3(hi.x, hi.y, lo.z));
-  float e = latticeHash(uvec3(lo.x, lo.y, hi.z)), g = latticeHash(uvec3(hi.x, lo.y, hi.z));
-  float h = latticeHash(uvec3(lo.x, hi.y, hi.z)), k = latticeHash(uvec3(hi.x, hi.y, hi.z));
+  float a = pcgHash(lo.x, lo.y, lo.z), b = pcgHash(hi.x, lo.y, lo.z);
+  float cc = pcgHash(lo.x, hi.y, lo.z), d = pcgHash(hi.x, hi.y, lo.z);
+  float e = pcgHash(lo.x, lo.y, hi.z), g = pcgHash(hi.x, lo.y, hi.z);
+  float h = pcgHash(lo.x, hi.y, hi.z), k = pcgHash(hi.x, hi.y, hi.z);
   float k1 = b - a, k2 = cc - a, k3 = e - a, k4 = a - b - cc + d, k5 = a - cc - e + h, k6 = a - b - e + g;
   float k7 = -a + b + cc - d + e - g - h + k;
   float value = a + k1 * u.x + k2 * u.y + k3 * u.z + k4 * u.x * u.y + k5 * u.y * u.z + k6 * u.z * u.x +
@@ -230,8 +219,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   // ratio of the textured palette's luminance to the plain one's.
   vec2 extent = terrainGrid.zw * vec2(terrainSize.zw);
   vec3 photo = textureGrad(uColourMap, (p.xz - terrainGrid.xy) / extent, f.dPdx.xz / extent, f.dPdy.xz / extent).rgb;
-  const vec3 kLuma = vec3(0.2126, 0.7152, 0.0722);
-  float detail = dot(m.albedo, kLuma) / max(dot(plain, kLuma), 1e-4);
+  float detail = luminance709(m.albedo) / max(luminance709(plain), 1e-4);
   m.albedo = mix(m.albedo, photo * detail, terrainLayers.x);
 #endif
   m.roughness = mix(mix(0.8, 0.95, grassAmount), 0.55, snowAmount);

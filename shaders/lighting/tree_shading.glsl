@@ -20,7 +20,7 @@ Surface treeSurface(TreeHit tree, vec3 ro, vec3 rd) {
   vec3 world = p + materialFrame.yzw;
   vec3 bump = sin(world * 4.3 + sin(world.zxy * 2.1) * 2.0) + 0.6 * sin(world.yzx * 9.7 + world.zxy * 3.1);
   n = normalize(n + 0.3 * bump);
-  float tone = 0.8 + 0.4 * scatterHash(uint(int(floor(tree.centre.x + materialFrame.y))), uint(int(floor(tree.centre.z + materialFrame.w))), 7u);
+  float tone = 0.8 + 0.4 * pcgHash(uint(int(floor(tree.centre.x + materialFrame.y))), uint(int(floor(tree.centre.z + materialFrame.w))), 7u);
   vec3 albedo = scatterLook[tree.layer].rgb * tone * mix(0.45, 1.0, up);
   return Surface(p, n, albedo, vec3(0.03), 0.85, false);
 }

@@ -6,6 +6,9 @@
 // checks.
 #include "common/frame.glsl"
 #include "common/math.glsl"
+#define real float
+#include "common/hash.glsl"
+#undef real
 #include "terrain/heightfield.glsl"
 #include "terrain/march.glsl"
 #include "terrain/trees.glsl"
@@ -137,8 +140,8 @@ void main() {
 #if defined(DEBUG_NAN)
   if (any(isnan(radiance)) || any(isinf(radiance))) radiance = vec3(1e4, 0.0, 1e4);
 #endif
-  // Rec. 709 luminance, as src/render/adaptive.h weighs it.
-  const float luminance = dot(radiance, vec3(0.2126, 0.7152, 0.0722));
+  // As src/render/adaptive.h weighs it.
+  const float luminance = luminance709(radiance);
   outRadiance = vec4(radiance, kSumSquaredLuminance ? luminance * luminance : 1.0);
 #if defined(HAS_AOV)
   vec4 aovNormal = vec4(0.0, 0.0, 0.0, -2.0), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);

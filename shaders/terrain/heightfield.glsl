@@ -22,14 +22,18 @@ ivec2 cellAt(vec2 xz) {
   return clamp(ivec2(g), ivec2(0), terrainSize.zw - 1);
 }
 
-// Corner heights (h00, h10, h01, h11) of cell c, camera-relative metres.
-vec4 cellCorners(ivec2 c) {
+// The four per-sample values (v00, v10, v01, v11) at the corners of cell c of a texture
+// of the heightfield's samples.
+vec4 gatherCorners(sampler2D samples, ivec2 c) {
   // The gather footprint at the shared corner of texels c and c+1 is exactly those four
   // texels: the sample point sits half a texel from every footprint boundary.
-  vec4 g = textureGather(uHeights, (vec2(c) + 1.0) / vec2(terrainSize.xy), 0);
+  vec4 g = textureGather(samples, (vec2(c) + 1.0) / vec2(terrainSize.xy), 0);
   // Gather order: (i0,j1), (i1,j1), (i1,j0), (i0,j0).
-  return vec4(g.w, g.z, g.x, g.y) * terrainMax.w + terrainMin.w;
+  return vec4(g.w, g.z, g.x, g.y);
 }
+
+// Corner heights (h00, h10, h01, h11) of cell c, camera-relative metres.
+vec4 cellCorners(ivec2 c) { return gatherCorners(uHeights, c) * terrainMax.w + terrainMin.w; }
 
 float terrainHeightAt(vec2 xz) {
   ivec2 c = cellAt(xz);
@@ -81,9 +85,10 @@ bool sunShadowedByMap(vec3 o, out bool overMap) {
   overMap = all(greaterThanEqual(g, vec2(0.0))) && all(lessThanEqual(g, vec2(terrainSize.zw)));
   ivec2 c = min(ivec2(g), terrainSize.zw - 1);
   vec2 f = clamp(g - vec2(c), 0.0, 1.0);
-  vec4 l = textureGather(uSunShadow, (vec2(c) + 1.0) / vec2(terrainSize.xy), 0);
-  // Gather order: (i0,j1), (i1,j1), (i1,j0), (i0,j0).
-  float v = mix(mix(l.w, l.z, f.x), mix(l.x, l.y, f.x), f.y);
+  vec4 l = gatherCorners(uSunShadow, c);
+  // Weights that sum to 1, not the patch's expanded form: a never-lit 3e38 beside a
+  // finite L would overflow its cross term.
+  float v = mix(mix(l.x, l.y, f.x), mix(l.z, l.w, f.x), f.y);
   return overMap && o.y < v * terrainMax.w + terrainMin.w;
 #else
   overMap = false;

@@ -7,38 +7,25 @@
 // the terrain shaders (real = float) and as C++ in src/terrain/scatter.h (real =
 // double, glm types), so the CPU reference and the GPU place the same trees.
 // Keep it in the common subset of GLSL and C++: no out parameters, no swizzle writes.
+// It draws from common/hash.glsl's pcgHash, which the includer brings in first.
 #ifndef TM_FN
 #define TM_FN
 #endif
-
-// A hash of a cell and a stream (PCG3D; Jarzynski & Olano 2020), to [0, 1).
-TM_FN real scatterHash(uint x, uint y, uint z) {
-  x = x * 1664525u + 1013904223u;
-  y = y * 1664525u + 1013904223u;
-  z = z * 1664525u + 1013904223u;
-  x += y * z;
-  y += z * x;
-  z += x * y;
-  x ^= x >> 16u;
-  y ^= y >> 16u;
-  z ^= z >> 16u;
-  x += y * z;
-  return real(x >> 8u) * (1.0 / 16777216.0);
-}
 
 // The tree of cell (i, j) of a layer (world x, z in [i, i + 1) x [j, j + 1) spacings):
 // x, z = its centre within the cell, in cells from the cell's low corner; y = its size,
 // a factor of the layer's height and crown; w = its draw in [0, 1): the cell has a tree
 // where w < the layer's density times the ground's suitability (scatterSuitability).
-// maxCrownFraction = the largest crown's radius over the spacing (at most 1/2): the
-// jitter keeps every crown within its cell.
-TM_FN vec4 scatterCellTree(int i, int j, uint seed, real maxCrownFraction, real variation) {
+// spacing, crownWidth: the layer's, metres. The jitter keeps every crown, at its largest,
+// within its cell.
+TM_FN vec4 scatterCellTree(int i, int j, uint seed, real spacing, real crownWidth, real variation) {
   uint ui = uint(i), uj = uint(j), s = seed * 4u;
+  real maxCrownFraction = 0.5 * crownWidth * (1.0 + variation) / spacing;  // at most 1/2
   real jitter = max(0.0, 1.0 - 2.0 * maxCrownFraction);
-  real x = 0.5 + (scatterHash(ui, uj, s + 1u) - 0.5) * jitter;
-  real z = 0.5 + (scatterHash(ui, uj, s + 2u) - 0.5) * jitter;
-  real size = 1.0 + variation * (2.0 * scatterHash(ui, uj, s + 3u) - 1.0);
-  return vec4(x, size, z, scatterHash(ui, uj, s));
+  real x = 0.5 + (pcgHash(ui, uj, s + 1u) - 0.5) * jitter;
+  real z = 0.5 + (pcgHash(ui, uj, s + 2u) - 0.5) * jitter;
+  real size = 1.0 + variation * (2.0 * pcgHash(ui, uj, s + 3u) - 1.0);
+  return vec4(x, size, z, pcgHash(ui, uj, s));
 }
 
 // The crown's shape by kind (ids kTree*), as fractions of the tree's height: a conifer's
@@ -47,6 +34,14 @@ TM_FN vec4 scatterCellTree(int i, int j, uint seed, real maxCrownFraction, real 
 // vertical radius is y. A crown is then (centre, radii): the cone's base centre, its
 // base radius and height; or the ellipsoid's centre and radii.
 TM_FN vec2 scatterCrownShape(int kind) { return kind == 0 ? vec2(0.15, 0.85) : vec2(0.6, 0.37); }
+
+// A tree's crown, for its height and crown width in metres (the layer's times its size):
+// x = the height of its centre (an ellipsoid's) or base (a cone's) over the foot; y = its
+// horizontal radius; z = its vertical radius (an ellipsoid's) or height (a cone's).
+TM_FN vec3 scatterCrown(int kind, real height, real width) {
+  vec2 shape = scatterCrownShape(kind);
+  return vec3(shape.x * height, 0.5 * width, shape.y * height);
+}
 
 // How much the ground at a tree's foot suits it, in [0, 1]: none on slopes steeper than
 // maxSlope (metres per metre), fading in over the lower fifth; within the altitude band

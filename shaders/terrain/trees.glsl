@@ -12,10 +12,9 @@ struct TreeHit {
   float t;
   vec3 centre, radii;  // the crown's, camera-relative metres
   int layer;
-  int cells;  // cells visited, for the stats
 };
 
-TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0, 0); }
+TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0); }
 
 #if defined(HAS_SCATTER)
 #define real float
@@ -32,8 +31,7 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   vec4 shape = scatterShape[L];  // spacing, density, height, crown width
   float variation = scatterLook[L].w;
   ivec2 gc = scatterEyeCell[L].xy + lc;
-  vec4 tree = scatterCellTree(gc.x, gc.y, uint(scatterEyeCell[L].z), 0.5 * shape.w * (1.0 + variation) / shape.x,
-                              variation);
+  vec4 tree = scatterCellTree(gc.x, gc.y, uint(scatterEyeCell[L].z), shape.x, shape.w, variation);
   if (tree.w >= shape.y) return false;
   vec2 xz = (vec2(lc) + tree.xz) * shape.x - scatterEyeOffset[L].xy;
   vec2 g = (xz - terrainGrid.xy) / terrainGrid.zw;
@@ -45,10 +43,9 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   vec4 rule = scatterGround[L];
   if (tree.w >= shape.y * scatterSuitability(length(slope), ground, rule.x, rule.y, rule.z)) return false;
   if (ground < waterLevel.x) return false;
-  vec2 crown = scatterCrownShape(int(rule.w));
-  float h = shape.z * tree.y;
-  centre = vec3(xz.x, ground + crown.x * h, xz.y);
-  radii = vec3(0.5 * shape.w * tree.y, crown.y * h, 0.5 * shape.w * tree.y);  // see scatterCrownShape
+  vec3 crown = scatterCrown(int(rule.w), shape.z * tree.y, shape.w * tree.y);
+  centre = vec3(xz.x, ground + crown.x, xz.y);
+  radii = crown.yzy;
   return true;
 }
 
@@ -68,11 +65,10 @@ TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
     vec2 delta = abs(inv);
     int spanCells = int(min(ceil((best.t - tStart) * (abs(d.x) + abs(d.y))), 4096.0)) + 2;
     for (int i = 0; i < min(maxCells, spanCells); ++i) {
-      ++best.cells;
       vec3 c, r;
       if (treeInCell(L, cell, c, r)) {
         float te = crownEntry(int(scatterGround[L].w), ro, rd, c, r);
-        if (te >= tStart && te < best.t) best = TreeHit(true, te, c, r, L, best.cells);
+        if (te >= tStart && te < best.t) best = TreeHit(true, te, c, r, L);
       }
       float tExit = min(next.x, next.y);
       if (tExit >= best.t) break;  // the crown met here, or the end of the span
@@ -95,9 +91,7 @@ TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) {
   // that close to the terrain holds none.
   TerrainHit band = marchTerrain(ro - vec3(0.0, scatterView.y, 0.0), rd, tEnd, budget);
   if (!band.hit && !band.exhausted) return treeMiss();
-  TreeHit h = walkTrees(ro, rd, band.hit ? band.t : 0.0, tEnd, 4096);
-  h.cells += band.steps;
-  return h;
+  return walkTrees(ro, rd, band.hit ? band.t : 0.0, tEnd, 4096);
 }
 
 // Whether a crown blocks the light from o (a point near the ground) along l within reach:

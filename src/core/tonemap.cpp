@@ -55,7 +55,7 @@ float autoExposureStops(const Image& linear) {
   const int channels = linear.channels;
   for (size_t p = 0; p < size_t(linear.width) * linear.height; ++p) {
     const float* in = &linear.pixels[p * channels];
-    const double y = channels >= 3 ? 0.2126 * in[0] + 0.7152 * in[1] + 0.0722 * in[2] : in[0];
+    const double y = channels >= 3 ? luminance709(in[0], in[1], in[2]) : in[0];
     if (!std::isfinite(y) || y <= 0.0) continue;
     // Below 1e-4 is black to the eye; counting it would let a dark corner blow out the rest.
     sumLog += std::log(std::max(y, 1e-4));

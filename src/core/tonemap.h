@@ -15,6 +15,13 @@ enum class ToneMap {
   Agx = ids::kToneMapAgx
 };
 
+// Rec. 709 luminance of linear RGB: the one set of weights that the exposure, the sun's
+// measurement, adaptive sampling and the shaders (common/math.glsl luminance709) use.
+inline constexpr double kRec709Luminance[3] = {0.2126, 0.7152, 0.0722};
+inline double luminance709(double r, double g, double b) {
+  return kRec709Luminance[0] * r + kRec709Luminance[1] * g + kRec709Luminance[2] * b;
+}
+
 float srgbEncode(float linear);
 float srgbDecode(float encoded);
 float acesFilmic(float x);

@@ -14,10 +14,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/tonemap.h"
+
 namespace terra {
 
-// Rec. 709 luminance, as the shader squares it (shaders/render/terrain.frag).
-inline constexpr float kLuminanceWeights[3] = {0.2126f, 0.7152f, 0.0722f};
+// Rec. 709 luminance (core/tonemap.h), as the shader squares it (shaders/render/terrain.frag).
+inline constexpr float kLuminanceWeights[3] = {
+    float(kRec709Luminance[0]), float(kRec709Luminance[1]), float(kRec709Luminance[2])};
 
 // The side of the blocks that stop together, pixels.
 inline constexpr int kAdaptiveBlock = 4;

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/tonemap.h"
 #include "core/hash.h"
 #include "core/parallel.h"
 #include "core/tonemap.h"
@@ -224,7 +225,7 @@ Cubemap downsampleCubemap(const Cubemap& cube, int maxSize) {
 namespace {
 
 double luminanceOf(const glm::dvec3& c) {
-  return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+  return luminance709(c.x, c.y, c.z);
 }
 
 // Calls fn(face, x, y, d) for every texel of the cube, d its centre's unit world direction.

@@ -12,8 +12,8 @@ std::optional<TreeCrown> treeInCell(const ScatterLayerDesc& layer, const Heightf
                                     const TerrainFrame& frame, std::optional<double> waterLevel,
                                     int i, int j) {
   const double spacing = layer.spacingMetres, width = layer.crownWidth();
-  const glm::dvec4 tree = scatter::scatterCellTree(
-      i, j, uint32_t(layer.seed), 0.5 * width * (1.0 + layer.variation) / spacing, layer.variation);
+  const glm::dvec4 tree =
+      scatter::scatterCellTree(i, j, uint32_t(layer.seed), spacing, width, layer.variation);
   if (tree.w >= layer.density) return std::nullopt;
   const double x = (i + tree.x) * spacing, z = (j + tree.z) * spacing;
   const glm::dvec2 g = (glm::dvec2(x, z) - frame.minCorner) / frame.cellMetres;
@@ -29,10 +29,9 @@ std::optional<TreeCrown> treeInCell(const ScatterLayerDesc& layer, const Heightf
                                                   layer.altitudeMetres.x, layer.altitudeMetres.y);
   if (tree.w >= layer.density * suit) return std::nullopt;
   if (waterLevel && ground < *waterLevel) return std::nullopt;
-  const glm::dvec2 shape = scatter::scatterCrownShape(int(layer.kind));
-  const double h = layer.heightMetres * tree.y;
-  return TreeCrown{{x, ground + shape.x * h, z},
-                   {0.5 * width * tree.y, shape.y * h, 0.5 * width * tree.y}};
+  const glm::dvec3 crown =
+      scatter::scatterCrown(int(layer.kind), layer.heightMetres * tree.y, width * tree.y);
+  return TreeCrown{{x, ground + crown.x, z}, {crown.y, crown.z, crown.y}};
 }
 
 TreeRayHit intersectTreesReference(const TerrainDesc& terrain, const Heightfield& hf,

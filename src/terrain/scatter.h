@@ -28,6 +28,7 @@ using glm::min;
 using glm::sqrt;
 
 #define TM_FN inline
+#include "../../shaders/common/hash.glsl"
 #include "../../shaders/terrain/scatter.glsl"
 #undef TM_FN
 }  // namespace scatter

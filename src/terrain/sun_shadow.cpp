@@ -17,7 +17,6 @@ SunShadowMap bakeSunShadowMap(const Heightfield& hf, const TerrainFrame& frame,
   SunShadowMap map;
   map.width = hf.width;
   map.height = hf.height;
-  map.toSun = toSun;
   map.values = hf.values;
   const double horizontal = std::hypot(toSun.x, toSun.z);
   if (horizontal < 1e-9) {

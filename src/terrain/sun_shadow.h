@@ -23,7 +23,6 @@ namespace terra {
 
 struct SunShadowMap {
   int width = 0, height = 0;  // as the heightfield's samples
-  glm::dvec3 toSun{0.0};      // the unit direction it was baked for
   // Per sample: L in the heightfield's own units (v, as Heightfield::values; world
   // metres by TerrainFrame::worldHeight). 3e38 where nothing over the sample is lit.
   std::vector<float> values;
