@@ -40,7 +40,7 @@ std::string validationErrorOf(const std::string& text, const SceneOverrides& set
 TEST(Scene, EmptyObjectGivesDefaults) {
   Scene s = parseScene("{}", "scenes/x.json", "scenes");
   EXPECT_EQ(s.name, "x");
-  EXPECT_EQ(s.render.method, MarchMethod::Cone);
+  EXPECT_EQ(s.render.method, MarchMethod::Auto);
   EXPECT_EQ(s.render.width, 960);
   EXPECT_TRUE(s.terrain.heightmap.empty());
   EXPECT_NEAR(glm::length(s.sun.direction), 1.0, 1e-12);
@@ -77,7 +77,7 @@ TEST(Scene, RangesAreChecked) {
   EXPECT_EQ(
       errorOf(R"({"render": {"method": "magic"}})"),
       "scenes/x.json: render.method: unknown value 'magic', expected one of: cone, pom, linear, "
-      "maxmip, relaxed, relaxed_binary");
+      "maxmip, relaxed, relaxed_binary, auto");
   EXPECT_EQ(errorOf(R"({"sun": {"direction": [0, 0, 0]}})"),
             "scenes/x.json: sun.direction: direction must not be zero");
   EXPECT_EQ(errorOf(R"({"terrain": {"height_range": [5, 1]}})"),

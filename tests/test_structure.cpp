@@ -178,6 +178,26 @@ TEST(PrepareScene, LoadingChangesNothingAndPreparingPlacesObjects) {
   EXPECT_NEAR(s.lights[0].position.y, 122.0, 1e-9);
 }
 
+TEST(PrepareScene, AnAutoMethodIsChosenByTheMapsSize) {
+  const Heightfield largest = makeFlatHeightfield(kAutoConeMaxSamples, 2, 0.0f);
+  const Heightfield larger = makeFlatHeightfield(2, kAutoConeMaxSamples + 1, 0.0f);
+  EXPECT_EQ(resolveMarchMethod(MarchMethod::Auto, largest), MarchMethod::Cone);
+  EXPECT_EQ(resolveMarchMethod(MarchMethod::Auto, larger), MarchMethod::MaxMip);
+  EXPECT_EQ(resolveMarchMethod(MarchMethod::Pom, larger), MarchMethod::Pom) << "a named method";
+  // The default, loaded and prepared: the scene says what it marches with, and the asset
+  // holds what that needs (cone hands long rays to the pyramid).
+  Scene s = parseScene("{}", "a.json", ".");
+  EXPECT_EQ(s.render.method, MarchMethod::Auto);
+  TerrainAsset terrain = loadTerrainAsset(s);
+  EXPECT_EQ(terrain.method, MarchMethod::Cone);
+  EXPECT_TRUE(terrain.cones.has_value());
+  EXPECT_TRUE(terrain.maxMip.has_value());
+  EXPECT_EQ(s.render.method, MarchMethod::Auto) << "loading changed the scene";
+  SkyAsset sky;
+  prepareScene(s, sky, terrain);
+  EXPECT_EQ(s.render.method, MarchMethod::Cone);
+}
+
 TEST(PrepareScene, AnAutoSunTakesTheSkysDirection) {
   Scene s = parseScene(R"({"sun": {"direction": "auto"}, "sky": {"rotation": 90}})", "a.json", ".");
   SkyAsset sky;

@@ -66,6 +66,10 @@ TM_ID kTerrainWall = 1;
 TM_ID kTerrainApron = 2;
 TM_ID kTerrainClamp = 3;  // the ground beyond the map, terrain.edge = clamp
 
+// Cone steps a ray takes before it goes on through the max-mip hierarchy
+// (terrain/march.glsl, method cone): most rays finish within them.
+TM_ID kConeStepsBeforeHierarchy = 128;
+
 // Display transforms (render.tonemap; common/tonemap.glsl).
 TM_ID kToneMapAces = 0;
 TM_ID kToneMapLinear = 1;

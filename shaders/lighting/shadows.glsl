@@ -24,7 +24,7 @@ float lightVisibility(vec3 p, vec3 n, vec3 l, float reach, float k, float minBia
   for (int part = 0; terrainShadows && part < 2; ++part) {
     float t0 = part == 0 ? 0.0 : tSplit;
     // A shadow ray that ran out of steps found no way through: it must not leak light.
-    TerrainHit blocker = marchTerrain(o + l * t0, l, (part == 0 ? tSplit : reach) - t0, march.z);
+    TerrainHit blocker = marchTerrain(o + l * t0, l, (part == 0 ? tSplit : reach) - t0, march.z, false);
     if (blocker.hit || blocker.exhausted) return 0.0;
     if (part == 1 || tSplit >= reach) break;
     bool overMap;

@@ -75,7 +75,7 @@ vec3 waterNormal(vec3 p, Footprint f, out float unresolvedVariance) {
 vec3 waterTransmitted(vec3 p, vec3 rd, vec3 n) {
   vec3 rt = refract(rd, n, 1.0 / kWaterIor);
   if (!(rt.y < 0.0)) rt = rd;  // a steep wave can send it up: take the flat surface's way
-  TerrainHit bed = marchTerrain(p, rt, kBig, march.z);
+  TerrainHit bed = marchTerrain(p, rt, kBig, march.z, true);
   if (!bed.hit) return waterBodyRadiance();
   vec3 q = p + rt * bed.t;
   Footprint none = Footprint(vec3(0.0), vec3(0.0));

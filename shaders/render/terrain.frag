@@ -87,7 +87,7 @@ void main() {
     bool sky = false;
     // Inside glass, only across it to where the ray leaves; else terrain, then objects.
     bool exiting = insideGroup >= 0;
-    TerrainHit hit = exiting ? terrainMiss(0) : marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z);
+    TerrainHit hit = exiting ? terrainMiss(0) : marchTerrain(ro, rd, kBig, bounce == 0 ? march.x : march.z, true);
     SdfHit object = traceObjects(ro, rd, hit.hit ? hit.t : kBig, exiting ? 160 : 192, insideGroup);
     float tWater = exiting ? kBig : waterSurfaceT(ro, rd);
     // Trees before everything else the ray meets (none inside glass).

@@ -5,7 +5,8 @@
 //                the patch quadratic of surface.glsl: no refinement error, no holes. Each
 //                step leaves the cell it is in, so a budget of the cells a ray can cross
 //                finishes any ray; where the cones are flat (beside sheer walls) it can
-//                crawl a cell a step.
+//                crawl a cell a step, so a view ray still going after
+//                kConeStepsBeforeHierarchy steps goes on by METHOD_MAXMIP's traversal.
 //  METHOD_MAXMIP hierarchical traversal of the maximum mipmap (src/terrain/max_mip.h;
 //                Tevs, Ihrke & Seidel, I3D 2008), leaf cells solved exactly as above; no
 //                bake, and its steps grow with log N beside walls where cone's grow with N.
@@ -116,15 +117,16 @@ TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, in
 }
 #endif
 
-#if defined(METHOD_MAXMIP)
-// Max-mip traversal of [tStart, tEnd] in at most budget steps. A node is skipped when the ray passes above its highest point over the node's whole
+#if defined(METHOD_MAXMIP) || defined(METHOD_CONE)
+// Max-mip traversal of [tStart, tEnd] in at most budget steps. A node is skipped when
+// the ray passes above its highest point over the node's whole
 // xz square (the ray is straight, so its lowest point there is at one end); otherwise
 // the ray descends into the child it is in, down to a leaf cell, which is solved
 // exactly. After each step across a node's border the ray climbs as far as that
 // border is also its ancestors' (Tevs et al. 2008) and the ray is above the ancestor.
 // Node indices are integers, stepped across the exit side, so rounding never puts the
 // ray back in the node it left.
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
+TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
   vec2 invRd = safeInverse(rd.xz);
   ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
   vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
@@ -167,7 +169,9 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
   }
   return terrainOutOfSteps(budget);
 }
-#elif defined(METHOD_CONE) || defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
+#endif
+
+#if defined(METHOD_CONE) || defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
 // Cone stepping, conservative or relaxed: one walk of the cells, which differ only in
 // what a cone step may have crossed.
 #if defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
@@ -180,11 +184,14 @@ const bool kBinaryFinish = true;
 #else
 const bool kBinaryFinish = false;
 #endif
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
+// tResume: where a ray whose budget ran out stopped; [tStart, tResume) holds no hit.
+TerrainHit coneStepRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor,
+                         out float tResume) {
   vec2 invRd = safeInverse(rd.xz);
   ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
   vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
   float horiz = length(rd.xz);
+  tResume = tStart;
   float t = tStart;
   ivec2 c = cellAt(ro.xz + rd.xz * t);
   // Relaxed: >= 0 while the cells up to tBelow, where the last relaxed step ended below
@@ -245,10 +252,44 @@ TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int bud
     if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
       return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
   }
+  // Only cone hands an unfinished ray on: a relaxed walk's t need not be clear of the
+  // surface behind it.
+  tResume = t;
   return terrainOutOfSteps(budget);
 }
+#endif
+
+#if defined(METHOD_MAXMIP)
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor,
+                             bool handOff) {
+  return maxMipRange(ro, rd, tStart, tEnd, budget, throughFloor);
+}
+#elif defined(METHOD_CONE)
+// Cone steps first, which finish most rays in a few steps. With handOff, a ray still
+// going after kConeStepsBeforeHierarchy of them (one crawling beside a sheer wall, where
+// the cones are flat and a step crosses one cell) goes on through the max-mip hierarchy
+// from where it stopped, whose steps grow with log N there instead of N. Shadow rays
+// do not hand off: it bought them nothing and cost the default frame 4% (their budget
+// finishes them all the same; docs/benchmarks.md).
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor,
+                             bool handOff) {
+  float tResume;
+  int coneBudget = handOff ? min(budget, kConeStepsBeforeHierarchy) : budget;
+  TerrainHit h = coneStepRange(ro, rd, tStart, tEnd, coneBudget, throughFloor, tResume);
+  if (!h.exhausted || budget <= coneBudget) return h;
+  TerrainHit rest = maxMipRange(ro, rd, tResume, tEnd, budget - coneBudget, throughFloor);
+  rest.steps += coneBudget;
+  return rest;
+}
+#elif defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor,
+                             bool handOff) {
+  float tResume;
+  return coneStepRange(ro, rd, tStart, tEnd, budget, throughFloor, tResume);
+}
 #else
-TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor) {
+TerrainHit marchTerrainRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, bool throughFloor,
+                             bool handOff) {
 #if defined(METHOD_POM)
   // More samples at grazing angles, where the ray crosses more relief per unit height.
   int n = max(8, int(mix(float(budget), float(budget) * 0.125, abs(rd.y))));
@@ -392,8 +433,9 @@ TerrainHit clampHit(vec3 ro, vec3 rd, float tMax, int steps) {
 }
 #endif
 
-// The first point at or below the surface with t in [0, tMax].
-TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget) {
+// The first point at or below the surface with t in [0, tMax]. handOff: a view ray,
+// which cone may hand to the hierarchy (marchTerrainRange); false for shadow rays.
+TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget, bool handOff) {
   vec3 invRd = safeInverse(rd);
   vec3 tNear = min((terrainMin.xyz - ro) * invRd, (terrainMax.xyz - ro) * invRd);
   vec2 tb = rayBox(ro, invRd, terrainMin.xyz, terrainMax.xyz);
@@ -403,7 +445,7 @@ TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget) {
   if (t0 <= t1) {
     // The floor's slab is the nearest exit, and the ray gets there.
     bool throughFloor = rd.y < 0.0 && tb.y <= tMax && (terrainMin.y - ro.y) * invRd.y <= tb.y;
-    h = marchTerrainRange(ro, rd, t0, t1, budget, throughFloor);
+    h = marchTerrainRange(ro, rd, t0, t1, budget, throughFloor, handOff);
     // A ray that enters through a side below the border is stopped where it enters: a
     // wall, facing the way the ray came.
     if (h.hit && tb.x > 0.0 && h.t <= tb.x && tNear.y < tb.x) {

@@ -89,7 +89,7 @@ TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) {
   tEnd = min(tEnd, scatterView.x);
   // No crown rises more than scatterView.y over its foot: the span before the ray comes
   // that close to the terrain holds none.
-  TerrainHit band = marchTerrain(ro - vec3(0.0, scatterView.y, 0.0), rd, tEnd, budget);
+  TerrainHit band = marchTerrain(ro - vec3(0.0, scatterView.y, 0.0), rd, tEnd, budget, true);
   if (!band.hit && !band.exhausted) return treeMiss();
   return walkTrees(ro, rd, band.hit ? band.t : 0.0, tEnd, 4096);
 }

@@ -73,7 +73,7 @@ render options:
   -o, --output FILE      PNG (8-bit sRGB, tone mapped) or EXR (linear float)
   --width W --height H   image size in pixels (render.width, render.height)
   --spp N                samples per pixel (render.spp)
-  --method M             cone | maxmip | relaxed | relaxed_binary | pom | linear
+  --method M             auto | cone | maxmip | relaxed | relaxed_binary | pom | linear
                          (render.method)
   --steps N              march iteration budget (render.steps; 0 = method default)
   --set key.path=value   override any scene key; repeatable; same checks as the file

@@ -84,6 +84,8 @@ FeatureMask featuresFor(const Scene& s) {
     case MarchMethod::RelaxedBinary:
       m |= kMethodRelaxedBinary;
       break;
+    case MarchMethod::Auto:  // no program marches with it: the renderer resolves it first
+      break;
   }
   return m;
 }

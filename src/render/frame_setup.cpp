@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/ids.h"
+#include "render/terrain_asset.h"
 #include "sdf/sdf_scene.h"
 #include "sky/atmosphere.h"
 #include "terrain/max_mip.h"
@@ -23,7 +24,7 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
   if (s.render.steps > 0) return s.render.steps;
   const int hierarchy =
       2 * (hf.cellsX() + hf.cellsZ()) + 2 * (maxMipTopLevel(hf.cellsX(), hf.cellsZ()) + 1) + 16;
-  switch (s.render.method) {
+  switch (resolveMarchMethod(s.render.method, hf)) {
     case MarchMethod::Pom:
       return 256;
     case MarchMethod::Linear:
@@ -31,6 +32,9 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
     case MarchMethod::MaxMip:
       return hierarchy;
     case MarchMethod::Cone:
+      return ids::kConeStepsBeforeHierarchy + hierarchy;
+    case MarchMethod::Auto:  // resolved above
+      break;
     case MarchMethod::RelaxedBinary:
       return 2 * (hf.cellsX() + hf.cellsZ()) + 16;
     case MarchMethod::Relaxed:

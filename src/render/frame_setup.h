@@ -23,7 +23,8 @@ glm::dvec2 sampleJitter(int k);
 // straight ray crosses at most cells x + cells z + 1 cells (twice that, for a step
 // that rounding puts back on a border); the max-mip traversal spends one step per node
 // it enters, and a straight ray enters at most 2 (cells x + cells z) + 2 (levels + 1)
-// nodes over all the levels together.
+// nodes over all the levels together. Cone hands a ray that is still going after
+// kConeStepsBeforeHierarchy steps to the hierarchy: those steps, then the hierarchy's.
 int marchBudget(const Scene& scene, const Heightfield& hf);
 
 FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,

@@ -4,8 +4,9 @@
 //   1. validateObjects (sdf/sdf_scene.h): checks that need the shapes' extents;
 //   2. the sky (sky/sky_asset.h), then the terrain (render/terrain_asset.h), loaded
 //      from the scene, which they do not change;
-//   3. prepareScene: an "auto" sun takes the sky's brightest direction, then on_ground
-//      objects and lights are placed on the terrain.
+//   3. prepareScene: an "auto" method is chosen by the map's size, an "auto" sun takes
+//      the sky's brightest direction, then on_ground objects and lights are placed on
+//      the terrain.
 // Placement reads the authored positions, so a front end that swaps the terrain
 // prepares a copy of the authored objects and lights again (render/session.h).
 #pragma once
@@ -20,7 +21,8 @@ namespace terra {
 // sky swap needs only this). Nothing happens for a sun given in numbers.
 void resolveAutoSun(Scene& scene, const SkyAsset& sky);
 
-// Step 3: resolveAutoSun, then placeOnGround (sdf/sdf_scene.h).
+// Step 3: resolveMarchMethod (render/terrain_asset.h), resolveAutoSun, then
+// placeOnGround (sdf/sdf_scene.h).
 void prepareScene(Scene& scene, const SkyAsset& sky, const TerrainAsset& terrain);
 
 }  // namespace terra

@@ -530,12 +530,25 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   m.haveSky = true;
 }
 
+// A scene built by hand (tests) rather than prepared (render/prepare_scene.h) may still
+// say auto; it is resolved on the terrain the renderer holds, in a copy only then.
+static const Scene& methodResolved(const Scene& scene, const TerrainAsset* terrain,
+                                   std::optional<Scene>& storage) {
+  if (scene.render.method != MarchMethod::Auto) return scene;
+  TM_CHECK_MSG(terrain != nullptr, "setTerrain before render");
+  storage = scene;
+  storage->render.method = resolveMarchMethod(MarchMethod::Auto, terrain->heightfield);
+  return *storage;
+}
+
 void Renderer::renderSample(const Scene& scene, int width, int height, int sampleIndex) {
   renderSampleTiles(scene, width, height, sampleIndex, 0, 1, std::max(width, height));
 }
 
-void Renderer::warmUp(const Scene& scene, int width, int height) {
+void Renderer::warmUp(const Scene& authored, int width, int height) {
   Impl& m = *impl_;
+  std::optional<Scene> storage;
+  const Scene& scene = methodResolved(authored, m.terrain, storage);
   m.beginPass(m.interactiveProgram(scene), scene, width, height, true);
   m.warmUpDraws(scene, makeCamera(scene.camera));
   m.endPass();
@@ -545,9 +558,11 @@ int Renderer::tileCount(int width, int height, int tile) {
   return ((width + tile - 1) / tile) * ((height + tile - 1) / tile);
 }
 
-void Renderer::renderSampleTiles(const Scene& scene, int width, int height, int sampleIndex,
+void Renderer::renderSampleTiles(const Scene& authored, int width, int height, int sampleIndex,
                                  int tileBegin, int tileEnd, int tile) {
   Impl& m = *impl_;
+  std::optional<Scene> storage;
+  const Scene& scene = methodResolved(authored, m.terrain, storage);
   TM_CHECK(tile > 0 && tileBegin >= 0 && tileBegin < tileEnd);
   m.beginPass(m.interactiveProgram(scene), scene, width, height,
               sampleIndex == 0 && tileBegin == 0);
@@ -571,9 +586,12 @@ bool Renderer::skyPrefilterFromCache() const {
   return impl_->prefilterFromCache;
 }
 
-RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, int)>& progress) {
+RenderOutput Renderer::render(const Scene& authored,
+                              const std::function<void(int, int)>& progress) {
   Impl& m = *impl_;
   TM_CHECK_MSG(m.terrain != nullptr, "setTerrain before render");
+  std::optional<Scene> storage;
+  const Scene& scene = methodResolved(authored, m.terrain, storage);
   TM_CHECK_MSG(m.haveSky, "setSky before render");
   const int W = scene.render.width, H = scene.render.height, spp = scene.render.spp;
   const FeatureMask mask = featuresFor(scene);
@@ -581,8 +599,8 @@ RenderOutput Renderer::render(const Scene& scene, const std::function<void(int, 
                "the scene uses material textures that the terrain asset did not load");
   TM_CHECK_MSG(!(mask & kFeatureColourMap) || m.colourMap,
                "the scene drapes a colour map that the terrain asset did not load");
-  TM_CHECK_MSG(!(mask & kMethodMaxMip) || m.terrain->maxMip,
-               "the maxmip method needs the terrain asset's max-mip pyramid");
+  TM_CHECK_MSG(!(mask & (kMethodMaxMip | kMethodCone)) || m.terrain->maxMip,
+               "the cone and maxmip methods need the terrain asset's max-mip pyramid");
   const TerrainProgram& prog = m.terrainProgram(mask);
 
   RenderOutput out;

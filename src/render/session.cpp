@@ -9,8 +9,7 @@ LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel) {
   validateObjects(authored);
   LoadedScene l;
   l.sky = loadSkyAsset(authored);
-  l.terrain =
-      loadTerrainAsset(authored, accel.value_or(TerrainAccel::forMethod(authored.render.method)));
+  l.terrain = loadTerrainAsset(authored, accel);
   l.scene = authored;
   prepareScene(l.scene, l.sky, l.terrain);
   l.authored = std::move(authored);
@@ -42,10 +41,19 @@ Session::~Session() {
   renderer_.reset();
 }
 
+void Session::setMethod(MarchMethod m) {
+  loaded_.authored.render.method = m;
+  loaded_.scene.render.method = resolveMarchMethod(m, loaded_.terrain.heightfield);
+  if (!hasAccelFor(loaded_.terrain, loaded_.scene.render.method)) reloadTerrain();
+}
+
 void Session::swapHeightmap(const std::string& path) {
   Scene s = loaded_.scene;
   s.terrain.heightmap = path;
+  // Auto chooses again on the new map.
+  s.render.method = loaded_.authored.render.method;
   TerrainAsset t = loadTerrainAsset(s);
+  s.render.method = t.method;
   s.objects = loaded_.authored.objects;
   s.lights = loaded_.authored.lights;
   placeOnGround(s, t.heightfield, t.frame);

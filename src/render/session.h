@@ -51,6 +51,9 @@ class Session {
   Renderer& renderer() { return *renderer_; }
   GLContext& context() { return *context_; }
 
+  // The march method, auto included (resolved on the current map), loading the
+  // acceleration data it needs. On InputError the old data stays.
+  void setMethod(MarchMethod m);
   // Live swaps. Each loads on the CPU first; on InputError the old data stays.
   // A new heightmap re-places the authored on_ground objects and lights on it.
   void swapHeightmap(const std::string& path);

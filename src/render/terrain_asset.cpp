@@ -1,5 +1,6 @@
 #include "render/terrain_asset.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <cstdio>
@@ -28,7 +29,13 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
   }
 }
 
-TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel) {
+MarchMethod resolveMarchMethod(MarchMethod m, const Heightfield& hf) {
+  if (m != MarchMethod::Auto) return m;
+  return std::max(hf.width, hf.height) <= kAutoConeMaxSamples ? MarchMethod::Cone
+                                                              : MarchMethod::MaxMip;
+}
+
+TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wanted) {
   TerrainAsset a;
   a.heightfield = scene.terrain.heightmap.empty()
                       ? makeFlatHeightfield(2, 2, 0.0f)
@@ -44,6 +51,8 @@ TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel) {
                  a.heightfield.height);
   }
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
+  a.method = resolveMarchMethod(scene.render.method, a.heightfield);
+  const TerrainAccel accel = wanted.value_or(TerrainAccel::forMethod(a.method));
   loadTerrainMaterials(scene, a);
   if (accel.cones) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);

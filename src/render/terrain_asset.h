@@ -16,8 +16,20 @@
 
 namespace terra {
 
+// The largest side, in samples, that render.method = auto marches by cone. Up to it the
+// cone map's bake takes at most about 12 s, once (2049², docs/benchmarks.md), and is
+// cached; beyond it auto takes maxmip, which needs no bake (the cone bake of an 8193²
+// map takes minutes) and costs 15-40% more a frame. `terramarch bake` and
+// render.method = cone serve a large map that is rendered often.
+inline constexpr int kAutoConeMaxSamples = 2049;
+
+// The method m stands for on hf: m itself, unless it is auto.
+MarchMethod resolveMarchMethod(MarchMethod m, const Heightfield& hf);
+
 struct TerrainAsset {
   Heightfield heightfield;
+  // What the scene's render.method resolved to on this map (resolveMarchMethod).
+  MarchMethod method = MarchMethod::Cone;
   // The file's size when it was larger than kMaxHeightmapSamples a side and heightfield
   // holds it resampled to fit (0, 0 otherwise).
   glm::ivec2 downsampledFrom{0, 0};
@@ -37,14 +49,14 @@ struct TerrainAsset {
 };
 
 // Which acceleration data to load: by default what the scene's method needs (cone: the
-// cone map; maxmip: the pyramid); the bench asks for both, to run every method on one
-// asset.
+// cone map, and the pyramid that a long ray goes on through; maxmip: the pyramid); the
+// bench asks for all, to run every method on one asset.
 struct TerrainAccel {
   bool cones = false;
   bool maxMip = false;
   bool relaxedCones = false;
   static TerrainAccel forMethod(MarchMethod m) {
-    return {m == MarchMethod::Cone, m == MarchMethod::MaxMip,
+    return {m == MarchMethod::Cone, m == MarchMethod::Cone || m == MarchMethod::MaxMip,
             m == MarchMethod::Relaxed || m == MarchMethod::RelaxedBinary};
   }
   static TerrainAccel all() { return {true, true, true}; }
@@ -58,14 +70,12 @@ inline bool hasAccelFor(const TerrainAsset& a, MarchMethod m) {
 }
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named), loads or bakes the
-// cone map and builds the max-mip pyramid as accel asks. A map larger than
+// cone map and builds the max-mip pyramid as accel asks (by default what the scene's
+// method, resolved on the map, needs). A map larger than
 // kMaxHeightmapSamples a side is resampled to fit, with a warning on stderr (one texture
 // holds it; tiling over several is not done). Throws InputError for a bad heightmap or
 // texture.
-TerrainAsset loadTerrainAsset(const Scene& scene, TerrainAccel accel);
-inline TerrainAsset loadTerrainAsset(const Scene& scene) {
-  return loadTerrainAsset(scene, TerrainAccel::forMethod(scene.render.method));
-}
+TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> accel = std::nullopt);
 // (Re)loads the material textures the scene needs (none unless usesMaterialTextures).
 void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
 

@@ -21,8 +21,8 @@ struct EnumNames;
 
 template <>
 struct EnumNames<MarchMethod> {
-  static constexpr std::array<const char*, 6> names = {"cone",   "pom",     "linear",
-                                                       "maxmip", "relaxed", "relaxed_binary"};
+  static constexpr std::array<const char*, 7> names = {
+      "cone", "pom", "linear", "maxmip", "relaxed", "relaxed_binary", "auto"};
 };
 template <>
 struct EnumNames<SkyType> {

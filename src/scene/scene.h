@@ -21,7 +21,9 @@ namespace terra {
 // the scene writer and the viewer share. Enums that the shaders see take their values
 // from core/ids.h (shaders/common/ids.glsl).
 
-enum class MarchMethod { Cone, Pom, Linear, MaxMip, Relaxed, RelaxedBinary };
+// Auto: chosen by the map's size when the terrain is loaded (resolveMarchMethod,
+// render/terrain_asset.h); nothing downstream of that sees it.
+enum class MarchMethod { Cone, Pom, Linear, MaxMip, Relaxed, RelaxedBinary, Auto };
 
 struct CameraDesc {
   glm::dvec3 position{0.0, 300.0, 0.0};  // metres, world space (y up)
@@ -302,7 +304,7 @@ struct RenderDesc {
   // Adaptive sampling (render/adaptive.h): a pixel stops once the standard error of its
   // mean luminance is below this fraction of it; spp is then the cap. 0 = off.
   double noiseThreshold = 0.0;
-  MarchMethod method = MarchMethod::Cone;
+  MarchMethod method = MarchMethod::Auto;
   int steps = 0;  // iteration budget; 0 means the method's default (marchBudget, frame_setup.h)
   int binarySteps = 8;    // relaxed_binary: bisections of the last relaxed step
   double exposure = 0.0;  // stops

@@ -424,13 +424,10 @@ void Viewer::panel() {
   int method = int(scene.render.method);
   static const std::string kMethods = enumComboItems<MarchMethod>();
   if (ImGui::Combo("method", &method, kMethods.c_str())) {
-    scene.render.method = MarchMethod(method);
-    if (!hasAccelFor(session_->terrain(), scene.render.method)) {
-      try {
-        session_->reloadTerrain();
-      } catch (const InputError& e) {
-        message_ = e.what();
-      }
+    try {
+      session_->setMethod(MarchMethod(method));
+    } catch (const InputError& e) {
+      message_ = e.what();
     }
     moved_ = true;
   }

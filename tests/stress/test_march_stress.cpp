@@ -10,6 +10,7 @@
 #include <random>
 
 #include "gl_fixture.h"
+#include "core/ids.h"
 #include "render/accuracy.h"
 #include "test_util.h"
 
@@ -157,6 +158,32 @@ TEST(MarchStress, SheerWallsNoiseStripsAndEdgesFinishWithinTheDefaultBudget) {
     for (MarchMethod m : kExact)
       expectExact(*c.hf, asset, viewOf(terrain, c.eye, c.target, m), c.name);
   }
+}
+
+TEST(MarchStress, ConeHandsACrawlingRayToTheHierarchy) {
+  // Beside 9000 m walls (blocks 300 cells wide) the cones are flat and a cone step
+  // crosses one cell: looking along a wall's foot, a ray crawls hundreds of them. Held to
+  // kConeStepsBeforeHierarchy cone steps, such rays run out; by default they go on through the
+  // max-mip pyramid and finish in about as many more steps as the pyramid alone would take.
+  const Heightfield walls =
+      mapOf(1025, 1025, [](int x, int z) { return ((x / 300) + (z / 300)) % 2 ? 1.0f : 0.0f; });
+  TerrainDesc terrain;
+  terrain.sizeMetres = {1024.0, 1024.0};
+  terrain.heightRangeMetres = {0.0, 9000.0};
+  TerrainAsset asset = test::makeAsset(walls, terrain);
+  const glm::dvec3 eye{3.0, 2.0, 3.0}, target{100.0, 3000.0, 60.0};
+  Scene cone = viewOf(terrain, eye, target, MarchMethod::Cone);
+  cone.render.steps = ids::kConeStepsBeforeHierarchy;
+  EXPECT_GT(test::renderWith(cone, asset).stats.budgetExhausted, 0)
+      << "no ray crawls here: the case tests nothing";
+  cone.render.steps = 0;
+  const int pyramidMax =
+      test::renderWith(viewOf(terrain, eye, target, MarchMethod::MaxMip), asset).stats.stepsMax;
+  RenderOutput out = test::renderWith(cone, asset);
+  EXPECT_EQ(out.stats.budgetExhausted, 0);
+  // Cone alone crawls up to 300 steps here.
+  EXPECT_LE(out.stats.stepsMax, ids::kConeStepsBeforeHierarchy + pyramidMax);
+  expectExact(walls, asset, cone, "walls, along a wall's foot");
 }
 
 TEST(MarchStress, ANeedleBesideTheCameraIsHitExactly) {
