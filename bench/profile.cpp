@@ -3,9 +3,12 @@
 #include "median.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
+#include "core/tonemap.h"
 #include "render/features.h"
 #include "render/session.h"
 
@@ -18,12 +21,23 @@ struct Variant {
   std::string name;
   FeatureMask disabled = 0;
   bool noBounces = false;
+  bool uber = false;
 };
+
+// The largest difference between two renders' displayed images, in 1/255.
+double displayedDifference(const RenderOutput& a, const RenderOutput& b, const Scene& s) {
+  const Image da = toDisplay(a.radiance, float(s.render.exposure), s.render.toneMap);
+  const Image db = toDisplay(b.radiance, float(s.render.exposure), s.render.toneMap);
+  double worst = 0.0;
+  for (size_t i = 0; i < da.pixels.size(); ++i)
+    worst = std::max(worst, double(std::abs(da.pixels[i] - db.pixels[i])));
+  return worst * 255.0;
+}
 
 }  // namespace
 
 void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, int width,
-                int height, int reps) {
+                int height, int reps, bool uber) {
   // The features worth their own line, in the order the table lists them.
   const std::vector<Variant> candidates = {
       {"sun shadows (terrain shadow map or rays)", kFeatureShadows},
@@ -37,6 +51,7 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       {"water", kFeatureWater},
       {"apron beyond the edge", kFeatureSkirt},
       {"vegetation (terrain.scatter: trace, shadows, AO)", kFeatureScatter},
+      {"cloud shadows", kFeatureCloudShadows},
       {"SDF objects (trace, shading, soft shadows)", kFeatureSdf},
   };
   // Every scene is read before anything is printed: a bad one is refused first.
@@ -46,6 +61,13 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
                                       "render.height=" + std::to_string(height), "render.spp=1"}));
   std::printf("renderer: %s; %dx%d, 1 spp, median of %d alternated rounds\n",
               context.renderer().c_str(), width, height, reps);
+  if (uber)
+    std::printf(
+        "\n| scene | features used | specialized ms | uber ms | uber/specialized | max image "
+        "difference (1/255) |\n|---|---|---|---|---|---|\n");
+  // For each feature, what compiling it out of the uber program saved, as a share of the
+  // uber frame, over the scenes that do not use it.
+  std::map<FeatureMask, std::vector<double>> uberSavings;
   for (size_t sceneIndex = 0; sceneIndex < scenes.size(); ++sceneIndex) {
     const std::string& path = scenePaths[sceneIndex];
     Scene& authored = scenes[sceneIndex];
@@ -59,23 +81,49 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
     const Scene& base = session.scene();
     const FeatureMask used = featuresFor(base);
     std::vector<Variant> variants = {{"everything", 0}};
-    FeatureMask allProfiled = 0;
-    for (const Variant& v : candidates)
-      if (used & v.disabled) {
-        variants.push_back(v);
-        allProfiled |= v.disabled;
-      }
-    const bool bounces = base.render.maxDepth > 0 && (used & (kFeatureSdf | kFeatureWater));
-    if (bounces) variants.push_back({"reflection and refraction bounces", 0, true});
-    variants.push_back(
-        {"all of the above (what is left: march, shading, sky)", allProfiled, bounces});
+    if (uber) {
+      variants.push_back({"uber", 0, false, true});
+      // The uber program less one feature that the scene does not use: what compiling
+      // that feature out saves.
+      for (FeatureMask f = kUberFeatures & ~used; f; f &= f - 1)
+        variants.push_back({"uber", f & ~(f - 1), false, true});
+    } else {
+      FeatureMask allProfiled = 0;
+      for (const Variant& v : candidates)
+        if (used & v.disabled) {
+          variants.push_back(v);
+          allProfiled |= v.disabled;
+        }
+      const bool bounces = base.render.maxDepth > 0 && (used & (kFeatureSdf | kFeatureWater));
+      if (bounces) variants.push_back({"reflection and refraction bounces", 0, true});
+      variants.push_back(
+          {"all of the above (what is left: march, shading, sky)", allProfiled, bounces});
+    }
 
     auto sceneFor = [&](const Variant& v) {
       Scene s = base;
       s.render.disabledFeatures = v.disabled;
       if (v.noBounces) s.render.maxDepth = 0;
+      s.render.uberShader = v.uber;
       return s;
     };
+    if (uber) {
+      const RenderOutput specialized = session.renderer().render(sceneFor(variants[0]));
+      const RenderOutput switched = session.renderer().render(sceneFor(variants[1]));
+      for (size_t i = 2; i < variants.size(); ++i) session.renderer().render(sceneFor(variants[i]));
+      std::vector<std::vector<double>> t(variants.size());
+      for (int r = 0; r < reps; ++r)
+        for (size_t i = 0; i < variants.size(); ++i)
+          t[i].push_back(session.renderer().render(sceneFor(variants[i])).stats.frameMs);
+      const double a = median(t[0]), b = median(t[1]);
+      std::printf("| %s | %d of %d | %.1f | %.1f | %.2f | %.2f |\n", path.c_str(),
+                  std::popcount(used & kUberFeatures), std::popcount(kUberFeatures), a, b,
+                  b / std::max(a, 1e-9), displayedDifference(specialized, switched, base));
+      std::fflush(stdout);
+      for (size_t i = 2; i < variants.size(); ++i)
+        uberSavings[variants[i].disabled].push_back((b - median(t[i])) / std::max(b, 1e-9));
+      continue;
+    }
     std::vector<std::vector<double>> times(variants.size());
     for (const Variant& v : variants) session.renderer().render(sceneFor(v));  // compile, JIT
     for (int r = 0; r < reps; ++r)
@@ -93,6 +141,21 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
                   full - without, 100.0 * (full - without) / std::max(full, 1e-9));
     }
     std::fflush(stdout);
+  }
+  if (uber && !uberSavings.empty()) {
+    std::printf(
+        "\n| compiled out of the uber program | scenes not using it | median saving | range "
+        "|\n|---|---|---|---|\n");
+    for (auto& [bit, savings] : uberSavings) {
+      std::string name = bit == kFeatureShadowMap   ? "the sun's shadow map"
+                         : bit == kFeatureClampEdge ? "the clamped edge"
+                                                    : std::to_string(bit);
+      for (const Variant& v : candidates)
+        if (v.disabled == bit) name = v.name;
+      std::sort(savings.begin(), savings.end());
+      std::printf("| %s | %zu | %.0f%% | %.0f%% to %.0f%% |\n", name.c_str(), savings.size(),
+                  100.0 * median(savings), 100.0 * savings.front(), 100.0 * savings.back());
+    }
   }
 }
 

@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
   int width = 0, height = 0, reps = 0;
   bool quick = false, scaling = false;
   std::vector<std::string> profileScenes;
+  bool uber = false;
   std::string jsonPath, csvPath, workDir;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -145,6 +146,9 @@ int main(int argc, char** argv) {
           "       terramarch-bench --profile SCENE... [--width W] [--height H] [--reps N]\n"
           "Each scene's frame time, feature by feature: the cost of each feature it uses,\n"
           "compiled out in turn (default 640x360, 5 alternated rounds).\n"
+          "       terramarch-bench --uber SCENE... [--width W] [--height H] [--reps N]\n"
+          "Each scene's specialized program against one with every feature compiled in and\n"
+          "switched by uniform: their frame times and the largest image difference.\n"
           "       terramarch-bench --scaling [--reps N] [--csv FILE] [--work DIR]\n"
           "The default scene's frame time against resolution, heightmap size (resampled maps\n"
           "written to DIR, default the system's temporary folder), objects, lights and the\n"
@@ -174,6 +178,8 @@ int main(int argc, char** argv) {
         workDir = next();
       else if (a == "--profile")
         profileScenes.push_back(next());
+      else if (a == "--uber")
+        uber = true, profileScenes.push_back(next());
       else if (!profileScenes.empty() && !a.starts_with("-"))
         profileScenes.push_back(a);
       else
@@ -202,7 +208,7 @@ int main(int argc, char** argv) {
     return exitStatusOf("terramarch-bench", [&] {
       auto context = createHeadlessContext(GLBackend::OSMesa);
       runProfile(*context, profileScenes, width ? width : 640, height ? height : 360,
-                 reps ? reps : 5);
+                 reps ? reps : 5, uber);
     });
   if (!width) width = 320;
   if (!height) height = 180;

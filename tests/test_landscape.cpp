@@ -200,6 +200,43 @@ TEST(Landscape, StillWaterSeenFromAboveHasItsKnownRadiance) {
   EXPECT_EQ(waves.stats.nanPixels, 0);
 }
 
+TEST(Landscape, CloudsShadeTheSunlitGroundInPatches) {
+  // A flat plane seen straight down from 900 m, under a layer of 400 m clouds at
+  // 1500 m with the sun high: with sky.clouds.shadows the image is nowhere brighter, and
+  // darker by a third or more in patches.
+  Scene s;
+  s.camera.position = {0.0, 900.0, 0.0};
+  s.camera.lookAt = {0.0, 0.0, 0.01};
+  s.camera.hasLookAt = true;
+  s.camera.fovYDeg = 70.0;
+  s.terrain.albedo = glm::dvec3(0.5);
+  s.render.width = 64;
+  s.render.height = 64;
+  s.render.spp = 1;
+  s.render.ao = false;
+  s.sky.resolution = 32;
+  s.sky.clouds.coverage = 0.5;
+  s.sky.clouds.scaleMetres = 400.0;
+  s.sun.direction = glm::normalize(glm::dvec3(0.2, 1.0, 0.1));
+  const TerrainAsset asset = test::makeAsset(makeFlatHeightfield(2, 2, 0.0f), s.terrain);
+  s.sky.clouds.shadows = false;
+  const RenderOutput lit = test::renderWith(s, asset);
+  s.sky.clouds.shadows = true;
+  const RenderOutput shaded = test::renderWith(s, asset);
+  EXPECT_GT(shaded.stats.cloudShadowMs, 0.0);
+  long darker = 0, pixels = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const float a = lit.radiance.at(x, y, 1), b = shaded.radiance.at(x, y, 1);
+      EXPECT_LE(b, a * 1.0001f) << x << "," << y;
+      darker += b < a * 0.67f;
+      ++pixels;
+    }
+  EXPECT_GT(darker, pixels / 10);
+  EXPECT_LT(darker, pixels * 9 / 10);
+  EXPECT_EQ(shaded.stats.nanPixels, 0);
+}
+
 TEST(Landscape, WaterBelowEverythingChangesNothing) {
   Scene s;
   s.camera.position = {-900.0, 420.0, 900.0};

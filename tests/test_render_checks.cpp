@@ -165,3 +165,28 @@ TEST_P(ObjectBounds, NoSampleOfAnyShowcaseIsNonFinite) {
         ++magenta;
   EXPECT_EQ(magenta, 0) << name;
 }
+
+TEST(Specialization, TheUberProgramDrawsWhatTheSpecializedOneDraws) {
+  // Every feature compiled in and each switched by the Frame block's mask
+  // (render/features.h kDebugUberShader): the same image within 1/255, on scenes that
+  // use the terrain's features (the default), objects (the classic showcase) and water,
+  // clouds, fog and the atmosphere (the alpine gallery scene).
+  for (const char* path :
+       {"scenes/default.json", "scenes/showcase/classic.json", "scenes/gallery/alpine.json"}) {
+    Scene authored = loadScene(test::sourcePath(path), {"render.width=96", "render.height=54",
+                                                        "render.spp=1", "sky.resolution=64"});
+    const LoadedScene loaded = loadSceneAssets(authored);
+    Scene uber = loaded.scene;
+    uber.render.uberShader = true;
+    const RenderOutput specialized = test::renderWithSky(loaded.scene, loaded.terrain, loaded.sky);
+    const RenderOutput switched = test::renderWithSky(uber, loaded.terrain, loaded.sky);
+    const Image a =
+        toDisplay(specialized.radiance, float(uber.render.exposure), uber.render.toneMap);
+    const Image b = toDisplay(switched.radiance, float(uber.render.exposure), uber.render.toneMap);
+    float worst = 0.0f;
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+      worst = std::max(worst, std::abs(a.pixels[i] - b.pixels[i]));
+    EXPECT_LE(255.0f * worst, 1.0f) << path;
+    EXPECT_EQ(switched.stats.nanPixels, 0) << path;
+  }
+}

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/tonemap.h"
 #include "sky/atmosphere.h"
+#include "sky/clouds.h"
 #include "sky/cubemap.h"
 #include "sky/dfg.h"
 #include "sky/sky_asset.h"
@@ -422,6 +423,74 @@ TEST(Clouds, WindShiftsThePatternAndNothingElse) {
   EXPECT_EQ(
       cloudExtinctionPerMetre(still, 0.0, 0.0, still.altitudeMetres + still.thicknessMetres + 1.0),
       0.0);
+}
+
+TEST(Clouds, TheShadowMapIsTheLayersTransmittanceTowardsTheSun) {
+  // 80 m texels resolve every octave of 3000 m clouds. The reference integrates the
+  // layer's extinction along each texel's ray to the sun, 400 steps through the layer,
+  // at points turned into the sky's frame by worldFromSkyFrame's inverse. The map's
+  // jittered 8 to 32 steps are unbiased but noisy at a cloud's sharp edge, texel by texel:
+  // checked over blocks of 4x4 texels and on average.
+  CloudsDesc clouds;
+  clouds.coverage = 0.6;
+  const double side = 2560.0;
+  const int texels = 32;
+  const glm::dvec2 centre{1000.0, -3000.0};
+  long shaded = 0, clear = 0;
+  double errorSum = 0.0, meanGot = 0.0, meanExpected = 0.0, worst = 0.0;
+  struct Sun {
+    glm::dvec3 toSun;
+    double rotationDeg;
+  };
+  for (const Sun& sun :
+       {Sun{{0.0, 1.0, 0.0}, 0.0}, Sun{glm::normalize(glm::dvec3(0.5, 0.6, -0.3)), 35.0},
+        Sun{glm::normalize(glm::dvec3(-0.9, 0.05, 0.2)), -80.0}}) {
+    const CloudShadowMap map =
+        bakeCloudShadowMap(clouds, sun.toSun, sun.rotationDeg, centre, side, texels);
+    ASSERT_EQ(map.transmittance.size(), size_t(texels * texels));
+    std::vector<double> blockGot(texels * texels / 16, 0.0), blockExpected(blockGot);
+    Scene unturn;
+    unturn.sky.rotationDeg = -sun.rotationDeg;
+    const double sine = std::max(sun.toSun.y, kCloudShadowMinSunSine);
+    const int steps = 400;
+    for (int row = 0; row < texels; ++row)
+      for (int col = 0; col < texels; ++col) {
+        const glm::dvec2 base =
+            centre - 0.5 * side + (glm::dvec2(col, row) + 0.5) * (side / texels);
+        double depth = 0.0;
+        for (int k = 0; k < steps; ++k) {
+          const double up = (k + 0.5) * clouds.thicknessMetres / steps;
+          const glm::dvec2 w = base + glm::dvec2(sun.toSun.x, sun.toSun.z) / sine * up;
+          const glm::dvec3 sky = worldFromSkyFrame(unturn, glm::dvec3(w.x, 0.0, w.y));
+          depth += cloudExtinctionPerMetre(clouds, sky.x, sky.z, clouds.altitudeMetres + up) *
+                   clouds.thicknessMetres / steps / sine;
+        }
+        const double expected = std::exp(-depth);
+        const float got = map.transmittance[size_t(row) * texels + col];
+        blockGot[(row / 4) * (texels / 4) + col / 4] += got / 16.0;
+        blockExpected[(row / 4) * (texels / 4) + col / 4] += expected / 16.0;
+        errorSum += std::abs(got - expected);
+        worst = std::max(worst, std::abs(got - expected));
+        meanGot += got;
+        meanExpected += expected;
+        shaded += expected < 0.5;
+        clear += expected > 0.99;
+      }
+    // Over blocks of 4x4 texels (320 m), as the shader's filtering sees it.
+    for (size_t b = 0; b < blockGot.size(); ++b)
+      EXPECT_NEAR(blockGot[b], blockExpected[b], 0.1) << "block " << b;
+  }
+  const double n = 3.0 * texels * texels;
+  std::printf(
+      "shadow map: mean |error| %.4f, worst %.3f, mean transmittance %.4f (reference %.4f)\n",
+      errorSum / n, worst, meanGot / n, meanExpected / n);
+  EXPECT_LT(errorSum / n, 0.02);
+  EXPECT_NEAR(meanGot / n, meanExpected / n, 0.01);
+  EXPECT_GT(shaded, 100) << "the square holds no cloud: the case tests nothing";
+  EXPECT_GT(clear, 100);
+  clouds.coverage = 0.0;
+  for (float t : bakeCloudShadowMap(clouds, {0.0, 1.0, 0.0}, 0.0, centre, side, 8).transmittance)
+    EXPECT_EQ(t, 1.0f);
 }
 
 TEST(Clouds, TheImageBasedLightSeesThemAndTheSunsDiscHidesBehindThem) {

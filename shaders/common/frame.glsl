@@ -34,4 +34,7 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 scatterGround[kMaxScatterLayers];
   ivec4 scatterEyeCell[kMaxScatterLayers];
   vec4 scatterEyeOffset[kMaxScatterLayers];
+  vec4 cloudShadowFrame;
+  vec4 cloudShadowLayer;
+  uvec4 frameFeatures;
 };

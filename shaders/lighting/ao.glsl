@@ -30,9 +30,10 @@ float sdfAO(vec3 p, vec3 n, float scaleMetres) {
 // Occlusion of the sky at p: terrain and objects together (1 = open sky).
 float ambientOcclusion(vec3 p, vec3 n, bool onTerrain) {
 #if defined(HAS_AO)
+  if (!ON_AO) return 1.0;
   float ao = onTerrain ? terrainAO(p) * treeAO(p) : 1.0;
 #if defined(HAS_SDF)
-  ao *= sdfAO(p, n, 2.0);
+  if (ON_SDF) ao *= sdfAO(p, n, 2.0);
 #endif
   return ao;
 #else

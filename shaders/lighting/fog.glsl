@@ -50,13 +50,15 @@ struct Media {
 Media mediaAlong(vec3 ro, vec3 rd, float t, bool withAir) {
   Media m = Media(vec3(1.0), vec3(0.0));
 #if defined(HAS_FOG)
-  float fog = exp(-fogOpticalDepth(ro, rd, t));
-  float sunAmount = pow(max(dot(rd, sunDirection.xyz), 0.0), 8.0);
-  m.transmittance = vec3(fog);
-  m.inscattered = (fogColour.rgb + sunRadiance.rgb * (0.08 * sunAmount)) * (1.0 - fog);
+  if (ON_FOG) {
+    float fog = exp(-fogOpticalDepth(ro, rd, t));
+    float sunAmount = pow(max(dot(rd, sunDirection.xyz), 0.0), 8.0);
+    m.transmittance = vec3(fog);
+    m.inscattered = (fogColour.rgb + sunRadiance.rgb * (0.08 * sunAmount)) * (1.0 - fog);
+  }
 #endif
 #if defined(HAS_AERIAL_PERSPECTIVE)
-  if (withAir) {
+  if (withAir && ON_AERIAL_PERSPECTIVE) {
     vec3 air = airTransmittance(ro, rd, t);
     m.transmittance *= air;
     m.inscattered += (1.0 - air) * skySpecular(normalize(vec3(rd.x, max(rd.y, 0.03), rd.z)), 0.5);

@@ -13,7 +13,7 @@ Surface objectSurface(vec3 p, vec3 n, int material, int group, Footprint f) {
   vec3 albedo = metal ? vec3(0.0) : am.rgb;
 #if defined(HAS_MATERIAL_TEXTURES)
   int texture = materialIds[material].y;
-  if (!metal && texture != kTextureNone) {
+  if (ON_MATERIAL_TEXTURES && !metal && texture != kTextureNone) {
     SdfObject o = objects[groupRange[group].x];
     mat3 localFromWorld = transpose(mat3(o.rot0.xyz, o.rot1.xyz, o.rot2.xyz));
     float perMetre = materialTexture[material].x;

@@ -15,9 +15,7 @@ float lightVisibility(vec3 p, vec3 n, vec3 l, float reach, float k, float minBia
   // the map's interpolation between samples would draw the surface's own terminator as
   // a sawtooth, and the map answers for the rest; beyond the map's rectangle the rest is
   // traced too. One marchTerrain call site, so that it is compiled once.
-#if !defined(HAS_SHADOW_MAP)
-  sunMap = false;
-#endif
+  sunMap = sunMap && ON_SHADOW_MAP;
   float tSplit = sunMap ? min(reach, kSunMapExactCells * min(terrainGrid.z, terrainGrid.w) /
                                          max(length(l.xz), 1e-4))
                         : reach;

@@ -27,7 +27,7 @@ vec3 shadeSurface(Surface s, vec3 v) {
   // once: the terrain's hard shadow and the objects' soft one.
   vec3 direct = vec3(0.0);
 #if defined(HAS_LIGHTS)
-  int lights = lightCount.x;
+  int lights = ON_LIGHTS ? lightCount.x : 0;
 #else
   int lights = 0;
 #endif
@@ -35,7 +35,7 @@ vec3 shadeSurface(Surface s, vec3 v) {
     vec3 l = sunDirection.xyz, radiance = sunRadiance.rgb;
     float reach = kBig, k = shadowParams.x;
 #if defined(HAS_SHADOWS)
-    bool terrainShadows = true;
+    bool terrainShadows = ON_SHADOWS || i >= 0;
 #else
     bool terrainShadows = i >= 0;
 #endif
@@ -54,6 +54,7 @@ vec3 shadeSurface(Surface s, vec3 v) {
 #endif
     float nl = dot(s.n, l);
     if (nl <= 0.0) continue;
+    if (i < 0) radiance *= cloudTransmittance(s.p, l);
     float vis = lightVisibility(s.p, s.n, l, reach, k, s.onTerrain ? 0.02 : 0.01, terrainShadows, i < 0);
     if (vis <= 0.0) continue;
     direct += (base * (nl / kPi) + ggxSpecular(s.n, v, l, s.f0, s.roughness)) * radiance * vis;

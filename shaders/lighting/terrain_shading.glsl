@@ -75,6 +75,7 @@ vec4 valueNoiseGrad(vec3 x, float period) {
 // The shading normal n bumped by the micro-relief at p (camera-relative), for a pixel
 // whose footprint on the surface is f.
 vec3 terrainDetailNormal(vec3 p, vec3 n, Footprint f) {
+  if (!ON_DETAIL) return n;
   float footprint = max(length(f.dPdx), length(f.dPdy));  // metres
   // Lattice cells per world-frame period for the first octave: about one per map cell.
   float period = float(kMaterialFrameTiles) / materialFrame.x;
@@ -204,23 +205,27 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   float snowAmount = smoothstep(snowLine, snowLine + 0.08, heightFrac) * smoothstep(0.55, 0.75, flatness);
   vec3 plain = mix(mix(stone, ground, grassAmount), snow, snowAmount);
 #if defined(HAS_MATERIAL_TEXTURES)
-  vec3 q = (p + materialFrame.yzw) * materialFrame.x;
-  vec3 w = triplanarWeights(n);
-  // The palette sets the large-scale colour, the textures the detail around it. A layer
-  // that the mix below weighs 0 is not read.
-  if ((1.0 - grassAmount) * (1.0 - snowAmount) > 0.0) stone *= triplanar(uRockTexture, q, w, f) / kRockMean;
-  if (grassAmount * (1.0 - snowAmount) > 0.0) ground *= triplanar(uGrassTexture, q, w, f) / kGrassMean;
-  if (snowAmount > 0.0) snow *= triplanar(uSnowTexture, q, w, f) / kSnowMean;
+  if (ON_MATERIAL_TEXTURES) {
+    vec3 q = (p + materialFrame.yzw) * materialFrame.x;
+    vec3 w = triplanarWeights(n);
+    // The palette sets the large-scale colour, the textures the detail around it. A layer
+    // that the mix below weighs 0 is not read.
+    if ((1.0 - grassAmount) * (1.0 - snowAmount) > 0.0) stone *= triplanar(uRockTexture, q, w, f) / kRockMean;
+    if (grassAmount * (1.0 - snowAmount) > 0.0) ground *= triplanar(uGrassTexture, q, w, f) / kGrassMean;
+    if (snowAmount > 0.0) snow *= triplanar(uSnowTexture, q, w, f) / kSnowMean;
+  }
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
   m.albedo = forestTint(p, sqrt(max(1.0 - n.y * n.y, 0.0)) / max(n.y, 1e-3), m.albedo);
 #if defined(HAS_COLOUR_MAP)
-  // The image sets the colour; the material textures keep their detail on it, as the
-  // ratio of the textured palette's luminance to the plain one's.
-  vec2 extent = terrainGrid.zw * vec2(terrainSize.zw);
-  vec3 photo = textureGrad(uColourMap, (p.xz - terrainGrid.xy) / extent, f.dPdx.xz / extent, f.dPdy.xz / extent).rgb;
-  float detail = luminance709(m.albedo) / max(luminance709(plain), 1e-4);
-  m.albedo = mix(m.albedo, photo * detail, terrainLayers.x);
+  if (ON_COLOUR_MAP) {
+    // The image sets the colour; the material textures keep their detail on it, as the
+    // ratio of the textured palette's luminance to the plain one's.
+    vec2 extent = terrainGrid.zw * vec2(terrainSize.zw);
+    vec3 photo = textureGrad(uColourMap, (p.xz - terrainGrid.xy) / extent, f.dPdx.xz / extent, f.dPdy.xz / extent).rgb;
+    float detail = luminance709(m.albedo) / max(luminance709(plain), 1e-4);
+    m.albedo = mix(m.albedo, photo * detail, terrainLayers.x);
+  }
 #endif
   m.roughness = mix(mix(0.8, 0.95, grassAmount), 0.55, snowAmount);
   return m;

@@ -30,6 +30,7 @@ Surface treeSurface(TreeHit tree, vec3 ro, vec3 rd) {
 // of the ground, their foliage half in shade), so that a forest does not end at a line.
 // slope: the ground's, metres per metre.
 vec3 forestTint(vec3 p, float slope, vec3 albedo) {
+  if (!ON_SCATTER) return albedo;
   float far = smoothstep(0.8, 1.0, length(p) / max(scatterView.x, 1e-3));
   for (int L = 0; L < scatterCount.x; ++L) {
     vec4 shape = scatterShape[L];

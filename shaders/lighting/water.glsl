@@ -19,12 +19,13 @@ const float kWaterIor = 1.333;
 
 // t (metres) at which the ray meets the water plane from above, or kBig.
 float waterSurfaceT(vec3 ro, vec3 rd) {
-  if (ro.y <= waterLevel.x || rd.y >= 0.0) return kBig;
+  if (!ON_WATER || ro.y <= waterLevel.x || rd.y >= 0.0) return kBig;
   return (waterLevel.x - ro.y) / rd.y;
 }
 
 // Metres of the segment [0, t] that lie under water.
 float underwaterLength(vec3 ro, vec3 rd, float t) {
+  if (!ON_WATER) return 0.0;
   float y1 = ro.y + rd.y * t;
   bool startUnder = ro.y < waterLevel.x, endUnder = y1 < waterLevel.x;
   if (startUnder == endUnder) return startUnder ? t : 0.0;
@@ -41,6 +42,7 @@ vec3 waterBodyRadiance() {
 
 // A segment's radiance seen through the water it crosses for length metres.
 vec3 throughWater(vec3 radiance, float length) {
+  if (!ON_WATER) return radiance;
   vec3 transmittance = exp(-waterLevel.yzw * length);
   return radiance * transmittance + waterBodyRadiance() * (1.0 - transmittance);
 }

@@ -13,6 +13,7 @@
 #include "terrain/march.glsl"
 #include "terrain/trees.glsl"
 #include "sky/cubemap.glsl"
+#include "sky/cloud_shadow.glsl"
 #include "lighting/fog.glsl"
 // Before any #if: the resolver includes each file once, wherever it first appears, and
 // knows nothing of the preprocessor.

@@ -186,6 +186,7 @@ SdfHit traceObjects(vec3 ro, vec3 rd, float tMax, int budget, int insideGroup) {
   h.material = 0;
   h.group = 0;
   h.steps = 0;
+  if (!ON_SDF) return h;
   bool inside = insideGroup >= 0;
   float tBest = tMax, tLast = 0.0;
   vec3 invRd = safeInverse(rd);
@@ -253,6 +254,7 @@ vec3 sdfNormal(vec3 p, float t, int g) {
 // the ray of the scene's clearance, and the scene's is the least of its groups', so
 // each group is marched alone inside its box (grown by the penumbra's reach), up to tMax.
 float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
+  if (!ON_SDF) return 1.0;
   const float tMin = 1e-3;
   float res = 1.0;
   vec3 invL = safeInverse(l);

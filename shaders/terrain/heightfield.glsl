@@ -81,6 +81,10 @@ vec3 terrainShadingNormal(ivec2 c, vec2 uv, vec2 gridDx, vec2 gridDy) {
 // the caller traces a ray instead.
 bool sunShadowedByMap(vec3 o, out bool overMap) {
 #if defined(HAS_SHADOW_MAP)
+  if (!ON_SHADOW_MAP) {
+    overMap = false;
+    return false;
+  }
   vec2 g = (o.xz - terrainGrid.xy) / terrainGrid.zw;
   overMap = all(greaterThanEqual(g, vec2(0.0))) && all(lessThanEqual(g, vec2(terrainSize.zw)));
   ivec2 c = min(ivec2(g), terrainSize.zw - 1);

@@ -454,12 +454,12 @@ TerrainHit marchTerrain(vec3 ro, vec3 rd, float tMax, int budget, bool handOff) 
     }
   }
 #if defined(HAS_SKIRT)
-  if (!h.hit && !h.exhausted) h = apronHit(ro, rd, tMax, h.steps);
+  if (ON_SKIRT && !h.hit && !h.exhausted) h = apronHit(ro, rd, tMax, h.steps);
 #endif
 #if defined(HAS_CLAMP_EDGE)
   // Up to the map's own hit: a ray that enters a side below the border meets the clamped
   // ground first.
-  if (!h.exhausted) {
+  if (ON_CLAMP_EDGE && !h.exhausted) {
     TerrainHit beyond = clampHit(ro, rd, h.hit ? h.t : tMax, h.steps);
     if (beyond.hit) h = beyond;
     else h.steps = beyond.steps;

@@ -86,6 +86,7 @@ TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
 
 // A primary or reflected ray's trees before tEnd (the nearest other surface's t).
 TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) {
+  if (!ON_SCATTER) return treeMiss();
   tEnd = min(tEnd, scatterView.x);
   // No crown rises more than scatterView.y over its foot: the span before the ray comes
   // that close to the terrain holds none.
@@ -97,6 +98,7 @@ TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) {
 // Whether a crown blocks the light from o (a point near the ground) along l within reach:
 // the cells up to where the ray has climbed the highest crown over o's ground.
 bool treeShadowed(vec3 o, vec3 l, float reach) {
+  if (!ON_SCATTER) return false;
   if (o.y - terrainHeightAt(o.xz) > scatterView.y) return false;
   float tEnd = min(reach, 2.0 * scatterView.y / max(l.y, 0.05));
   return walkTrees(o, l, 0.0, tEnd, kMaxShadowTreeCells).hit;
@@ -106,6 +108,7 @@ bool treeShadowed(vec3 o, vec3 l, float reach) {
 // much as half the sky under the crown's middle, falling off with the distance from its
 // axis over the crown's radius.
 float treeAO(vec3 p) {
+  if (!ON_SCATTER) return 1.0;
   float ao = 1.0;
   for (int L = 0; L < scatterCount.x; ++L) {
     ivec2 cell = ivec2(floor((p.xz + scatterEyeOffset[L].xy) / scatterShape[L].x));

@@ -218,6 +218,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"warmup_ms", s.warmupMs},
               {"upload_ms", s.uploadMs},
               {"sun_shadow_map_ms", s.sunShadowMs},
+              {"cloud_shadow_map_ms", s.cloudShadowMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},
               {"shader_dir", shaderRoot()},

@@ -34,6 +34,8 @@ constexpr FeatureName kNames[] = {
     {kFeatureShadowMap, "HAS_SHADOW_MAP"},
     {kFeatureClampEdge, "HAS_CLAMP_EDGE"},
     {kFeatureScatter, "HAS_SCATTER"},
+    {kFeatureCloudShadows, "HAS_CLOUD_SHADOWS"},
+    {kDebugUberShader, "UBER_SHADER"},
 };
 }  // namespace
 
@@ -54,6 +56,9 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;
   if (s.terrain.materials.detail > 0.0 && !s.terrain.albedo) m |= kFeatureDetail;
+  if (s.sky.type == SkyType::Procedural && s.sky.clouds.any() && s.sky.clouds.shadows &&
+      s.sun.intensity > 0.0)
+    m |= kFeatureCloudShadows;
   // Only when some pixel could stop: a budget within the minimum is rendered in full.
   if (s.render.noiseThreshold > 0.0 && s.render.spp > AdaptiveSampler::minimumSamples(s.render.spp))
     m |= kFeatureAdaptive;
@@ -90,10 +95,25 @@ FeatureMask featuresFor(const Scene& s) {
   return m;
 }
 
+FeatureMask programFeatures(const Scene& s) {
+  const FeatureMask m = featuresFor(s);
+  if (!s.render.uberShader) return m;
+  return (m & ~kUberFeatures) | (kUberFeatures & ~s.render.disabledFeatures) | kDebugUberShader;
+}
+
 std::vector<std::string> featureDefines(FeatureMask mask) {
+  const bool uber = (mask & kDebugUberShader) != 0;
   std::vector<std::string> out;
   for (const auto& f : kNames)
     if (mask & f.bit) out.push_back(std::string(f.define) + " 1");
+  for (const auto& f : kNames) {
+    if (!(f.bit & kUberFeatures)) continue;
+    const std::string on = "ON_" + std::string(f.define).substr(4);  // HAS_X -> ON_X
+    if (uber && (mask & f.bit))
+      out.push_back(on + " ((frameFeatures.x & " + std::to_string(f.bit) + "u) != 0u)");
+    else
+      out.push_back(on + ((mask & f.bit) ? " true" : " false"));
+  }
   return out;
 }
 

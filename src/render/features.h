@@ -46,10 +46,30 @@ enum Feature : FeatureMask {
   kFeatureClampEdge =
       1u << 22,  // the border's heights continued beyond the map (terrain.edge = clamp)
   kFeatureScatter = 1u << 23,  // vegetation scattered on the terrain (terrain.scatter)
+  // The procedural sky's clouds shade the sun on the ground (sky.clouds.shadows).
+  kFeatureCloudShadows = 1u << 24,
+  // Every feature of kUberFeatures compiled in, each switched on or off at run time by
+  // the Frame block's features (RenderDesc::uberShader, not a scene key): the program
+  // that specialization is measured against (terramarch-bench --uber).
+  kDebugUberShader = 1u << 25,
 };
 
+// What a scene may or may not use, which the uber program switches by uniform: each
+// feature's code stands in `if (ON_X)` (X its define without HAS_), where ON_X is a
+// constant in a specialized program and a test of the uniform mask in the uber one.
+inline constexpr FeatureMask kUberFeatures =
+    kFeatureShadows | kFeatureFog | kFeatureColourMap | kFeatureMaterialTextures | kFeatureSdf |
+    kFeatureAo | kFeatureLights | kFeatureWater | kFeatureSkirt | kFeatureAerialPerspective |
+    kFeatureDetail | kFeatureShadowMap | kFeatureClampEdge | kFeatureScatter | kFeatureCloudShadows;
+
+// The features the scene uses, less render.disabledFeatures.
 FeatureMask featuresFor(const Scene& scene);
-// "HAS_SHADOWS 1", ... in a fixed order; the bits not set are not defined at all.
+// The program's mask: featuresFor; with render.uberShader, every one of kUberFeatures
+// not in render.disabledFeatures, and kDebugUberShader.
+FeatureMask programFeatures(const Scene& scene);
+// "HAS_SHADOWS 1", ... in a fixed order; the bits not set are not defined at all. Then
+// "ON_SHADOWS true" (or false) for each of kUberFeatures; with kDebugUberShader, every
+// one of them is defined and its ON_ tests the uniform mask.
 std::vector<std::string> featureDefines(FeatureMask mask);
 
 }  // namespace terra

@@ -6,9 +6,11 @@
 
 #include "core/error.h"
 #include "core/ids.h"
+#include "render/features.h"
 #include "render/terrain_asset.h"
 #include "sdf/sdf_scene.h"
 #include "sky/atmosphere.h"
+#include "sky/clouds.h"
 #include "terrain/max_mip.h"
 
 namespace terra {
@@ -41,6 +43,15 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
       return 4 * (hf.cellsX() + hf.cellsZ()) + 16;
   }
   return 256;
+}
+
+CloudShadowSquare cloudShadowSquare(const Scene& s, const TerrainFrame& f) {
+  CloudShadowSquare sq;
+  sq.centre = 0.5 * (glm::dvec2(f.boxMin.x, f.boxMin.z) + glm::dvec2(f.boxMax.x, f.boxMax.z));
+  const double diagonal = glm::length(glm::dvec2(f.boxMax.x - f.boxMin.x, f.boxMax.z - f.boxMin.z));
+  sq.sideMetres = std::max(2.0 * diagonal, 4.0 * s.sky.clouds.scaleMetres);
+  sq.texels = 256;
+  return sq;
 }
 
 FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const Heightfield& hf,
@@ -124,6 +135,17 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   }
   u.scatterView =
       glm::vec4(float(s.terrain.scatterDistanceMetres), float(highestCrown), 0.0f, 0.0f);
+  u.frameFeatures = glm::uvec4(featuresFor(s), 0u, 0u, 0u);
+  {
+    const CloudShadowSquare sq = cloudShadowSquare(s, f);
+    const CloudsDesc& c = s.sky.clouds;
+    const glm::dvec2 low = sq.centre - 0.5 * sq.sideMetres - glm::dvec2(eye.x, eye.z);
+    u.cloudShadowFrame = glm::vec4(float(low.x), float(low.y), float(1.0 / sq.sideMetres),
+                                   float(c.altitudeMetres - eye.y));
+    const double footprintPerMetre = 2.0 * cam.tanHalfFovY / height;
+    u.cloudShadowLayer = glm::vec4(float(c.thicknessMetres), float(kCloudShadowMinSunSine),
+                                   float(footprintPerMetre * sq.texels / sq.sideMetres), 0.0f);
+  }
   // Without water the plane lies far below everything (a ray never reaches it).
   const double waterY = s.terrain.waterLevelMetres ? *s.terrain.waterLevelMetres - eye.y : -1e30;
   u.waterLevel = glm::vec4(float(waterY), glm::vec3(s.terrain.waterAbsorptionPerMetre));

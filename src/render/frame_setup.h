@@ -27,6 +27,16 @@ glm::dvec2 sampleJitter(int k);
 // kConeStepsBeforeHierarchy steps to the hierarchy: those steps, then the hierarchy's.
 int marchBudget(const Scene& scene, const Heightfield& hf);
 
+// The square of ground that the clouds' shadow map covers: world x, z of its centre,
+// its side (twice the terrain's diagonal, and at least four of the largest clouds), and
+// its texels a side.
+struct CloudShadowSquare {
+  glm::dvec2 centre{0.0};
+  double sideMetres = 0.0;
+  int texels = 0;
+};
+CloudShadowSquare cloudShadowSquare(const Scene& scene, const TerrainFrame& frame);
+
 FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,
                                 const Heightfield& hf, const TerrainFrame& frame, int width,
                                 int height, int sampleIndex);

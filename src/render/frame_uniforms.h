@@ -63,6 +63,16 @@ struct alignas(16) FrameUniforms {
   glm::ivec4 scatterEyeCell[ids::kMaxScatterLayers];   // xy = the eye's cell; z = seed; w padding
   glm::vec4 scatterEyeOffset[ids::kMaxScatterLayers];  // xy = the eye's x, z from its cell's low
                                                        // corner, metres; zw padding
+  // The clouds' shadow map (sky/clouds.h; sky/cloud_shadow.glsl): xy = the camera-relative
+  // x, z of its square's low corner, metres; z = 1 / its side, 1/m; w = the layer's base,
+  // camera-relative metres.
+  glm::vec4 cloudShadowFrame;
+  // x = the layer's thickness, metres; y = the least sine of the sun's elevation the map
+  // was baked for; z = the map's mip level per log2 of metres from the eye (a pixel's
+  // footprint per metre over a texel); w padding.
+  glm::vec4 cloudShadowLayer;
+  // x = the scene's features (render/features.h), which the uber program switches by.
+  glm::uvec4 frameFeatures;
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -83,7 +93,9 @@ static_assert(offsetof(FrameUniforms, materialRules) == 23 * 16);
 static_assert(offsetof(FrameUniforms, scatterCount) == 24 * 16);
 static_assert(offsetof(FrameUniforms, scatterShape) == 26 * 16);
 static_assert(offsetof(FrameUniforms, scatterEyeCell) == 32 * 16);
-static_assert(sizeof(FrameUniforms) == 36 * 16);
+static_assert(offsetof(FrameUniforms, cloudShadowFrame) == 36 * 16);
+static_assert(offsetof(FrameUniforms, frameFeatures) == 38 * 16);
+static_assert(sizeof(FrameUniforms) == 39 * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

@@ -18,6 +18,7 @@
 #include "render/features.h"
 #include "render/frame_setup.h"
 #include "scene/enums.h"
+#include "sky/clouds.h"
 #include "sky/dfg.h"
 #include "sky/specular_cache.h"
 #include "terrain/masks.h"
@@ -133,6 +134,11 @@ struct Renderer::Impl {
   gl::Texture sunShadow;
   glm::dvec3 sunShadowFor{0.0};
   double sunShadowMs = 0.0;  // its last bake and upload
+  // The clouds' shadow on the ground (sky/clouds.h), baked again whenever what it depends
+  // on (the sun, the layer, the square it covers) is not what it was baked for.
+  gl::Texture cloudShadow;
+  std::vector<double> cloudShadowFor;
+  double cloudShadowMs = 0.0;  // its last bake and upload
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
   gl::Buffer lightUbo = gl::createUniformBuffer(sizeof(LightUniforms));
@@ -208,11 +214,40 @@ struct Renderer::Impl {
     sunShadowMs = msSince(t0);
   }
 
+  void ensureCloudShadow(const Scene& scene) {
+    const CloudShadowSquare sq = cloudShadowSquare(scene, terrain->frame);
+    const CloudsDesc& c = scene.sky.clouds;
+    const glm::dvec3 toSun = glm::normalize(scene.sun.direction);
+    std::vector<double> key = {toSun.x,     toSun.y,     toSun.z,       scene.sky.rotationDeg,
+                               sq.centre.x, sq.centre.y, sq.sideMetres, double(sq.texels)};
+    for (double v : c.shapeKey()) key.push_back(v);
+    if (cloudShadow && key == cloudShadowFor) return;
+    const auto t0 = Clock::now();
+    const CloudShadowMap map =
+        bakeCloudShadowMap(c, toSun, scene.sky.rotationDeg, sq.centre, sq.sideMetres, sq.texels);
+    // Mipmapped and filtered by footprint (sky/cloud_shadow.glsl); the last level, the
+    // layer's mean, stands for the ground beyond the square.
+    cloudShadow = gl::Texture::create(GL_TEXTURE_2D);
+    const GLuint tex = cloudShadow.get();
+    glTextureStorage2D(tex, 1 + int(std::floor(std::log2(double(map.size)))), GL_R32F, map.size,
+                       map.size);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(tex, 0, 0, 0, map.size, map.size, GL_RED, GL_FLOAT,
+                        map.transmittance.data());
+    glGenerateTextureMipmap(tex);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    cloudShadowFor = key;
+    cloudShadowMs = msSince(t0);
+  }
+
   // The viewer's program: its progressive samples take every pixel (adaptive sampling
   // is render()'s alone).
   GLuint interactiveProgram(const Scene& scene) {
     TM_CHECK_MSG(terrain != nullptr && haveSky, "setTerrain and setSky before renderSample");
-    return terrainProgram(featuresFor(scene) & ~FeatureMask(kFeatureAdaptive)).program;
+    return terrainProgram(programFeatures(scene) & ~FeatureMask(kFeatureAdaptive)).program;
   }
 
   // Binds the terrain program, its inputs and the accumulation targets; clears them
@@ -222,6 +257,7 @@ struct Renderer::Impl {
     const FeatureMask features = featuresFor(scene);
     const bool aovs = (features & kFeatureAov) != 0;
     if (features & kFeatureShadowMap) ensureSunShadow(scene);
+    if (features & kFeatureCloudShadows) ensureCloudShadow(scene);
     ensureTargets(w, h);
     setDrawBuffers(aovs);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
@@ -249,6 +285,7 @@ struct Renderer::Impl {
     glBindTextureUnit(ids::kUnitSlopes, slopes.get());
     glBindTextureUnit(ids::kUnitMasks, masks.get());
     glBindTextureUnit(ids::kUnitSunShadow, sunShadow.get());
+    glBindTextureUnit(ids::kUnitCloudShadow, cloudShadow.get());
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE);
     glDisablei(GL_BLEND, 1);
@@ -601,7 +638,7 @@ RenderOutput Renderer::render(const Scene& authored,
                "the scene drapes a colour map that the terrain asset did not load");
   TM_CHECK_MSG(!(mask & (kMethodMaxMip | kMethodCone)) || m.terrain->maxMip,
                "the cone and maxmip methods need the terrain asset's max-mip pyramid");
-  const TerrainProgram& prog = m.terrainProgram(mask);
+  const TerrainProgram& prog = m.terrainProgram(programFeatures(scene));
 
   RenderOutput out;
   RenderStats& st = out.stats;
@@ -641,8 +678,10 @@ RenderOutput Renderer::render(const Scene& authored,
     glDepthMask(GL_FALSE);
   }
   m.sunShadowMs = 0.0;
-  m.beginPass(prog.program, scene, W, H, true);  // bakes the sun's shadow map if it must
+  m.cloudShadowMs = 0.0;
+  m.beginPass(prog.program, scene, W, H, true);  // bakes the shadow maps if it must
   st.sunShadowMs = m.sunShadowMs;
+  st.cloudShadowMs = m.cloudShadowMs;
   const CameraBasis cam = makeCamera(scene.camera);
   {
     auto tw = Clock::now();

@@ -151,7 +151,13 @@ struct CloudsDesc {
   double scaleMetres = 3000.0;       // size of the largest clouds
   double density = 1.0;              // extinction scale: 1 is a cumulus's 0.03 per metre
   glm::dvec2 windOffsetMetres{0.0};  // shifts the pattern along x and z (frame by frame)
+  bool shadows = true;               // the layer shades the sun on the ground (sky/clouds.h)
   bool any() const { return coverage > 0.0 && density > 0.0; }
+  // Every number that shapes the layer, for the keys of what is baked from it.
+  std::array<double, 7> shapeKey() const {
+    return {coverage, altitudeMetres,     thicknessMetres,   scaleMetres,
+            density,  windOffsetMetres.x, windOffsetMetres.y};
+  }
 };
 
 struct SkyDesc {
@@ -326,6 +332,9 @@ struct RenderDesc {
   // Features to compile out although the scene uses them (render/features.h bits; not a
   // scene key): the bench's profile measures each one's cost this way.
   uint32_t disabledFeatures = 0;
+  // Every feature compiled in and switched at run time (render/features.h
+  // kDebugUberShader; not a scene key): the bench's --uber measures specialization so.
+  bool uberShader = false;
 };
 
 struct Scene;

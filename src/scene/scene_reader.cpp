@@ -293,6 +293,7 @@ void readSky(ReadContext& ctx, SkyDesc& sky) {
   c.scaleMetres = r.number("sky.clouds.scale", c.scaleMetres, 10.0, 1e6);
   c.density = r.number("sky.clouds.density", c.density, 0.0, 100.0);
   c.windOffsetMetres = r.vec2("sky.clouds.wind_offset", c.windOffsetMetres, -1e9, 1e9);
+  c.shadows = r.boolean("sky.clouds.shadows", c.shadows);
   if (c.any() && sky.type != SkyType::Procedural)
     r.fail("sky.clouds.coverage",
            std::string("clouds need the procedural sky, not '") + enumName(sky.type) + "'");

@@ -113,7 +113,8 @@ json skyJson(const SkyDesc& sky) {
                  {"thickness", c.thicknessMetres},
                  {"scale", c.scaleMetres},
                  {"density", c.density},
-                 {"wind_offset", {c.windOffsetMetres.x, c.windOffsetMetres.y}}};
+                 {"wind_offset", {c.windOffsetMetres.x, c.windOffsetMetres.y}},
+                 {"shadows", c.shadows}};
   if (sky.sunDisc) k["sun_disc"] = *sky.sunDisc;
   k["zenith"] = v3(sky.zenith);
   k["horizon"] = v3(sky.horizon);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <glm/gtc/noise.hpp>
 #include <numbers>
+#include <random>
 
+#include "core/parallel.h"
 #include "sky/atmosphere.h"
 
 namespace terra {
@@ -105,6 +107,48 @@ glm::dvec3 airTransmittance(const glm::dvec2& depth, double turbidity) {
 }
 
 }  // namespace
+
+CloudShadowMap bakeCloudShadowMap(const CloudsDesc& c, const glm::dvec3& toSun,
+                                  double skyRotationDeg, const glm::dvec2& centre,
+                                  double sideMetres, int size) {
+  CloudShadowMap map;
+  map.size = size;
+  map.transmittance.assign(size_t(size) * size, 1.0f);
+  if (!c.any() || toSun.y <= 0.0) return map;
+  const double sinElevation = std::max(toSun.y, kCloudShadowMinSunSine);
+  const glm::dvec2 drift = glm::dvec2(toSun.x, toSun.z) / sinElevation;  // per metre up
+  // The sky's frame from the world's: the inverse of worldFromSkyFrame's turn.
+  const double a = glm::radians(skyRotationDeg), ca = std::cos(a), sa = std::sin(a);
+  const double texel = sideMetres / size;
+  const int octaves = octavesFor(c, texel);
+  // Midpoint steps through the layer, about one per sixteenth of the largest clouds'
+  // size along the path (a low sun's path is long), 8 to 32 of them.
+  const double pathMetres = c.thicknessMetres / sinElevation;
+  const int kSteps = std::clamp(int(std::ceil(pathMetres * 16.0 / c.scaleMetres)), 8, 32);
+  const double stepUp = c.thicknessMetres / kSteps;
+  const double opticalPerStep = c.density * kCumulusExtinctionPerMetre * stepUp / sinElevation;
+  parallelRows(size, [&](int row) {
+    std::mt19937 rng(uint32_t(row) * 2654435761u + 1u);  // per row: the same on any threads
+    const double z = centre.y + (row + 0.5) * texel - 0.5 * sideMetres;
+    for (int col = 0; col < size; ++col) {
+      const double x = centre.x + (col + 0.5) * texel - 0.5 * sideMetres;
+      // A cloud's edge is sharp in height: one step of 125 m through a cumulus is an
+      // optical depth of 3.75, so a fixed comb of steps would quantize the transmittance
+      // there. A jitter per texel (stratified) keeps each texel unbiased; the shader's
+      // filtering averages neighbours.
+      const double jitter = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+      double depth = 0.0;
+      for (int k = 0; k < kSteps; ++k) {
+        const double up = (k + jitter) * stepUp;
+        const glm::dvec2 q = glm::dvec2(x, z) + drift * up;
+        depth += cloudShape(c, ca * q.x + sa * q.y, -sa * q.x + ca * q.y, up / c.thicknessMetres,
+                            octaves);
+      }
+      map.transmittance[size_t(row) * size + col] = float(std::exp(-depth * opticalPerStep));
+    }
+  });
+  return map;
+}
 
 double cloudExtinctionPerMetre(const CloudsDesc& c, double x, double z, double heightMetres) {
   if (!c.any()) return 0.0;

@@ -10,9 +10,13 @@
 // between the eye and the cloud hazes it towards the clear sky behind.
 //
 // The eye is at sea level under the layer, as for the rest of the procedural sky: a
-// camera above the clouds still sees them from below, and they cast no shadows on the
-// terrain (the scene's sun is not dimmed by them; only the sun's disc is).
+// camera above the clouds still sees them from below. Their shadow on the ground is a
+// map (bakeCloudShadowMap) of the layer's transmittance towards the sun, with the layer
+// taken as flat: the sky cube's clouds are seen from the world's origin, and the shadows
+// are of the same pattern there.
 #pragma once
+
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -46,6 +50,23 @@ CloudSample traceClouds(const CloudsDesc& clouds, const CloudLighting& light, co
 // The clear-sky radiance behind a cloud sample, composited: the layer's light hazed by
 // the air in front of it, over the clear sky where the layer lets it through.
 glm::dvec3 compositeClouds(const glm::dvec3& clearSky, const CloudSample& s);
+
+// The layer's shadow, for a sun in direction toSun (world, unit): over a square of the
+// ground, sideMetres a side, centred on world (x, z) centre, the transmittance of the
+// layer along the ray to the sun that crosses the layer's base at each texel's centre.
+// The pattern is the sky's, turned by skyRotationDeg as sky.rotation turns it. A point p
+// below the layer reads it where its ray to the sun crosses the base, the sun's elevation
+// taken as at least asin(kCloudShadowMinSunSine) (a lower sun's path through the layer
+// would be longer than the map can hold; the air has dimmed such a sun anyway); a sun
+// below the horizon casts none. Rows run along z, texels along x.
+inline constexpr double kCloudShadowMinSunSine = 0.1;
+struct CloudShadowMap {
+  int size = 0;                      // texels a side
+  std::vector<float> transmittance;  // size * size, 0 ... 1
+};
+CloudShadowMap bakeCloudShadowMap(const CloudsDesc& clouds, const glm::dvec3& toSun,
+                                  double skyRotationDeg, const glm::dvec2& centre,
+                                  double sideMetres, int size);
 
 // The layer's density at a point (x, z in metres along the ground, heightMetres above
 // sea level) as an extinction coefficient, 1/m: 0 outside the layer. For tests.

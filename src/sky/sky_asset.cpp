@@ -34,7 +34,7 @@ constexpr int kMaxCachedSkyFace = 512;
 // a second at 256-pixel faces: it is cached like the cone map, keyed by every parameter.
 Cubemap proceduralSkyCached(const ProceduralSkyParams& p) {
   if (p.size > kMaxCachedSkyFace) return makeProceduralSky(p);
-  const CloudsDesc& c = p.clouds;
+  const std::array<double, 7> c = p.clouds.shapeKey();
   const double key[] = {double(kProceduralSkyVersion),
                         p.sunDirection.x,
                         p.sunDirection.y,
@@ -45,13 +45,13 @@ Cubemap proceduralSkyCached(const ProceduralSkyParams& p) {
                         p.groundAlbedo.y,
                         p.groundAlbedo.z,
                         double(p.size),
-                        c.coverage,
-                        c.altitudeMetres,
-                        c.thicknessMetres,
-                        c.scaleMetres,
-                        c.density,
-                        c.windOffsetMetres.x,
-                        c.windOffsetMetres.y};
+                        c[0],
+                        c[1],
+                        c[2],
+                        c[3],
+                        c[4],
+                        c[5],
+                        c[6]};
   const std::string path =
       (std::filesystem::path(cacheDirectory()) /
        ("sky-procedural-v" + std::to_string(kProceduralSkyVersion) + "-" + std::to_string(p.size) +

@@ -521,7 +521,7 @@ void Viewer::renderFrame() {
   Renderer& renderer = session_->renderer();
   // Both of the program's states compiled up front: the refinement's first sample after
   // a stop would otherwise wait for the driver's JIT (about a second on llvmpipe).
-  if (const FeatureMask features = featuresFor(scene); warmedProgram_ != features) {
+  if (const FeatureMask features = programFeatures(scene); warmedProgram_ != features) {
     renderer.warmUp(scene, renderW_, renderH_);
     warmedProgram_ = features;
     samples_ = 0;
