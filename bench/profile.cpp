@@ -16,6 +16,11 @@ namespace terra {
 
 namespace {
 
+// The features that alone gained nothing measurable from compile-time removal.
+constexpr FeatureMask kSwitchable = kFeatureFog | kFeatureColourMap | kFeatureLights |
+                                    kFeatureCloudShadows | kFeatureMaterialTextures |
+                                    kFeatureDetail;
+
 // One way of rendering the scene less: a feature compiled out, or the bounces cut.
 struct Variant {
   std::string name;
@@ -64,7 +69,8 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
   if (uber)
     std::printf(
         "\n| scene | features used | specialized ms | uber ms | uber/specialized | max image "
-        "difference (1/255) |\n|---|---|---|---|---|---|\n");
+        "difference (1/255) | six as uniforms ms | six/specialized |\n"
+        "|---|---|---|---|---|---|---|---|\n");
   // For each feature, what compiling it out of the uber program saved, as a share of the
   // uber frame, over the scenes that do not use it.
   std::map<FeatureMask, std::vector<double>> uberSavings;
@@ -83,6 +89,10 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
     std::vector<Variant> variants = {{"everything", 0}};
     if (uber) {
       variants.push_back({"uber", 0, false, true});
+      // The specialized program with only the features that gained nothing alone from
+      // compile-time removal (docs/benchmarks.md) compiled in and switched by uniform:
+      // what making them uniform switches would cost.
+      variants.push_back({"uber", kUberFeatures & ~kSwitchable & ~used, false, true});
       // The uber program less one feature that the scene does not use: what compiling
       // that feature out saves.
       for (FeatureMask f = kUberFeatures & ~used; f; f &= f - 1)
@@ -115,12 +125,13 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       for (int r = 0; r < reps; ++r)
         for (size_t i = 0; i < variants.size(); ++i)
           t[i].push_back(session.renderer().render(sceneFor(variants[i])).stats.frameMs);
-      const double a = median(t[0]), b = median(t[1]);
-      std::printf("| %s | %d of %d | %.1f | %.1f | %.2f | %.2f |\n", path.c_str(),
+      const double a = median(t[0]), b = median(t[1]), c = median(t[2]);
+      std::printf("| %s | %d of %d | %.1f | %.1f | %.2f | %.2f | %.1f | %.3f |\n", path.c_str(),
                   std::popcount(used & kUberFeatures), std::popcount(kUberFeatures), a, b,
-                  b / std::max(a, 1e-9), displayedDifference(specialized, switched, base));
+                  b / std::max(a, 1e-9), displayedDifference(specialized, switched, base), c,
+                  c / std::max(a, 1e-9));
       std::fflush(stdout);
-      for (size_t i = 2; i < variants.size(); ++i)
+      for (size_t i = 3; i < variants.size(); ++i)
         uberSavings[variants[i].disabled].push_back((b - median(t[i])) / std::max(b, 1e-9));
       continue;
     }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # terramarch-bench --profile end to end: a scene with objects, AO and material textures
 # gets a row for each, with a positive cost for the objects (they are most of its frame);
-# a bad scene exits 2 with one line and prints no table.
+# --uber compares the specialized program with the uber one; a bad scene exits 2 with one
+# line and prints no table.
 #   tests/bench_profile_test.sh BENCH_BINARY SOURCE_DIR
 set -euo pipefail
 bench=$1 src=$2
@@ -14,6 +15,13 @@ done
 grep -q "^| water" "$dir/out.md" && { echo "FAIL: a water row for a scene without water"; exit 1; }
 awk -F'|' '/^\| SDF objects/ { cost = $4 + 0 } END { exit !(cost > 0) }' "$dir/out.md" ||
   { echo "FAIL: the objects cost nothing"; cat "$dir/out.md"; exit 1; }
+# --uber: the scene's row says the uber program drew the same image (within 1/255) at a
+# positive time, and the savings table names water, which the scene does not use.
+"$bench" --uber "$src/scenes/showcase/classic.json" --width 64 --height 36 --reps 1 >"$dir/uber.md"
+awk -F'|' '/^\| .*classic.json/ { found = 1; ok = ($4 + 0 > 0) && ($5 + 0 > 0) && ($7 + 0 <= 1) }
+  END { exit !(found && ok) }' "$dir/uber.md" ||
+  { echo "FAIL: no sound row for the uber program"; cat "$dir/uber.md"; exit 1; }
+grep -q "^| water" "$dir/uber.md" || { echo "FAIL: no saving for water"; cat "$dir/uber.md"; exit 1; }
 set +e
 "$bench" --profile "$dir/missing.json" >"$dir/bad.out" 2>"$dir/bad.err"
 status=$?
@@ -22,4 +30,4 @@ set -e
 [[ ! -s "$dir/bad.out" ]] || { echo "FAIL: a missing scene printed a table"; exit 1; }
 [[ $(grep -c "" "$dir/bad.err") -eq 1 ]] && grep -q "missing.json" "$dir/bad.err" ||
   { echo "FAIL: the error is not one line naming the file"; cat "$dir/bad.err"; exit 1; }
-echo "PASS: the profile lists each feature the scene uses, and refuses a bad scene"
+echo "PASS: the profile lists each feature the scene uses, --uber its row, and a bad scene is refused"

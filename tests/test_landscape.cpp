@@ -540,6 +540,7 @@ TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothi
     s.render.height = 54;
     s.render.spp = 1;
     s.sky.resolution = 32;
+    s.render.aovs = aovBit(Aov::N) | aovBit(Aov::Id) | aovBit(Aov::Albedo);
     const RenderOutput out = test::renderWith(s, asset);
     const AccuracyReport r = measureAccuracy(s, hf, asset.frame, out.aux);
     EXPECT_EQ(r.holes, 0) << v.name;
@@ -552,8 +553,23 @@ TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothi
     const RenderOutput without = test::renderWith(bare, asset);
     int nearer = 0;
     for (int y = 0; y < s.render.height; ++y)
-      for (int x = 0; x < s.render.width; ++x)
-        nearer += out.aux.at(x, y, kAuxTerrainT) < without.aux.at(x, y, kAuxTerrainT) - 0.5f;
+      for (int x = 0; x < s.render.width; ++x) {
+        const bool crown =
+            out.aux.at(x, y, kAuxTerrainT) < without.aux.at(x, y, kAuxTerrainT) - 0.5f;
+        nearer += crown;
+        // The AOVs report the crown where it is nearer: its id, its layer, its foliage
+        // and a normal of its own; elsewhere (well clear of it) the ground.
+        const float id = out.aovNormal.at(x, y, 3);
+        if (crown) {
+          EXPECT_EQ(id, float(ids::kAovIdTree)) << v.name << " " << x << "," << y;
+          const float layer = out.aovAlbedo.at(x, y, 3);
+          EXPECT_TRUE(layer == 0.0f || layer == 1.0f) << v.name << " " << x << "," << y;
+          EXPECT_GT(out.aovAlbedo.at(x, y, 1), out.aovAlbedo.at(x, y, 2)) << "green foliage";
+        } else if (std::abs(out.aux.at(x, y, kAuxTerrainT) - without.aux.at(x, y, kAuxTerrainT)) <
+                   1e-3f * without.aux.at(x, y, kAuxTerrainT)) {
+          EXPECT_EQ(id, float(ids::kAovIdTerrain)) << v.name << " " << x << "," << y;
+        }
+      }
     EXPECT_GT(nearer, 200) << v.name;
   }
 

@@ -66,6 +66,12 @@ TM_ID kTerrainWall = 1;
 TM_ID kTerrainApron = 2;
 TM_ID kTerrainClamp = 3;  // the ground beyond the map, terrain.edge = clamp
 
+// The id AOV's objectId where the centre ray meets no object (render.aovs id); an object
+// gives its group, 0 and up.
+TM_ID kAovIdTerrain = -1;
+TM_ID kAovIdSky = -2;
+TM_ID kAovIdTree = -3;  // a crown of terrain.scatter; materialId is then its layer
+
 // Cone steps a ray takes before it goes on through the max-mip hierarchy
 // (terrain/march.glsl, method cone): most rays finish within them.
 TM_ID kConeStepsBeforeHierarchy = 128;

@@ -74,6 +74,7 @@ void main() {
   vec3 primaryRd = rd;
   float primaryObjectT = -1.0;
   float primaryTreeT = -1.0;  // a crown nearer than the terrain (terrain/trees.glsl)
+  TreeHit primaryTree = treeMiss();
   int insideGroup = -1;  // the glass group the path is crossing, or -1
   int insideMaterial = 0;
   int bounce = 0;
@@ -95,7 +96,10 @@ void main() {
     TreeHit tree = exiting ? treeMiss()
                            : traceTrees(ro, rd, min(tWater, object.hit ? object.t : (hit.hit ? hit.t : kBig)),
                                         bounce == 0 ? march.x : march.z);
-    if (iteration == 0 && tree.hit) primaryTreeT = tree.t;
+    if (iteration == 0 && tree.hit) {
+      primaryTreeT = tree.t;
+      primaryTree = tree;
+    }
     if (exiting) {
       object.group = insideGroup;
       object.material = insideMaterial;
@@ -145,8 +149,13 @@ void main() {
   const float luminance = luminance709(radiance);
   outRadiance = vec4(radiance, kSumSquaredLuminance ? luminance * luminance : 1.0);
 #if defined(HAS_AOV)
-  vec4 aovNormal = vec4(0.0, 0.0, 0.0, -2.0), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
-  if (primaryObject.hit) {
+  vec4 aovNormal = vec4(0.0, 0.0, 0.0, float(kAovIdSky)), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
+  // A crown is traced up to the nearest object or ground, so one that was hit is nearest.
+  if (primaryTree.hit) {
+    Surface crown = treeSurface(primaryTree, vec3(0.0), primaryRd);
+    aovNormal = vec4(crown.n, float(kAovIdTree));
+    aovAlbedo = vec4(crown.albedo, float(primaryTree.layer));
+  } else if (primaryObject.hit) {
     vec3 n, albedo;
     objectAov(primaryObject, vec3(0.0), primaryRd, n, albedo);
     aovNormal = vec4(n, float(primaryObject.group));
@@ -155,7 +164,7 @@ void main() {
     vec3 p = primaryRd * primary.t;
     Footprint f = terrainFootprint(primary, primaryRd, rdDx, rdDy);
     vec3 n = terrainShadingNormal(primary, f);
-    aovNormal = vec4(n, -1.0);
+    aovNormal = vec4(n, float(kAovIdTerrain));
     aovAlbedo = vec4(terrainMaterial(p, n, f).albedo, -1.0);
   }
   outAovNormal = aovNormal;

@@ -119,10 +119,9 @@ TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, in
 
 #if defined(METHOD_MAXMIP) || defined(METHOD_CONE)
 // Max-mip traversal of [tStart, tEnd] in at most budget steps. A node is skipped when
-// the ray passes above its highest point over the node's whole
-// xz square (the ray is straight, so its lowest point there is at one end); otherwise
-// the ray descends into the child it is in, down to a leaf cell, which is solved
-// exactly. After each step across a node's border the ray climbs as far as that
+// the ray passes above its highest point over the node's whole xz square (the ray is
+// straight, so its lowest point there is at one end); otherwise the ray descends into
+// the child it is in, down to a leaf cell, which is solved exactly. After each step across a node's border the ray climbs as far as that
 // border is also its ancestors' (Tevs et al. 2008) and the ray is above the ancestor.
 // Node indices are integers, stepped across the exit side, so rounding never puts the
 // ray back in the node it left.

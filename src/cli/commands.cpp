@@ -83,7 +83,7 @@ render options:
   --aov LIST             EXR channels beside the colour, comma-separated: z (Z, metres
                          along the ray), n (N.x N.y N.z), p (P.x P.y P.z, metres from the
                          camera), steps (and OUT.steps.png, a heat map), id (objectId,
-                         materialId; -1 terrain, -2 sky), albedo (albedo.R .G .B)
+                         materialId; -1 terrain, -2 sky, -3 tree), albedo (albedo.R .G .B)
   --quiet                no progress bar, no summary line
   --shots FILE.json      a shot list: scenes, overrides and an output pattern
                          ({shot}, {index}, {index:04d}, {frame:04d})
