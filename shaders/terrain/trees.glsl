@@ -21,7 +21,11 @@ TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0); }
 #include "terrain/scatter.glsl"
 #undef real
 
-// The most cells a shadow ray walks per layer (a primary ray walks all its span's).
+// The most cells a shadow ray walks per layer (a primary ray walks all its span's). It
+// cuts the trees' shadows short under a sun lower than about 12 degrees. Walking up to
+// 160 cells, enough for the whole span down to the 3 degree floor in treeShadowed, cost
+// the forest view 3.5% under its own sun, for the same image, and changed 13 of 230400
+// pixels under a 6 degree sun: not worth it yet.
 const int kMaxShadowTreeCells = 24;
 
 // The crown in cell lc of layer L (cells counted from the eye's), camera-relative; false
