@@ -117,30 +117,29 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       s.render.uberShader = v.uber;
       return s;
     };
-    if (uber) {
-      const RenderOutput specialized = session.renderer().render(sceneFor(variants[0]));
-      const RenderOutput switched = session.renderer().render(sceneFor(variants[1]));
-      for (size_t i = 2; i < variants.size(); ++i) session.renderer().render(sceneFor(variants[i]));
-      std::vector<std::vector<double>> t(variants.size());
-      for (int r = 0; r < reps; ++r)
-        for (size_t i = 0; i < variants.size(); ++i)
-          t[i].push_back(session.renderer().render(sceneFor(variants[i])).stats.frameMs);
-      const double a = median(t[0]), b = median(t[1]), c = median(t[2]);
-      std::printf("| %s | %d of %d | %.1f | %.1f | %.2f | %.2f | %.1f | %.3f |\n", path.c_str(),
-                  std::popcount(used & kUberFeatures), std::popcount(kUberFeatures), a, b,
-                  b / std::max(a, 1e-9), displayedDifference(specialized, switched, base), c,
-                  c / std::max(a, 1e-9));
-      std::fflush(stdout);
-      for (size_t i = 3; i < variants.size(); ++i)
-        uberSavings[variants[i].disabled].push_back((b - median(t[i])) / std::max(b, 1e-9));
-      continue;
+    // One untimed render of each (compile, JIT); the first two are kept, for --uber's
+    // image comparison.
+    std::vector<RenderOutput> warm;
+    for (const Variant& v : variants) {
+      RenderOutput o = session.renderer().render(sceneFor(v));
+      if (warm.size() < 2) warm.push_back(std::move(o));
     }
     std::vector<std::vector<double>> times(variants.size());
-    for (const Variant& v : variants) session.renderer().render(sceneFor(v));  // compile, JIT
     for (int r = 0; r < reps; ++r)
       for (size_t i = 0; i < variants.size(); ++i)
         times[i].push_back(session.renderer().render(sceneFor(variants[i])).stats.frameMs);
 
+    if (uber) {
+      const double a = median(times[0]), b = median(times[1]), c = median(times[2]);
+      std::printf("| %s | %d of %d | %.1f | %.1f | %.2f | %.2f | %.1f | %.3f |\n", path.c_str(),
+                  std::popcount(used & kUberFeatures), std::popcount(kUberFeatures), a, b,
+                  b / std::max(a, 1e-9), displayedDifference(warm[0], warm[1], base), c,
+                  c / std::max(a, 1e-9));
+      std::fflush(stdout);
+      for (size_t i = 3; i < variants.size(); ++i)
+        uberSavings[variants[i].disabled].push_back((b - median(times[i])) / std::max(b, 1e-9));
+      continue;
+    }
     const double full = median(times[0]);
     std::printf(
         "\n%s (%s): %.1f ms a frame\n\n| compiled out | frame ms | cost ms | share |\n"

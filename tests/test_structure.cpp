@@ -189,7 +189,7 @@ TEST(PrepareScene, AnAutoMethodIsChosenByTheMapsSize) {
   Scene s = parseScene("{}", "a.json", ".");
   EXPECT_EQ(s.render.method, MarchMethod::Auto);
   TerrainAsset terrain = loadTerrainAsset(s);
-  EXPECT_EQ(terrain.method, MarchMethod::Cone);
+  EXPECT_EQ(resolveMarchMethod(s.render.method, terrain.heightfield), MarchMethod::Cone);
   EXPECT_TRUE(terrain.cones.has_value());
   EXPECT_TRUE(terrain.maxMip.has_value());
   EXPECT_EQ(s.render.method, MarchMethod::Auto) << "loading changed the scene";

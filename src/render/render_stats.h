@@ -18,9 +18,9 @@ struct RenderStats {
   double compileMs = 0.0;   // 0 when the program came from the cache
   double warmupMs = 0.0;    // the driver's first draws of the program (its JIT), before frameMs
   double uploadMs = 0.0;
-  double cloudShadowMs =
-      0.0;                   // the clouds' shadow map, baked and uploaded (0 when reused or unused)
-  double sunShadowMs = 0.0;  // the sun's shadow map, baked and uploaded (0 when reused or unused)
+  // The clouds' and the sun's shadow maps, baked and uploaded (0 when reused or unused).
+  double cloudShadowMs = 0.0;
+  double sunShadowMs = 0.0;
   double skyPrefilterMs = 0.0;
   bool skyPrefilterFromCache = false;
   double stepsMean = 0.0;       // march iterations per primary ray, all pixels

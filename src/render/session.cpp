@@ -53,7 +53,7 @@ void Session::swapHeightmap(const std::string& path) {
   // Auto chooses again on the new map.
   s.render.method = loaded_.authored.render.method;
   TerrainAsset t = loadTerrainAsset(s);
-  s.render.method = t.method;
+  s.render.method = resolveMarchMethod(s.render.method, t.heightfield);
   s.objects = loaded_.authored.objects;
   s.lights = loaded_.authored.lights;
   placeOnGround(s, t.heightfield, t.frame);

@@ -51,8 +51,8 @@ TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wa
                  a.heightfield.height);
   }
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
-  a.method = resolveMarchMethod(scene.render.method, a.heightfield);
-  const TerrainAccel accel = wanted.value_or(TerrainAccel::forMethod(a.method));
+  const TerrainAccel accel = wanted.value_or(
+      TerrainAccel::forMethod(resolveMarchMethod(scene.render.method, a.heightfield)));
   loadTerrainMaterials(scene, a);
   if (accel.cones) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);

@@ -28,8 +28,6 @@ MarchMethod resolveMarchMethod(MarchMethod m, const Heightfield& hf);
 
 struct TerrainAsset {
   Heightfield heightfield;
-  // What the scene's render.method resolved to on this map (resolveMarchMethod).
-  MarchMethod method = MarchMethod::Cone;
   // The file's size when it was larger than kMaxHeightmapSamples a side and heightfield
   // holds it resampled to fit (0, 0 otherwise).
   glm::ivec2 downsampledFrom{0, 0};
