@@ -71,6 +71,34 @@ TEST(ConeMap, FastBakeEqualsBruteForce) {
   }
 }
 
+// The bake's cap on each cell's search: cut short, a cell's ratio is never wider than
+// the exact one (the cones stay safe), and the best-first search that takes over keeps
+// it near the exact one once the cap allows a few expansions a level (this map has 6).
+TEST(ConeMap, ACappedSearchStaysConservativeAndClose) {
+  Heightfield hf = test::randomHeightfield(65, 65, 4, 6);
+  const ConeMap exact = bruteForce(hf);
+  for (int cap : {1, 24, 0}) {
+    const ConeMap capped = bakeConeMap(hf, 2, {}, cap);
+    double kept = 0.0;
+    int bounded = 0, narrower = 0;
+    for (size_t i = 0; i < exact.data.size(); i += 2) {
+      ASSERT_EQ(capped.data[i + 1], exact.data[i + 1]);
+      ASSERT_LE(capped.data[i], exact.data[i] * (1.0f + 1e-6f))
+          << "cap " << cap << ", cell " << i / 2;
+      if (exact.data[i] >= ConeMap::kMaxRatio || exact.data[i] == 0.0f) continue;
+      kept += capped.data[i] / exact.data[i];
+      ++bounded;
+      narrower += capped.data[i] < exact.data[i] * (1.0f - 1e-6f);
+    }
+    ASSERT_GT(bounded, 1000);
+    kept /= bounded;
+    if (cap == 1)
+      EXPECT_GT(narrower, bounded * 9 / 10) << "a cap of 1 cuts nearly every search short";
+    if (cap == 24) EXPECT_GT(kept, 0.95) << "best first keeps the cut-short ratios near the exact";
+    if (cap == 0) EXPECT_GT(kept, 0.999) << "the default cap (96 here) barely narrows a cone";
+  }
+}
+
 TEST(ConeMap, ConesAreConservativeUnderTheBilinearSurface) {
   // No point of a cell's cone (apex at the cell's 3x3 maximum, opening upward with the
   // baked ratio) lies under the surface.

@@ -84,11 +84,14 @@ const json* JsonReader::find(const std::string& path) const {
   }
 }
 
-size_t JsonReader::objectArray(const std::string& path) {
+size_t JsonReader::objectArray(const std::string& path, size_t maxCount, const std::string& noun) {
   known_.insert(normalisePath(path));
   const json* v = find(path);
   if (!v) return 0;
   if (!v->is_array()) fail(path, "expected array of objects, got " + jsonTypeName(*v));
+  if (v->size() > maxCount)
+    fail(path,
+         "at most " + std::to_string(maxCount) + " " + noun + ", got " + std::to_string(v->size()));
   for (size_t i = 0; i < v->size(); ++i)
     if (!(*v)[i].is_object())
       fail(path + "[" + std::to_string(i) + "]", "expected object, got " + jsonTypeName((*v)[i]));

@@ -38,8 +38,10 @@ class JsonReader {
   static constexpr size_t kAnyLength = size_t(-1);
   std::vector<std::string> strings(const std::string& path, size_t n);
   // Arrays of objects: the length of the array at path (0 when absent); elements are
-  // then read as "path[i].key". Known keys are recorded as "path[].key".
-  size_t objectArray(const std::string& path);
+  // then read as "path[i].key". Known keys are recorded as "path[].key". More than
+  // maxCount elements fail as "at most maxCount <noun>, got n".
+  size_t objectArray(const std::string& path, size_t maxCount = kAnyLength,
+                     const std::string& noun = "elements");
   // Declares an object-valued key (a section) so that its presence is not "unknown".
   void section(const std::string& path);
 

@@ -166,10 +166,7 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   t.edge = readEnum(r, "terrain.edge", t.edge);
   t.scatterDistanceMetres =
       r.number("terrain.scatter_distance", t.scatterDistanceMetres, 0.0, kMaxExtentMetres);
-  const size_t layers = r.objectArray("terrain.scatter");
-  if (layers > kMaxScatterLayers)
-    r.fail("terrain.scatter", "at most " + std::to_string(kMaxScatterLayers) + " layers, got " +
-                                  std::to_string(layers));
+  const size_t layers = r.objectArray("terrain.scatter", kMaxScatterLayers, "layers");
   for (size_t i = 0; i < layers; ++i) {
     const std::string k = "terrain.scatter[" + std::to_string(i) + "]";
     ScatterLayerDesc l;
@@ -340,7 +337,7 @@ void readRender(JsonReader& r, RenderDesc& rd) {
 }
 
 void readMaterials(JsonReader& r, std::vector<MaterialDesc>& materials) {
-  const size_t n = r.objectArray("materials");
+  const size_t n = r.objectArray("materials", kMaxMaterials, "materials");
   for (size_t i = 0; i < n; ++i) {
     const std::string k = "materials[" + std::to_string(i) + "]";
     MaterialDesc m;
@@ -357,19 +354,13 @@ void readMaterials(JsonReader& r, std::vector<MaterialDesc>& materials) {
     m.textureTileMetres = r.number(k + ".texture_scale", m.textureTileMetres, 1e-3, 1e6);
     materials.push_back(m);
   }
-  if (materials.size() > kMaxMaterials)
-    r.fail("materials", "at most " + std::to_string(kMaxMaterials) + " materials, got " +
-                            std::to_string(materials.size()));
 }
 
 // Objects after the materials: each names one. Checks that need the shapes' extents
 // (repetition that would overlap) are the SDF module's, in validateObjects.
 void readObjects(JsonReader& r, std::vector<SdfObjectDesc>& objects,
                  std::vector<MaterialDesc>& materials) {
-  const size_t n = r.objectArray("objects");
-  if (n > kMaxSdfObjects)
-    r.fail("objects",
-           "at most " + std::to_string(kMaxSdfObjects) + " objects, got " + std::to_string(n));
+  const size_t n = r.objectArray("objects", kMaxSdfObjects, "objects");
   if (n > 0 && materials.empty()) materials.push_back(MaterialDesc{"default"});
   for (size_t i = 0; i < n; ++i) {
     const std::string k = "objects[" + std::to_string(i) + "]";
@@ -409,9 +400,7 @@ void readObjects(JsonReader& r, std::vector<SdfObjectDesc>& objects,
 }
 
 void readLights(JsonReader& r, std::vector<LightDesc>& lights) {
-  const size_t n = r.objectArray("lights");
-  if (n > kMaxLights)
-    r.fail("lights", "at most " + std::to_string(kMaxLights) + " lights, got " + std::to_string(n));
+  const size_t n = r.objectArray("lights", kMaxLights, "lights");
   for (size_t i = 0; i < n; ++i) {
     const std::string k = "lights[" + std::to_string(i) + "]";
     LightDesc l;

@@ -8,6 +8,7 @@
 
 #include "core/parallel.h"
 #include "sky/atmosphere.h"
+#include "sky/sky_frame.h"
 
 namespace terra {
 
@@ -117,8 +118,7 @@ CloudShadowMap bakeCloudShadowMap(const CloudsDesc& c, const glm::dvec3& toSun,
   if (!c.any() || toSun.y <= 0.0) return map;
   const double sinElevation = std::max(toSun.y, kCloudShadowMinSunSine);
   const glm::dvec2 drift = glm::dvec2(toSun.x, toSun.z) / sinElevation;  // per metre up
-  // The sky's frame from the world's: the inverse of worldFromSkyFrame's turn.
-  const double a = glm::radians(skyRotationDeg), ca = std::cos(a), sa = std::sin(a);
+  const SkyTurn turn(skyRotationDeg);  // the clouds' pattern turns with the sky
   const double texel = sideMetres / size;
   const int octaves = octavesFor(c, texel);
   // Midpoint steps through the layer, about one per sixteenth of the largest clouds'
@@ -141,8 +141,8 @@ CloudShadowMap bakeCloudShadowMap(const CloudsDesc& c, const glm::dvec3& toSun,
       for (int k = 0; k < kSteps; ++k) {
         const double up = (k + jitter) * stepUp;
         const glm::dvec2 q = glm::dvec2(x, z) + drift * up;
-        depth += cloudShape(c, ca * q.x + sa * q.y, -sa * q.x + ca * q.y, up / c.thicknessMetres,
-                            octaves);
+        const glm::dvec3 inSky = turn.skyFromWorld({q.x, 0.0, q.y});
+        depth += cloudShape(c, inSky.x, inSky.z, up / c.thicknessMetres, octaves);
       }
       map.transmittance[size_t(row) * size + col] = float(std::exp(-depth * opticalPerStep));
     }

@@ -9,17 +9,16 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "sky/sky_frame.h"
 
 namespace terra {
 
 glm::dvec3 skyFrameFromWorld(const Scene& s, const glm::dvec3& d) {
-  const double a = glm::radians(s.sky.rotationDeg), c = std::cos(a), sn = std::sin(a);
-  return {c * d.x + sn * d.z, d.y, -sn * d.x + c * d.z};
+  return SkyTurn(s.sky.rotationDeg).skyFromWorld(d);
 }
 
 glm::dvec3 worldFromSkyFrame(const Scene& s, const glm::dvec3& d) {
-  const double a = glm::radians(s.sky.rotationDeg), c = std::cos(a), sn = std::sin(a);
-  return {c * d.x - sn * d.z, d.y, sn * d.x + c * d.z};
+  return SkyTurn(s.sky.rotationDeg).worldFromSky(d);
 }
 
 namespace {

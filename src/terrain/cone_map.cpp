@@ -59,9 +59,16 @@ MaxPyramid buildPyramid(std::vector<float> base, int w, int h) {
   return p;
 }
 
-struct Node {
+struct Candidate {
+  double bound;  // a lower bound of the squared ratio to every cell under the node
   int level, x, z;
 };
+
+// The bake's cap on node expansions per cell, per level of the pyramid, which makes the
+// bake O(N^2 log N) on any map. Uncapped, the alpine maps need 67, 84 and 105 a cell on
+// average at 1024^2, 2048^2 and 4096^2 cells (about 6 to 7 a level); at 16 a level about
+// 1.4% of the 1024^2 cells reach the cap, and their ratios keep 95% or more of the exact.
+constexpr int kExpansionsPerLevel = 16;
 
 // Runs the rows [0, rows) over threads (0: every hardware thread), each thread with
 // its own worker from makeWorker() (a callable taking the row, holding that thread's
@@ -90,7 +97,8 @@ void forEachRowInParallel(int rows, int threads, const std::function<void()>& ro
 
 }  // namespace
 
-ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void()>& rowDone) {
+ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void()>& rowDone,
+                    int expansionsPerCell) {
   const int nx = hf.cellsX(), nz = hf.cellsZ();
   ConeMap cm;
   cm.width = nx;
@@ -117,80 +125,108 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
   const MaxPyramid pyr = buildPyramid(cellMax, nx, nz);
   const int top = int(pyr.levels.size()) - 1;
 
-  auto ratioTo = [&](int cx, int cz, float hb, int dx, int dz) {
-    const float m = cellMax[size_t(dz) * nx + dx];
-    if (m <= hb) return double(ConeMap::kMaxRatio);
-    const double gx = std::max({0, dx - (cx + 1), cx - (dx + 1)});
-    const double gz = std::max({0, dz - (cz + 1), cz - (dz + 1)});
-    return std::sqrt(gx * gx + gz * gz) / double(m - hb);
+  // A node's bound: no cell under it is higher than its maximum m, nor nearer C than the
+  // gap to its footprint, so gap / (m - apex) bounds the ratio to every cell under it
+  // from below (and is that cell's exact term for a leaf). The search orders squared
+  // bounds, which saves a square root per node.
+  constexpr double kNone = double(ConeMap::kMaxRatio) * double(ConeMap::kMaxRatio);
+  auto boundOf = [&](int cx, int cz, float hb, int level, int x, int z) {
+    const float m = pyr.at(level, x, z);
+    if (m <= hb) return kNone;
+    // Node footprint in cells: [x0, x1) x [z0, z1). Cell C is [cx, cx+1) x [cz, cz+1).
+    const int x0 = x << level, z0 = z << level;
+    const int x1 = std::min((x + 1) << level, nx), z1 = std::min((z + 1) << level, nz);
+    const double gx = std::max({0, x0 - (cx + 1), cx - x1});
+    const double gz = std::max({0, z0 - (cz + 1), cz - z1});
+    const double rise = double(m - hb);
+    return (gx * gx + gz * gz) / (rise * rise);
+  };
+  const int cap =
+      expansionsPerCell > 0 ? expansionsPerCell : kExpansionsPerLevel * std::max(top, 1);
+
+  struct Search {
+    double best;     // the least squared ratio found, or a conservative bound of it
+    int argX, argZ;  // the leaf that gave best, or -1
+  };
+  // Depth first, the child of least bound first, pruning by the best leaf so far: the
+  // fastest way to the exact minimum. Returns false if it needed more than cap expansions.
+  auto depthFirst = [&](int cx, int cz, float hb, Search& s, std::vector<Candidate>& stack) {
+    stack.clear();
+    auto offer = [&](int level, int x, int z) {
+      const double b = boundOf(cx, cz, hb, level, x, z);
+      if (b < s.best) stack.push_back({b, level, x, z});
+    };
+    offer(top, 0, 0);
+    for (int expanded = 0; !stack.empty();) {
+      const Candidate c = stack.back();
+      stack.pop_back();
+      if (c.bound >= s.best) continue;  // the best has tightened since it was offered
+      if (c.level == 0) {
+        s = {c.bound, c.x, c.z};
+        continue;
+      }
+      if (++expanded > cap) return false;
+      const size_t first = stack.size();
+      const int cl = c.level - 1;
+      for (int dz = 0; dz < 2; ++dz)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int kx = 2 * c.x + dx, kz = 2 * c.z + dz;
+          if (kx < pyr.w[size_t(cl)] && kz < pyr.h[size_t(cl)]) offer(cl, kx, kz);
+        }
+      std::sort(stack.begin() + long(first), stack.end(),
+                [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
+    }
+    return true;
+  };
+  // Best first: the candidate of least bound is expanded next, so the first leaf off the
+  // heap is the exact minimum, and a search cut off after cap expansions still holds a
+  // tight lower bound of it, the least bound on the heap (every cell not yet ruled out
+  // lies under one of its candidates). Slower than depth first by its heap.
+  auto bestFirst = [&](int cx, int cz, float hb, Search& s, std::vector<Candidate>& heap) {
+    const auto byBound = [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; };
+    heap.clear();
+    auto offer = [&](int level, int x, int z) {
+      const double b = boundOf(cx, cz, hb, level, x, z);
+      if (b >= s.best) return;
+      heap.push_back({b, level, x, z});
+      std::push_heap(heap.begin(), heap.end(), byBound);
+    };
+    offer(top, 0, 0);
+    for (int expanded = 0; !heap.empty(); ++expanded) {
+      std::pop_heap(heap.begin(), heap.end(), byBound);
+      const Candidate c = heap.back();
+      heap.pop_back();
+      if (c.level == 0 || expanded == cap) {
+        s = {c.bound, c.level == 0 ? c.x : -1, c.z};
+        return;
+      }
+      const int cl = c.level - 1;
+      for (int dz = 0; dz < 2; ++dz)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int kx = 2 * c.x + dx, kz = 2 * c.z + dz;
+          if (kx < pyr.w[size_t(cl)] && kz < pyr.h[size_t(cl)]) offer(cl, kx, kz);
+        }
+    }
   };
 
-  auto bakeRow = [&](int cz, std::vector<Node>& stack) {
+  auto bakeRow = [&](int cz, std::vector<Candidate>& scratch) {
     // The cell that bounded the previous cell usually nearly bounds this one: its exact
     // ratio here is a valid upper bound (it is one of the terms of the minimum), and
-    // starting from it lets the search prune from the first node.
+    // starting from it prunes most of the tree before the search begins.
     int seedX = -1, seedZ = -1;
     for (int cx = 0; cx < nx; ++cx) {
       const float hb = apex[size_t(cz) * nx + cx];
-      double best = ConeMap::kMaxRatio;
-      int argX = -1, argZ = -1;
-      if (seedX >= 0) {
-        best = ratioTo(cx, cz, hb, seedX, seedZ);
-        if (best < ConeMap::kMaxRatio) {
-          argX = seedX;
-          argZ = seedZ;
-        }
+      const double seeded = seedX >= 0 ? boundOf(cx, cz, hb, 0, seedX, seedZ) : kNone;
+      const Search start{seeded, seeded < kNone ? seedX : -1, seedZ};
+      Search s = start;
+      if (!depthFirst(cx, cz, hb, s, scratch)) {
+        s = start;
+        bestFirst(cx, cz, hb, s, scratch);
       }
-      stack.clear();
-      stack.push_back({top, 0, 0});
-      while (!stack.empty()) {
-        Node n = stack.back();
-        stack.pop_back();
-        const float m = pyr.at(n.level, n.x, n.z);
-        if (m <= hb) continue;
-        // Node footprint in cells: [x0, x1) x [z0, z1). Cell C is [cx, cx+1) x [cz, cz+1).
-        const int x0 = n.x << n.level, z0 = n.z << n.level;
-        const int x1 = std::min((n.x + 1) << n.level, nx), z1 = std::min((n.z + 1) << n.level, nz);
-        const double gx = std::max({0, x0 - (cx + 1), cx - x1});
-        const double gz = std::max({0, z0 - (cz + 1), cz - z1});
-        const double gap = std::sqrt(gx * gx + gz * gz);
-        const double ratio = gap / double(m - hb);
-        if (ratio >= best) continue;
-        if (n.level == 0) {
-          best = ratio;
-          argX = n.x;
-          argZ = n.z;
-          continue;
-        }
-        // Children, farthest pushed first so the nearest is examined first and
-        // tightens the bound early.
-        Node kids[4];
-        double gaps[4];
-        int count = 0;
-        const int cl = n.level - 1;
-        for (int dz = 0; dz < 2; ++dz)
-          for (int dx = 0; dx < 2; ++dx) {
-            int kx = 2 * n.x + dx, kz = 2 * n.z + dz;
-            if (kx >= pyr.w[size_t(cl)] || kz >= pyr.h[size_t(cl)]) continue;
-            int kx0 = kx << cl, kz0 = kz << cl;
-            int kx1 = std::min((kx + 1) << cl, nx), kz1 = std::min((kz + 1) << cl, nz);
-            double ax = std::max({0, kx0 - (cx + 1), cx - kx1});
-            double az = std::max({0, kz0 - (cz + 1), cz - kz1});
-            kids[count] = {cl, kx, kz};
-            gaps[count] = ax * ax + az * az;
-            ++count;
-          }
-        for (int i = 0; i < count; ++i)
-          for (int j = i + 1; j < count; ++j)
-            if (gaps[j] > gaps[i]) {
-              std::swap(gaps[i], gaps[j]);
-              std::swap(kids[i], kids[j]);
-            }
-        for (int i = 0; i < count; ++i) stack.push_back(kids[i]);
-      }
-      seedX = argX;
-      seedZ = argZ;
+      seedX = s.argX;
+      seedZ = s.argZ;
       // Round down so that the float stored is never larger than the exact bound.
+      const double best = std::sqrt(s.best);
       float r = float(best);
       if (double(r) > best) r = std::nextafter(r, 0.0f);
       cm.data[(size_t(cz) * nx + cx) * 2] = r;
@@ -199,9 +235,9 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
   };
 
   forEachRowInParallel(nz, threads, rowDone, [&] {
-    std::vector<Node> stack;
-    stack.reserve(256);
-    return [&bakeRow, stack](int row) mutable { bakeRow(row, stack); };
+    std::vector<Candidate> scratch;
+    scratch.reserve(1024);
+    return [&bakeRow, scratch](int row) mutable { bakeRow(row, scratch); };
   });
   return cm;
 }

@@ -12,7 +12,10 @@
 // Bake: branch and bound over a max-mip pyramid of cell maxima (in the manner of
 // Valasek & Bán, "Quick Cone Map Generation on the GPU", EG 2022 short paper): a node is
 // skipped when it is no higher than the apex or when even its nearest point cannot
-// tighten the best ratio found so far. Cost is about O(N log N) per map in practice.
+// tighten the best ratio found so far. Each cell may expand at most a fixed number of
+// nodes per level of the pyramid, so a map of N^2 cells costs O(N^2 log N) whatever its
+// shape; a cell that needs more gets the least bound left in a best-first search, a
+// ratio no larger than the exact one (still conservative, a little narrower).
 //
 // Per cell (cx, cz), two floats:
 //   ratio: the largest c with gap(C, D) >= c * (max(D) - apex(C)) for every cell D,
@@ -42,9 +45,10 @@ struct ConeMap {
 };
 
 // threads <= 0 uses every hardware thread. rowDone, if given, is called (from the
-// worker threads, one at a time) after each row of cells.
+// worker threads, one at a time) after each row of cells. expansionsPerCell caps each
+// cell's search (<= 0: the default, 16 per level of the pyramid).
 ConeMap bakeConeMap(const Heightfield& hf, int threads = 0,
-                    const std::function<void()>& rowDone = {});
+                    const std::function<void()>& rowDone = {}, int expansionsPerCell = 0);
 
 // Relaxed cones (Policarpo & Oliveira; the relaxed idea after Dummer 2006), per cell:
 //   apex:  the surface's height at the cell's centre (the mean of its corners), units v.
