@@ -114,6 +114,7 @@ add_library(terramarch_render STATIC
   src/gl/program.cpp
   src/gl/debug.cpp
   src/render/renderer.cpp
+  src/render/reprojection.cpp
   src/render/session.cpp
 )
 target_include_directories(terramarch_render PRIVATE ${EGL_INCLUDE_DIR})

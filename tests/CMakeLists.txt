@@ -17,7 +17,7 @@ gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROP
 
 # Needs a headless GL context (OSMesa, and EGL where tested).
 add_executable(test_gl test_gpu_known_answers.cpp test_gpu_vs_reference.cpp test_reference_images.cpp
-  test_render_checks.cpp test_landscape.cpp test_adaptive_sampling.cpp)
+  test_render_checks.cpp test_landscape.cpp test_adaptive_sampling.cpp test_reprojection.cpp)
 target_link_libraries(test_gl PRIVATE terramarch_render GTest::gtest_main)
 target_compile_definitions(test_gl PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_gl DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS gl TIMEOUT 300)

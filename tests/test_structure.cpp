@@ -74,8 +74,8 @@ TEST(Layers, OnlyGlFacingCodeIncludesGl) {
   // viewer's window; the rest builds and is tested without a GL header in sight.
   const std::regex glInclude(
       R"re(^\s*#\s*include\s+[<"](gl/gl\.h|gl/objects\.h|glad/|GLFW/|GL/osmesa|EGL/))re");
-  const std::set<std::string> glFacing = {"src/render/renderer.cpp", "src/viewer/viewer.cpp",
-                                          "src/viewer/script.cpp"};
+  const std::set<std::string> glFacing = {"src/render/renderer.cpp", "src/render/reprojection.cpp",
+                                          "src/viewer/viewer.cpp", "src/viewer/script.cpp"};
   for (const auto& e : fs::recursive_directory_iterator(test::sourcePath("src"))) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), test::sourcePath("")).string();

@@ -37,4 +37,9 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 cloudShadowFrame;
   vec4 cloudShadowLayer;
   uvec4 frameFeatures;
+  vec4 pixelGrid;
 };
+
+// The centre of the image pixel this fragment traces: the viewer's interleaved frames
+// draw one pixel of each pixelGrid.x-square block (render/reprojection.h).
+vec2 imagePixelCentre() { return floor(gl_FragCoord.xy) * pixelGrid.x + pixelGrid.yz + 0.5; }

@@ -104,6 +104,9 @@ TM_ID kUnitCloudShadow = 13;
 TM_ID kUnitDisplayInput = 0;    // display.frag's accumulation
 TM_ID kUnitDisplayPreview = 1;  // display.frag's stand-in: the last moving frame
 TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input
+TM_ID kUnitReprojectFresh = 0;     // reproject.frag: the interleaved quarter frame
+TM_ID kUnitReprojectFreshAux = 1;  // its per-pixel record
+TM_ID kUnitReprojectHistory = 2;   // the previous resolved frame, with its distances
 
 // Capacities of the uniform arrays.
 TM_ID kMaxSdfObjects = 32;

@@ -12,6 +12,8 @@ layout(location = 1) uniform float uExposureScale;
 layout(location = 2) uniform int uToneMap;   // kToneMap* (common/ids.glsl)
 layout(location = 3) uniform vec2 uWindow;    // pixels
 layout(location = 4) uniform vec2 uRegion;    // rendered part of the accumulation texture, in [0,1]^2
+layout(location = 5) uniform int uInputIsMean;  // 1: uAccum's rgb is the pixel's value (a reprojected
+                                                // frame, render/reprojection.h), its alpha no count
 
 layout(location = 0) out vec4 outColour;
 
@@ -21,6 +23,8 @@ void main() {
   // differ by one in their counts. Where the first full-size sample has not arrived yet,
   // the last moving frame stands in.
   vec4 sum = texture(uAccum, uv);
-  vec3 c = sum.a > 0.5 ? sum.rgb / sum.a : texture(uPreview, gl_FragCoord.xy / uWindow).rgb * uPreviewInvSamples;
+  vec3 c = uInputIsMean != 0 ? sum.rgb
+           : sum.a > 0.5     ? sum.rgb / sum.a
+                             : texture(uPreview, gl_FragCoord.xy / uWindow).rgb * uPreviewInvSamples;
   outColour = vec4(displayTransform(c * uExposureScale, uToneMap), 1.0);
 }

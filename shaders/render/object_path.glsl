@@ -48,7 +48,7 @@ int objectInteraction(SdfHit object, bool exiting, int iteration, vec3 rdDx, vec
     throughput *= media.transmittance * materialAlbedo[object.material].rgb;
     float f0 = (ior - 1.0) * (ior - 1.0) / ((ior + 1.0) * (ior + 1.0));
     float fresnel = schlickFresnel(f0, -dot(rd, n));
-    if (type == kMaterialMirror || hash13(vec3(gl_FragCoord.xy, float(march.y * 8 + bounce))) < fresnel) {
+    if (type == kMaterialMirror || hash13(vec3(imagePixelCentre(), float(march.y * 8 + bounce))) < fresnel) {
       ro = p + n * bias;
       rd = reflect(rd, n);
       ++bounce;

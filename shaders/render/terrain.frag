@@ -59,12 +59,13 @@ const bool kSumSquaredLuminance = false;
 #endif
 
 void main() {
-  vec2 pixel = gl_FragCoord.xy - 0.5 + viewport.zw;  // gl_FragCoord is the pixel centre
+  vec2 pixel = imagePixelCentre() - 0.5 + viewport.zw;
   vec2 ndc = pixel / viewport.xy * 2.0 - 1.0;
   vec3 rd = normalize(camForward.xyz + camRight.xyz * (ndc.x * camRight.w) + camUp.xyz * (ndc.y * camUp.w));
   vec3 ro = vec3(0.0);
-  // Derivatives for the sky's and the textures' filtering, in uniform control flow.
-  vec3 rdDx = dFdx(rd), rdDy = dFdy(rd);
+  // Derivatives for the sky's and the textures' filtering, in uniform control flow, per
+  // image pixel (a quad of an interleaved frame spans pixelGrid.x of them).
+  vec3 rdDx = dFdx(rd) / pixelGrid.x, rdDy = dFdy(rd) / pixelGrid.x;
 
   // An iterative bounce loop (render/object_path.glsl says what objects do to the path).
   // march.w bounds the bounces; a refraction takes two iterations, in and out of the glass.

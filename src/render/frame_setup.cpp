@@ -55,7 +55,8 @@ CloudShadowSquare cloudShadowSquare(const Scene& s, const TerrainFrame& f) {
 }
 
 FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const Heightfield& hf,
-                                const TerrainFrame& f, int width, int height, int sampleIndex) {
+                                const TerrainFrame& f, int width, int height, int sampleIndex,
+                                const PixelGrid& grid) {
   FrameUniforms u{};
   const double aspect = double(width) / double(height);
   const glm::dvec3 eye = cam.position;
@@ -64,6 +65,7 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   u.camForward = glm::vec4(glm::vec3(cam.forward), float(eye.y));
   const glm::dvec2 jitter = sampleJitter(sampleIndex);
   u.viewport = glm::vec4(float(width), float(height), float(jitter.x), float(jitter.y));
+  u.pixelGrid = glm::vec4(float(grid.stride), float(grid.offset.x), float(grid.offset.y), 0.0f);
 
   u.terrainMin = glm::vec4(glm::vec3(f.boxMin - eye), float(f.lo - eye.y));
   u.terrainMax = glm::vec4(glm::vec3(f.boxMax - eye), float(f.heightScale));

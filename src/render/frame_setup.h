@@ -37,9 +37,18 @@ struct CloudShadowSquare {
 };
 CloudShadowSquare cloudShadowSquare(const Scene& scene, const TerrainFrame& frame);
 
+// Which pixels of a width x height image a draw traces: with stride 2 (the viewer's
+// interleaved quarter frames, render/reprojection.h) the draw is (width / 2) x
+// (height / 2) and its pixel (i, j) traces image pixel (2i + offset.x, 2j + offset.y).
+struct PixelGrid {
+  int stride = 1;
+  glm::ivec2 offset{0};
+};
+
+// width, height: the image's size, whatever part of it the grid draws.
 FrameUniforms makeFrameUniforms(const Scene& scene, const CameraBasis& camera,
                                 const Heightfield& hf, const TerrainFrame& frame, int width,
-                                int height, int sampleIndex);
+                                int height, int sampleIndex, const PixelGrid& grid = {});
 
 // The Objects block: SDF objects camera-relative, and their materials.
 ObjectUniforms makeObjectUniforms(const Scene& scene, const CameraBasis& camera);

@@ -73,6 +73,10 @@ struct alignas(16) FrameUniforms {
   glm::vec4 cloudShadowLayer;
   // x = the scene's features (render/features.h), which the uber program switches by.
   glm::uvec4 frameFeatures;
+  // Which image pixels the draw traces (PixelGrid, render/frame_setup.h): x = image pixels
+  // per drawn pixel along each axis (1, or 2 for the viewer's interleaved quarter frames);
+  // yz = the traced pixel's place in each x by x block; w padding.
+  glm::vec4 pixelGrid;
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -95,7 +99,8 @@ static_assert(offsetof(FrameUniforms, scatterShape) == 26 * 16);
 static_assert(offsetof(FrameUniforms, scatterEyeCell) == 32 * 16);
 static_assert(offsetof(FrameUniforms, cloudShadowFrame) == 36 * 16);
 static_assert(offsetof(FrameUniforms, frameFeatures) == 38 * 16);
-static_assert(sizeof(FrameUniforms) == 39 * 16);
+static_assert(offsetof(FrameUniforms, pixelGrid) == 39 * 16);
+static_assert(sizeof(FrameUniforms) == 40 * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

@@ -1,11 +1,13 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "core/error.h"
 #include "core/ids.h"
@@ -137,7 +139,9 @@ struct Renderer::Impl {
   // The clouds' shadow on the ground (sky/clouds.h), baked again whenever what it depends
   // on (the sun, the layer, the square it covers) is not what it was baked for.
   gl::Texture cloudShadow;
-  std::vector<double> cloudShadowFor;
+  using CloudShadowKey =
+      std::array<double, 8 + std::tuple_size_v<decltype(CloudsDesc{}.shapeKey())>>;
+  CloudShadowKey cloudShadowFor{};
   double cloudShadowMs = 0.0;  // its last bake and upload
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
@@ -218,9 +222,9 @@ struct Renderer::Impl {
     const CloudShadowSquare sq = cloudShadowSquare(scene, terrain->frame);
     const CloudsDesc& c = scene.sky.clouds;
     const glm::dvec3 toSun = glm::normalize(scene.sun.direction);
-    std::vector<double> key = {toSun.x,     toSun.y,     toSun.z,       scene.sky.rotationDeg,
-                               sq.centre.x, sq.centre.y, sq.sideMetres, double(sq.texels)};
-    for (double v : c.shapeKey()) key.push_back(v);
+    CloudShadowKey key = {toSun.x,     toSun.y,     toSun.z,       scene.sky.rotationDeg,
+                          sq.centre.x, sq.centre.y, sq.sideMetres, double(sq.texels)};
+    std::ranges::copy(c.shapeKey(), key.begin() + 8);
     if (cloudShadow && key == cloudShadowFor) return;
     const auto t0 = Clock::now();
     const CloudShadowMap map =
@@ -299,9 +303,9 @@ struct Renderer::Impl {
   void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex,
                   int tile, const std::function<void()>& afterTile,
                   const AdaptiveSampler* adaptive = nullptr, int tileBegin = 0,
-                  int tileEnd = std::numeric_limits<int>::max()) {
-    FrameUniforms u =
-        makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w, h, sampleIndex);
+                  int tileEnd = std::numeric_limits<int>::max(), const PixelGrid& grid = {}) {
+    FrameUniforms u = makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame,
+                                        w * grid.stride, h * grid.stride, sampleIndex, grid);
     glNamedBufferSubData(frameUbo.get(), 0, sizeof u, &u);
     if (!scene.objects.empty()) {
       const ObjectUniforms objs = makeObjectUniforms(scene, cam);
@@ -608,8 +612,25 @@ void Renderer::renderSampleTiles(const Scene& authored, int width, int height, i
   m.endPass();
 }
 
+void Renderer::renderInterleaved(const Scene& authored, int width, int height, glm::ivec2 offset) {
+  Impl& m = *impl_;
+  TM_CHECK(width % 2 == 0 && height % 2 == 0 && offset.x >= 0 && offset.x < 2 && offset.y >= 0 &&
+           offset.y < 2);
+  std::optional<Scene> storage;
+  const Scene& scene = methodResolved(authored, m.terrain, storage);
+  const int w = width / 2, h = height / 2;
+  m.beginPass(m.interactiveProgram(scene), scene, w, h, true);
+  m.drawSample(scene, makeCamera(scene.camera), w, h, 0, std::max(w, h), {}, nullptr, 0,
+               std::numeric_limits<int>::max(), PixelGrid{2, offset});
+  m.endPass();
+}
+
 unsigned Renderer::radianceTexture() const {
   return impl_->targets[0].get();
+}
+
+unsigned Renderer::auxTexture() const {
+  return impl_->targets[1].get();
 }
 
 double Renderer::lastCompileMs() const {

@@ -6,6 +6,8 @@
 #include <functional>
 #include <memory>
 
+#include <glm/glm.hpp>
+
 #include "render/render_stats.h"
 #include "render/terrain_asset.h"
 #include "scene/scene.h"
@@ -48,7 +50,12 @@ class Renderer {
   // pixel of each, so that neither compile lands in an interactive frame. Leaves the
   // accumulation to be cleared by the next sample 0.
   void warmUp(const Scene& scene, int width, int height);
+  // The viewer's moving frames (render/reprojection.h): sample 0 of image pixels
+  // (2i + offset.x, 2j + offset.y) of a width x height image (both even; offset in
+  // {0, 1}^2), into a (width / 2) x (height / 2) target, cleared first, with its record.
+  void renderInterleaved(const Scene& scene, int width, int height, glm::ivec2 offset);
   unsigned radianceTexture() const;
+  unsigned auxTexture() const;  // sample 0's per-pixel record (render_stats.h kAux*)
   // All of scene.render.spp samples, read back; progress(done, total) after each tile.
   RenderOutput render(const Scene& scene, const std::function<void(int, int)>& progress = {});
 

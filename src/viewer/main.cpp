@@ -14,8 +14,11 @@ int usage(std::FILE* out, int status) {
       "usage: terramarch-view SCENE.json [--width W] [--height H] [--script FILE] [--frames N]\n"
       "                      [--screenshot OUT.png] [--stats OUT.json] [--walk] [--target-fps "
       "F]\n"
+      "                      [--no-reproject]\n"
       "Explore a terramarch scene in first person: WASD and the mouse move, F1 hides the\n"
       "panel. --script runs a scripted walk (tests/scenes), --stats writes the frame times.\n"
+      "Moving, each frame traces a quarter of the pixels and reprojects the rest from the\n"
+      "frame before; --no-reproject traces them all (at a lower resolution to hold the rate).\n"
       "  --help, --version   this text, the version\n");
   return status;
 }
@@ -31,6 +34,10 @@ int main(int argc, char** argv) {
     if (a == "--version") {
       std::printf("terramarch-view %s\n", TERRAMARCH_VERSION);
       return kExitOk;
+    }
+    if (a == "--no-reproject") {
+      o.reproject = false;
+      continue;
     }
     if (a == "--walk") {
       o.walk = true;

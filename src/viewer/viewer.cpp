@@ -21,6 +21,7 @@
 #include "core/tonemap.h"
 #include "render/camera.h"
 #include "render/frame_setup.h"
+#include "render/reprojection.h"
 #include "scene/enums.h"
 #include "terrain/heightfield.h"
 
@@ -90,6 +91,7 @@ Viewer::Viewer(const ViewerOptions& options) : options_(options) {
   session_ = std::make_unique<Session>(std::move(pending_), *context_);
   displayPrograms_ = std::make_unique<ProgramCache>();
   displayProgram_ = displayPrograms_->get("render/fullscreen.vert", "render/display.frag");
+  reprojection_ = std::make_unique<Reprojection>();
   glCreateVertexArrays(1, &vao_);
   camera_ = CameraController(session_->scene().camera, [this](double x, double z) {
     return surfaceHeight(session_->terrain().heightfield, session_->terrain().frame, x, z);
@@ -179,12 +181,19 @@ void Viewer::scriptSave(const std::string& path) {
   saveScene(path);
 }
 
+// What the viewer shows changed other than by the camera: the reprojection's history
+// shows the old scene, so it is dropped.
+void Viewer::sceneChanged() {
+  moved_ = true;
+  reprojection_->reset();
+}
+
 void Viewer::loadHeightmap(const std::string& path) {
   try {
     session_->swapHeightmap(path);
     heightmaps_ = siblings(path, false);
     message_.clear();
-    moved_ = true;
+    sceneChanged();
   } catch (const InputError& e) {
     message_ = e.what();  // the old terrain stays
     std::fprintf(stderr, "terramarch-view: %s\n", message_.c_str());
@@ -196,7 +205,7 @@ void Viewer::loadSky(const std::string& path) {
     session_->swapSky(path);
     skies_ = skySiblings(path);
     message_.clear();
-    moved_ = true;
+    sceneChanged();
   } catch (const InputError& e) {
     message_ = e.what();  // the old sky stays
     std::fprintf(stderr, "terramarch-view: %s\n", message_.c_str());
@@ -429,9 +438,9 @@ void Viewer::panel() {
     } catch (const InputError& e) {
       message_ = e.what();
     }
-    moved_ = true;
+    sceneChanged();
   }
-  if (ImGui::SliderInt("steps", &scene.render.steps, 0, 2048)) moved_ = true;
+  if (ImGui::SliderInt("steps", &scene.render.steps, 0, 2048)) sceneChanged();
   float az = float(glm::degrees(std::atan2(scene.sun.direction.x, -scene.sun.direction.z)));
   float el = float(glm::degrees(std::asin(std::clamp(scene.sun.direction.y, -1.0, 1.0))));
   bool sunChanged = ImGui::SliderFloat("sun azimuth", &az, -180.0f, 180.0f);
@@ -445,22 +454,24 @@ void Viewer::panel() {
     // While the sun is dragged the sky follows it without its clouds (a clear sky is
     // quick); they come back when the slider is let go.
     if (procedural) session_->reloadSky(/*preview=*/scene.sky.clouds.any());
-    moved_ = true;
+    sceneChanged();
   }
   if (sunReleased && procedural && scene.sky.clouds.any()) {
     session_->reloadSky();
-    moved_ = true;
+    sceneChanged();
   }
   float fog = float(scene.fog.densityPerMetre * 1e4);
   if (ImGui::SliderFloat("fog (1e-4/m)", &fog, 0.0f, 5.0f)) {
     scene.fog.densityPerMetre = double(fog) * 1e-4;
-    moved_ = true;
+    sceneChanged();
   }
   float exposure = float(scene.render.exposure);
   if (ImGui::SliderFloat("exposure", &exposure, -4.0f, 4.0f)) scene.render.exposure = exposure;
   ImGui::SameLine();
   ImGui::Checkbox("auto", &scene.render.autoExposure);  // adds the measured stops
   ImGui::SliderFloat("target fps", &targetFps_, 5.0f, 60.0f);
+  ImGui::SameLine();
+  ImGui::Checkbox("reproject", &options_.reproject);  // moving: trace a quarter, reuse the rest
   if (ImGui::CollapsingHeader("heightmaps ([ ])"))
     for (const auto& h : heightmaps_)
       if (ImGui::Selectable(fs::path(h).filename().string().c_str(), h == scene.terrain.heightmap))
@@ -492,7 +503,13 @@ void Viewer::renderFrame() {
   scene.camera = camera_.desc(scene.camera.fovYDeg);
   // Moving: resolution that holds the target rate; still: refine at full resolution.
   const double useScale = moved_ ? scale_ : 1.0;
-  const int renderW = std::max(16, int(w * useScale)), renderH = std::max(9, int(h * useScale));
+  int renderW = std::max(16, int(w * useScale)), renderH = std::max(9, int(h * useScale));
+  const bool reprojecting = moved_ && options_.reproject;
+  if (reprojecting) {
+    const glm::ivec2 even = Reprojection::imageSize(renderW, renderH);
+    renderW = even.x;
+    renderH = even.y;
+  }
   // A new view, or a new size (the first still frame after a reduced moving one), starts
   // a new accumulation: samples of another size must not be summed with these (they
   // were, after a sky swap on a loaded machine, and the image came out too dark).
@@ -507,8 +524,9 @@ void Viewer::renderFrame() {
       glTextureParameteri(preview_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       glTextureParameteri(preview_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
       glTextureParameteri(preview_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      glCopyImageSubData(session_->renderer().radianceTexture(), GL_TEXTURE_2D, 0, 0, 0, 0,
-                         preview_, GL_TEXTURE_2D, 0, 0, 0, 0, renderW_, renderH_, 1);
+      glCopyImageSubData(
+          showingReprojection_ ? reprojection_->texture() : session_->renderer().radianceTexture(),
+          GL_TEXTURE_2D, 0, 0, 0, 0, preview_, GL_TEXTURE_2D, 0, 0, 0, 0, renderW_, renderH_, 1);
       previewInvSamples_ = 1.0f / float(samples_);
     }
     samples_ = 0;
@@ -527,7 +545,11 @@ void Viewer::renderFrame() {
     samples_ = 0;
     tileCursor_ = 0;
   }
-  if (moved_) {
+  showingReprojection_ = reprojecting;
+  if (reprojecting) {
+    reprojection_->frame(renderer, scene, makeCamera(scene.camera), renderW_, renderH_);
+    ++samples_;
+  } else if (moved_) {
     renderer.renderSample(scene, renderW_, renderH_, samples_);
     ++samples_;
   } else {
@@ -559,11 +581,14 @@ void Viewer::adaptExposure(double dt) {
   sinceAutoExposure_ += dt;
   if (!scene.render.autoExposure || samples_ == 0 || renderW_ <= 0 || renderH_ <= 0) return;
   if (haveAutoStops_ && sinceAutoExposure_ < kAutoExposureSeconds) return;
-  std::vector<float> rgba(size_t(renderW_) * renderH_ * 4);
-  glGetTextureSubImage(session_->renderer().radianceTexture(), 0, 0, 0, 0, renderW_, renderH_, 1,
-                       GL_RGBA, GL_FLOAT, GLsizei(rgba.size() * sizeof(float)), rgba.data());
-  Image mean = makeImage(renderW_, renderH_, 3);
-  for (size_t p = 0; p < size_t(renderW_) * renderH_; ++p) {
+  // A reprojected frame is measured by its quarter frame, the renderer's own target.
+  const int w = showingReprojection_ ? renderW_ / 2 : renderW_;
+  const int h = showingReprojection_ ? renderH_ / 2 : renderH_;
+  std::vector<float> rgba(size_t(w) * h * 4);
+  glGetTextureSubImage(session_->renderer().radianceTexture(), 0, 0, 0, 0, w, h, 1, GL_RGBA,
+                       GL_FLOAT, GLsizei(rgba.size() * sizeof(float)), rgba.data());
+  Image mean = makeImage(w, h, 3);
+  for (size_t p = 0; p < size_t(w) * h; ++p) {
     const float inv = rgba[p * 4 + 3] > 0.5f ? 1.0f / rgba[p * 4 + 3] : 0.0f;  // per-pixel count
     for (int c = 0; c < 3; ++c) mean.pixels[p * 3 + c] = rgba[p * 4 + c] * inv;
   }
@@ -587,7 +612,9 @@ void Viewer::display() {
   glDisable(GL_SCISSOR_TEST);
   glUseProgram(displayProgram_);
   glBindVertexArray(vao_);
-  glBindTextureUnit(ids::kUnitDisplayInput, session_->renderer().radianceTexture());
+  glBindTextureUnit(ids::kUnitDisplayInput, showingReprojection_
+                                                ? reprojection_->texture()
+                                                : session_->renderer().radianceTexture());
   // Unit 1 must hold a texture even without a preview; the uniform then ignores it.
   glBindTextureUnit(ids::kUnitDisplayPreview,
                     preview_ ? preview_ : session_->renderer().radianceTexture());
@@ -597,19 +624,22 @@ void Viewer::display() {
   glProgramUniform1i(displayProgram_, 2, int(scene.render.toneMap));
   glProgramUniform2f(displayProgram_, 3, float(w), float(h));
   glProgramUniform2f(displayProgram_, 4, 1.0f, 1.0f);
+  glProgramUniform1i(displayProgram_, 5, showingReprojection_ ? 1 : 0);
   glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
 namespace {
 
-// The median, 95th percentile and maximum of frame times, ms (zeros for none).
-nlohmann::json frameTimeSummary(std::vector<double> ms) {
-  if (ms.empty()) return {{"median", 0.0}, {"p95", 0.0}, {"max", 0.0}, {"frames", 0}};
-  std::sort(ms.begin(), ms.end());
-  return {{"median", ms[ms.size() / 2]},
-          {"p95", ms[std::min(ms.size() - 1, ms.size() * 95 / 100)]},
-          {"max", ms.back()},
-          {"frames", ms.size()}};
+// The median, 95th percentile, least and greatest of one value per frame (zeros for
+// none): frame times, ms, or resolution scales.
+nlohmann::json perFrameSummary(std::vector<double> v) {
+  if (v.empty()) return {{"median", 0.0}, {"p95", 0.0}, {"min", 0.0}, {"max", 0.0}, {"frames", 0}};
+  std::sort(v.begin(), v.end());
+  return {{"median", v[v.size() / 2]},
+          {"p95", v[std::min(v.size() - 1, v.size() * 95 / 100)]},
+          {"min", v.front()},
+          {"max", v.back()},
+          {"frames", v.size()}};
 }
 
 }  // namespace
@@ -632,8 +662,10 @@ void Viewer::writeStats(const std::string& path) const {
       {"moving_fps_median", median > 0 ? 1000.0 / median : 0.0},
       {"resolution_scale", scale_},
       {"resolution_scale_min", minScale_},
-      {"moving_frame_ms", frameTimeSummary(movingFrameMs_)},
-      {"still_frame_ms", frameTimeSummary(stillFrameMs_)},
+      {"resolution_scale_moving", perFrameSummary(movingScales_)},
+      {"reproject", options_.reproject},
+      {"moving_frame_ms", perFrameSummary(movingFrameMs_)},
+      {"still_frame_ms", perFrameSummary(stillFrameMs_)},
       {"auto_exposure_stops", scene.render.autoExposure ? autoStops_ : 0.0},
       {"samples", samples_},
       {"heightmap", session_->scene().terrain.heightmap},
@@ -667,6 +699,7 @@ int Viewer::run() {
 
     auto r0 = std::chrono::steady_clock::now();
     const bool wasMoving = moved_;
+    const double usedScale = scale_;
     renderFrame();
     adaptExposure(dt);
     display();
@@ -675,6 +708,7 @@ int Viewer::run() {
     sessionMs_ += lastFrameMs_;
     // The distributions leave out the first second (start-up: loading, the driver's JIT).
     if (sessionMs_ > 1000.0) (wasMoving ? movingFrameMs_ : stillFrameMs_).push_back(lastFrameMs_);
+    if (sessionMs_ > 1000.0 && wasMoving) movingScales_.push_back(usedScale);
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     if (wasMoving) {
       // Hold the target rate: pixel count scales with scale^2. Aim 15% above the

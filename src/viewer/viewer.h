@@ -15,6 +15,7 @@
 #include "gl/context.h"
 #include "gl/program.h"
 #include "render/features.h"
+#include "render/reprojection.h"
 #include "render/session.h"
 #include "viewer/camera_controller.h"
 #include "viewer/script.h"
@@ -32,6 +33,8 @@ struct ViewerOptions {
   std::string statsPath;          // a JSON of the session's figures
   bool walk = false;              // start in walk mode
   double targetFps = 20.0;        // the rate the resolution adapts to while moving
+  bool reproject = true;          // moving frames trace a quarter of the pixels and
+                                  // reproject the rest (render/reprojection.h)
 };
 
 class Viewer final : public ScriptTarget {
@@ -68,6 +71,7 @@ class Viewer final : public ScriptTarget {
   void dropped(const std::string& path);
   void keyPressed(int key);
   MoveInput input() const;
+  void sceneChanged();
   void renderFrame();
   void display();
   void adaptExposure(double dt);
@@ -88,6 +92,8 @@ class Viewer final : public ScriptTarget {
   CameraController camera_;
   unsigned displayProgram_ = 0, vao_ = 0;
   std::unique_ptr<ProgramCache> displayPrograms_;
+  std::unique_ptr<Reprojection> reprojection_;
+  bool showingReprojection_ = false;  // the last frame shown is the reprojection's
 
   bool captured_ = false, showPanel_ = true;
   std::map<int, bool> keys_;  // GLFW key -> held
@@ -117,6 +123,7 @@ class Viewer final : public ScriptTarget {
   double sessionMs_ = 0.0;
   FeatureMask warmedProgram_ = ~FeatureMask(0);  // the program warmUp last compiled
   double minScale_ = 1.0;                        // the least resolution scale used while moving
+  std::vector<double> movingScales_;  // the scale of each moving frame after the first second
   std::vector<std::pair<int, double>> residentCurve_;  // (frame, MiB), for soak runs
   std::vector<std::string> heightmaps_, skies_;
   // Path recording (R): keys every kRecordIntervalSeconds of the session's time while

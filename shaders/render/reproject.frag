@@ -1,0 +1,231 @@
+#version 450 core
+// The viewer's temporal reprojection (render/reprojection.h): a moving frame traces one
+// pixel of each 2x2 block (the interleaved quarter frame, at uOffset in the block, a
+// different one each frame) and takes the other three from the previous resolved frame,
+// reprojected through the camera's motion with the depth of the fresh neighbours, as
+// checkerboard and temporally interleaved renderers do (for example Quilez's
+// "Rainforest" reprojection, and Yang, Nehab, Sander, Sitthi-amorn, Lawrence & Hoppe,
+// "Amortized supersampling", SIGGRAPH Asia 2009, for the validation by reprojection).
+//
+// The fresh neighbours' nearest and farthest depths are the candidates: each is carried
+// to the history and refined to where the history's surface meets this pixel's ray. A
+// history is taken only if that surface point lies on the ray: projected back into this
+// frame it must land within kTolerancePixels of the pixel's centre (a disoccluded
+// pixel's history shows another surface, which lands elsewhere). If both pass, the
+// nearer wins (an occluder that moved in front). A pixel with no valid history is
+// interpolated from the fresh samples around it. The history's colour is resampled
+// sharply (Catmull-Rom) inside a surface and bilinearly over the texels of the chosen
+// surface at an edge, so that the edge does not bleed into what lies behind it.
+//
+// The pass must cost little beside the quarter trace (llvmpipe runs a loop until its
+// slowest lane ends): two candidates, two refinements, about 30 texel reads a pixel.
+#include "common/ids.glsl"
+#include "common/math.glsl"
+
+layout(binding = kUnitReprojectFresh) uniform sampler2D uFresh;        // rgb: the quarter frame's sample; a: 1
+layout(binding = kUnitReprojectFreshAux) uniform sampler2D uFreshAux;  // the renderer's record (kAux*)
+// The previous resolved frame: rgb, and in a the distance of its surface, metres from its
+// eye along the pixel's ray, kSky, or kUntraced (one texture: every read gets both).
+layout(binding = kUnitReprojectHistory) uniform sampler2D uHistory;
+
+layout(location = 0) uniform ivec2 uOffset;  // the fresh pixel of each 2x2 block
+layout(location = 1) uniform int uHaveHistory;
+layout(location = 2) uniform vec4 uNowRight;  // the camera now: unit axes; w = tan of the half field of view
+layout(location = 3) uniform vec4 uNowUp;
+layout(location = 4) uniform vec3 uNowForward;
+layout(location = 5) uniform vec4 uThenRight;  // the camera of the history
+layout(location = 6) uniform vec4 uThenUp;
+layout(location = 7) uniform vec3 uThenForward;
+layout(location = 8) uniform vec3 uThenEye;  // the history's eye, metres from the eye now
+layout(location = 9) uniform vec2 uSize;     // the image now, pixels (the history's may differ)
+
+layout(location = 0) out vec4 outColourDistance;  // as uHistory
+
+const float kTolerancePixels = 0.5;
+const float kSky = -1.0;
+// A pixel interpolated from its fresh neighbours: never taken as history, so that what
+// interpolation guessed is not carried on as if it had been traced.
+const float kUntraced = -2.0;
+
+// The ray through an image position (pixels from the bottom left), as render/terrain.frag
+// makes it.
+vec3 rayThrough(vec2 pixel, vec2 size, vec4 right, vec4 up, vec3 forward) {
+  vec2 ndc = pixel / size * 2.0 - 1.0;
+  return normalize(forward + right.xyz * (ndc.x * right.w) + up.xyz * (ndc.y * up.w));
+}
+
+// The image position of a point (or, with w = 0, a direction) relative to a camera's eye;
+// false behind it.
+bool imagePosition(vec3 q, vec2 size, vec4 right, vec4 up, vec3 forward, out vec2 pixel) {
+  float z = dot(q, forward);
+  if (z <= 1e-6 * length(q)) return false;
+  vec2 ndc = vec2(dot(q, right.xyz) / (z * right.w), dot(q, up.xyz) / (z * up.w));
+  pixel = (ndc * 0.5 + 0.5) * size;
+  return true;
+}
+
+// The nearest surface the fresh sample saw, metres along its ray, or kSky.
+float freshDistance(ivec2 b) {
+  vec4 aux = texelFetch(uFreshAux, b, 0);
+  float t = aux.x;
+  if (aux.w >= 0.0 && (t < 0.0 || aux.w < t)) t = aux.w;
+  return t < 0.0 ? kSky : t;
+}
+
+bool sameSurface(float d, float reference) {
+  return reference < 0.0 ? d < 0.0 : (d >= 0.0 && abs(d - reference) <= 0.1 * reference);
+}
+
+// The 2x2 history texels around image position `at` (pixels): their distances and
+// bilinear weights, and the surface of the texel under `at`, which the rest must match
+// (distance within 10%, or sky alike) to count.
+struct HistoryFootprint {
+  ivec2 lo;
+  vec4 c00, c10, c01, c11;  // texels lo, lo + x, lo + y, lo + xy: rgb and distance
+  vec4 d, w;                // their distances, and weights
+  float surface;
+};
+
+HistoryFootprint historyFootprint(vec2 at) {
+  HistoryFootprint fp;
+  ivec2 last = textureSize(uHistory, 0) - 1;
+  vec2 texel = at - 0.5;
+  fp.lo = ivec2(floor(texel));
+  vec2 f = texel - vec2(fp.lo);
+  fp.c00 = texelFetch(uHistory, clamp(fp.lo, ivec2(0), last), 0);
+  fp.c10 = texelFetch(uHistory, clamp(fp.lo + ivec2(1, 0), ivec2(0), last), 0);
+  fp.c01 = texelFetch(uHistory, clamp(fp.lo + ivec2(0, 1), ivec2(0), last), 0);
+  fp.c11 = texelFetch(uHistory, clamp(fp.lo + ivec2(1, 1), ivec2(0), last), 0);
+  fp.d = vec4(fp.c00.a, fp.c10.a, fp.c01.a, fp.c11.a);
+  fp.w = vec4((1.0 - f.x) * (1.0 - f.y), f.x * (1.0 - f.y), (1.0 - f.x) * f.y, f.x * f.y);
+  // (Selects and vector compares, not indices: llvmpipe spills dynamically indexed
+  // vectors and arrays to memory.)
+  vec2 nearX = f.x < 0.5 ? fp.d.xz : fp.d.yw;
+  fp.surface = f.y < 0.5 ? nearX.x : nearX.y;
+  vec4 same = fp.surface < 0.0 ? vec4(lessThan(fp.d, vec4(0.0))) * vec4(greaterThan(fp.d, vec4(kUntraced * 0.75)))
+                               : vec4(greaterThanEqual(fp.d, vec4(0.0))) *
+                                     vec4(lessThanEqual(abs(fp.d - fp.surface), vec4(0.1 * fp.surface)));
+  fp.w *= same;
+  fp.w /= fp.w.x + fp.w.y + fp.w.z + fp.w.w;  // the texel under `at` always counts
+  return fp;
+}
+
+// The history surface's distance at the footprint: interpolated over its texels.
+float footprintDistance(HistoryFootprint fp) { return fp.surface < 0.0 ? kSky : dot(fp.w, fp.d); }
+
+// The history's colour at `at`. Inside one surface, Catmull-Rom from five bilinear reads
+// (the 4x4 filter with its corners dropped, each pair of middle taps folded into one
+// bilinear read), clamped to the middle texels' range against the filter's ringing; at
+// an edge, bilinear over the texels of the footprint's surface.
+vec3 historyColour(vec2 at, HistoryFootprint fp) {
+  ivec2 last = textureSize(uHistory, 0) - 1;
+  vec3 c00 = fp.c00.rgb, c10 = fp.c10.rgb, c01 = fp.c01.rgb, c11 = fp.c11.rgb;
+  vec3 bilinear = fp.w.x * c00 + fp.w.y * c10 + fp.w.z * c01 + fp.w.w * c11;
+  if (min(min(fp.w.x, fp.w.y), min(fp.w.z, fp.w.w)) <= 0.0 && fp.w != vec4(1.0, 0.0, 0.0, 0.0)) return bilinear;
+  vec2 size = vec2(last + 1);
+  vec2 texel = at - 0.5;
+  vec2 f = texel - floor(texel);
+  vec2 w0 = f * (-0.5 + f * (1.0 - 0.5 * f)), w1 = 1.0 + f * f * (-2.5 + 1.5 * f);
+  vec2 w2 = f * (0.5 + f * (2.0 - 1.5 * f)), w3 = f * f * (-0.5 + 0.5 * f);
+  vec2 w12 = w1 + w2;
+  vec2 centre = floor(texel) + 0.5;  // texel lo's centre, pixels
+  vec2 at0 = (centre - 1.0) / size, at12 = (centre + w2 / w12) / size, at3 = (centre + 2.0) / size;
+  vec3 sum = textureLod(uHistory, vec2(at12.x, at0.y), 0.0).rgb * (w12.x * w0.y) +
+             textureLod(uHistory, vec2(at0.x, at12.y), 0.0).rgb * (w0.x * w12.y) +
+             textureLod(uHistory, at12, 0.0).rgb * (w12.x * w12.y) +
+             textureLod(uHistory, vec2(at3.x, at12.y), 0.0).rgb * (w3.x * w12.y) +
+             textureLod(uHistory, vec2(at12.x, at3.y), 0.0).rgb * (w12.x * w3.y);
+  float weights = w12.x * w0.y + w0.x * w12.y + w12.x * w12.y + w3.x * w12.y + w12.x * w3.y;
+  return clamp(sum / weights, min(min(c00, c10), min(c01, c11)), max(max(c00, c10), max(c01, c11)));
+}
+
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  ivec2 freshSize = textureSize(uFresh, 0);
+  if ((p & 1) == uOffset) {
+    outColourDistance = vec4(texelFetch(uFresh, p >> 1, 0).rgb, freshDistance(p >> 1));
+    return;
+  }
+  vec2 centre = vec2(p) + 0.5;
+  // The four fresh samples around p (at image pixels 2b + uOffset): the spatial fallback
+  // and the depths to reproject by.
+  ivec2 base = ivec2(floor(vec2(p - uOffset) * 0.5));
+  float nearest = kBig, farthest = 0.0;
+  bool anySky = false;
+  for (int k = 0; k < 4; ++k) {
+    float d = freshDistance(clamp(base + ivec2(k & 1, k >> 1), ivec2(0), freshSize - 1));
+    anySky = anySky || d < 0.0;
+    if (d >= 0.0) {
+      nearest = min(nearest, d);
+      farthest = max(farthest, d);
+    }
+  }
+  // The candidates: the nearest fresh surface, and the farthest or the sky where the
+  // neighbours differ (an edge); one where they agree.
+  float first = nearest < kBig ? nearest : kSky, second = anySky ? kSky : farthest;
+  int count = (nearest >= kBig || (!anySky && sameSurface(farthest, nearest))) ? 1 : 2;
+  if (uHaveHistory == 0) count = 0;
+
+  vec3 rd = rayThrough(centre, uSize, uNowRight, uNowUp, uNowForward);
+  vec2 thenSize = vec2(textureSize(uHistory, 0));
+  float chosen = kBig;  // the distance, metres now, of the surface taken (kBig: none)
+  bool chosenSky = false;
+  vec2 chosenAt = vec2(0.0);
+  HistoryFootprint chosenFootprint;
+  for (int c = 0; c < count; ++c) {
+    float d = c == 0 ? first : second;
+    bool sky = d < 0.0;
+    // Where the candidate's point was, then where the history's surface there meets this
+    // pixel's ray: a fixed point on a smooth surface, so the neighbour's depth need only
+    // be near this pixel's.
+    vec3 q = sky ? rd : rd * d - uThenEye;
+    vec2 then = vec2(-1.0);
+    bool inside;
+    HistoryFootprint fp;
+    vec3 h = vec3(0.0);
+    inside = imagePosition(q, thenSize, uThenRight, uThenUp, uThenForward, then);
+    for (int refine = 0; refine < 2 && inside; ++refine) {
+      inside = all(greaterThanEqual(then, vec2(0.0))) && all(lessThan(then, thenSize));
+      if (!inside) break;
+      fp = historyFootprint(then);
+      if (sky || fp.surface < 0.0) break;
+      h = rayThrough(then, thenSize, uThenRight, uThenUp, uThenForward) * footprintDistance(fp) + uThenEye;
+      if (refine == 1) break;
+      float along = dot(h, rd);
+      vec2 moved;
+      inside = along > 0.0 && imagePosition(rd * along - uThenEye, thenSize, uThenRight, uThenUp, uThenForward, moved);
+      // Converged (the usual case: a smooth surface, a small motion): no second read.
+      if (!inside || distance(moved, then) < 0.02) break;
+      then = moved;
+    }
+    if (!inside || fp.surface < kUntraced * 0.75 || sky != (fp.surface < 0.0)) continue;
+    float now = kBig * 0.5;  // the sky loses to any surface
+    if (!sky) {
+      // The history's surface point, back in this frame, must lie on this pixel's ray.
+      vec2 back;
+      if (!imagePosition(h, uSize, uNowRight, uNowUp, uNowForward, back) || distance(back, centre) > kTolerancePixels)
+        continue;
+      now = length(h);
+    }
+    if (now < chosen) {
+      chosen = now;
+      chosenSky = sky;
+      chosenAt = then;
+      chosenFootprint = fp;
+    }
+  }
+  if (chosen < kBig) {
+    outColourDistance = vec4(historyColour(chosenAt, chosenFootprint), chosenSky ? kSky : chosen);
+  } else {
+    vec3 spatial = vec3(0.0);
+    float spatialWeights = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      ivec2 b = clamp(base + ivec2(k & 1, k >> 1), ivec2(0), freshSize - 1);
+      vec2 at = vec2(2 * b + uOffset) + 0.5;
+      float w = max(1.0 - abs(at.x - centre.x) * 0.5, 0.0) * max(1.0 - abs(at.y - centre.y) * 0.5, 0.0);
+      spatial += w * texelFetch(uFresh, b, 0).rgb;
+      spatialWeights += w;
+    }
+    outColourDistance = vec4(spatial / spatialWeights, kUntraced);
+  }
+}

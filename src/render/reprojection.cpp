@@ -1,0 +1,144 @@
+#include "render/reprojection.h"
+
+#include "core/error.h"
+#include "core/ids.h"
+#include "gl/gl.h"
+#include "gl/objects.h"
+#include "gl/program.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace terra {
+
+namespace {
+
+// The order the four pixels of a block are traced in: each frame's pixels lie diagonally
+// from the last frame's, so that two frames already cover every row and column.
+constexpr glm::ivec2 kOffsets[4] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+
+}  // namespace
+
+struct Reprojection::Impl {
+  ProgramCache programs;
+  GLuint program = 0;
+  gl::VertexArray vao = gl::VertexArray::create();
+  gl::Framebuffer fbo = gl::Framebuffer::create();
+  // Ping-pong: [current] is written from [1 - current]. RGB radiance and, in alpha, the
+  // distance of each pixel's surface from that frame's eye (metres; -1 for the sky).
+  // Each has its own size: a frame of a new size (the viewer's resolution scale)
+  // reprojects the old one's.
+  gl::Texture history[2];
+  glm::ivec2 size[2]{};
+  int current = 0;
+  bool haveHistory = false;
+  CameraBasis then{};
+  int frameIndex = 0;
+  glm::ivec2 lastOffset{0};
+
+  void ensureTarget(int i, glm::ivec2 want) {
+    if (size[i] == want) return;
+    history[i] = gl::Texture::create(GL_TEXTURE_2D);
+    glTextureStorage2D(history[i].get(), 1, GL_RGBA32F, want.x, want.y);
+    // Linear for the shader's Catmull-Rom reads and the display's upscale.
+    glTextureParameteri(history[i].get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(history[i].get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(history[i].get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(history[i].get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    size[i] = want;
+  }
+};
+
+Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.program = m.programs.get("render/fullscreen.vert", "render/reproject.frag");
+  // llvmpipe compiles a program's machine code at its first draw: one draw of 2x2 pixels
+  // now, so that the first moving frame does not wait for it.
+  m.ensureTarget(0, {2, 2});
+  m.ensureTarget(1, {2, 2});
+  glNamedFramebufferTexture(m.fbo.get(), GL_COLOR_ATTACHMENT0, m.history[0].get(), 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo.get());
+  glViewport(0, 0, 2, 2);
+  glUseProgram(m.program);
+  glBindVertexArray(m.vao.get());
+  for (GLuint unit :
+       {ids::kUnitReprojectFresh, ids::kUnitReprojectFreshAux, ids::kUnitReprojectHistory})
+    glBindTextureUnit(unit, m.history[1].get());
+  glProgramUniform2f(m.program, 9, 2.0f, 2.0f);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+Reprojection::~Reprojection() = default;
+
+glm::ivec2 Reprojection::imageSize(int width, int height) {
+  return {std::max(2, (width + 1) & ~1), std::max(2, (height + 1) & ~1)};
+}
+
+void Reprojection::reset() {
+  impl_->haveHistory = false;
+}
+
+void Reprojection::frame(Renderer& renderer, const Scene& scene, const CameraBasis& now, int width,
+                         int height) {
+  Impl& m = *impl_;
+  TM_CHECK(width % 2 == 0 && height % 2 == 0);
+  const glm::ivec2 offset = kOffsets[m.frameIndex++ % 4];
+  m.lastOffset = offset;
+  renderer.renderInterleaved(scene, width, height, offset);
+
+  const int write = m.current, read = 1 - m.current;
+  m.ensureTarget(write, {width, height});
+  // The history's texture must exist even when there is none (the shader ignores it).
+  if (!m.history[read]) m.ensureTarget(read, {2, 2});
+  glNamedFramebufferTexture(m.fbo.get(), GL_COLOR_ATTACHMENT0, m.history[write].get(), 0);
+  if (glCheckNamedFramebufferStatus(m.fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw InternalError("reprojection framebuffer is incomplete");
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo.get());
+  glViewport(0, 0, width, height);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
+  glUseProgram(m.program);
+  glBindVertexArray(m.vao.get());
+  glBindTextureUnit(ids::kUnitReprojectFresh, renderer.radianceTexture());
+  glBindTextureUnit(ids::kUnitReprojectFreshAux, renderer.auxTexture());
+  glBindTextureUnit(ids::kUnitReprojectHistory, m.history[read].get());
+  // The cameras as render/frame_setup.cpp gives them to the trace, so that a ray here is
+  // the ray traced there.
+  const double aspect = double(width) / double(height);
+  const glm::ivec2 thenSize = m.size[read];
+  auto axes = [&](GLint location, const CameraBasis& c, double widthOverHeight) {
+    const glm::vec3 r(c.right), u(c.up), f(c.forward);
+    glProgramUniform4f(m.program, location, r.x, r.y, r.z, float(c.tanHalfFovY * widthOverHeight));
+    glProgramUniform4f(m.program, location + 1, u.x, u.y, u.z, float(c.tanHalfFovY));
+    glProgramUniform3f(m.program, location + 2, f.x, f.y, f.z);
+  };
+  const CameraBasis& then = m.haveHistory ? m.then : now;
+  const glm::vec3 thenEye(then.position - now.position);
+  glProgramUniform2i(m.program, 0, offset.x, offset.y);
+  glProgramUniform1i(m.program, 1, m.haveHistory ? 1 : 0);
+  axes(2, now, aspect);
+  axes(5, then, m.haveHistory ? double(thenSize.x) / double(thenSize.y) : aspect);
+  glProgramUniform3f(m.program, 8, thenEye.x, thenEye.y, thenEye.z);
+  glProgramUniform2f(m.program, 9, float(width), float(height));
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  m.current = read;
+  m.then = now;
+  m.haveHistory = true;
+}
+
+unsigned Reprojection::texture() const {
+  return impl_->history[1 - impl_->current].get();
+}
+int Reprojection::width() const {
+  return impl_->size[1 - impl_->current].x;
+}
+int Reprojection::height() const {
+  return impl_->size[1 - impl_->current].y;
+}
+glm::ivec2 Reprojection::lastOffset() const {
+  return impl_->lastOffset;
+}
+
+}  // namespace terra
