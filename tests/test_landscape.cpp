@@ -505,7 +505,8 @@ TEST(Landscape, TheClampedEdgeContinuesTheBorderAndMatchesTheReference) {
 }
 
 // Vegetation (terrain.scatter): the GPU's crowns against the exact CPU reference
-// (terrain/scatter.h) through terramarch accuracy's own check, from above and grazing;
+// (terrain/scatter.h) through terramarch accuracy's own check, from above, grazing and
+// from among their trunks;
 // and a layer that finds no ground to stand on (its altitude band above the map) or has
 // density 0 changes nothing.
 TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothing) {
@@ -528,9 +529,14 @@ TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothi
     glm::dvec3 from, to;
     const char* name;
   };
-  for (const View& v : {View{{-300.0, 260.0, 300.0}, {100.0, 60.0, -100.0}, "oblique"},
-                        View{{-500.0, 95.0, 0.0}, {400.0, 70.0, 50.0}, "grazing over the canopy"},
-                        View{{0.0, 600.0, 0.1}, {0.0, 0.0, 0.0}, "from above"}}) {
+  // Among the trees, 2 m over the ground, looking level: their trunks.
+  const double eyeGround = surfaceHeight(hf, asset.frame, -40.0, 20.0);
+  int trunkViewTrees = 0;
+  for (const View& v :
+       {View{{-300.0, 260.0, 300.0}, {100.0, 60.0, -100.0}, "oblique"},
+        View{{-500.0, 95.0, 0.0}, {400.0, 70.0, 50.0}, "grazing over the canopy"},
+        View{{0.0, 600.0, 0.1}, {0.0, 0.0, 0.0}, "from above"},
+        View{{-40.0, eyeGround + 2.0, 20.0}, {300.0, eyeGround + 2.0, 60.0}, "among the trunks"}}) {
     Scene s;
     s.terrain = terrain;
     s.camera.position = v.from;
@@ -557,21 +563,30 @@ TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothi
         const bool crown =
             out.aux.at(x, y, kAuxTerrainT) < without.aux.at(x, y, kAuxTerrainT) - 0.5f;
         nearer += crown;
-        // The AOVs report the crown where it is nearer: its id, its layer, its foliage
-        // and a normal of its own; elsewhere (well clear of it) the ground.
+        // The AOVs report the tree where it is nearer: its id, its layer, its foliage or
+        // bark and a normal of its own; elsewhere (where the ground's distance is the
+        // bare terrain's, so not a trunk where it meets the ground) the ground.
         const float id = out.aovNormal.at(x, y, 3);
         if (crown) {
           EXPECT_EQ(id, float(ids::kAovIdTree)) << v.name << " " << x << "," << y;
           const float layer = out.aovAlbedo.at(x, y, 3);
           EXPECT_TRUE(layer == 0.0f || layer == 1.0f) << v.name << " " << x << "," << y;
-          EXPECT_GT(out.aovAlbedo.at(x, y, 1), out.aovAlbedo.at(x, y, 2)) << "green foliage";
+          EXPECT_GT(out.aovAlbedo.at(x, y, 1), out.aovAlbedo.at(x, y, 2)) << "foliage or bark";
         } else if (std::abs(out.aux.at(x, y, kAuxTerrainT) - without.aux.at(x, y, kAuxTerrainT)) <
-                   1e-3f * without.aux.at(x, y, kAuxTerrainT)) {
+                   1e-5f * without.aux.at(x, y, kAuxTerrainT)) {
           EXPECT_EQ(id, float(ids::kAovIdTerrain)) << v.name << " " << x << "," << y;
         }
       }
     EXPECT_GT(nearer, 200) << v.name;
+    if (std::string(v.name) == "among the trunks") {
+      // Bark (brown, red over green by more than foliage's) where a trunk is the nearest.
+      for (int y = 0; y < s.render.height; ++y)
+        for (int x = 0; x < s.render.width; ++x)
+          trunkViewTrees += out.aovNormal.at(x, y, 3) == float(ids::kAovIdTree) &&
+                            out.aovAlbedo.at(x, y, 0) > 0.9f * out.aovAlbedo.at(x, y, 1);
+    }
   }
+  EXPECT_GT(trunkViewTrees, 20) << "trunks among the trees";
 
   Scene s;
   s.terrain = terrain;

@@ -60,6 +60,30 @@ TEST(Scatter, OnFlatGroundEveryCellHoldsItsTreeAtItsKnownHeight) {
       EXPECT_NEAR(scatter::crownEntry(0, below, {0.0, 1.0, 0.0}, crown->centre, crown->radii), 1.0,
                   1e-9);
     }
+  // The trunk of the last of them: a cylinder 1.8% of the 12 m height in radius on the
+  // crown's axis, from under the foot (at 150 m) to 0.3 of the height. From the side,
+  // 1 m over the foot, the ray meets it at its radius; over the trunk's top it passes
+  // under the crown's base disc to the next cells; the reference walk finds it too.
+  const auto crown = treeInCell(layer, hf, f, std::nullopt, 0, 0);
+  ASSERT_TRUE(crown);
+  const glm::dvec3 trunk = scatter::scatterTrunk(0, crown->centre, crown->radii);
+  EXPECT_NEAR(trunk.x, 0.018 * 12.0, 1e-9);
+  EXPECT_NEAR(trunk.z, 150.0 + 0.3 * 12.0, 1e-9);
+  EXPECT_LT(trunk.y, 150.0);
+  const glm::dvec3 beside(crown->centre.x - 3.0, 151.0, crown->centre.z);
+  EXPECT_NEAR(scatter::trunkEntry(beside, {1.0, 0.0, 0.0}, crown->centre, trunk), 3.0 - trunk.x,
+              1e-9);
+  EXPECT_NEAR(scatter::treeEntry(0, beside, {1.0, 0.0, 0.0}, crown->centre, crown->radii),
+              3.0 - trunk.x, 1e-9);
+  EXPECT_EQ(scatter::trunkEntry(beside + glm::dvec3(0.0, 0.0, 1.0), {1.0, 0.0, 0.0}, crown->centre,
+                                trunk),
+            -1.0);
+  EXPECT_EQ(scatter::trunkEntry(beside + glm::dvec3(0.0, 4.0, 0.0), {1.0, 0.0, 0.0}, crown->centre,
+                                trunk),
+            -1.0);
+  const TreeRayHit atTrunk = intersectTreesReference(d, hf, f, beside, {1.0, 0.0, 0.0}, 1e9);
+  ASSERT_TRUE(atTrunk.hit);
+  EXPECT_NEAR(atTrunk.t, 3.0 - trunk.x, 1e-9);
   // Beyond the map, under water and on ground outside the altitude band: none.
   EXPECT_FALSE(treeInCell(layer, hf, f, std::nullopt, 40, 0));
   EXPECT_FALSE(treeInCell(layer, hf, f, 151.0, 0, 0));
@@ -119,7 +143,7 @@ TEST(Scatter, TheReferenceWalkFindsTheNearestCrownOfAllCells) {
       for (int i = -40; i <= 40; ++i)
         for (int j = -40; j <= 40; ++j)
           if (auto crown = treeInCell(l, hf, f, std::nullopt, i, j)) {
-            const double t = scatter::crownEntry(int(l.kind), o, dir, crown->centre, crown->radii);
+            const double t = scatter::treeEntry(int(l.kind), o, dir, crown->centre, crown->radii);
             if (t >= 0.0) best = std::min(best, t);
           }
     ASSERT_EQ(walk.hit, best < 1e30) << n;

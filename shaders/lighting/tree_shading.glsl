@@ -1,14 +1,26 @@
 // The vegetation's looks (terrain/trees.glsl traces it): a crown as a Surface, and the
 // colour a forest averages to beyond the distance its trees are traced to.
 #if defined(HAS_SCATTER)
-// A crown as a Surface (lighting/surface.glsl): the ellipsoid's normal, roughened by
-// clumps of foliage (a few octaves of waves in world space), darker towards the crown's
-// underside, which sees less of the sky.
+// A tree as a Surface (lighting/surface.glsl). A crown: the ellipsoid's normal, roughened
+// by clumps of foliage (a few octaves of waves in world space), darker towards the
+// crown's underside, which sees less of the sky. A trunk: bark.
 Surface treeSurface(TreeHit tree, vec3 ro, vec3 rd) {
   vec3 p = ro + rd * tree.t;
+  int kind = int(scatterGround[tree.layer].w);
+  // The trunk, where the crown is met later or not at all: bark, its normal the
+  // cylinder's, ridged along its length.
+  float crownT = crownEntry(kind, ro, rd, tree.centre, tree.radii);
+  if (crownT < 0.0 || crownT > tree.t) {
+    vec3 world = p + materialFrame.yzw;
+    vec2 radial = normalize(p.xz - tree.centre.xz + vec2(1e-6, 0.0));
+    float around = atan(radial.y, radial.x);
+    vec3 tangent = vec3(-radial.y, 0.0, radial.x);
+    vec3 barkNormal = normalize(vec3(radial.x, 0.0, radial.y) + 0.25 * sin(around * 9.0 + sin(world.y * 1.7)) * tangent);
+    return Surface(p, barkNormal, vec3(0.07, 0.055, 0.04), vec3(0.03), 0.9, false);
+  }
   vec3 n;
   float up;  // 0 at the crown's underside, 1 at its top
-  if (scatterGround[tree.layer].w == 0.0) {  // a cone: (x, k^2 (apex - y), z), or its base
+  if (kind == 0) {  // a cone: (x, k^2 (apex - y), z), or its base
     vec3 q = p - tree.centre;
     float k2 = (tree.radii.x / tree.radii.y) * (tree.radii.x / tree.radii.y);
     n = q.y < 1e-3 * tree.radii.y ? vec3(0.0, -1.0, 0.0) : normalize(vec3(q.x, k2 * (tree.radii.y - q.y), q.z));

@@ -1,7 +1,7 @@
 // Vegetation scattered on the terrain (terrain.scatter): per-cell jittered domain
 // repetition, as in Quilez's "Rainforest", but traced exactly: each cell of a layer's
-// world-aligned grid holds at most one tree, a crown (a cone or an ellipsoid) standing on
-// the ground at its jittered centre, kept inside its cell, so a ray meets only the trees of the
+// world-aligned grid holds at most one tree, a crown (a cone or an ellipsoid) on a trunk
+// standing on the ground at its jittered centre, kept inside its cell, so a ray meets only the trees of the
 // cells it crosses and solves each one's quadric in closed form. This file is the single
 // definition of where the trees are and what they are. It is compiled twice: as GLSL in
 // the terrain shaders (real = float) and as C++ in src/terrain/scatter.h (real =
@@ -107,4 +107,44 @@ TM_FN real coneEntry(vec3 o, vec3 d, vec3 c, vec3 r) {
 // The crown of a tree of the given kind (scatterCrownShape) first met by the ray, or -1.
 TM_FN real crownEntry(int kind, vec3 o, vec3 d, vec3 c, vec3 r) {
   return kind == 0 ? coneEntry(o, d, c, r) : ellipsoidEntry(o, d, c, r);
+}
+
+// A tree's trunk, from its crown (c, r as scatterCrown places them): an upright cylinder
+// on the crown's axis, x = its radius (1.8% of the tree's height), y = its bottom (sunk
+// below the foot, so that sloping ground never shows a gap under it), z = its top, inside
+// the crown (0.3 of the height for a conifer, 0.45 for a broadleaf), heights in c's
+// frame.
+TM_FN vec3 scatterTrunk(int kind, vec3 c, vec3 r) {
+  vec2 shape = scatterCrownShape(kind);
+  real height = r.y / shape.y;
+  real foot = c.y - shape.x * height;
+  real radius = 0.018 * height;
+  return vec3(radius, foot - 2.0 * radius - 0.5, foot + (kind == 0 ? 0.3 : 0.45) * height);
+}
+
+// The first t >= 0 at which the ray o + t d (d unit) meets the side of the upright
+// cylinder around the axis through c (trunk = radius, bottom, top), or -1; 0 from inside.
+// Solved about the ray's closest approach to the axis, as the crowns are. Its ends lie
+// inside the crown and under the ground, so they are not tested.
+TM_FN real trunkEntry(vec3 o, vec3 d, vec3 c, vec3 trunk) {
+  vec2 oc = vec2(o.x - c.x, o.z - c.z);
+  vec2 dxz = vec2(d.x, d.z);
+  real r2 = trunk.x * trunk.x;
+  if (dot(oc, oc) <= r2 && o.y >= trunk.y && o.y <= trunk.z) return 0.0;
+  real a = dot(dxz, dxz);
+  if (a < 1e-12) return -1.0;
+  real tc = -dot(oc, dxz) / a;
+  vec2 q = oc + dxz * tc;
+  real h = r2 - dot(q, q);
+  if (h < 0.0) return -1.0;
+  real t = tc - sqrt(h / a);
+  real y = o.y + d.y * t;
+  return t >= 0.0 && y >= trunk.y && y <= trunk.z ? t : -1.0;
+}
+
+// The tree (crown or trunk) first met by the ray, or -1.
+TM_FN real treeEntry(int kind, vec3 o, vec3 d, vec3 c, vec3 r) {
+  real crown = crownEntry(kind, o, d, c, r);
+  real trunk = trunkEntry(o, d, c, scatterTrunk(kind, c, r));
+  return trunk >= 0.0 && (crown < 0.0 || trunk < crown) ? trunk : crown;
 }

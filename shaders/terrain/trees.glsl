@@ -2,15 +2,15 @@
 // a ray walks the cells of each layer's grid that it crosses (a 2D DDA, Amanatides & Woo
 // 1987) from where it first comes within the highest crown's height of the ground
 // (found by the terrain march itself, on the ray lowered by that height) and solves each
-// cell's crown exactly; a crown stays within its cell, so the first crown met in a cell
-// is the layer's nearest. src/terrain/scatter.h walks the same cells in double for the
+// cell's tree (crown and trunk) exactly; a tree stays within its cell, so the first one
+// met in a cell is the layer's nearest. src/terrain/scatter.h walks the same cells in double for the
 // tests. Beyond terrain.scatter_distance no tree is traced: the ground there takes the
 // colour they average to (lighting/tree_shading.glsl forestTint).
 
 struct TreeHit {
   bool hit;
   float t;
-  vec3 centre, radii;  // the crown's, camera-relative metres
+  vec3 centre, radii;  // the crown's, camera-relative metres (the trunk stands on its axis)
   int layer;
 };
 
@@ -71,7 +71,7 @@ TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
     for (int i = 0; i < min(maxCells, spanCells); ++i) {
       vec3 c, r;
       if (treeInCell(L, cell, c, r)) {
-        float te = crownEntry(int(scatterGround[L].w), ro, rd, c, r);
+        float te = treeEntry(int(scatterGround[L].w), ro, rd, c, r);
         if (te >= tStart && te < best.t) best = TreeHit(true, te, c, r, L);
       }
       float tExit = min(next.x, next.y);

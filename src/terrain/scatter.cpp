@@ -53,7 +53,7 @@ TreeRayHit intersectTreesReference(const TerrainDesc& terrain, const Heightfield
     const double deltaJ = dir.y != 0.0 ? std::abs(1.0 / dir.y) : inf;
     for (;;) {
       if (auto crown = treeInCell(layer, hf, frame, terrain.waterLevelMetres, i, j)) {
-        const double te = scatter::crownEntry(int(layer.kind), o, d, crown->centre, crown->radii);
+        const double te = scatter::treeEntry(int(layer.kind), o, d, crown->centre, crown->radii);
         if (te >= 0.0 && te < tBest) {
           tBest = te;
           best = {true, te, int(L), *crown};

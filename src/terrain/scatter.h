@@ -1,7 +1,7 @@
 // C++ (double precision) instance of shaders/terrain/scatter.glsl, where the vegetation of
 // terrain.scatter stands, and the exact reference for rays against it: the same cells
-// walked as shaders/terrain/trees.glsl walks them, from the ray's start, each crown's
-// quadric solved in double.
+// walked as shaders/terrain/trees.glsl walks them, from the ray's start, each tree's crown
+// (a quadric) and trunk (a cylinder) solved in double.
 #pragma once
 
 #include <cstdint>
@@ -50,7 +50,7 @@ struct TreeRayHit {
   TreeCrown crown;
 };
 
-// The nearest crown of the terrain's layers on the ray with t in [0, tMax].
+// The nearest tree (crown or trunk) of the terrain's layers on the ray with t in [0, tMax].
 TreeRayHit intersectTreesReference(const TerrainDesc& terrain, const Heightfield& hf,
                                    const TerrainFrame& frame, const glm::dvec3& origin,
                                    const glm::dvec3& dir, double tMax);
