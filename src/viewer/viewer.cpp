@@ -712,9 +712,12 @@ int Viewer::run() {
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     if (wasMoving) {
       // Hold the target rate: pixel count scales with scale^2. Aim 15% above the
-      // target so that the median frame, not just the mean, makes it.
+      // target so that the median frame, not just the mean, makes it. A step changes the
+      // scale by at most 30%: one slow frame (a load, the driver's JIT) must not send it
+      // to the floor, from where it takes a second to climb back.
       const double want = 1000.0 / (double(targetFps_) * 1.15);
-      scale_ = std::clamp(scale_ * std::sqrt(want / std::max(lastFrameMs_, 1.0)), 0.15, 1.0);
+      const double step = std::clamp(std::sqrt(want / std::max(lastFrameMs_, 1.0)), 0.7, 1.3);
+      scale_ = std::clamp(scale_ * step, 0.15, 1.0);
       minScale_ = std::min(minScale_, scale_);
     }
     moved_ = false;
