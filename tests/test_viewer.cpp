@@ -63,6 +63,8 @@ TEST(Viewer, ScriptedWalkSwapAndSavedShot) {
     for (const char* q : {"median", "p95", "max"}) EXPECT_GE(double(st[k][q]), 0.0) << k << q;
   EXPECT_TRUE(st["still_frame_ms"].contains("frames"));  // after the first second only
   EXPECT_LE(double(st["resolution_scale_min"]), 1.0);
+  EXPECT_TRUE(bool(st["reproject"]));
+  EXPECT_LE(double(st["resolution_scale_moving"]["median"]), 1.0);
 
   Image before = readImage(dir.file("before_swap.png")), after = readImage(dir.file("after.png"));
   ASSERT_EQ(before.pixels.size(), after.pixels.size());
@@ -164,4 +166,26 @@ TEST(Viewer, AutoExposureSettlesWhereTheHeadlessRenderPutsIt) {
   const double cliStops = double(cli["auto_exposure_stops"]);
   EXPECT_GT(cliStops, 2.0) << "a dim scene is brightened";
   EXPECT_NEAR(viewerStops, cliStops, 0.2);
+}
+
+// Moving frames reprojected (a quarter of the pixels traced) show what tracing them all
+// shows: the same walk, held at full resolution, screenshot while still walking.
+TEST(Viewer, AReprojectedMovingFrameLooksLikeATracedOne) {
+  if (run("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  test::TempDir dir;
+  for (const std::string mode : {"reprojected", "traced"}) {
+    const std::string cmd =
+        "cd " + dir.path().string() + " && xvfb-run -a -s '-screen 0 1024x768x24' " +
+        TERRAMARCH_VIEWER + " " + test::sourcePath("tests/scenes/viewer_walk.json") + " --script " +
+        test::sourcePath("tests/scripts/walk_on.txt") +
+        " --frames 12 --width 320 --height 180 --target-fps 1 --screenshot " + mode + ".png" +
+        (mode == "traced" ? " --no-reproject" : "") + " > out.txt 2> err.txt";
+    ASSERT_EQ(run(cmd), 0) << std::ifstream(dir.file("err.txt")).rdbuf();
+  }
+  const Image reprojected = readImage(dir.file("reprojected.png")),
+              traced = readImage(dir.file("traced.png"));
+  ASSERT_EQ(reprojected.pixels.size(), traced.pixels.size());
+  const double diff = meanAbsDiff(reprojected, traced);
+  std::printf("mean |reprojected - traced| %.4f\n", diff);
+  EXPECT_LT(diff, 0.02);
 }

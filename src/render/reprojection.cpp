@@ -1,5 +1,7 @@
 #include "render/reprojection.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/ids.h"
 #include "gl/gl.h"
@@ -24,7 +26,8 @@ struct Reprojection::Impl {
   gl::VertexArray vao = gl::VertexArray::create();
   gl::Framebuffer fbo = gl::Framebuffer::create();
   // Ping-pong: [current] is written from [1 - current]. RGB radiance and, in alpha, the
-  // distance of each pixel's surface from that frame's eye (metres; -1 for the sky).
+  // distance of each pixel's surface from that frame's eye (metres; -1 for the sky, -2
+  // where the pixel was interpolated, not traced or reprojected).
   // Each has its own size: a frame of a new size (the viewer's resolution scale)
   // reprojects the old one's.
   gl::Texture history[2];

@@ -39,7 +39,7 @@ class Reprojection {
   void reset();
 
   // The last resolved frame: RGB linear radiance; alpha the distance of each pixel's
-  // surface, metres (-1 for the sky), not a sample count.
+  // surface, metres (-1 for the sky, -2 where interpolated), not a sample count.
   unsigned texture() const;
   int width() const;
   int height() const;

@@ -471,7 +471,9 @@ void Viewer::panel() {
   ImGui::Checkbox("auto", &scene.render.autoExposure);  // adds the measured stops
   ImGui::SliderFloat("target fps", &targetFps_, 5.0f, 60.0f);
   ImGui::SameLine();
-  ImGui::Checkbox("reproject", &options_.reproject);  // moving: trace a quarter, reuse the rest
+  // Moving: trace a quarter of the pixels, reproject the rest; a history left from before
+  // the switch would be stale.
+  if (ImGui::Checkbox("reproject", &options_.reproject)) reprojection_->reset();
   if (ImGui::CollapsingHeader("heightmaps ([ ])"))
     for (const auto& h : heightmaps_)
       if (ImGui::Selectable(fs::path(h).filename().string().c_str(), h == scene.terrain.heightmap))
