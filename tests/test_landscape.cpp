@@ -200,6 +200,35 @@ TEST(Landscape, StillWaterSeenFromAboveHasItsKnownRadiance) {
   EXPECT_EQ(waves.stats.nanPixels, 0);
 }
 
+TEST(Landscape, TheBedUnderWaterLiesInTheTerrainsShadow) {
+  // A flat bed 1 m under clear water, a wall 90 m high across the middle, the sun low
+  // (20 degrees) beyond the wall's +x side: the bed on the -x side, within 247 m of the
+  // wall, is in its shadow and lit by the sky alone; the bed on the +x side has the sun.
+  const int n = 65;
+  Heightfield hf = makeFlatHeightfield(n, n, 0.1f);
+  for (int z = 0; z < n; ++z)
+    for (int x = 31; x <= 33; ++x) hf.values[size_t(z) * n + x] = 1.0f;
+  Scene s = topDownScene(0.0, 0.0, 400.0, 200.0, 64);
+  s.terrain.sizeMetres = {640.0, 640.0};
+  s.terrain.heightRangeMetres = {0.0, 100.0};
+  s.terrain.albedo = glm::dvec3(0.5);
+  s.terrain.waterLevelMetres = 11.0;
+  s.terrain.waterAbsorptionPerMetre = glm::dvec3(0.01);
+  s.terrain.waveStrength = 0.0;
+  s.sun.direction = {std::cos(glm::radians(20.0)), std::sin(glm::radians(20.0)), 0.0};
+  s.render.ao = false;
+  const RenderOutput out = test::renderWith(s, test::makeAsset(hf, s.terrain));
+  // Columns 8 and 56 of 64: 150 m either side of the wall.
+  double shaded = 0.0, lit = 0.0;
+  for (int y = 8; y < 56; ++y) {
+    shaded += out.radiance.at(8, y, 1);
+    lit += out.radiance.at(56, y, 1);
+  }
+  EXPECT_LT(shaded, 0.6 * lit) << "the bed behind the wall should be in its shadow";
+  EXPECT_GT(shaded, 0.0);
+  EXPECT_EQ(out.stats.nanPixels, 0);
+}
+
 TEST(Landscape, CloudsShadeTheSunlitGroundInPatches) {
   // A flat plane seen straight down from 900 m, under a layer of 400 m clouds at
   // 1500 m with the sun high: with sky.clouds.shadows the image is nowhere brighter, and

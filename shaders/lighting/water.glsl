@@ -6,7 +6,8 @@
 //  - the transmitted part is the refracted ray to the bed, lit through the water and
 //    attenuated by Beer-Lambert absorption along both paths, blended into the water
 //    body's own scattered light (Premoze & Ashikhmin 2001, much simplified: one diffuse
-//    reflectance for the body, no shadows on the bed).
+//    reflectance for the body; the bed in the terrain's shadow, from the baked map, and
+//    the clouds', not in the objects' or the trees'; no caustics).
 // The waves are a sum of sine waves whose slopes fade where the pixel's footprint spans
 // a quarter of their wavelength; the slope variance they lose widens the glint's lobe
 // (Toksvig 2005), so the water neither aliases nor turns into a mirror far away.
@@ -84,7 +85,11 @@ vec3 waterTransmitted(vec3 p, vec3 rd, vec3 n) {
   vec3 nb = terrainShadingNormal(bed, none);
   float depth = max(waterLevel.x - q.y, 0.0);
   vec3 l = sunDirection.xyz;
-  vec3 irradiance = sunRadiance.rgb * max(dot(nb, l), 0.0) * exp(-waterLevel.yzw * depth / max(l.y, 0.05)) +
+  // The sun reaches the bed past the terrain's baked shadow map, where the scene has one
+  // (a shadow ray per refracted ray would cost another march), and through the clouds.
+  bool overMap;
+  float sunLit = sunShadowedByMap(q + nb * (0.05 + 2e-5 * length(q)), overMap) ? 0.0 : cloudTransmittance(q, l);
+  vec3 irradiance = sunRadiance.rgb * (sunLit * max(dot(nb, l), 0.0)) * exp(-waterLevel.yzw * depth / max(l.y, 0.05)) +
                     kPi * skyIrradianceOverPi(nb) * exp(-waterLevel.yzw * depth);
   vec3 bedRadiance = terrainMaterial(q, nb, none).albedo / kPi * irradiance;
   return throughWater(bedRadiance, bed.t);
