@@ -717,9 +717,16 @@ int Viewer::run() {
       // target so that the median frame, not just the mean, makes it. A step changes the
       // scale by at most 30%: one slow frame (a load, the driver's JIT) must not send it
       // to the floor, from where it takes a second to climb back.
+      // The cost of a full-resolution frame is judged by the median of the last three
+      // (each frame's time over its scale squared), so that the scale does not chase
+      // every frame's noise.
       const double want = 1000.0 / (double(targetFps_) * 1.15);
-      const double step = std::clamp(std::sqrt(want / std::max(lastFrameMs_, 1.0)), 0.7, 1.3);
-      scale_ = std::clamp(scale_ * step, 0.15, 1.0);
+      recentFullFrameMs_[frame_ % 3] = std::max(lastFrameMs_, 1.0) / (usedScale * usedScale);
+      std::array<double, 3> sorted = recentFullFrameMs_;
+      std::sort(sorted.begin(), sorted.end());
+      const double fullMs = sorted[0] == 0.0 ? recentFullFrameMs_[frame_ % 3] : sorted[1];
+      const double step = std::clamp(std::sqrt(want / fullMs) / usedScale, 0.7, 1.3);
+      scale_ = std::clamp(usedScale * step, 0.15, 1.0);
       minScale_ = std::min(minScale_, scale_);
     }
     moved_ = false;

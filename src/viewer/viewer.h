@@ -6,6 +6,7 @@
 // window's user pointer.
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
@@ -106,7 +107,8 @@ class Viewer final : public ScriptTarget {
   unsigned preview_ = 0;            // a GL texture
   float previewInvSamples_ = 0.0f;  // 0: no preview
   int maxSamples_ = 64;
-  double scale_ = 1.0;  // render resolution / window resolution
+  double scale_ = 1.0;                         // render resolution / window resolution
+  std::array<double, 3> recentFullFrameMs_{};  // the last moving frames' ms over scale^2
   float targetFps_ = 20.0f;
   double lastFrameMs_ = 0.0, fps_ = 0.0;
   // render.auto_exposure in the viewer: the stops added to render.exposure, adapting to
