@@ -70,10 +70,12 @@ TEST(Viewer, ScriptedWalkSwapAndSavedShot) {
   ASSERT_EQ(before.pixels.size(), after.pixels.size());
   EXPECT_GT(meanAbsDiff(before, after), 0.01) << "the sky swap should change the image";
 
-  // The saved shot renders headless to the same image.
+  // The saved shot renders headless to the same image, at the samples the viewer had
+  // reached by its last frame (the shot holds those it had when saved, one or two
+  // depending on how many tiles the frames before found time for).
   ASSERT_TRUE(fs::exists(dir.file("saved_shot.json")));
   ASSERT_EQ(run(std::string(TERRAMARCH_BINARY) + " render " + dir.file("saved_shot.json") + " -o " +
-                dir.file("headless.png") + " -q"),
+                dir.file("headless.png") + " -q --spp " + std::to_string(int(st["samples"]))),
             0);
   Image headless = readImage(dir.file("headless.png"));
   ASSERT_EQ(headless.pixels.size(), after.pixels.size());
