@@ -1,6 +1,7 @@
 // The explorer in a real window under Xvfb, driven by a script: it walks north, takes
 // a shot, survives a broken sky, swaps the sky without recompiling, saves the shot as a
-// scene, and that scene renders headless to the same image.
+// scene, and that scene renders headless to the same image; its moving frames,
+// reprojected, look like traced ones; bad arguments fail before any window, in one line.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -190,4 +191,31 @@ TEST(Viewer, AReprojectedMovingFrameLooksLikeATracedOne) {
   const double diff = meanAbsDiff(reprojected, traced);
   std::printf("mean |reprojected - traced| %.4f\n", diff);
   EXPECT_LT(diff, 0.02);
+}
+
+// Bad arguments fail before any window opens: exit 2, one line naming what was wrong.
+TEST(Viewer, BadArgumentsGetOneLineThatNamesThem) {
+  test::TempDir dir;
+  struct Case {
+    std::string args, expected;
+  };
+  for (const Case& c :
+       {Case{"", "expected a scene file"},
+        Case{dir.file("no_such_scene.json"), "no_such_scene.json: no such scene file"},
+        Case{test::sourcePath("tests/scenes/viewer_walk.json") + " --width 17 --height 9",
+             "--width 17 --height 9: the window must be at least 16x16"},
+        Case{test::sourcePath("tests/scenes/viewer_walk.json") + " --width wide",
+             "--width wide: expected a number"},
+        Case{test::sourcePath("tests/scenes/viewer_walk.json") + " --fast",
+             "--fast: unknown option"}}) {
+    const std::string err = dir.file("err.txt");
+    EXPECT_EQ(run(std::string(TERRAMARCH_VIEWER) + " " + c.args + " > /dev/null 2> " + err), 2)
+        << c.args;
+    std::ifstream in(err);
+    std::string first, rest;
+    std::getline(in, first);
+    std::getline(in, rest, '\0');
+    EXPECT_NE(first.find(c.expected), std::string::npos) << c.args << ": " << first;
+    EXPECT_TRUE(rest.empty()) << c.args << ": more than one line: " << rest;
+  }
 }

@@ -72,7 +72,16 @@ int main(int argc, char** argv) {
     if (a == "--screenshot") o.screenshotPath = v;
     if (a == "--stats") o.statsPath = v;
   }
-  if (o.scenePath.empty() || o.width < 16 || o.height < 16) return usage(stderr, kExitInput);
+  if (o.scenePath.empty()) {
+    std::fprintf(stderr, "terramarch-view: expected a scene file (terramarch-view --help)\n");
+    return kExitInput;
+  }
+  if (o.width < 16 || o.height < 16) {
+    std::fprintf(stderr,
+                 "terramarch-view: --width %d --height %d: the window must be at least 16x16\n",
+                 o.width, o.height);
+    return kExitInput;
+  }
   return exitStatusOf("terramarch-view", [&] {
     Viewer viewer(o);
     return viewer.run();
