@@ -9,7 +9,6 @@
 
 #include "gl/gl.h"
 #include "gl_fixture.h"
-#include "render/camera.h"
 #include "render/reprojection.h"
 #include "test_util.h"
 
@@ -65,10 +64,9 @@ TEST(Reprojection, FourStillFramesRebuildTheFullFrame) {
   const Scene& scene = f.loaded.scene;
   const std::vector<float> full = fullFrame(f.renderer, scene);
   Reprojection reprojection;
-  const CameraBasis camera = makeCamera(scene.camera);
   double afterOne = 0.0;
   for (int k = 0; k < 4; ++k) {
-    reprojection.frame(f.renderer, scene, camera, kWidth, kHeight);
+    reprojection.frame(f.renderer, scene, kWidth, kHeight);
     if (k == 0)
       afterOne = meanRelativeError(readRgba(reprojection.texture(), kWidth, kHeight), full);
   }
@@ -97,11 +95,10 @@ TEST(Reprojection, MovingItStaysNearTheFullFrameWhereInterpolationAloneDoesNot) 
   for (int k = 0; k < 12; ++k) {
     scene.camera.position += glm::dvec3(2.0, 0.0, -2.0) * (1.0 / std::sqrt(2.0));
     scene.camera.yawDeg += 0.3;
-    const CameraBasis camera = makeCamera(scene.camera);
-    reprojection.frame(f.renderer, scene, camera, kWidth, kHeight);
+    reprojection.frame(f.renderer, scene, kWidth, kHeight);
     const std::vector<float> mine = readRgba(reprojection.texture(), kWidth, kHeight);
     interpolationOnly.reset();
-    interpolationOnly.frame(f.renderer, scene, camera, kWidth, kHeight);
+    interpolationOnly.frame(f.renderer, scene, kWidth, kHeight);
     const std::vector<float> spatial = readRgba(interpolationOnly.texture(), kWidth, kHeight);
     const std::vector<float> full = fullFrame(f.renderer, scene);
     if (k >= 4) {  // once the history holds every pixel of the block
@@ -121,16 +118,14 @@ TEST(Reprojection, AJumpToANewViewDropsTheOldOne) {
   Fixture f;
   Scene scene = f.loaded.scene;
   Reprojection reprojection;
-  for (int k = 0; k < 4; ++k)
-    reprojection.frame(f.renderer, scene, makeCamera(scene.camera), kWidth, kHeight);
+  for (int k = 0; k < 4; ++k) reprojection.frame(f.renderer, scene, kWidth, kHeight);
   // Turned round: nothing of the old view lies on the new rays (bar the sky), so the
   // frame is what the quarter frame interpolates to, not the old image.
   scene.camera.yawDeg += 180.0;
-  const CameraBasis turned = makeCamera(scene.camera);
-  reprojection.frame(f.renderer, scene, turned, kWidth, kHeight);
+  reprojection.frame(f.renderer, scene, kWidth, kHeight);
   const std::vector<float> mine = readRgba(reprojection.texture(), kWidth, kHeight);
   Reprojection fresh;
-  fresh.frame(f.renderer, scene, turned, kWidth, kHeight);
+  fresh.frame(f.renderer, scene, kWidth, kHeight);
   const std::vector<float> spatial = readRgba(fresh.texture(), kWidth, kHeight);
   const std::vector<float> full = fullFrame(f.renderer, scene);
   const double mineError = meanRelativeError(mine, full),

@@ -54,8 +54,8 @@ vec3 rayThrough(vec2 pixel, vec2 size, vec4 right, vec4 up, vec3 forward) {
   return normalize(forward + right.xyz * (ndc.x * right.w) + up.xyz * (ndc.y * up.w));
 }
 
-// The image position of a point (or, with w = 0, a direction) relative to a camera's eye;
-// false behind it.
+// The image position of a point relative to a camera's eye (a direction projects the
+// same way); false behind it.
 bool imagePosition(vec3 q, vec2 size, vec4 right, vec4 up, vec3 forward, out vec2 pixel) {
   float z = dot(q, forward);
   if (z <= 1e-6 * length(q)) return false;

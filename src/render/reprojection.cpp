@@ -7,6 +7,7 @@
 #include "gl/gl.h"
 #include "gl/objects.h"
 #include "gl/program.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -36,7 +37,6 @@ struct Reprojection::Impl {
   bool haveHistory = false;
   CameraBasis then{};
   int frameIndex = 0;
-  glm::ivec2 lastOffset{0};
 
   void ensureTarget(int i, glm::ivec2 want) {
     if (size[i] == want) return;
@@ -81,13 +81,12 @@ void Reprojection::reset() {
   impl_->haveHistory = false;
 }
 
-void Reprojection::frame(Renderer& renderer, const Scene& scene, const CameraBasis& now, int width,
-                         int height) {
+void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int height) {
   Impl& m = *impl_;
   TM_CHECK(width % 2 == 0 && height % 2 == 0);
   const glm::ivec2 offset = kOffsets[m.frameIndex++ % 4];
-  m.lastOffset = offset;
   renderer.renderInterleaved(scene, width, height, offset);
+  const CameraBasis now = makeCamera(scene.camera);  // the camera the quarter was traced by
 
   const int write = m.current, read = 1 - m.current;
   m.ensureTarget(write, {width, height});
@@ -133,15 +132,6 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, const CameraBas
 
 unsigned Reprojection::texture() const {
   return impl_->history[1 - impl_->current].get();
-}
-int Reprojection::width() const {
-  return impl_->size[1 - impl_->current].x;
-}
-int Reprojection::height() const {
-  return impl_->size[1 - impl_->current].y;
-}
-glm::ivec2 Reprojection::lastOffset() const {
-  return impl_->lastOffset;
 }
 
 }  // namespace terra

@@ -12,7 +12,6 @@
 
 #include <glm/glm.hpp>
 
-#include "render/camera.h"
 #include "scene/scene.h"
 
 namespace terra {
@@ -30,20 +29,16 @@ class Reprojection {
   // The size to trace at for a wanted image size: each side rounded up to even.
   static glm::ivec2 imageSize(int width, int height);
 
-  // One moving frame of a width x height image (both even) seen by camera: traces this
-  // frame's quarter with the renderer and resolves it against the history (of any size),
-  // which it then replaces.
-  void frame(Renderer& renderer, const Scene& scene, const CameraBasis& camera, int width,
-             int height);
+  // One moving frame of a width x height image (both even) of the scene from its camera:
+  // traces this frame's quarter with the renderer and resolves it against the history (of
+  // any size), which it then replaces.
+  void frame(Renderer& renderer, const Scene& scene, int width, int height);
   // Forget the history (a jump of the camera, a new scene): the next frame interpolates.
   void reset();
 
   // The last resolved frame: RGB linear radiance; alpha the distance of each pixel's
   // surface, metres (-1 for the sky, -2 where interpolated), not a sample count.
   unsigned texture() const;
-  int width() const;
-  int height() const;
-  glm::ivec2 lastOffset() const;  // the pixel of each 2x2 block the last frame traced
 
  private:
   struct Impl;

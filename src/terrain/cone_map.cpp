@@ -148,6 +148,17 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
     double best;     // the least squared ratio found, or a conservative bound of it
     int argX, argZ;  // the leaf that gave best, or -1
   };
+  // The children of node c that exist (a level's last column or row may have no pair).
+  auto forEachChild = [&](const Candidate& c, auto&& visit) {
+    const int cl = c.level - 1;
+    for (int dz = 0; dz < 2; ++dz)
+      for (int dx = 0; dx < 2; ++dx) {
+        const int kx = 2 * c.x + dx, kz = 2 * c.z + dz;
+        if (kx < pyr.w[size_t(cl)] && kz < pyr.h[size_t(cl)]) visit(cl, kx, kz);
+      }
+  };
+  // Greatest bound first: a stack's top and a heap's front are then the least.
+  const auto boundAbove = [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; };
   // Depth first, the child of least bound first, pruning by the best leaf so far: the
   // fastest way to the exact minimum. Returns false if it needed more than cap expansions.
   auto depthFirst = [&](int cx, int cz, float hb, Search& s, std::vector<Candidate>& stack) {
@@ -167,14 +178,8 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
       }
       if (++expanded > cap) return false;
       const size_t first = stack.size();
-      const int cl = c.level - 1;
-      for (int dz = 0; dz < 2; ++dz)
-        for (int dx = 0; dx < 2; ++dx) {
-          const int kx = 2 * c.x + dx, kz = 2 * c.z + dz;
-          if (kx < pyr.w[size_t(cl)] && kz < pyr.h[size_t(cl)]) offer(cl, kx, kz);
-        }
-      std::sort(stack.begin() + long(first), stack.end(),
-                [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
+      forEachChild(c, offer);
+      std::sort(stack.begin() + long(first), stack.end(), boundAbove);
     }
     return true;
   };
@@ -183,29 +188,23 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
   // tight lower bound of it, the least bound on the heap (every cell not yet ruled out
   // lies under one of its candidates). Slower than depth first by its heap.
   auto bestFirst = [&](int cx, int cz, float hb, Search& s, std::vector<Candidate>& heap) {
-    const auto byBound = [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; };
     heap.clear();
     auto offer = [&](int level, int x, int z) {
       const double b = boundOf(cx, cz, hb, level, x, z);
       if (b >= s.best) return;
       heap.push_back({b, level, x, z});
-      std::push_heap(heap.begin(), heap.end(), byBound);
+      std::push_heap(heap.begin(), heap.end(), boundAbove);
     };
     offer(top, 0, 0);
     for (int expanded = 0; !heap.empty(); ++expanded) {
-      std::pop_heap(heap.begin(), heap.end(), byBound);
+      std::pop_heap(heap.begin(), heap.end(), boundAbove);
       const Candidate c = heap.back();
       heap.pop_back();
       if (c.level == 0 || expanded == cap) {
         s = {c.bound, c.level == 0 ? c.x : -1, c.z};
         return;
       }
-      const int cl = c.level - 1;
-      for (int dz = 0; dz < 2; ++dz)
-        for (int dx = 0; dx < 2; ++dx) {
-          const int kx = 2 * c.x + dx, kz = 2 * c.z + dz;
-          if (kx < pyr.w[size_t(cl)] && kz < pyr.h[size_t(cl)]) offer(cl, kx, kz);
-        }
+      forEachChild(c, offer);
     }
   };
 

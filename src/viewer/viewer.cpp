@@ -21,7 +21,6 @@
 #include "core/tonemap.h"
 #include "render/camera.h"
 #include "render/frame_setup.h"
-#include "render/reprojection.h"
 #include "scene/enums.h"
 #include "terrain/heightfield.h"
 
@@ -549,7 +548,7 @@ void Viewer::renderFrame() {
   }
   showingReprojection_ = reprojecting;
   if (reprojecting) {
-    reprojection_->frame(renderer, scene, makeCamera(scene.camera), renderW_, renderH_);
+    reprojection_->frame(renderer, scene, renderW_, renderH_);
     ++samples_;
   } else if (moved_) {
     renderer.renderSample(scene, renderW_, renderH_, samples_);
@@ -714,19 +713,20 @@ int Viewer::run() {
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     if (wasMoving) {
       // Hold the target rate: pixel count scales with scale^2. Aim 15% above the
-      // target so that the median frame, not just the mean, makes it. A step changes the
-      // scale by at most 30%: one slow frame (a load, the driver's JIT) must not send it
-      // to the floor, from where it takes a second to climb back.
-      // The cost of a full-resolution frame is judged by the median of the last three
-      // (each frame's time over its scale squared), so that the scale does not chase
-      // every frame's noise.
+      // target so that the median frame, not just the mean, makes it. A full-resolution
+      // frame's cost is judged by the median of the last three moving frames' (each one's
+      // time over its scale squared), so that the scale does not chase every frame's
+      // noise, and the scale moves by at most 30% a frame: one slow frame (a load, the
+      // driver's JIT) must not send it to the floor, from where it takes a second to
+      // climb back.
       const double want = 1000.0 / (double(targetFps_) * 1.15);
-      recentFullFrameMs_[frame_ % 3] = std::max(lastFrameMs_, 1.0) / (usedScale * usedScale);
+      const double latest = std::max(lastFrameMs_, 1.0) / (usedScale * usedScale);
+      recentFullFrameMs_[movingFrames_++ % 3] = latest;
       std::array<double, 3> sorted = recentFullFrameMs_;
       std::sort(sorted.begin(), sorted.end());
-      const double fullMs = sorted[0] == 0.0 ? recentFullFrameMs_[frame_ % 3] : sorted[1];
-      const double step = std::clamp(std::sqrt(want / fullMs) / usedScale, 0.7, 1.3);
-      scale_ = std::clamp(usedScale * step, 0.15, 1.0);
+      const double fullMs = movingFrames_ < 3 ? latest : sorted[1];
+      scale_ = std::clamp(std::clamp(std::sqrt(want / fullMs), 0.7 * usedScale, 1.3 * usedScale),
+                          0.15, 1.0);
       minScale_ = std::min(minScale_, scale_);
     }
     moved_ = false;

@@ -109,6 +109,7 @@ class Viewer final : public ScriptTarget {
   int maxSamples_ = 64;
   double scale_ = 1.0;                         // render resolution / window resolution
   std::array<double, 3> recentFullFrameMs_{};  // the last moving frames' ms over scale^2
+  int movingFrames_ = 0;                       // moving frames so far (recentFullFrameMs_'s ring)
   float targetFps_ = 20.0f;
   double lastFrameMs_ = 0.0, fps_ = 0.0;
   // render.auto_exposure in the viewer: the stops added to render.exposure, adapting to
