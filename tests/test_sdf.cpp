@@ -3,6 +3,7 @@
 // the smooth operators' bounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -185,6 +186,45 @@ TEST(Sdf, FractalEstimatesAreLipschitzAndNeverOverstep) {
     ASSERT_LE(std::abs(sdf::sdMenger(p + step, 4) - sdf::sdMenger(p, 4)),
               glm::length(step) * (1 + 1e-9));
   }
+}
+
+TEST(Sdf, TheMandelbulbsTrigFreePowerIsTheSphericalFormula) {
+  // sdMandelbulb raises z to the 8th power by complex squarings of its angles. Here the
+  // textbook form (White & Nylander: theta = acos(z / r), phi = atan(y, x), both times
+  // 8) runs beside it, in double, and the two estimates must agree wherever the
+  // iteration has not become chaotic (a few iterations, where rounding cannot grow into
+  // a different orbit), on and off the polar axis.
+  auto spherical = [](dvec3 p, int iterations) {
+    double rp = glm::length(p);
+    if (rp > 2.0) return rp - 1.25;
+    dvec3 z = p;
+    double dr = 1.0, r = 0.0;
+    for (int i = 0; i < iterations; ++i) {
+      r = glm::length(z);
+      if (r > 2.0) break;
+      const double theta = 8.0 * std::acos(std::clamp(z.z / std::max(r, 1e-12), -1.0, 1.0));
+      const double phi = 8.0 * std::atan2(z.y, z.x);
+      dr = 8.0 * std::pow(r, 7.0) * dr + 1.0;
+      z = std::pow(r, 8.0) * dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                   std::cos(theta)) +
+          p;
+    }
+    r = std::max(r, 1e-12);
+    return 0.5 * std::log(r) * r / dr;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.3, 1.3);
+  std::vector<dvec3> points = {{0, 0, 0.5}, {0, 0, -0.9}, {0, 0, 1.1}, {1e-9, 0, 0.7}, {0.3, 0, 0}};
+  for (int i = 0; i < 2000; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  int inside = 0;
+  for (const dvec3& p : points)
+    for (int iterations : {1, 2, 3}) {
+      const double want = spherical(p, iterations), got = sdf::sdMandelbulb(p, iterations);
+      ASSERT_NEAR(got, want, 1e-9 * (1.0 + std::abs(want)))
+          << "at " << p.x << "," << p.y << "," << p.z << ", " << iterations << " iterations";
+      inside += iterations == 3 && want < 0.0;
+    }
+  EXPECT_GT(inside, 20);  // the points reach the set, not only the far-off bound
 }
 
 // --- Scenes of objects (src/sdf/sdf_scene.h): repetition, groups, bounds.

@@ -155,6 +155,17 @@ TM_FN real sdMenger(vec3 p, int levels) {
 // 0.5 * log(r) * r / |dr| from the running derivative (Hart, Sandin & Kauffman 1989).
 // Far off the estimate oversteps (0.5 r log r exceeds r - 1.25 beyond r = e^2): there
 // the distance to the sphere of radius 1.25 that holds the set is used instead.
+//
+// The power is taken without trigonometry (as Quilez's "Mandelbulb" article does): the
+// polar angle from +z and the azimuth about it are kept as unit complex numbers,
+// (z, rho) / r and (x, y) / rho, and multiplying both angles by 8 is three complex
+// squarings of each. It is the same map as z -> r^8 (sin 8theta cos 8phi,
+// sin 8theta sin 8phi, cos 8theta) with theta = acos(z / r) and phi = atan(y, x), with
+// no acos, atan, sin or cos (on llvmpipe each is a long polynomial), and no acos to lose
+// precision near the axis. On the axis (rho = 0) sin 8theta = 0, so the azimuth taken
+// there is immaterial.
+TM_FN vec2 sdComplexSquare(vec2 c) { return vec2(c.x * c.x - c.y * c.y, real(2.0) * c.x * c.y); }
+
 TM_FN real sdMandelbulb(vec3 p, int iterations) {
   real rp = length(p);
   if (rp > 2.0) return rp - 1.25;
@@ -163,15 +174,16 @@ TM_FN real sdMandelbulb(vec3 p, int iterations) {
   for (int i = 0; i < iterations; ++i) {
     r = length(z);
     if (r > 2.0) break;
-    real theta = acos(clamp(z.z / max(r, real(1e-12)), real(-1.0), real(1.0)));
-    real phi = atan(z.y, z.x);
+    real rho = sdLength2(vec2(z.x, z.y));
+    vec2 polar = vec2(z.z, rho) / max(r, real(1e-12));
+    vec2 azimuth = rho > real(1e-30) ? vec2(z.x, z.y) / rho : vec2(1.0, 0.0);
+    polar = sdComplexSquare(sdComplexSquare(sdComplexSquare(polar)));
+    azimuth = sdComplexSquare(sdComplexSquare(sdComplexSquare(azimuth)));
     real r2 = r * r;
     real r7 = r2 * r2 * r2 * r;  // not pow: that is a log and an exp per iteration
     dr = r7 * 8.0 * dr + 1.0;
     real zr = r7 * r;
-    theta *= 8.0;
-    phi *= 8.0;
-    z = vec3(zr * sin(theta) * cos(phi), zr * sin(phi) * sin(theta), zr * cos(theta)) + p;
+    z = vec3(zr * polar.y * azimuth.x, zr * polar.y * azimuth.y, zr * polar.x) + p;
   }
   r = max(r, real(1e-12));
   return 0.5 * log(r) * r / dr;
