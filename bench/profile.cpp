@@ -83,7 +83,8 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
                   authored.terrain.heightmap.c_str());
       continue;
     }
-    Session session(loadSceneAssets(std::move(authored)), context);
+    // Timed over many renders: an auto method loads what a long job would (its cone map).
+    Session session(loadSceneAssets(std::move(authored), std::nullopt, kUnboundedWork), context);
     const Scene& base = session.scene();
     const FeatureMask used = featuresFor(base);
     std::vector<Variant> variants = {{"everything", 0}};

@@ -86,7 +86,7 @@ void runScaling(GLContext& context, const std::string& sourceDir, const std::str
       context.renderer().c_str(), reps);
 
   {
-    Session session(loadSceneAssets(defaultScene, {"render.spp=1"}), context);
+    Session session(loadSceneAssets(defaultScene, {"render.spp=1"}, kUnboundedWork), context);
     Renderer& renderer = session.renderer();
     auto at640 = [&] {
       Scene s = session.scene();
@@ -165,7 +165,9 @@ void runScaling(GLContext& context, const std::string& sourceDir, const std::str
   }
 
   {
-    Session session(loadSceneAssets(sourceDir + "/scenes/hero.json", {"render.spp=1"}), context);
+    Session session(
+        loadSceneAssets(sourceDir + "/scenes/hero.json", {"render.spp=1"}, kUnboundedWork),
+        context);
     std::printf(
         "\n### Bounce depth (scenes/hero.json: mirror, glass, metal; 640x360)\n\n"
         "| render.max_depth | frame ms |\n|---|---|\n");

@@ -4,9 +4,11 @@
 // their headers promise.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -178,24 +180,87 @@ TEST(PrepareScene, LoadingChangesNothingAndPreparingPlacesObjects) {
   EXPECT_NEAR(s.lights[0].position.y, 122.0, 1e-9);
 }
 
-TEST(PrepareScene, AnAutoMethodIsChosenByTheMapsSize) {
-  const Heightfield largest = makeFlatHeightfield(kAutoConeMaxSamples, 2, 0.0f);
-  const Heightfield larger = makeFlatHeightfield(2, kAutoConeMaxSamples + 1, 0.0f);
-  EXPECT_EQ(resolveMarchMethod(MarchMethod::Auto, largest), MarchMethod::Cone);
-  EXPECT_EQ(resolveMarchMethod(MarchMethod::Auto, larger), MarchMethod::MaxMip);
-  EXPECT_EQ(resolveMarchMethod(MarchMethod::Pom, larger), MarchMethod::Pom) << "a named method";
-  // The default, loaded and prepared: the scene says what it marches with, and the asset
-  // holds what that needs (cone hands long rays to the pyramid).
+// The cache directory pointed at a folder for the life of the object, then put back.
+class CacheDirFor {
+ public:
+  explicit CacheDirFor(const std::string& dir) {
+    if (const char* d = std::getenv("TERRAMARCH_CACHE_DIR")) saved_ = d;
+    setenv("TERRAMARCH_CACHE_DIR", dir.c_str(), 1);
+  }
+  ~CacheDirFor() {
+    if (saved_)
+      setenv("TERRAMARCH_CACHE_DIR", saved_->c_str(), 1);
+    else
+      unsetenv("TERRAMARCH_CACHE_DIR");
+  }
+
+ private:
+  std::optional<std::string> saved_;
+};
+
+TEST(PrepareScene, AnAutoMethodBakesAConeMapOnlyWhereTheWorkPaysForIt) {
+  test::TempDir dir;
+  CacheDirFor cache(dir.file("cache"));
+  const std::string map = dir.file("hills.png");
+  test::writeHeightfieldPng16(map, test::randomHeightfield(129, 129, 4));
   Scene s = parseScene("{}", "a.json", ".");
-  EXPECT_EQ(s.render.method, MarchMethod::Auto);
-  TerrainAsset terrain = loadTerrainAsset(s);
-  EXPECT_EQ(resolveMarchMethod(s.render.method, terrain.heightfield), MarchMethod::Cone);
-  EXPECT_TRUE(terrain.cones.has_value());
-  EXPECT_TRUE(terrain.maxMip.has_value());
+  ASSERT_EQ(s.render.method, MarchMethod::Auto);
+  s.terrain.heightmap = map;
+  s.render.width = 64;
+  s.render.height = 36;
+  s.render.spp = 1;
+  const auto coneFiles = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir.file("cache"), ec))
+      n += e.path().filename().string().rfind("cones-", 0) == 0;
+    return n;
+  };
+
+  // One small image on a cold cache: 2304 samples against 20 a cell of 128² cells. No
+  // bake, and the method needs none.
+  TerrainAsset small = loadTerrainAsset(s);
+  EXPECT_FALSE(small.cones.has_value());
+  EXPECT_TRUE(small.maxMip.has_value());
+  EXPECT_EQ(resolveMarchMethod(s.render.method, small), MarchMethod::MaxMip);
+  EXPECT_EQ(coneFiles(), 0) << "a bake that does not pay was made";
   EXPECT_EQ(s.render.method, MarchMethod::Auto) << "loading changed the scene";
+
+  // Work past the break-even: a bake, cached, and cone with the pyramid it hands long
+  // rays to. Given as planned samples (the viewer's unbounded work) or as the image's own.
+  const double breakEven = kConeBakeBreakEvenSamplesPerCell * 128.0 * 128.0;
+  TerrainAsset planned = loadTerrainAsset(s, std::nullopt, breakEven);
+  EXPECT_TRUE(planned.cones.has_value());
+  EXPECT_FALSE(planned.coneFromCache);
+  EXPECT_TRUE(planned.maxMip.has_value());
+  EXPECT_EQ(resolveMarchMethod(s.render.method, planned), MarchMethod::Cone);
+  EXPECT_EQ(coneFiles(), 1);
+
+  // Now the cache holds it: the small image takes it, for free.
+  TerrainAsset cached = loadTerrainAsset(s);
+  EXPECT_TRUE(cached.coneFromCache);
+  EXPECT_EQ(resolveMarchMethod(s.render.method, cached), MarchMethod::Cone);
   SkyAsset sky;
-  prepareScene(s, sky, terrain);
-  EXPECT_EQ(s.render.method, MarchMethod::Cone);
+  Scene prepared = s;
+  prepareScene(prepared, sky, cached);
+  EXPECT_EQ(prepared.render.method, MarchMethod::Cone);
+
+  // A named method is itself, and loads what it needs whatever the work.
+  Scene pom = s;
+  pom.render.method = MarchMethod::Pom;
+  TerrainAsset pomAsset = loadTerrainAsset(pom, std::nullopt, kUnboundedWork);
+  EXPECT_FALSE(pomAsset.cones.has_value());
+  EXPECT_EQ(resolveMarchMethod(pom.render.method, pomAsset), MarchMethod::Pom);
+
+  // A map wider than kAutoConeMaxSamples is never baked by auto, however long the work.
+  Scene wide = s;
+  wide.terrain.heightmap = dir.file("wide.png");
+  Heightfield strip = makeFlatHeightfield(kAutoConeMaxSamples + 1, 2, 0.25f);
+  strip.rehash();
+  test::writeHeightfieldPng16(wide.terrain.heightmap, strip);
+  TerrainAsset wideAsset = loadTerrainAsset(wide, std::nullopt, kUnboundedWork);
+  EXPECT_FALSE(wideAsset.cones.has_value());
+  EXPECT_EQ(resolveMarchMethod(wide.render.method, wideAsset), MarchMethod::MaxMip);
 }
 
 TEST(PrepareScene, AnAutoSunTakesTheSkysDirection) {

@@ -26,7 +26,8 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
   if (s.render.steps > 0) return s.render.steps;
   const int hierarchy =
       2 * (hf.cellsX() + hf.cellsZ()) + 2 * (maxMipTopLevel(hf.cellsX(), hf.cellsZ()) + 1) + 16;
-  switch (resolveMarchMethod(s.render.method, hf)) {
+  TM_CHECK_MSG(s.render.method != MarchMethod::Auto, "resolve render.method before the budget");
+  switch (s.render.method) {
     case MarchMethod::Pom:
       return 256;
     case MarchMethod::Linear:
@@ -35,7 +36,7 @@ int marchBudget(const Scene& s, const Heightfield& hf) {
       return hierarchy;
     case MarchMethod::Cone:
       return ids::kConeStepsBeforeHierarchy + hierarchy;
-    case MarchMethod::Auto:  // resolved above
+    case MarchMethod::Auto:  // checked above
       break;
     case MarchMethod::RelaxedBinary:
       return 2 * (hf.cellsX() + hf.cellsZ()) + 16;

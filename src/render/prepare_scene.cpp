@@ -20,7 +20,7 @@ void resolveAutoSun(Scene& scene, const SkyAsset& sky) {
 }
 
 void prepareScene(Scene& scene, const SkyAsset& sky, const TerrainAsset& terrain) {
-  scene.render.method = resolveMarchMethod(scene.render.method, terrain.heightfield);
+  scene.render.method = resolveMarchMethod(scene.render.method, terrain);
   resolveAutoSun(scene, sky);
   placeOnGround(scene, terrain.heightfield, terrain.frame);
 }

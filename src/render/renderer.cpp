@@ -578,7 +578,7 @@ static const Scene& methodResolved(const Scene& scene, const TerrainAsset* terra
   if (scene.render.method != MarchMethod::Auto) return scene;
   TM_CHECK_MSG(terrain != nullptr, "setTerrain before render");
   storage = scene;
-  storage->render.method = resolveMarchMethod(MarchMethod::Auto, terrain->heightfield);
+  storage->render.method = resolveMarchMethod(MarchMethod::Auto, *terrain);
   return *storage;
 }
 

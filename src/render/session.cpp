@@ -5,19 +5,22 @@
 
 namespace terra {
 
-LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel) {
+LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel,
+                            double plannedSamples) {
   validateObjects(authored);
   LoadedScene l;
+  l.plannedSamples = plannedSamples;
   l.sky = loadSkyAsset(authored);
-  l.terrain = loadTerrainAsset(authored, accel);
+  l.terrain = loadTerrainAsset(authored, accel, plannedSamples);
   l.scene = authored;
   prepareScene(l.scene, l.sky, l.terrain);
   l.authored = std::move(authored);
   return l;
 }
 
-LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets) {
-  return loadSceneAssets(loadScene(path, sets));
+LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets,
+                            double plannedSamples) {
+  return loadSceneAssets(loadScene(path, sets), std::nullopt, plannedSamples);
 }
 
 Session::Session(const std::string& scenePath, const SceneOverrides& sets, GLBackend backend)
@@ -43,7 +46,7 @@ Session::~Session() {
 
 void Session::setMethod(MarchMethod m) {
   loaded_.authored.render.method = m;
-  loaded_.scene.render.method = resolveMarchMethod(m, loaded_.terrain.heightfield);
+  loaded_.scene.render.method = resolveMarchMethod(m, loaded_.terrain);
   if (!hasAccelFor(loaded_.terrain, loaded_.scene.render.method)) reloadTerrain();
 }
 
@@ -52,8 +55,8 @@ void Session::swapHeightmap(const std::string& path) {
   s.terrain.heightmap = path;
   // Auto chooses again on the new map.
   s.render.method = loaded_.authored.render.method;
-  TerrainAsset t = loadTerrainAsset(s);
-  s.render.method = resolveMarchMethod(s.render.method, t.heightfield);
+  TerrainAsset t = loadTerrainAsset(s, std::nullopt, loaded_.plannedSamples);
+  s.render.method = resolveMarchMethod(s.render.method, t);
   s.objects = loaded_.authored.objects;
   s.lights = loaded_.authored.lights;
   placeOnGround(s, t.heightfield, t.frame);

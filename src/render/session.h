@@ -23,13 +23,18 @@ struct LoadedScene {
   Scene scene;     // prepared: the auto sun resolved, on_ground objects and lights placed
   SkyAsset sky;
   TerrainAsset terrain;
+  double plannedSamples = kOneImage;  // the work it was loaded for (render/terrain_asset.h)
 };
 
 // Parses path with the --set overrides, validates, loads the assets and prepares.
-LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets = {});
+// plannedSamples: the work the scene is loaded for, which decides whether an auto
+// method bakes a cone map (render/terrain_asset.h).
+LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets = {},
+                            double plannedSamples = kOneImage);
 // The same for a scene already parsed, with the terrain's acceleration data as accel
 // asks (by default what its method needs).
-LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel = std::nullopt);
+LoadedScene loadSceneAssets(Scene authored, std::optional<TerrainAccel> accel = std::nullopt,
+                            double plannedSamples = kOneImage);
 
 // A loaded scene and a renderer with its assets uploaded. Not movable: the renderer
 // points into the terrain asset held here.

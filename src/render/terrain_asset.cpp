@@ -29,13 +29,13 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
   }
 }
 
-MarchMethod resolveMarchMethod(MarchMethod m, const Heightfield& hf) {
+MarchMethod resolveMarchMethod(MarchMethod m, const TerrainAsset& a) {
   if (m != MarchMethod::Auto) return m;
-  return std::max(hf.width, hf.height) <= kAutoConeMaxSamples ? MarchMethod::Cone
-                                                              : MarchMethod::MaxMip;
+  return a.cones ? MarchMethod::Cone : MarchMethod::MaxMip;
 }
 
-TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wanted) {
+TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wanted,
+                              double plannedSamples) {
   TerrainAsset a;
   a.heightfield = scene.terrain.heightmap.empty()
                       ? makeFlatHeightfield(2, 2, 0.0f)
@@ -51,8 +51,22 @@ TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wa
                  a.heightfield.height);
   }
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
-  const TerrainAccel accel = wanted.value_or(
-      TerrainAccel::forMethod(resolveMarchMethod(scene.render.method, a.heightfield)));
+  TerrainAccel accel = wanted.value_or(TerrainAccel::forMethod(scene.render.method));
+  if (!wanted && scene.render.method == MarchMethod::Auto) {
+    accel = TerrainAccel::forMethod(MarchMethod::MaxMip);
+    if (std::optional<ConeMapLoad> cached = loadCachedConeMap(a.heightfield)) {
+      a.cones = std::move(cached->map);
+      a.coneFromCache = true;
+    } else {
+      const double samples =
+          plannedSamples > kOneImage
+              ? plannedSamples
+              : double(scene.render.width) * scene.render.height * scene.render.spp;
+      const double cells = double(a.heightfield.cellsX()) * a.heightfield.cellsZ();
+      accel.cones = std::max(a.heightfield.width, a.heightfield.height) <= kAutoConeMaxSamples &&
+                    samples >= kConeBakeBreakEvenSamplesPerCell * cells;
+    }
+  }
   loadTerrainMaterials(scene, a);
   if (accel.cones) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);

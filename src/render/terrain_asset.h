@@ -16,15 +16,26 @@
 
 namespace terra {
 
-// The largest side, in samples, that render.method = auto marches by cone. Up to it the
-// cone map's bake takes at most about 12 s, once (2049², docs/benchmarks.md), and is
-// cached; beyond it auto takes maxmip, which needs no bake (the cone bake of an 8193²
-// map takes minutes) and costs 15-40% more a frame. `terramarch bake` and
-// render.method = cone serve a large map that is rendered often.
+// render.method = auto marches by cone where the asset holds a cone map, and by maxmip
+// (exact too, no bake, 15-40% more a frame) where it does not. Loading gives it one when
+// the cache holds it, or when the render's work pays for its bake: the cone map saves
+// about 0.1 us a sample (the default scene, 960x540 at 4 spp: 0.86 -> 0.62 s a frame) and
+// its bake costs about 2 us a cell on this 2-core machine (1025²: 1.8 s), so a bake pays
+// from about 20 samples a cell on (a 1025² map: ten 1920x1080 images at 1 spp). One
+// headless image of the default scene therefore takes maxmip on a cold cache, and the
+// viewer and large renders bake. Both are exact: their 8-bit images of the default scene
+// are the same (docs/benchmarks.md).
+inline constexpr double kConeBakeBreakEvenSamplesPerCell = 20.0;
+// The largest side, in samples, whose cone map auto bakes: beyond it a bake takes
+// minutes (8193²: 4.7), so auto bakes only up to 2049² (at most about 12 s, once) and
+// uses a larger map's cone map only when `terramarch bake` has cached it.
 inline constexpr int kAutoConeMaxSamples = 2049;
 
-// The method m stands for on hf: m itself, unless it is auto.
-MarchMethod resolveMarchMethod(MarchMethod m, const Heightfield& hf);
+// The work a load is for, in samples traced (pixels x samples per pixel x images): it
+// decides whether auto bakes. kOneImage: one image at the scene's render size and spp;
+// kUnboundedWork: the viewer, whose frames go on until the user stops.
+inline constexpr double kOneImage = 0.0;
+inline constexpr double kUnboundedWork = 1e300;
 
 struct TerrainAsset {
   Heightfield heightfield;
@@ -60,6 +71,9 @@ struct TerrainAccel {
   static TerrainAccel all() { return {true, true, true}; }
 };
 
+// The method m stands for on the loaded asset: m itself, unless it is auto.
+MarchMethod resolveMarchMethod(MarchMethod m, const TerrainAsset& a);
+
 // Whether the asset holds the acceleration data method m marches over.
 inline bool hasAccelFor(const TerrainAsset& a, MarchMethod m) {
   const TerrainAccel need = TerrainAccel::forMethod(m);
@@ -69,11 +83,12 @@ inline bool hasAccelFor(const TerrainAsset& a, MarchMethod m) {
 
 // Reads the scene's heightmap (a flat 2x2 plane when none is named), loads or bakes the
 // cone map and builds the max-mip pyramid as accel asks (by default what the scene's
-// method, resolved on the map, needs). A map larger than
+// method needs; for auto, as plannedSamples decides, above). A map larger than
 // kMaxHeightmapSamples a side is resampled to fit, with a warning on stderr (one texture
 // holds it; tiling over several is not done). Throws InputError for a bad heightmap or
 // texture.
-TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> accel = std::nullopt);
+TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> accel = std::nullopt,
+                              double plannedSamples = kOneImage);
 // (Re)loads the material textures the scene needs (none unless usesMaterialTextures).
 void loadTerrainMaterials(const Scene& scene, TerrainAsset& asset);
 

@@ -21,8 +21,8 @@ namespace terra {
 // the scene writer and the viewer share. Enums that the shaders see take their values
 // from core/ids.h (shaders/common/ids.glsl).
 
-// Auto: chosen by the map's size when the terrain is loaded (resolveMarchMethod,
-// render/terrain_asset.h); nothing downstream of that sees it.
+// Auto: chosen when the terrain is loaded, by whether a cone map is cached or worth its
+// bake (resolveMarchMethod, render/terrain_asset.h); nothing downstream of that sees it.
 enum class MarchMethod { Cone, Pom, Linear, MaxMip, Relaxed, RelaxedBinary, Auto };
 
 struct CameraDesc {

@@ -342,18 +342,27 @@ static void writeCache(const std::string& path, const Heightfield& hf, const Con
   writeCacheFile(path, bytes.data(), bytes.size());
 }
 
+static std::string coneCachePath(const Heightfield& hf, ConeKind kind) {
+  const bool relaxed = kind == ConeKind::Relaxed;
+  return (fs::path(cacheDirectory()) / ((relaxed ? "relaxed-cones-v" : "cones-v") +
+                                        std::to_string(relaxed ? kRelaxedVersion : kConeVersion) +
+                                        "-" + hex64(hf.contentHash) + ".bin"))
+      .string();
+}
+
+std::optional<ConeMapLoad> loadCachedConeMap(const Heightfield& hf, ConeKind kind) {
+  ConeMapLoad r;
+  r.cachePath = coneCachePath(hf, kind);
+  if (!readCache(r.cachePath, hf, r.map)) return std::nullopt;
+  r.fromCache = true;
+  return r;
+}
+
 ConeMapLoad loadOrBakeConeMap(const Heightfield& hf, ConeKind kind) {
+  if (std::optional<ConeMapLoad> cached = loadCachedConeMap(hf, kind)) return std::move(*cached);
   ConeMapLoad r;
   const bool relaxed = kind == ConeKind::Relaxed;
-  r.cachePath =
-      (fs::path(cacheDirectory()) / ((relaxed ? "relaxed-cones-v" : "cones-v") +
-                                     std::to_string(relaxed ? kRelaxedVersion : kConeVersion) +
-                                     "-" + hex64(hf.contentHash) + ".bin"))
-          .string();
-  if (readCache(r.cachePath, hf, r.map)) {
-    r.fromCache = true;
-    return r;
-  }
+  r.cachePath = coneCachePath(hf, kind);
   auto t0 = std::chrono::steady_clock::now();
   ProgressBar bar(relaxed ? "baking the relaxed cone map" : "baking the cone map", hf.cellsZ(),
                   stderrIsTerminal());

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,5 +82,8 @@ struct ConeMapLoad {
 // content hash and the bake version.
 // A bake shows a progress bar on stderr when stderr is a terminal.
 ConeMapLoad loadOrBakeConeMap(const Heightfield& hf, ConeKind kind = ConeKind::Conservative);
+// The cached map alone: nullopt when the cache holds none for hf (nothing is baked).
+std::optional<ConeMapLoad> loadCachedConeMap(const Heightfield& hf,
+                                             ConeKind kind = ConeKind::Conservative);
 
 }  // namespace terra

@@ -69,7 +69,8 @@ class Viewer::WindowContext final : public GLContext {
 
 Viewer::Viewer(const ViewerOptions& options) : options_(options) {
   // Everything the user gave is read before a window exists, so bad input exits 2.
-  pending_ = loadSceneAssets(options.scenePath);
+  // An interactive session renders frames without end: an auto method bakes its cone map.
+  pending_ = loadSceneAssets(options.scenePath, {}, kUnboundedWork);
   if (!options.scriptPath.empty()) script_ = loadScript(options.scriptPath);
 
   if (!glfwInit()) throw InternalError("cannot initialise GLFW (no display?)");
