@@ -198,11 +198,11 @@ class CacheDirFor {
   std::optional<std::string> saved_;
 };
 
-TEST(PrepareScene, AnAutoMethodBakesAConeMapOnlyWhereTheWorkPaysForIt) {
+TEST(PrepareScene, AnAutoMethodBakesAConeMapOnceTheWorkPaysForIt) {
   test::TempDir dir;
   CacheDirFor cache(dir.file("cache"));
   const std::string map = dir.file("hills.png");
-  test::writeHeightfieldPng16(map, test::randomHeightfield(129, 129, 4));
+  test::writeHeightfieldPng16(map, test::randomHeightfield(17, 17, 4));
   Scene s = parseScene("{}", "a.json", ".");
   ASSERT_EQ(s.render.method, MarchMethod::Auto);
   s.terrain.heightmap = map;
@@ -217,36 +217,44 @@ TEST(PrepareScene, AnAutoMethodBakesAConeMapOnlyWhereTheWorkPaysForIt) {
     return n;
   };
 
-  // One small image on a cold cache: 2304 samples against 20 a cell of 128² cells. No
-  // bake, and the method needs none.
-  TerrainAsset small = loadTerrainAsset(s);
-  EXPECT_FALSE(small.cones.has_value());
-  EXPECT_TRUE(small.maxMip.has_value());
-  EXPECT_EQ(resolveMarchMethod(s.render.method, small), MarchMethod::MaxMip);
-  EXPECT_EQ(coneFiles(), 0) << "a bake that does not pay was made";
+  // 16² cells: a bake pays from 20 * 256 = 5120 samples on, and each image is 2304. The
+  // first two images rent maxmip (no bake, and the method needs none); the third's work
+  // brings the sum past the price, and it bakes.
+  ASSERT_LT(2 * 64 * 36, kConeBakeBreakEvenSamplesPerCell * 256);
+  ASSERT_GE(3 * 64 * 36, kConeBakeBreakEvenSamplesPerCell * 256);
+  for (int image = 1; image <= 2; ++image) {
+    TerrainAsset rented = loadTerrainAsset(s);
+    EXPECT_FALSE(rented.cones.has_value()) << "image " << image;
+    EXPECT_TRUE(rented.maxMip.has_value());
+    EXPECT_EQ(resolveMarchMethod(s.render.method, rented), MarchMethod::MaxMip);
+    EXPECT_EQ(coneFiles(), 0) << "a bake that does not yet pay was made";
+  }
+  TerrainAsset bought = loadTerrainAsset(s);
+  EXPECT_TRUE(bought.cones.has_value());
+  EXPECT_FALSE(bought.coneFromCache);
+  EXPECT_TRUE(bought.maxMip.has_value()) << "cone hands long rays to the pyramid";
+  EXPECT_EQ(resolveMarchMethod(s.render.method, bought), MarchMethod::Cone);
+  EXPECT_EQ(coneFiles(), 1);
   EXPECT_EQ(s.render.method, MarchMethod::Auto) << "loading changed the scene";
 
-  // Work past the break-even: a bake, cached, and cone with the pyramid it hands long
-  // rays to. Given as planned samples (the viewer's unbounded work) or as the image's own.
-  const double breakEven = kConeBakeBreakEvenSamplesPerCell * 128.0 * 128.0;
-  TerrainAsset planned = loadTerrainAsset(s, std::nullopt, breakEven);
-  EXPECT_TRUE(planned.cones.has_value());
-  EXPECT_FALSE(planned.coneFromCache);
-  EXPECT_TRUE(planned.maxMip.has_value());
-  EXPECT_EQ(resolveMarchMethod(s.render.method, planned), MarchMethod::Cone);
-  EXPECT_EQ(coneFiles(), 1);
-
-  // Now the cache holds it: the small image takes it, for free.
+  // From then on the cache holds it, for free.
   TerrainAsset cached = loadTerrainAsset(s);
   EXPECT_TRUE(cached.coneFromCache);
-  EXPECT_EQ(resolveMarchMethod(s.render.method, cached), MarchMethod::Cone);
   SkyAsset sky;
   Scene prepared = s;
   prepareScene(prepared, sky, cached);
   EXPECT_EQ(prepared.render.method, MarchMethod::Cone);
 
+  // Work known to be long (the viewer's) bakes on the first load.
+  Scene other = s;
+  other.terrain.heightmap = dir.file("other.png");
+  test::writeHeightfieldPng16(other.terrain.heightmap, test::randomHeightfield(33, 33, 5));
+  TerrainAsset viewer = loadTerrainAsset(other, std::nullopt, kUnboundedWork);
+  EXPECT_TRUE(viewer.cones.has_value());
+  EXPECT_EQ(resolveMarchMethod(other.render.method, viewer), MarchMethod::Cone);
+
   // A named method is itself, and loads what it needs whatever the work.
-  Scene pom = s;
+  Scene pom = other;
   pom.render.method = MarchMethod::Pom;
   TerrainAsset pomAsset = loadTerrainAsset(pom, std::nullopt, kUnboundedWork);
   EXPECT_FALSE(pomAsset.cones.has_value());

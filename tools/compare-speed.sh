@@ -4,7 +4,10 @@
 # passes, glFinish-bracketed) of each and their ratio.
 #   tools/compare-speed.sh OLD_CHECKOUT NEW_CHECKOUT [ROUNDS] [SCENE[:WxH[:SPP]] ...]
 # Each checkout must hold a built build/terramarch and renders with its own shaders;
-# caches are warmed by one untimed render each.
+# caches are warmed by one untimed render each, after `terramarch bake`: a map rendered
+# again and again ends up with its cone map cached (render.method = auto bakes it once
+# the renders' work repays it, src/render/terrain_asset.h), and that steady state is what
+# is timed.
 set -euo pipefail
 old=$(cd "$1" && pwd)
 new=$(cd "$2" && pwd)
@@ -26,7 +29,13 @@ printf '| scene | size, spp | old median ms | new median ms | new/old |\n|---|--
 for shot in "${shots[@]}"; do
   IFS=: read -r scene size spp <<<"$shot"
   size=${size:-480x270} spp=${spp:-1}
-  for side in old new; do render $side "$scene" "$size" "$spp" "$work/warm.json"; done
+  for side in old new; do
+    root=${!side}
+    # (A scene on the flat default plane names no heightmap and has nothing to bake.)
+    TERRAMARCH_CACHE_DIR="$work/cache-$side" "$root/build/terramarch" bake "$root/$scene" \
+      >/dev/null 2>&1 || true
+    render $side "$scene" "$size" "$spp" "$work/warm.json"
+  done
   : >"$work/old.txt"; : >"$work/new.txt"
   for ((r = 0; r < rounds; ++r)); do
     for side in old new; do

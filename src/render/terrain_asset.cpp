@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 
 #include <cstdio>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/hash.h"
 #include "core/input_file.h"
 #include "render/features.h"
 
@@ -27,6 +31,27 @@ void loadTerrainMaterials(const Scene& scene, TerrainAsset& a) {
     a.colourMap = readImage(scene.terrain.colourMap);
     checkFiniteImage(a.colourMap, scene.terrain.colourMap, "colour map texel");
   }
+}
+
+// The samples auto has traced on hf by maxmip, summed over runs in the cache, with
+// samples (this render's) added. A damaged or foreign entry counts as none: it only
+// delays a bake.
+static double addAutoWork(const Heightfield& hf, double samples) {
+  struct Ledger {
+    uint64_t magic, hash;
+    double samples;
+  };
+  constexpr uint64_t kLedgerMagic = 0x31764b726f77ull;  // "wrKv1"
+  const std::string path =
+      (std::filesystem::path(cacheDirectory()) / ("auto-work-v1-" + hex64(hf.contentHash) + ".bin"))
+          .string();
+  Ledger ledger{kLedgerMagic, hf.contentHash, 0.0}, stored{};
+  if (readCacheFile(path, &stored, sizeof stored) && stored.magic == kLedgerMagic &&
+      stored.hash == hf.contentHash && std::isfinite(stored.samples) && stored.samples > 0.0)
+    ledger.samples = stored.samples;
+  ledger.samples += samples;
+  writeCacheFile(path, &ledger, sizeof ledger);
+  return ledger.samples;
 }
 
 MarchMethod resolveMarchMethod(MarchMethod m, const TerrainAsset& a) {
@@ -51,6 +76,8 @@ TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wa
                  a.heightfield.height);
   }
   a.frame = TerrainFrame::from(scene.terrain, a.heightfield);
+  // The textures first: a bad one fails before the cache is touched.
+  loadTerrainMaterials(scene, a);
   TerrainAccel accel = wanted.value_or(TerrainAccel::forMethod(scene.render.method));
   if (!wanted && scene.render.method == MarchMethod::Auto) {
     accel = TerrainAccel::forMethod(MarchMethod::MaxMip);
@@ -64,10 +91,9 @@ TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wa
               : double(scene.render.width) * scene.render.height * scene.render.spp;
       const double cells = double(a.heightfield.cellsX()) * a.heightfield.cellsZ();
       accel.cones = std::max(a.heightfield.width, a.heightfield.height) <= kAutoConeMaxSamples &&
-                    samples >= kConeBakeBreakEvenSamplesPerCell * cells;
+                    addAutoWork(a.heightfield, samples) >= kConeBakeBreakEvenSamplesPerCell * cells;
     }
   }
-  loadTerrainMaterials(scene, a);
   if (accel.cones) {
     ConeMapLoad load = loadOrBakeConeMap(a.heightfield);
     a.cones = std::move(load.map);

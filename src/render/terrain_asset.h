@@ -18,13 +18,16 @@ namespace terra {
 
 // render.method = auto marches by cone where the asset holds a cone map, and by maxmip
 // (exact too, no bake, 15-40% more a frame) where it does not. Loading gives it one when
-// the cache holds it, or when the render's work pays for its bake: the cone map saves
-// about 0.1 us a sample (the default scene, 960x540 at 4 spp: 0.86 -> 0.62 s a frame) and
-// its bake costs about 2 us a cell on this 2-core machine (1025²: 1.8 s), so a bake pays
-// from about 20 samples a cell on (a 1025² map: ten 1920x1080 images at 1 spp). One
-// headless image of the default scene therefore takes maxmip on a cold cache, and the
-// viewer and large renders bake. Both are exact: their 8-bit images of the default scene
-// are the same (docs/benchmarks.md).
+// the cache holds it, or when the work pays for its bake: the cone map saves about
+// 0.1 us a sample (the default scene, 960x540 at 4 spp: 0.88 -> 0.62 s a frame) and its
+// bake costs about 2 us a cell on this 2-core machine (1025²: 2.1 s), so a bake pays from
+// about 20 samples a cell on (a 1025² map: ten 1920x1080 images at 1 spp). The work is
+// this render's and every earlier one's on the same map without a cone map, summed in
+// the cache: maxmip is rented until its rent reaches the bake's price, then the cone map
+// is bought, which costs at most twice what knowing the future would (ski rental). So a
+// first headless image of the default scene takes maxmip, about the tenth bakes, and the
+// viewer and large renders bake at once. Both methods are exact: their 8-bit images of
+// the default scene are the same (docs/benchmarks.md).
 inline constexpr double kConeBakeBreakEvenSamplesPerCell = 20.0;
 // The largest side, in samples, whose cone map auto bakes: beyond it a bake takes
 // minutes (8193²: 4.7), so auto bakes only up to 2049² (at most about 12 s, once) and
