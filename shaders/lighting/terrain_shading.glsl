@@ -106,7 +106,8 @@ layout(binding = kUnitColourMap) uniform sampler2D uColourMap;
 #endif
 
 #if defined(HAS_MATERIAL_TEXTURES)
-// sRGB albedo textures with mipmaps: trilinear, 16x anisotropic, repeating.
+// sRGB albedo textures with mipmaps: trilinear, anisotropic up to render.anisotropy (1 by
+// default: on llvmpipe any more costs about 25x), repeating.
 layout(binding = kUnitRock) uniform sampler2D uRockTexture;
 layout(binding = kUnitRock + 1) uniform sampler2D uGrassTexture;
 layout(binding = kUnitRock + 2) uniform sampler2D uSnowTexture;

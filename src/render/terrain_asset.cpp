@@ -41,7 +41,7 @@ static double addAutoWork(const Heightfield& hf, double samples) {
     uint64_t magic, hash;
     double samples;
   };
-  constexpr uint64_t kLedgerMagic = 0x31764b726f77ull;  // "wrKv1"
+  constexpr uint64_t kLedgerMagic = 0x31764b726f77ull;  // the bytes of "worKv1"
   const std::string path =
       (std::filesystem::path(cacheDirectory()) / ("auto-work-v1-" + hex64(hf.contentHash) + ".bin"))
           .string();
