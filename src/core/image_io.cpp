@@ -207,6 +207,10 @@ void writePng8(const std::string& path, const Image& display) {
   }
   ImageSpec spec(display.width, display.height, display.channels, TypeDesc::UINT8);
   spec.attribute("Software", "terramarch");
+  // zlib level 3, not the default 6: a 1920x1080 render encodes in 214 ms instead of 584
+  // and its file is 11% larger (1.87 against 1.69 MB, the hero). A batch of shots pays
+  // the encode once a shot; a smaller file is one `optipng` away.
+  spec.attribute("png:compressionLevel", 3);
   writeFileAtomically(path, [&](const std::string& tmp) {
     writeWithSpec(tmp, path, spec, TypeDesc::UINT8, bytes.data());
   });
