@@ -63,6 +63,8 @@ TEST(Viewer, ScriptedWalkSwapAndSavedShot) {
   for (const char* k : {"moving_frame_ms", "still_frame_ms"})
     for (const char* q : {"median", "p95", "max"}) EXPECT_GE(double(st[k][q]), 0.0) << k << q;
   EXPECT_TRUE(st["still_frame_ms"].contains("frames"));  // after the first second only
+  // The first frame compiles the program (the driver's JIT): it is reported apart.
+  EXPECT_GE(int(st["warm_up_frame_ms"]["frames"]), 1);
   EXPECT_LE(double(st["resolution_scale_min"]), 1.0);
   EXPECT_TRUE(bool(st["reproject"]));
   EXPECT_LE(double(st["resolution_scale_moving"]["median"]), 1.0);

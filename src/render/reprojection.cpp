@@ -19,6 +19,10 @@ namespace {
 // from the last frame's, so that two frames already cover every row and column.
 constexpr glm::ivec2 kOffsets[4] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
 
+// The textures the constructor draws with: sides that are not powers of two, like a
+// frame's.
+constexpr glm::ivec2 kWarmUpSize{6, 6};
+
 }  // namespace
 
 struct Reprojection::Impl {
@@ -54,20 +58,28 @@ struct Reprojection::Impl {
 Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.program = m.programs.get("render/fullscreen.vert", "render/reproject.frag");
-  // llvmpipe compiles a program's machine code at its first draw: one draw of 2x2 pixels
-  // now, so that the first moving frame does not wait for it.
-  m.ensureTarget(0, {2, 2});
-  m.ensureTarget(1, {2, 2});
+  // llvmpipe compiles a program's machine code at its first draw, one variant for each
+  // kind of texture it reads, and whether a side is a power of two is part of the kind:
+  // one draw now, of textures whose sides are not (as the frames' are not, nearly
+  // always), so that the first moving frames do not wait for it (200 ms each for the
+  // two variants that 2x2 textures left to compile).
+  m.ensureTarget(0, kWarmUpSize);
+  m.ensureTarget(1, kWarmUpSize);
   glNamedFramebufferTexture(m.fbo.get(), GL_COLOR_ATTACHMENT0, m.history[0].get(), 0);
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo.get());
-  glViewport(0, 0, 2, 2);
+  glViewport(0, 0, kWarmUpSize.x, kWarmUpSize.y);
   glUseProgram(m.program);
   glBindVertexArray(m.vao.get());
-  for (GLuint unit :
-       {ids::kUnitReprojectFresh, ids::kUnitReprojectFreshAux, ids::kUnitReprojectHistory})
-    glBindTextureUnit(unit, m.history[1].get());
-  glProgramUniform2f(m.program, 9, 2.0f, 2.0f);
+  // The fresh quarter comes from the renderer's targets, which keep GL's default
+  // sampling parameters (sampling is part of a variant too): a texture like them.
+  gl::Texture freshLike = gl::Texture::create(GL_TEXTURE_2D);
+  glTextureStorage2D(freshLike.get(), 1, GL_RGBA32F, kWarmUpSize.x, kWarmUpSize.y);
+  glBindTextureUnit(ids::kUnitReprojectFresh, freshLike.get());
+  glBindTextureUnit(ids::kUnitReprojectFreshAux, freshLike.get());
+  glBindTextureUnit(ids::kUnitReprojectHistory, m.history[1].get());
+  glProgramUniform2f(m.program, 9, float(kWarmUpSize.x), float(kWarmUpSize.y));
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  glFinish();  // the draw, and so the JIT, before freshLike goes
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -91,7 +103,7 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   const int write = m.current, read = 1 - m.current;
   m.ensureTarget(write, {width, height});
   // The history's texture must exist even when there is none (the shader ignores it).
-  if (!m.history[read]) m.ensureTarget(read, {2, 2});
+  if (!m.history[read]) m.ensureTarget(read, kWarmUpSize);
   glNamedFramebufferTexture(m.fbo.get(), GL_COLOR_ATTACHMENT0, m.history[write].get(), 0);
   if (glCheckNamedFramebufferStatus(m.fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw InternalError("reprojection framebuffer is incomplete");

@@ -544,6 +544,7 @@ void Viewer::renderFrame() {
   if (const FeatureMask features = programFeatures(scene); warmedProgram_ != features) {
     renderer.warmUp(scene, renderW_, renderH_);
     warmedProgram_ = features;
+    warmedUpThisFrame_ = true;
     samples_ = 0;
     tileCursor_ = 0;
   }
@@ -668,6 +669,7 @@ void Viewer::writeStats(const std::string& path) const {
       {"reproject", options_.reproject},
       {"moving_frame_ms", perFrameSummary(movingFrameMs_)},
       {"still_frame_ms", perFrameSummary(stillFrameMs_)},
+      {"warm_up_frame_ms", perFrameSummary(warmUpFrameMs_)},
       {"auto_exposure_stops", scene.render.autoExposure ? autoStops_ : 0.0},
       {"samples", samples_},
       {"heightmap", session_->scene().terrain.heightmap},
@@ -702,17 +704,24 @@ int Viewer::run() {
     auto r0 = std::chrono::steady_clock::now();
     const bool wasMoving = moved_;
     const double usedScale = scale_;
+    warmedUpThisFrame_ = false;
     renderFrame();
     adaptExposure(dt);
     display();
     glFinish();
     lastFrameMs_ = msSince(r0);
     sessionMs_ += lastFrameMs_;
-    // The distributions leave out the first second (start-up: loading, the driver's JIT).
-    if (sessionMs_ > 1000.0) (wasMoving ? movingFrameMs_ : stillFrameMs_).push_back(lastFrameMs_);
-    if (sessionMs_ > 1000.0 && wasMoving) movingScales_.push_back(usedScale);
+    // The distributions leave out the first second (start-up: loading) and report apart
+    // the frames that compiled a program (the first, and any after a change of the
+    // scene's features): the driver's JIT of a whole program takes a second or more on
+    // llvmpipe, and says nothing of the frame rate.
+    const bool counted = sessionMs_ > 1000.0 && !warmedUpThisFrame_;
+    if (warmedUpThisFrame_) warmUpFrameMs_.push_back(lastFrameMs_);
+    if (counted) (wasMoving ? movingFrameMs_ : stillFrameMs_).push_back(lastFrameMs_);
+    if (counted && wasMoving) movingScales_.push_back(usedScale);
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
-    if (wasMoving) {
+    // A warm-up's time is the JIT's, not the pixels': the scale does not learn from it.
+    if (wasMoving && !warmedUpThisFrame_) {
       // Hold the target rate: pixel count scales with scale^2. Aim 15% above the
       // target so that the median frame, not just the mean, makes it. A full-resolution
       // frame's cost is judged by the median of the last three moving frames' (each one's

@@ -122,7 +122,9 @@ class Viewer final : public ScriptTarget {
   int frame_ = 0;
   int compilesAfterStart_ = 0;
   std::vector<double> allMovingFrameMs_;              // every moving frame
-  std::vector<double> movingFrameMs_, stillFrameMs_;  // after the first second
+  std::vector<double> movingFrameMs_, stillFrameMs_;  // after the first second, but warm-ups
+  std::vector<double> warmUpFrameMs_;  // frames that compiled a program (the driver's JIT)
+  bool warmedUpThisFrame_ = false;
   double sessionMs_ = 0.0;
   FeatureMask warmedProgram_ = ~FeatureMask(0);  // the program warmUp last compiled
   double minScale_ = 1.0;                        // the least resolution scale used while moving
