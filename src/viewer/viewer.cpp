@@ -93,6 +93,11 @@ Viewer::Viewer(const ViewerOptions& options) : options_(options) {
   displayProgram_ = displayPrograms_->get("render/fullscreen.vert", "render/display.frag");
   reprojection_ = std::make_unique<Reprojection>();
   glCreateVertexArrays(1, &vao_);
+  glCreateSamplers(1, &displaySampler_);
+  glSamplerParameteri(displaySampler_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glSamplerParameteri(displaySampler_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(displaySampler_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(displaySampler_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   camera_ = CameraController(session_->scene().camera, [this](double x, double z) {
     return surfaceHeight(session_->terrain().heightfield, session_->terrain().frame, x, z);
   });
@@ -117,6 +122,7 @@ Viewer::~Viewer() {
   }
   // GL objects before the window that holds their context.
   if (vao_) glDeleteVertexArrays(1, &vao_);
+  if (displaySampler_) glDeleteSamplers(1, &displaySampler_);
   if (preview_) glDeleteTextures(1, &preview_);
   displayPrograms_.reset();
   session_.reset();
@@ -628,7 +634,12 @@ void Viewer::display() {
   glProgramUniform2f(displayProgram_, 3, float(w), float(h));
   glProgramUniform2f(displayProgram_, 4, 1.0f, 1.0f);
   glProgramUniform1i(displayProgram_, 5, showingReprojection_ ? 1 : 0);
+  glBindSampler(ids::kUnitDisplayInput, displaySampler_);
+  glBindSampler(ids::kUnitDisplayPreview, displaySampler_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  // The units are the renderer's too, which samples through the textures' own state.
+  glBindSampler(ids::kUnitDisplayInput, 0);
+  glBindSampler(ids::kUnitDisplayPreview, 0);
 }
 
 namespace {
