@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "core/hash.h"
 #include "core/progress.h"
+#include "terrain/max_mip.h"
 
 namespace fs = std::filesystem;
 
@@ -25,39 +26,6 @@ namespace {
 constexpr uint32_t kConeMagic = 0x4d434e54;  // "TNCM"
 constexpr uint32_t kConeVersion = 1;
 constexpr uint32_t kRelaxedVersion = 1;  // its own file name; the header holds kConeVersion
-
-struct MaxPyramid {
-  std::vector<int> w, h;
-  std::vector<std::vector<float>> levels;
-  float at(int l, int x, int z) const { return levels[size_t(l)][size_t(z) * w[size_t(l)] + x]; }
-};
-
-MaxPyramid buildPyramid(std::vector<float> base, int w, int h) {
-  MaxPyramid p;
-  p.w.push_back(w);
-  p.h.push_back(h);
-  p.levels.push_back(std::move(base));
-  while (p.w.back() > 1 || p.h.back() > 1) {
-    const int pw = p.w.back(), ph = p.h.back();
-    const int nw = (pw + 1) / 2, nh = (ph + 1) / 2;
-    std::vector<float> next(size_t(nw) * nh);
-    const auto& prev = p.levels.back();
-    for (int z = 0; z < nh; ++z)
-      for (int x = 0; x < nw; ++x) {
-        float m = -INFINITY;
-        for (int dz = 0; dz < 2; ++dz)
-          for (int dx = 0; dx < 2; ++dx) {
-            int sx = 2 * x + dx, sz = 2 * z + dz;
-            if (sx < pw && sz < ph) m = std::max(m, prev[size_t(sz) * pw + sx]);
-          }
-        next[size_t(z) * nw + x] = m;
-      }
-    p.w.push_back(nw);
-    p.h.push_back(nh);
-    p.levels.push_back(std::move(next));
-  }
-  return p;
-}
 
 struct Candidate {
   double bound;  // a lower bound of the squared ratio to every cell under the node
@@ -105,24 +73,22 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
   cm.height = nz;
   cm.data.resize(size_t(nx) * nz * 2);
 
-  std::vector<float> cellMax(size_t(nx) * nz);
-  for (int z = 0; z < nz; ++z)
-    for (int x = 0; x < nx; ++x)
-      cellMax[size_t(z) * nx + x] =
-          std::max({hf.at(x, z), hf.at(x + 1, z), hf.at(x, z + 1), hf.at(x + 1, z + 1)});
-  std::vector<float> apex(cellMax.size());
+  // The march's own max pyramid (terrain/max_mip.h): level 0 holds each cell's highest
+  // corner. Its padding nodes hold MaxMip::kEmpty, below any apex, so the search below
+  // never offers them.
+  const MaxMip pyr = buildMaxMip(hf);
+  const MaxMip::Level& cellMax = pyr.levels[0];
+  std::vector<float> apex(size_t(nx) * nz);
   for (int z = 0; z < nz; ++z)
     for (int x = 0; x < nx; ++x) {
       float m = -INFINITY;
       for (int dz = -1; dz <= 1; ++dz)
         for (int dx = -1; dx <= 1; ++dx) {
           int sx = x + dx, sz = z + dz;
-          if (sx >= 0 && sx < nx && sz >= 0 && sz < nz)
-            m = std::max(m, cellMax[size_t(sz) * nx + sx]);
+          if (sx >= 0 && sx < nx && sz >= 0 && sz < nz) m = std::max(m, cellMax.at(sx, sz));
         }
       apex[size_t(z) * nx + x] = m;
     }
-  const MaxPyramid pyr = buildPyramid(cellMax, nx, nz);
   const int top = int(pyr.levels.size()) - 1;
 
   // A node's bound: no cell under it is higher than its maximum m, nor nearer C than the
@@ -131,7 +97,7 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
   // bounds, which saves a square root per node.
   constexpr double kNone = double(ConeMap::kMaxRatio) * double(ConeMap::kMaxRatio);
   auto boundOf = [&](int cx, int cz, float hb, int level, int x, int z) {
-    const float m = pyr.at(level, x, z);
+    const float m = pyr.levels[size_t(level)].at(x, z);
     if (m <= hb) return kNone;
     // Node footprint in cells: [x0, x1) x [z0, z1). Cell C is [cx, cx+1) x [cz, cz+1).
     const int x0 = x << level, z0 = z << level;
@@ -148,13 +114,14 @@ ConeMap bakeConeMap(const Heightfield& hf, int threads, const std::function<void
     double best;     // the least squared ratio found, or a conservative bound of it
     int argX, argZ;  // the leaf that gave best, or -1
   };
-  // The children of node c that exist (a level's last column or row may have no pair).
+  // The children of node c that exist (a level narrower than two along an axis has one).
   auto forEachChild = [&](const Candidate& c, auto&& visit) {
     const int cl = c.level - 1;
+    const MaxMip::Level& below = pyr.levels[size_t(cl)];
     for (int dz = 0; dz < 2; ++dz)
       for (int dx = 0; dx < 2; ++dx) {
         const int kx = 2 * c.x + dx, kz = 2 * c.z + dz;
-        if (kx < pyr.w[size_t(cl)] && kz < pyr.h[size_t(cl)]) visit(cl, kx, kz);
+        if (kx < below.width && kz < below.height) visit(cl, kx, kz);
       }
   };
   // Greatest bound first: a stack's top and a heap's front are then the least.
