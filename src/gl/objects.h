@@ -1,5 +1,5 @@
 // Owning handles for GL object names (textures, buffers, framebuffers, vertex arrays,
-// queries): move-only, deleted with their owner, so no pass keeps lists of raw names to
+// queries, samplers): move-only, deleted with their owner, so no pass keeps lists of raw names to
 // free by hand. Each is created with the DSA glCreate* call of its kind.
 #pragma once
 
@@ -63,12 +63,33 @@ struct QueryTraits {
   static void create(GLenum target, GLuint* n) { glCreateQueries(target, 1, n); }
   static void destroy(GLuint n) { glDeleteQueries(1, &n); }
 };
+struct SamplerTraits {
+  static void create(GLuint* n) { glCreateSamplers(1, n); }
+  static void destroy(GLuint n) { glDeleteSamplers(1, &n); }
+};
 
 using Texture = Handle<TextureTraits>;
 using Buffer = Handle<BufferTraits>;
 using Framebuffer = Handle<FramebufferTraits>;
 using VertexArray = Handle<VertexArrayTraits>;
 using Query = Handle<QueryTraits>;
+using Sampler = Handle<SamplerTraits>;
+
+// Bilinear at level 0, clamped at the edges: how the passes that resample the renderer's
+// images (the reprojection, the viewer's display) read them. Bound to their units, it
+// overrides the textures' own sampling, and llvmpipe compiles a variant of a program
+// for each kind of sampling it meets: through one sampler, a pass meets one.
+inline void setLinearClampSampling(GLuint sampler) {
+  glSamplerParameteri(sampler, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+inline Sampler makeLinearClampSampler() {
+  Sampler s = Sampler::create();
+  setLinearClampSampling(s.get());
+  return s;
+}
 
 // A uniform buffer of fixed size, filled with glNamedBufferSubData.
 inline Buffer createUniformBuffer(GLsizeiptr bytes) {

@@ -363,8 +363,6 @@ struct Renderer::Impl {
   void ensureTargets(int w, int h) {
     if (w == targetW && h == targetH) return;
     for (int i = 0; i < 4; ++i) {
-      // GL's default sampling parameters: the reprojection's warm-up draws with a
-      // texture like these (render/reprojection.cpp).
       targets[i] = gl::Texture::create(GL_TEXTURE_2D);
       glTextureStorage2D(targets[i].get(), 1, GL_RGBA32F, w, h);
       glNamedFramebufferTexture(fbo.get(), GLenum(GL_COLOR_ATTACHMENT0 + i), targets[i].get(), 0);

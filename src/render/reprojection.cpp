@@ -23,6 +23,9 @@ constexpr glm::ivec2 kOffsets[4] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
 // frame's.
 constexpr glm::ivec2 kWarmUpSize{6, 6};
 
+constexpr GLuint kInputUnits[3] = {ids::kUnitReprojectFresh, ids::kUnitReprojectFreshAux,
+                                   ids::kUnitReprojectHistory};
+
 }  // namespace
 
 struct Reprojection::Impl {
@@ -36,6 +39,9 @@ struct Reprojection::Impl {
   // Each has its own size: a frame of a new size (the viewer's resolution scale)
   // reprojects the old one's.
   gl::Texture history[2];
+  // Every input is read through it: the history's Catmull-Rom reads are bilinear and
+  // clamped, and the fresh quarter's texel fetches do not mind.
+  gl::Sampler sampler = gl::makeLinearClampSampler();
   glm::ivec2 size[2]{};
   int current = 0;
   bool haveHistory = false;
@@ -46,12 +52,10 @@ struct Reprojection::Impl {
     if (size[i] == want) return;
     history[i] = gl::Texture::create(GL_TEXTURE_2D);
     glTextureStorage2D(history[i].get(), 1, GL_RGBA32F, want.x, want.y);
-    // Linear for the shader's Catmull-Rom reads and the display's upscale.
-    glTextureParameteri(history[i].get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(history[i].get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(history[i].get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(history[i].get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     size[i] = want;
+  }
+  void bindSampler(GLuint s) {
+    for (GLuint unit : kInputUnits) glBindSampler(unit, s);
   }
 };
 
@@ -59,10 +63,11 @@ Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.program = m.programs.get("render/fullscreen.vert", "render/reproject.frag");
   // llvmpipe compiles a program's machine code at its first draw, one variant for each
-  // kind of texture it reads, and whether a side is a power of two is part of the kind:
-  // one draw now, of textures whose sides are not (as the frames' are not, nearly
-  // always), so that the first moving frames do not wait for it (200 ms each for the
-  // two variants that 2x2 textures left to compile).
+  // kind of texture it reads: its sampling (one sampler here) and whether a side is a
+  // power of two. One draw now, of textures whose sides are not (as the frames' are
+  // not, nearly always), so that the first moving frames do not wait for it (200 ms
+  // each for the two variants that 2x2 textures, sampled each by its own parameters,
+  // left to compile).
   m.ensureTarget(0, kWarmUpSize);
   m.ensureTarget(1, kWarmUpSize);
   glNamedFramebufferTexture(m.fbo.get(), GL_COLOR_ATTACHMENT0, m.history[0].get(), 0);
@@ -70,16 +75,11 @@ Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
   glViewport(0, 0, kWarmUpSize.x, kWarmUpSize.y);
   glUseProgram(m.program);
   glBindVertexArray(m.vao.get());
-  // The fresh quarter comes from the renderer's targets, which keep GL's default
-  // sampling parameters (sampling is part of a variant too): a texture like them.
-  gl::Texture freshLike = gl::Texture::create(GL_TEXTURE_2D);
-  glTextureStorage2D(freshLike.get(), 1, GL_RGBA32F, kWarmUpSize.x, kWarmUpSize.y);
-  glBindTextureUnit(ids::kUnitReprojectFresh, freshLike.get());
-  glBindTextureUnit(ids::kUnitReprojectFreshAux, freshLike.get());
-  glBindTextureUnit(ids::kUnitReprojectHistory, m.history[1].get());
+  for (GLuint unit : kInputUnits) glBindTextureUnit(unit, m.history[1].get());
+  m.bindSampler(m.sampler.get());
   glProgramUniform2f(m.program, 9, float(kWarmUpSize.x), float(kWarmUpSize.y));
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  glFinish();  // the draw, and so the JIT, before freshLike goes
+  m.bindSampler(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -134,7 +134,10 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   axes(5, then, m.haveHistory ? double(thenSize.x) / double(thenSize.y) : aspect);
   glProgramUniform3f(m.program, 8, thenEye.x, thenEye.y, thenEye.z);
   glProgramUniform2f(m.program, 9, float(width), float(height));
+  // Unbound after: other passes read these units through their textures' own sampling.
+  m.bindSampler(m.sampler.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  m.bindSampler(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
   m.current = read;

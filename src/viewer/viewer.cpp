@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/memory.h"
+#include "gl/objects.h"
 #include "core/tonemap.h"
 #include "render/camera.h"
 #include "render/frame_setup.h"
@@ -94,10 +95,7 @@ Viewer::Viewer(const ViewerOptions& options) : options_(options) {
   reprojection_ = std::make_unique<Reprojection>();
   glCreateVertexArrays(1, &vao_);
   glCreateSamplers(1, &displaySampler_);
-  glSamplerParameteri(displaySampler_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glSamplerParameteri(displaySampler_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glSamplerParameteri(displaySampler_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glSamplerParameteri(displaySampler_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl::setLinearClampSampling(displaySampler_);
   camera_ = CameraController(session_->scene().camera, [this](double x, double z) {
     return surfaceHeight(session_->terrain().heightfield, session_->terrain().frame, x, z);
   });
@@ -528,10 +526,7 @@ void Viewer::renderFrame() {
     if (!moved_ && samples_ > 0) {
       if (preview_) glDeleteTextures(1, &preview_);
       glCreateTextures(GL_TEXTURE_2D, 1, &preview_);
-      glTextureStorage2D(preview_, 1, GL_RGBA32F, renderW_, renderH_);
-      glTextureParameteri(preview_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-      glTextureParameteri(preview_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTextureParameteri(preview_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glTextureStorage2D(preview_, 1, GL_RGBA32F, renderW_, renderH_);  // shown by displaySampler_
       glCopyImageSubData(
           showingReprojection_ ? reprojection_->texture() : session_->renderer().radianceTexture(),
           GL_TEXTURE_2D, 0, 0, 0, 0, preview_, GL_TEXTURE_2D, 0, 0, 0, 0, renderW_, renderH_, 1);

@@ -93,9 +93,9 @@ class Viewer final : public ScriptTarget {
   CameraController camera_;
   unsigned displayProgram_ = 0, vao_ = 0;
   // The display samples every image it shows (the renderer's accumulation, the
-  // reprojection's, a preview) through this one sampler: llvmpipe compiles a variant of a
-  // program for each texture's sampling parameters, and with the textures' own the
-  // first still frame after a move waited for one (about 60 ms with a cold Mesa cache).
+  // reprojection's, a preview) through this one sampler (gl::setLinearClampSampling):
+  // with the textures' own sampling, the first still frame after a move waited about
+  // 60 ms for the driver to compile a variant (a cold Mesa cache).
   unsigned displaySampler_ = 0;
   std::unique_ptr<ProgramCache> displayPrograms_;
   std::unique_ptr<Reprojection> reprojection_;
