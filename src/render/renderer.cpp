@@ -290,9 +290,17 @@ struct Renderer::Impl {
     glBindTextureUnit(ids::kUnitMasks, masks.get());
     glBindTextureUnit(ids::kUnitSunShadow, sunShadow.get());
     glBindTextureUnit(ids::kUnitCloudShadow, cloudShadow.get());
+    // The radiance sums the samples. The per-pixel record and the AOVs are the first
+    // sample's: drawSample sets the blend constant to 1 for it and 0 after, so a later
+    // sample keeps what is there (src * 0 + dst * 1, exact for the finite values the
+    // shader writes). A constant, not a write mask: the mask is part of llvmpipe's
+    // program state, and a second state would be a second JIT (0.5 s) at every start.
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE);
-    glDisablei(GL_BLEND, 1);
+    for (GLuint target = 1; target < 4; ++target) {
+      glEnablei(GL_BLEND, target);
+      glBlendFunci(target, GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
+    }
     glEnable(GL_SCISSOR_TEST);
   }
 
@@ -315,10 +323,8 @@ struct Renderer::Impl {
       const LightUniforms lights = makeLightUniforms(scene, cam);
       glNamedBufferSubData(lightUbo.get(), 0, sizeof lights, &lights);
     }
-    // Only the first, unjittered sample writes the per-pixel record.
-    const GLboolean auxMask = sampleIndex == 0 ? GL_TRUE : GL_FALSE;
-    for (GLuint target = 1; target < 4; ++target)
-      glColorMaski(target, auxMask, auxMask, auxMask, auxMask);
+    // Only the first, unjittered sample writes the per-pixel record (see beginPass).
+    glBlendColor(0.0f, 0.0f, 0.0f, sampleIndex == 0 ? 1.0f : 0.0f);
     const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
@@ -336,9 +342,10 @@ struct Renderer::Impl {
       }
   }
 
-  // llvmpipe compiles a program's machine code at its first draw in each state (the aux
-  // output's write mask differs between sample 0 and the rest), which can take seconds:
-  // one-pixel draws in both states move that out of the frames that are timed or seen.
+  // llvmpipe compiles a program's machine code at its first draw in each state, which
+  // takes about 0.5 s here for the default scene's program: one-pixel draws of the first
+  // sample and of a later one move that out of the frames that are timed or seen. Both
+  // are one state (see drawSample), so the second draw compiles nothing.
   void warmUpDraws(const Scene& scene, const CameraBasis& cam) {
     for (int s = 0; s < 2; ++s) drawSample(scene, cam, 1, 1, s, 1, {});
     glFinish();
@@ -346,9 +353,7 @@ struct Renderer::Impl {
 
   void endPass() {
     glDisable(GL_SCISSOR_TEST);
-    glDisablei(GL_BLEND, 0);
-    for (GLuint target = 1; target < 4; ++target)
-      glColorMaski(target, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (GLuint target = 0; target < 4; ++target) glDisablei(GL_BLEND, target);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
