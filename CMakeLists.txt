@@ -62,6 +62,7 @@ add_library(terramarch_core STATIC
   src/core/error.cpp
   src/core/input_file.cpp
   src/core/image_io.cpp
+  src/core/mip_chain.cpp
   src/core/parallel.cpp
   src/core/hash.cpp
   src/core/progress.cpp

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/mip_chain.h"
 #include "core/tonemap.h"
 #include "terrain/heightfield.h"
 #include "test_util.h"
@@ -257,4 +258,78 @@ TEST(ToneMap, SrgbRoundTripAndAcesIsMonotone) {
     prev = y;
   }
   EXPECT_EQ(acesFilmic(0.0f), 0.0f);
+}
+
+// --- CPU mip chains (core/mip_chain.h), which the renderer uploads instead of asking the
+// driver for them.
+
+TEST(MipChain, LevelsAreSizedAsGlSizesThemAndEachKeepsTheMean) {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{
+           {1025, 1025}, {512, 512}, {3, 7}, {1, 5}, {1000, 3}, {1, 1}}) {
+    Image img = makeImage(w, h, 2);
+    uint32_t state = 12345u;
+    for (float& v : img.pixels) {
+      state = state * 1664525u + 1013904223u;
+      v = float(state >> 8) / float(1u << 24) * 100.0f;
+    }
+    auto mean = [](const Image& i, int c) {
+      double sum = 0.0;
+      for (size_t p = 0; p < size_t(i.width) * i.height; ++p) sum += i.pixels[p * 2 + c];
+      return sum / (double(i.width) * i.height);
+    };
+    const std::vector<Image> chain = mipChain(img);
+    ASSERT_EQ(int(chain.size()), mipLevelCount(std::max(w, h))) << w << "x" << h;
+    for (size_t l = 1; l < chain.size(); ++l) {
+      EXPECT_EQ(chain[l].width, std::max(1, chain[l - 1].width / 2))
+          << w << "x" << h << " level " << l;
+      EXPECT_EQ(chain[l].height, std::max(1, chain[l - 1].height / 2))
+          << w << "x" << h << " level " << l;
+      // Area averaging counts every texel above once, by its area: the mean stays.
+      for (int c = 0; c < 2; ++c)
+        EXPECT_NEAR(mean(chain[l], c), mean(img, c), 1e-4) << w << "x" << h << " level " << l;
+    }
+    EXPECT_EQ(chain.back().width, 1);
+    EXPECT_EQ(chain.back().height, 1);
+  }
+}
+
+TEST(MipChain, AnOddAxisWeighsItsTexelsByTheirOverlap) {
+  // 5 texels onto 2: each covers 2.5 of them, sharing the middle one.
+  Image row = makeImage(5, 1, 1);
+  row.pixels = {1.0f, 2.0f, 4.0f, 8.0f, 16.0f};
+  const Image half = halveImage(row);
+  ASSERT_EQ(half.width, 2);
+  EXPECT_NEAR(half.pixels[0], (1.0f + 2.0f + 0.5f * 4.0f) / 2.5f, 1e-6);
+  EXPECT_NEAR(half.pixels[1], (0.5f * 4.0f + 8.0f + 16.0f) / 2.5f, 1e-5);
+  // 3 onto 1: the plain mean, the last texel not dropped.
+  Image three = makeImage(1, 3, 1);
+  three.pixels = {0.0f, 3.0f, 6.0f};
+  EXPECT_NEAR(halveImage(three).pixels[0], 3.0f, 1e-6);
+  // A constant stays the constant.
+  for (const Image& level : mipChain(makeImage(37, 11, 3, 0.7f)))
+    for (float v : level.pixels) EXPECT_NEAR(v, 0.7f, 1e-6);
+}
+
+TEST(MipChain, SrgbLevelsAverageInLinearLightAndLevelZeroKeepsTheBytes) {
+  Image checker = makeImage(4, 4, 3);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x)
+      for (int c = 0; c < 3; ++c) checker.at(x, y, c) = float((x + y) & 1);
+  const std::vector<Srgb8Level> chain = srgb8MipChain(checker);
+  ASSERT_EQ(chain.size(), 3u);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x)
+      EXPECT_EQ(chain[0].rgba[size_t(y * 4 + x) * 4], (x + y) & 1 ? 255 : 0);
+  // Half the light: sRGB 0.735, byte 188 (an average of the encoded values gives 128).
+  for (const Srgb8Level& level : {chain[1], chain[2]})
+    for (size_t p = 0; p < level.rgba.size(); p += 4) {
+      EXPECT_EQ(level.rgba[p], 188);
+      EXPECT_EQ(level.rgba[p + 3], 255);
+    }
+  // Every 8-bit value survives level 0, and a grey image is spread to RGB.
+  Image grey = makeImage(256, 1, 1);
+  for (int i = 0; i < 256; ++i) grey.pixels[size_t(i)] = float(i) / 255.0f;
+  const Srgb8Level level0 = srgb8MipChain(grey)[0];
+  for (int i = 0; i < 256; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(level0.rgba[size_t(i) * 4 + c], i);
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/ids.h"
+#include "core/mip_chain.h"
 #include "gl/context.h"
 #include "gl/gl.h"
 #include "gl/objects.h"
@@ -73,21 +75,42 @@ gl::Texture coneTexture(const std::optional<ConeMap>& map) {
   return tex;
 }
 
-// An sRGB-encoded image as an sRGB texture with a full mip chain, trilinear, anisotropic
-// up to anisotropy; a grey image is spread to RGB. Empty for an empty image.
+// The GL pixel format of a float image's channels.
+GLenum floatFormat(int channels) {
+  TM_CHECK(channels >= 1 && channels <= 4);
+  const GLenum formats[4] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
+  return formats[channels - 1];
+}
+
+// Uploads a CPU mip chain (core/mip_chain.h) as levels 0.. of a 2D texture, or of cube
+// face `face` (0-5, GL's order) of a cube map.
+void uploadMipChain(GLuint tex, const std::vector<Image>& chain, int face = -1) {
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (size_t level = 0; level < chain.size(); ++level) {
+    const Image& img = chain[level];
+    const GLenum format = floatFormat(img.channels);
+    if (face < 0)
+      glTextureSubImage2D(tex, GLint(level), 0, 0, img.width, img.height, format, GL_FLOAT,
+                          img.pixels.data());
+    else
+      glTextureSubImage3D(tex, GLint(level), 0, 0, face, img.width, img.height, 1, format, GL_FLOAT,
+                          img.pixels.data());
+  }
+}
+
+// An sRGB-encoded image as an sRGB texture with a full mip chain (core/mip_chain.h
+// srgb8MipChain), trilinear, anisotropic up to anisotropy; a grey image is spread to
+// RGB. Empty for an empty image.
 gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
   if (img.width == 0) return {};
-  std::vector<float> rgb(size_t(img.width) * img.height * 3);
-  for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
-    for (int c = 0; c < 3; ++c)
-      rgb[p * 3 + c] = img.pixels[p * img.channels + std::min(c, img.channels - 1)];
+  const std::vector<Srgb8Level> chain = srgb8MipChain(img);
   gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
   const GLuint tex = texture.get();
-  glTextureStorage2D(tex, mipLevelCount(std::max(img.width, img.height)), GL_SRGB8_ALPHA8,
-                     img.width, img.height);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(tex, 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT, rgb.data());
-  glGenerateTextureMipmap(tex);
+  glTextureStorage2D(tex, GLsizei(chain.size()), GL_SRGB8_ALPHA8, img.width, img.height);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (size_t level = 0; level < chain.size(); ++level)
+    glTextureSubImage2D(tex, GLint(level), 0, 0, chain[level].width, chain[level].height, GL_RGBA,
+                        GL_UNSIGNED_BYTE, chain[level].rgba.data());
   glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GLint(wrap));
@@ -97,18 +120,19 @@ gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
 }
 
 // Two or three numbers per heightfield sample as half floats with a box-filtered mip
-// chain, trilinear and clamped: the shading reads them by the pixel's footprint.
+// chain (core/mip_chain.h), trilinear and clamped: the shading reads them by the pixel's
+// footprint.
 template <typename Vec>
 gl::Texture perSample(int width, int height, const std::vector<Vec>& values) {
   static_assert(Vec::length() == 2 || Vec::length() == 3);
   const bool rgb = Vec::length() == 3;
+  Image level0 = makeImage(width, height, Vec::length());
+  std::memcpy(level0.pixels.data(), values.data(), level0.pixels.size() * sizeof(float));
+  const std::vector<Image> chain = mipChain(std::move(level0));
   gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
   const GLuint tex = texture.get();
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureStorage2D(tex, mipLevelCount(std::max(width, height)), rgb ? GL_RGB16F : GL_RG16F, width,
-                     height);
-  glTextureSubImage2D(tex, 0, 0, 0, width, height, rgb ? GL_RGB : GL_RG, GL_FLOAT, values.data());
-  glGenerateTextureMipmap(tex);
+  glTextureStorage2D(tex, GLsizei(chain.size()), rgb ? GL_RGB16F : GL_RG16F, width, height);
+  uploadMipChain(tex, chain);
   glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -233,12 +257,9 @@ struct Renderer::Impl {
     // layer's mean, stands for the ground beyond the square.
     cloudShadow = gl::Texture::create(GL_TEXTURE_2D);
     const GLuint tex = cloudShadow.get();
-    glTextureStorage2D(tex, 1 + int(std::floor(std::log2(double(map.size)))), GL_R32F, map.size,
-                       map.size);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage2D(tex, 0, 0, 0, map.size, map.size, GL_RED, GL_FLOAT,
-                        map.transmittance.data());
-    glGenerateTextureMipmap(tex);
+    const std::vector<Image> chain = mipChain(Image{map.size, map.size, 1, map.transmittance});
+    glTextureStorage2D(tex, GLsizei(chain.size()), GL_R32F, map.size, map.size);
+    uploadMipChain(tex, chain);
     glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -539,17 +560,9 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   m.skyCube = gl::Texture::create(GL_TEXTURE_CUBE_MAP);
   const GLuint cube = m.skyCube.get();
   glTextureStorage2D(cube, mipLevelCount(size), GL_RGBA16F, size, size);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  // All six faces in one RGBA upload.
-  std::vector<float> rgba(size_t(size) * size * 6 * 4, 1.0f);
-  for (int face = 0; face < 6; ++face) {
-    const auto& px = sky.cube.faces[size_t(face)].pixels;
-    float* dst = rgba.data() + size_t(face) * size * size * 4;
-    for (size_t i = 0; i < size_t(size) * size; ++i)
-      for (int c = 0; c < 3; ++c) dst[i * 4 + c] = px[i * 3 + c];
-  }
-  glTextureSubImage3D(cube, 0, 0, 0, 0, size, size, 6, GL_RGBA, GL_FLOAT, rgba.data());
-  glGenerateTextureMipmap(cube);
+  // Each face's chain alone, as GL's own generation for a cube (alpha is 1: RGB uploads).
+  for (int face = 0; face < 6; ++face)
+    uploadMipChain(cube, mipChain(sky.cube.faces[size_t(face)]), face);
   glTextureParameteri(cube, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(cube, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   clampToEdge(cube);
