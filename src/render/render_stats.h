@@ -17,6 +17,8 @@ struct RenderStats {
   double gpuQueryMs = 0.0;  // GL_TIME_ELAPSED over the same passes (unreliable on llvmpipe)
   double compileMs = 0.0;   // 0 when the program came from the cache
   double warmupMs = 0.0;    // the driver's first draws of the program (its JIT), before frameMs
+  // The terrain's textures: their upload, and the wait for the slopes and masks computed
+  // beside the warm-up.
   double uploadMs = 0.0;
   // The clouds' and the sun's shadow maps, baked and uploaded (0 when reused or unused).
   double cloudShadowMs = 0.0;

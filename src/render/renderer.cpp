@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <future>
+#include <memory>
 #include <limits>
 #include <map>
 #include <optional>
@@ -119,25 +121,29 @@ gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
   return texture;
 }
 
-// Two or three numbers per heightfield sample as half floats with a box-filtered mip
-// chain (core/mip_chain.h), trilinear and clamped: the shading reads them by the pixel's
-// footprint.
-template <typename Vec>
-gl::Texture perSample(int width, int height, const std::vector<Vec>& values) {
-  static_assert(Vec::length() == 2 || Vec::length() == 3);
-  const bool rgb = Vec::length() == 3;
-  Image level0 = makeImage(width, height, Vec::length());
-  std::memcpy(level0.pixels.data(), values.data(), level0.pixels.size() * sizeof(float));
-  const std::vector<Image> chain = mipChain(std::move(level0));
+// Storage for channels (2 or 3) numbers per heightfield sample as half floats with a
+// full mip chain, trilinear and clamped: the shading reads them by the pixel's
+// footprint. Its levels go up later (uploadMipChain).
+gl::Texture perSampleTexture(int width, int height, int channels) {
+  TM_CHECK(channels == 2 || channels == 3);
   gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
   const GLuint tex = texture.get();
-  glTextureStorage2D(tex, GLsizei(chain.size()), rgb ? GL_RGB16F : GL_RG16F, width, height);
-  uploadMipChain(tex, chain);
+  glTextureStorage2D(tex, mipLevelCount(std::max(width, height)),
+                     channels == 3 ? GL_RGB16F : GL_RG16F, width, height);
   glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   return texture;
+}
+
+// The mip chain of per-sample vectors (glm::vec2 or vec3), on the CPU.
+template <typename Vec>
+std::vector<Image> perSampleLevels(int width, int height, const std::vector<Vec>& values) {
+  Image level0 = makeImage(width, height, Vec::length());
+  TM_CHECK(values.size() * Vec::length() == level0.pixels.size());
+  std::memcpy(level0.pixels.data(), values.data(), level0.pixels.size() * sizeof(float));
+  return mipChain(std::move(level0));
 }
 
 // The terrain pass's program for one feature mask, with its defines (computed once).
@@ -155,6 +161,15 @@ struct Renderer::Impl {
   gl::Texture heights, cones, relaxedCones, maxMip;
   gl::Texture materials[3];
   gl::Texture colourMap, slopes, masks;
+  // Textures whose levels a worker thread is still computing (setTerrain): their storage
+  // and sampling are final, so the driver can compile the terrain program against them
+  // on this thread meanwhile (a warm-up draw, about 0.5 s of JIT on llvmpipe, reads no
+  // texel that matters); the levels go up before the first draw that is kept.
+  struct PendingLevels {
+    GLuint texture = 0;
+    std::future<std::vector<Image>> levels;
+  };
+  std::vector<PendingLevels> pendingLevels;
   // The sun's shadow height map (terrain/sun_shadow.h), baked on first use and again
   // whenever the sun's direction is not the one it was baked for (sunShadowFor).
   gl::Texture sunShadow;
@@ -277,7 +292,19 @@ struct Renderer::Impl {
 
   // Binds the terrain program, its inputs and the accumulation targets; clears them
   // when starting a new accumulation.
-  void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear) {
+  // Waits for the pending levels and uploads them; their time counts as upload time.
+  void finishPendingUploads() {
+    if (pendingLevels.empty()) return;
+    const auto t0 = Clock::now();
+    std::vector<PendingLevels> pending = std::move(pendingLevels);
+    pendingLevels.clear();
+    for (PendingLevels& p : pending) uploadMipChain(p.texture, p.levels.get());
+    uploadMs += msSince(t0);
+  }
+
+  // warmUp: the pass only compiles (warmUpDraws), so the pending levels may wait.
+  void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear, bool warmUp = false) {
+    if (!warmUp) finishPendingUploads();
     const MarchMethod method = scene.render.method;
     const FeatureMask features = featuresFor(scene);
     const bool aovs = (features & kFeatureAov) != 0;
@@ -435,6 +462,8 @@ void Renderer::setTerrain(const TerrainAsset& t) {
                                     std::to_string(hf.height) +
                                     " exceeds the GL texture limit of " + std::to_string(maxSize));
   Impl& m = *impl_;
+  m.finishPendingUploads();  // the last map's, before its textures go
+  m.uploadMs = 0.0;
   m.heights = gl::Texture::create(GL_TEXTURE_2D);
   const GLuint heights = m.heights.get();
   // R32F: llvmpipe filters 8-bit unorm in 8-bit fixed point, and the march needs the
@@ -479,13 +508,25 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   m.colourMap = srgbMipmapped(t.colourMap, GL_CLAMP_TO_EDGE, anisotropy);
 
   // The shading slopes (terrain/heightfield.h sampleSlopes) and the material masks
-  // (terrain/masks.h), read by the pixel's footprint.
-  m.slopes = perSample(hf.width, hf.height, sampleSlopes(hf, t.frame));
-  m.masks = perSample(hf.width, hf.height, loadOrBakeTerrainMasks(hf, t.frame).values);
+  // (terrain/masks.h), read by the pixel's footprint: computed (the masks baked, 0.3 s
+  // for 1025^2 here, unless cached) on a worker thread while this one compiles. The
+  // worker has its own copy of the map, whatever becomes of the asset.
+  m.slopes = perSampleTexture(hf.width, hf.height, 2);
+  m.masks = perSampleTexture(hf.width, hf.height, 3);
+  auto map = std::make_shared<const Heightfield>(hf);
+  const TerrainFrame frame = t.frame;
+  m.pendingLevels.push_back({m.slopes.get(), std::async(std::launch::async, [map, frame] {
+                               return perSampleLevels(map->width, map->height,
+                                                      sampleSlopes(*map, frame));
+                             })});
+  m.pendingLevels.push_back({m.masks.get(), std::async(std::launch::async, [map, frame] {
+                               return perSampleLevels(map->width, map->height,
+                                                      loadOrBakeTerrainMasks(*map, frame).values);
+                             })});
   m.terrain = &t;
   m.sunShadow = gl::Texture();  // another map: baked again on first use
   glFinish();
-  m.uploadMs = msSince(t0);
+  m.uploadMs += msSince(t0);
 }
 
 void Renderer::Impl::prefilter(const SkyAsset& sky) {
@@ -608,7 +649,7 @@ void Renderer::warmUp(const Scene& authored, int width, int height) {
   Impl& m = *impl_;
   std::optional<Scene> storage;
   const Scene& scene = methodResolved(authored, m.terrain, storage);
-  m.beginPass(m.interactiveProgram(scene), scene, width, height, true);
+  m.beginPass(m.interactiveProgram(scene), scene, width, height, true, true);
   m.warmUpDraws(scene, makeCamera(scene.camera));
   m.endPass();
 }
@@ -718,7 +759,7 @@ RenderOutput Renderer::render(const Scene& authored,
   }
   m.sunShadowMs = 0.0;
   m.cloudShadowMs = 0.0;
-  m.beginPass(prog.program, scene, W, H, true);  // bakes the shadow maps if it must
+  m.beginPass(prog.program, scene, W, H, true, true);  // bakes the shadow maps if it must
   st.sunShadowMs = m.sunShadowMs;
   st.cloudShadowMs = m.cloudShadowMs;
   const CameraBasis cam = makeCamera(scene.camera);
@@ -727,6 +768,7 @@ RenderOutput Renderer::render(const Scene& authored,
     m.warmUpDraws(scene, cam);  // out of frameMs
     st.warmupMs = msSince(tw);
     m.beginPass(prog.program, scene, W, H, true);
+    st.uploadMs = m.uploadMs;  // now with the levels that waited for the warm-up
   }
   const int tile = scene.render.tileSize;
   const int totalDraws = tileCount(W, H, tile) * spp;
