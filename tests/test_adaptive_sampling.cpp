@@ -92,3 +92,28 @@ TEST(AdaptiveSampling, OnTheDefaultSceneItBeatsFixedSamplingForTheSamplesItTakes
       adaptiveMse, int(std::ceil(mean)), fixedMse);
   EXPECT_LT(adaptiveMse, fixedMse);
 }
+
+// render.first_sample: a render split into disjoint sample ranges (over machines, say)
+// averages to the render of them all, and the ranges are different samples.
+TEST(SampleRanges, TheMeanOfDisjointRangesIsTheWholeRender) {
+  const LoadedScene loaded = defaultSceneAt(64, 36);
+  Scene s = loaded.scene;
+  s.render.spp = 8;
+  const RenderOutput whole = test::renderWithSky(s, loaded.terrain, loaded.sky);
+  s.render.spp = 4;
+  const RenderOutput first = test::renderWithSky(s, loaded.terrain, loaded.sky);
+  s.render.firstSample = 4;
+  const RenderOutput second = test::renderWithSky(s, loaded.terrain, loaded.sky);
+  ASSERT_EQ(whole.radiance.pixels.size(), first.radiance.pixels.size());
+  double worst = 0.0;
+  size_t differ = 0;
+  for (size_t i = 0; i < whole.radiance.pixels.size(); ++i) {
+    const double mean = 0.5 * (double(first.radiance.pixels[i]) + second.radiance.pixels[i]);
+    worst = std::max(worst, std::abs(mean - whole.radiance.pixels[i]) /
+                                std::max(1e-3, double(whole.radiance.pixels[i])));
+    if (first.radiance.pixels[i] != second.radiance.pixels[i]) ++differ;
+  }
+  EXPECT_LT(worst, 1e-5);  // float sums in another order
+  // Other jitters and random numbers: most pixels (an edge, a texture, a penumbra) differ.
+  EXPECT_GT(differ, whole.radiance.pixels.size() / 4);
+}

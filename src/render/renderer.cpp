@@ -360,8 +360,9 @@ struct Renderer::Impl {
                   int tile, const std::function<void()>& afterTile,
                   const AdaptiveSampler* adaptive = nullptr, int tileBegin = 0,
                   int tileEnd = std::numeric_limits<int>::max(), const PixelGrid& grid = {}) {
-    FrameUniforms u = makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame,
-                                        w * grid.stride, h * grid.stride, sampleIndex, grid);
+    FrameUniforms u =
+        makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w * grid.stride,
+                          h * grid.stride, scene.render.firstSample + sampleIndex, grid);
     glNamedBufferSubData(frameUbo.get(), 0, sizeof u, &u);
     if (!scene.objects.empty()) {
       const ObjectUniforms objs = makeObjectUniforms(scene, cam);
@@ -371,7 +372,8 @@ struct Renderer::Impl {
       const LightUniforms lights = makeLightUniforms(scene, cam);
       glNamedBufferSubData(lightUbo.get(), 0, sizeof lights, &lights);
     }
-    // Only the first, unjittered sample writes the per-pixel record (see beginPass).
+    // Only the pass's first sample writes the per-pixel record (see beginPass): the pixel's
+    // centre, unless render.first_sample moved the range off sample 0.
     glBlendColor(0.0f, 0.0f, 0.0f, sampleIndex == 0 ? 1.0f : 0.0f);
     const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
     for (int ty = 0; ty < tilesY; ++ty)

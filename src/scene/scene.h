@@ -307,6 +307,11 @@ struct RenderDesc {
   int width = 960;
   int height = 540;
   int spp = 4;
+  // The index of the first sample (its jitter and its random numbers): renders of
+  // disjoint ranges [firstSample, firstSample + spp) are independent estimates, and their
+  // mean is the render of the union (a render split over machines; an unbiased
+  // reference). Sample 0 is the pixel's centre.
+  int firstSample = 0;
   // Adaptive sampling (render/adaptive.h): a pixel stops once the standard error of its
   // mean luminance is below this fraction of it; spp is then the cap. 0 = off.
   double noiseThreshold = 0.0;

@@ -134,6 +134,7 @@ json renderJson(const RenderDesc& r) {
   return {{"width", r.width},
           {"height", r.height},
           {"spp", r.spp},
+          {"first_sample", r.firstSample},
           {"noise_threshold", r.noiseThreshold},
           {"method", enumName(r.method)},
           {"steps", r.steps},
