@@ -302,6 +302,25 @@ TEST(Masks, AValleyGathersTheFlowAndIsConcave) {
   }
 }
 
+TEST(Masks, OnATiltedPlaneEachSampleDrainsTheRowsAboveIt) {
+  // Sloping down towards +z: every sample's steepest lower neighbour is the one straight
+  // below (a diagonal drops as much over a longer run), so row z drains z + 1 samples,
+  // and after the 5x5 widening it shows the row two below: min(z + 3, rows) samples.
+  const int w = 9, rows = 40;
+  Heightfield hf = makeFlatHeightfield(w, rows, 0.0f);
+  for (int z = 0; z < rows; ++z)
+    for (int x = 0; x < w; ++x) hf.values[size_t(z) * w + x] = 1.0f - float(z) / float(rows - 1);
+  hf.rehash();
+  const TerrainFrame f = TerrainFrame::from(squareDesc(90.0, 0.0, 50.0), hf);
+  const TerrainMasks m = bakeTerrainMasks(hf, f);
+  const double norm = 1.0 / std::log2(1.0 + double(w) * rows);
+  for (int z = 0; z < rows; ++z)
+    for (int x = 0; x < w; ++x)
+      EXPECT_NEAR(m.values[size_t(z) * w + x].y, std::log2(1.0 + std::min(z + 3, rows)) * norm,
+                  1e-6)
+          << x << "," << z;
+}
+
 TEST(Masks, SkyVisibilityOnAPlaneIsItsKnownHorizonAndFlatGroundSeesAllTheSky) {
   // A plane rising along +x with slope a: from any sample 12 cells from the edges, the
   // directions towards +x see the horizon at sin = a cos(theta) / sqrt(1 + (a cos)^2),

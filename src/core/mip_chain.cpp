@@ -38,10 +38,10 @@ std::vector<Taps> axisTaps(int sourceSize, int destSize) {
 
 }  // namespace
 
-Image halveImage(const Image& img) {
-  TM_CHECK(img.width > 0 && img.height > 0 && img.channels > 0);
-  const int w = std::max(1, img.width / 2), h = std::max(1, img.height / 2), ch = img.channels;
-  const std::vector<Taps> tx = axisTaps(img.width, w), ty = axisTaps(img.height, h);
+Image halveImage(const float* pixels, int width, int height, int channels) {
+  TM_CHECK(width > 0 && height > 0 && channels > 0);
+  const int w = std::max(1, width / 2), h = std::max(1, height / 2), ch = channels;
+  const std::vector<Taps> tx = axisTaps(width, w), ty = axisTaps(height, h);
   Image out = makeImage(w, h, ch);
   auto row = [&](int y) {
     const Taps& vy = ty[size_t(y)];
@@ -51,8 +51,7 @@ Image halveImage(const Image& img) {
       for (int j = 0; j < vy.count; ++j)
         for (int i = 0; i < vx.count; ++i) {
           const float wgt = vy.weight[j] * vx.weight[i];
-          const float* src =
-              img.pixels.data() + (size_t(vy.first + j) * img.width + vx.first + i) * ch;
+          const float* src = pixels + (size_t(vy.first + j) * width + vx.first + i) * ch;
           for (int c = 0; c < ch; ++c) dst[c] += wgt * src[c];
         }
     }
@@ -65,12 +64,28 @@ Image halveImage(const Image& img) {
   return out;
 }
 
+Image halveImage(const Image& img) {
+  TM_CHECK(img.pixels.size() == size_t(img.width) * img.height * img.channels);
+  return halveImage(img.pixels.data(), img.width, img.height, img.channels);
+}
+
+std::vector<Image> mipLevelsBelow(const float* pixels, int width, int height, int channels) {
+  const int levels = mipLevelCount(std::max(width, height));
+  std::vector<Image> below;
+  below.reserve(size_t(levels - 1));
+  for (int l = 1; l < levels; ++l)
+    below.push_back(l == 1 ? halveImage(pixels, width, height, channels)
+                           : halveImage(below.back()));
+  return below;
+}
+
 std::vector<Image> mipChain(Image level0) {
-  const int levels = mipLevelCount(std::max(level0.width, level0.height));
+  std::vector<Image> below =
+      mipLevelsBelow(level0.pixels.data(), level0.width, level0.height, level0.channels);
   std::vector<Image> chain;
-  chain.reserve(size_t(levels));
+  chain.reserve(below.size() + 1);
   chain.push_back(std::move(level0));
-  while (int(chain.size()) < levels) chain.push_back(halveImage(chain.back()));
+  for (Image& l : below) chain.push_back(std::move(l));
   return chain;
 }
 

@@ -12,9 +12,12 @@
 #include <optional>
 #include <tuple>
 
+#include <glm/gtc/packing.hpp>
+
 #include "core/error.h"
 #include "core/ids.h"
 #include "core/mip_chain.h"
+#include "core/parallel.h"
 #include "gl/context.h"
 #include "gl/gl.h"
 #include "gl/objects.h"
@@ -137,13 +140,50 @@ gl::Texture perSampleTexture(int width, int height, int channels) {
   return texture;
 }
 
-// The mip chain of per-sample vectors (glm::vec2 or vec3), on the CPU.
+// Per-sample vectors (glm::vec2 or vec3) as a half-float texture's levels, made off the
+// GL thread: the levels below the first are averaged on the CPU (core/mip_chain.h) and
+// every level is packed to halves there (rounding to nearest even, as the driver's own
+// conversion does), so the driver copies rather than converts, and at 8193^2 the masks
+// wait as 0.4 GB of halves rather than 0.8 GB of floats.
+struct SampleLevels {
+  int channels = 0;
+  std::vector<glm::ivec2> sizes;
+  std::vector<std::vector<uint16_t>> halves;
+};
+
+std::vector<uint16_t> toHalves(const float* values, size_t count) {
+  std::vector<uint16_t> out(count);
+  constexpr size_t kRow = 1 << 16;
+  parallelRows(int((count + kRow - 1) / kRow), [&](int r) {
+    for (size_t i = size_t(r) * kRow; i < std::min(count, size_t(r + 1) * kRow); ++i)
+      out[i] = uint16_t(glm::packHalf1x16(values[i]));
+  });
+  return out;
+}
+
 template <typename Vec>
-std::vector<Image> perSampleLevels(int width, int height, const std::vector<Vec>& values) {
-  Image level0 = makeImage(width, height, Vec::length());
-  TM_CHECK(values.size() * Vec::length() == level0.pixels.size());
-  std::memcpy(level0.pixels.data(), values.data(), level0.pixels.size() * sizeof(float));
-  return mipChain(std::move(level0));
+SampleLevels perSampleLevels(int width, int height, std::vector<Vec> values) {
+  TM_CHECK(values.size() == size_t(width) * height);
+  SampleLevels s;
+  s.channels = Vec::length();
+  const float* level0 = reinterpret_cast<const float*>(values.data());
+  std::vector<Image> below = mipLevelsBelow(level0, width, height, s.channels);
+  s.sizes.push_back({width, height});
+  s.halves.push_back(toHalves(level0, values.size() * size_t(s.channels)));
+  values = {};
+  for (Image& level : below) {
+    s.sizes.push_back({level.width, level.height});
+    s.halves.push_back(toHalves(level.pixels.data(), level.pixels.size()));
+    level = {};
+  }
+  return s;
+}
+
+void uploadSampleLevels(GLuint tex, const SampleLevels& s) {
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+  for (size_t l = 0; l < s.sizes.size(); ++l)
+    glTextureSubImage2D(tex, GLint(l), 0, 0, s.sizes[l].x, s.sizes[l].y, floatFormat(s.channels),
+                        GL_HALF_FLOAT, s.halves[l].data());
 }
 
 // The terrain pass's program for one feature mask, with its defines (computed once).
@@ -167,7 +207,7 @@ struct Renderer::Impl {
   // texel that matters); the levels go up before the first draw that is kept.
   struct PendingLevels {
     GLuint texture = 0;
-    std::future<std::vector<Image>> levels;
+    std::future<SampleLevels> levels;
   };
   std::vector<PendingLevels> pendingLevels;
   // The sun's shadow height map (terrain/sun_shadow.h), baked on first use and again
@@ -298,7 +338,7 @@ struct Renderer::Impl {
     const auto t0 = Clock::now();
     std::vector<PendingLevels> pending = std::move(pendingLevels);
     pendingLevels.clear();
-    for (PendingLevels& p : pending) uploadMipChain(p.texture, p.levels.get());
+    for (PendingLevels& p : pending) uploadSampleLevels(p.texture, p.levels.get());
     uploadMs += msSince(t0);
   }
 

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <numeric>
 
 #include "core/atomic_file.h"
 #include "core/hash.h"
@@ -55,45 +54,69 @@ TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) 
     return frame.worldHeight(hf.at(x, z));
   };
   const double cx = frame.cellMetres.x, cz = frame.cellMetres.y;
-  for (int z = 0; z < hf.height; ++z)
+  parallelRows(hf.height, [&](int z) {
     for (int x = 0; x < hf.width; ++x) {
       const double h = height(x, z);
       const double curvature = (height(x - 1, z) + height(x + 1, z) - 2.0 * h) / cx +
                                (height(x, z - 1) + height(x, z + 1) - 2.0 * h) / cz;
       m.values[size_t(z) * hf.width + x].x = float(std::clamp(curvature, -60000.0, 60000.0));
     }
+  });
 
-  // D8: from the highest sample down, each passes all that drains into it (itself
-  // included) to its steepest lower neighbour; pits and flats keep theirs.
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(),
-            [&](uint32_t a, uint32_t b) { return hf.values[a] > hf.values[b]; });
-  std::vector<float> area(n, 1.0f);
+  // D8: each sample passes all that drains into it (itself included) to its steepest
+  // lower neighbour; pits and flats keep theirs. A sample is passed on once every sample
+  // that drains into it has been: a topological order of the receivers (Kahn 1962; as
+  // Braun & Willett 2013 order them for erosion), O(N), where sorting the samples by
+  // height was O(N log N) and read the map at random. The areas are whole counts, exact
+  // in any order of summing.
+  std::vector<int32_t> receiver(n, -1);
   const double diagonal = std::hypot(cx, cz);
-  for (uint32_t i : order) {
-    const int x = int(i % uint32_t(hf.width)), z = int(i / uint32_t(hf.width));
-    const double h = frame.worldHeight(hf.values[i]);
-    double steepest = 0.0;
-    int target = -1;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = x + dx, nz = z + dz;
-        if ((dx == 0 && dz == 0) || nx < 0 || nz < 0 || nx >= hf.width || nz >= hf.height) continue;
-        const double run = dx == 0 ? cz : (dz == 0 ? cx : diagonal);
-        const double drop = (h - frame.worldHeight(hf.at(nx, nz))) / run;
-        if (drop > steepest) steepest = drop, target = nz * hf.width + nx;
-      }
-    if (target >= 0) area[size_t(target)] += area[i];
+  parallelRows(hf.height, [&](int z) {
+    for (int x = 0; x < hf.width; ++x) {
+      const double h = frame.worldHeight(hf.at(x, z));
+      double steepest = 0.0;
+      int32_t target = -1;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, nz = z + dz;
+          if ((dx == 0 && dz == 0) || nx < 0 || nz < 0 || nx >= hf.width || nz >= hf.height)
+            continue;
+          const double run = dx == 0 ? cz : (dz == 0 ? cx : diagonal);
+          const double drop = (h - frame.worldHeight(hf.at(nx, nz))) / run;
+          if (drop > steepest) steepest = drop, target = nz * hf.width + nx;
+        }
+      receiver[size_t(z) * hf.width + x] = target;
+    }
+  });
+  std::vector<uint8_t> donors(n, 0);  // at most 8
+  constexpr uint8_t kPassedOn = 0xff;
+  for (int32_t r : receiver)
+    if (r >= 0) ++donors[size_t(r)];
+  // From each sample that nothing drains into, down its receivers for as long as each
+  // receiver has heard from all its donors: every sample is passed on exactly once.
+  std::vector<uint32_t> area(n, 1u);
+  for (size_t i = 0; i < n; ++i) {
+    if (donors[i] != 0) continue;
+    for (size_t j = i; receiver[j] >= 0;) {
+      const size_t r = size_t(receiver[j]);
+      area[r] += area[j];
+      if (--donors[r] != 0) break;
+      donors[r] = kPassedOn;  // not a start of its own when the outer loop reaches it
+      j = r;
+    }
   }
+  // Each buffer goes as soon as it is done with: at 8193^2 they are 0.3 GB apiece.
+  donors = {};
+  receiver = {};
   const double norm = 1.0 / std::log2(1.0 + double(n));
   std::vector<float> flow(n);
-  for (size_t i = 0; i < n; ++i) flow[i] = float(std::log2(1.0 + area[i]) * norm);
+  for (size_t i = 0; i < n; ++i) flow[i] = float(std::log2(1.0 + double(area[i])) * norm);
+  area = {};
+  std::vector<float> widened(n);
   // A channel is one sample wide, and the footprint's mip average would thin it away: it
   // is widened by a 5x5 maximum (separable), as a valley floor is wider than its stream.
   auto widen = [&](int dx, int dz) {
-    std::vector<float> out(n);
-    for (int z = 0; z < hf.height; ++z)
+    parallelRows(hf.height, [&](int z) {
       for (int x = 0; x < hf.width; ++x) {
         float v = 0.0f;
         for (int k = -2; k <= 2; ++k) {
@@ -101,9 +124,10 @@ TerrainMasks bakeTerrainMasks(const Heightfield& hf, const TerrainFrame& frame) 
           const int sz = std::clamp(z + k * dz, 0, hf.height - 1);
           v = std::max(v, flow[size_t(sz) * hf.width + sx]);
         }
-        out[size_t(z) * hf.width + x] = v;
+        widened[size_t(z) * hf.width + x] = v;
       }
-    flow.swap(out);
+    });
+    flow.swap(widened);
   };
   widen(1, 0);
   widen(0, 1);
