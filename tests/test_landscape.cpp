@@ -229,6 +229,42 @@ TEST(Landscape, TheBedUnderWaterLiesInTheTerrainsShadow) {
   EXPECT_EQ(out.stats.nanPixels, 0);
 }
 
+TEST(Landscape, TheBedUnderWaterLiesInTheObjectsShadow) {
+  // A flat bed 1 m under clear water and a pillar 20 m high standing in it at x = 0, the
+  // sun 45 degrees up beyond its +x side: the bed from x = -1 to -21 (the pillar's
+  // shadow) gets the sky's light alone. Seen straight down from over x = -11, the pillar
+  // out of view; the same view with the pillar moved far away is all lit bed.
+  Scene s = topDownScene(-11.0, 0.0, 60.0, 6.0, 32);
+  s.terrain.sizeMetres = {640.0, 640.0};
+  s.terrain.heightRangeMetres = {0.0, 100.0};
+  s.terrain.albedo = glm::dvec3(0.5);
+  s.terrain.waterLevelMetres = 11.0;
+  s.terrain.waterAbsorptionPerMetre = glm::dvec3(0.01);
+  s.terrain.waveStrength = 0.0;
+  s.sun.direction = glm::normalize(glm::dvec3(1.0, 1.0, 0.0));
+  s.render.ao = false;
+  s.materials = {MaterialDesc{"white"}};
+  SdfObjectDesc pillar;
+  pillar.type = SdfType::Box;
+  pillar.size = {2.0, 20.0, 20.0};
+  pillar.position = {0.0, 20.0, 0.0};  // from the bed (10 m) up to 30 m
+  s.objects = {pillar};
+  const TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 65, 0.1f), s.terrain);
+  const RenderOutput shaded = test::renderWith(s, asset);
+  s.objects[0].position.z = 200.0;
+  const RenderOutput open = test::renderWith(s, asset);
+  double inShadow = 0.0, inSun = 0.0;
+  for (int y = 4; y < 28; ++y)
+    for (int x = 4; x < 28; ++x) {
+      inShadow += shaded.radiance.at(x, y, 1);
+      inSun += open.radiance.at(x, y, 1);
+    }
+  std::printf("bed radiance: in the pillar's shadow %.4f, in the sun %.4f\n", inShadow, inSun);
+  EXPECT_LT(inShadow, 0.6 * inSun) << "the bed behind the pillar should be in its shadow";
+  EXPECT_GT(inShadow, 0.0);
+  EXPECT_EQ(shaded.stats.nanPixels, 0);
+}
+
 TEST(Landscape, CloudsShadeTheSunlitGroundInPatches) {
   // A flat plane seen straight down from 900 m, under a layer of 400 m clouds at
   // 1500 m with the sun high: with sky.clouds.shadows the image is nowhere brighter, and

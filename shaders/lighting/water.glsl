@@ -86,9 +86,12 @@ vec3 waterTransmitted(vec3 p, vec3 rd, vec3 n) {
   float depth = max(waterLevel.x - q.y, 0.0);
   vec3 l = sunDirection.xyz;
   // The sun reaches the bed past the terrain's baked shadow map, where the scene has one
-  // (a shadow ray per refracted ray would cost another march), and through the clouds.
+  // (a shadow ray per refracted ray would cost another march), through the clouds, and
+  // past the crowns and the objects, by the visibility dry ground has (less its terrain
+  // ray: the map stands in for that). Scenes without trees or objects compile that out.
   bool overMap;
   float sunLit = sunShadowedByMap(q + nb * (0.05 + 2e-5 * length(q)), overMap) ? 0.0 : cloudTransmittance(q, l);
+  if (sunLit > 0.0) sunLit *= lightVisibility(q, nb, l, kBig, shadowParams.x, 0.05, false, false);
   vec3 irradiance = sunRadiance.rgb * (sunLit * max(dot(nb, l), 0.0)) * exp(-waterLevel.yzw * depth / max(l.y, 0.05)) +
                     kPi * skyIrradianceOverPi(nb) * exp(-waterLevel.yzw * depth);
   vec3 bedRadiance = terrainMaterial(q, nb, none).albedo / kPi * irradiance;
