@@ -28,7 +28,7 @@ std::vector<Taps> axisTaps(int sourceSize, int destSize) {
     t.first = int(lo);
     for (int k = t.first; k < sourceSize && k < hi; ++k) {
       const double overlap = std::min(hi, double(k + 1)) - std::max(lo, double(k));
-      if (overlap <= 0.0) continue;
+      if (overlap <= 1e-9) continue;  // a rounding sliver of the next texel, not a tap
       TM_CHECK(t.count < 3);
       t.weight[t.count++] = float(overlap / span);
     }

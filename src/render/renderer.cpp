@@ -4,7 +4,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <future>
 #include <memory>
 #include <limits>
@@ -126,7 +125,7 @@ gl::Texture srgbMipmapped(const Image& img, GLenum wrap, float anisotropy) {
 
 // Storage for channels (2 or 3) numbers per heightfield sample as half floats with a
 // full mip chain, trilinear and clamped: the shading reads them by the pixel's
-// footprint. Its levels go up later (uploadMipChain).
+// footprint. Its levels go up later (uploadSampleLevels).
 gl::Texture perSampleTexture(int width, int height, int channels) {
   TM_CHECK(channels == 2 || channels == 3);
   gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
@@ -163,6 +162,7 @@ std::vector<uint16_t> toHalves(const float* values, size_t count) {
 
 template <typename Vec>
 SampleLevels perSampleLevels(int width, int height, std::vector<Vec> values) {
+  static_assert(sizeof(Vec) == Vec::length() * sizeof(float), "vectors of packed floats");
   TM_CHECK(values.size() == size_t(width) * height);
   SampleLevels s;
   s.channels = Vec::length();
@@ -330,8 +330,6 @@ struct Renderer::Impl {
     return terrainProgram(programFeatures(scene) & ~FeatureMask(kFeatureAdaptive)).program;
   }
 
-  // Binds the terrain program, its inputs and the accumulation targets; clears them
-  // when starting a new accumulation.
   // Waits for the pending levels and uploads them; their time counts as upload time.
   void finishPendingUploads() {
     if (pendingLevels.empty()) return;
@@ -342,7 +340,9 @@ struct Renderer::Impl {
     uploadMs += msSince(t0);
   }
 
-  // warmUp: the pass only compiles (warmUpDraws), so the pending levels may wait.
+  // Binds the terrain program, its inputs and the accumulation targets; clears them
+  // when starting a new accumulation. warmUp: the pass only compiles (warmUpDraws), so
+  // the pending levels may wait.
   void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear, bool warmUp = false) {
     if (!warmUp) finishPendingUploads();
     const MarchMethod method = scene.render.method;
