@@ -200,6 +200,24 @@ TEST(Landscape, StillWaterSeenFromAboveHasItsKnownRadiance) {
   EXPECT_EQ(waves.stats.nanPixels, 0);
 }
 
+namespace {
+
+// A top-down view (topDownScene) of a bed 1 m under clear, still water on a 640 m map of
+// heights 0 to 100 m, albedo 0.5, no AO: the bed's shadow tests below.
+Scene clearWaterScene(double x, double z, double height, double halfWidth, int pixels) {
+  Scene s = topDownScene(x, z, height, halfWidth, pixels);
+  s.terrain.sizeMetres = {640.0, 640.0};
+  s.terrain.heightRangeMetres = {0.0, 100.0};
+  s.terrain.albedo = glm::dvec3(0.5);
+  s.terrain.waterLevelMetres = 11.0;
+  s.terrain.waterAbsorptionPerMetre = glm::dvec3(0.01);
+  s.terrain.waveStrength = 0.0;
+  s.render.ao = false;
+  return s;
+}
+
+}  // namespace
+
 TEST(Landscape, TheBedUnderWaterLiesInTheTerrainsShadow) {
   // A flat bed 1 m under clear water, a wall 90 m high across the middle, the sun low
   // (20 degrees) beyond the wall's +x side: the bed on the -x side, within 247 m of the
@@ -208,15 +226,8 @@ TEST(Landscape, TheBedUnderWaterLiesInTheTerrainsShadow) {
   Heightfield hf = makeFlatHeightfield(n, n, 0.1f);
   for (int z = 0; z < n; ++z)
     for (int x = 31; x <= 33; ++x) hf.values[size_t(z) * n + x] = 1.0f;
-  Scene s = topDownScene(0.0, 0.0, 400.0, 200.0, 64);
-  s.terrain.sizeMetres = {640.0, 640.0};
-  s.terrain.heightRangeMetres = {0.0, 100.0};
-  s.terrain.albedo = glm::dvec3(0.5);
-  s.terrain.waterLevelMetres = 11.0;
-  s.terrain.waterAbsorptionPerMetre = glm::dvec3(0.01);
-  s.terrain.waveStrength = 0.0;
+  Scene s = clearWaterScene(0.0, 0.0, 400.0, 200.0, 64);
   s.sun.direction = {std::cos(glm::radians(20.0)), std::sin(glm::radians(20.0)), 0.0};
-  s.render.ao = false;
   const RenderOutput out = test::renderWith(s, test::makeAsset(hf, s.terrain));
   // Columns 8 and 56 of 64: 150 m either side of the wall.
   double shaded = 0.0, lit = 0.0;
@@ -234,15 +245,8 @@ TEST(Landscape, TheBedUnderWaterLiesInTheObjectsShadow) {
   // sun 45 degrees up beyond its +x side: the bed from x = -1 to -21 (the pillar's
   // shadow) gets the sky's light alone. Seen straight down from over x = -11, the pillar
   // out of view; the same view with the pillar moved far away is all lit bed.
-  Scene s = topDownScene(-11.0, 0.0, 60.0, 6.0, 32);
-  s.terrain.sizeMetres = {640.0, 640.0};
-  s.terrain.heightRangeMetres = {0.0, 100.0};
-  s.terrain.albedo = glm::dvec3(0.5);
-  s.terrain.waterLevelMetres = 11.0;
-  s.terrain.waterAbsorptionPerMetre = glm::dvec3(0.01);
-  s.terrain.waveStrength = 0.0;
+  Scene s = clearWaterScene(-11.0, 0.0, 60.0, 6.0, 32);
   s.sun.direction = glm::normalize(glm::dvec3(1.0, 1.0, 0.0));
-  s.render.ao = false;
   s.materials = {MaterialDesc{"white"}};
   SdfObjectDesc pillar;
   pillar.type = SdfType::Box;
