@@ -237,6 +237,12 @@ struct Renderer::Impl {
   gl::Texture targets[4];  // radiance sum; the centre ray's record (render_stats.h kAux*);
                            // the AOVs' normal and albedo (RenderOutput)
   int targetW = 0, targetH = 0;
+  // The set of targets of the size before (the viewer alternates between its moving
+  // frames' quarter size and its still refinement's full size): kept, so that a switch
+  // reattaches rather than allocates and faults in 4 new RGBA32F images (a 64 ms first
+  // tile at 960x540 after every stop).
+  gl::Texture spareTargets[4];
+  int spareW = 0, spareH = 0;
   const TerrainAsset* terrain = nullptr;
   double uploadMs = 0.0;
   double lastCompileMs = 0.0;  // of the last terrainProgram call; 0 when it was cached
@@ -394,10 +400,10 @@ struct Renderer::Impl {
 
   // One jittered sample of the whole image, tile by tile; afterTile runs after each draw.
   // With an adaptive sampler, tiles whose pixels have all stopped are not drawn.
-  // tileBegin, tileEnd: the tiles drawn, in row-major order from the bottom left (the
-  // viewer's sliced refinement draws a few each frame).
+  // tile: width and height, pixels. tileBegin, tileEnd: the tiles drawn, in row-major
+  // order from the bottom left (the viewer's sliced refinement draws a few each frame).
   void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex,
-                  int tile, const std::function<void()>& afterTile,
+                  glm::ivec2 tile, const std::function<void()>& afterTile,
                   const AdaptiveSampler* adaptive = nullptr, int tileBegin = 0,
                   int tileEnd = std::numeric_limits<int>::max(), const PixelGrid& grid = {}) {
     FrameUniforms u =
@@ -415,18 +421,17 @@ struct Renderer::Impl {
     // Only the pass's first sample writes the per-pixel record (see beginPass): the pixel's
     // centre, unless render.first_sample moved the range off sample 0.
     glBlendColor(0.0f, 0.0f, 0.0f, sampleIndex == 0 ? 1.0f : 0.0f);
-    const int tilesX = (w + tile - 1) / tile, tilesY = (h + tile - 1) / tile;
+    const int tilesX = (w + tile.x - 1) / tile.x, tilesY = (h + tile.y - 1) / tile.y;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
         const int index = ty * tilesX + tx;
         if (index < tileBegin || index >= tileEnd) continue;
-        if (adaptive &&
-            !adaptive->anyActiveIn(tx * tile, ty * tile, (tx + 1) * tile, (ty + 1) * tile)) {
+        const int x0 = tx * tile.x, y0 = ty * tile.y;
+        if (adaptive && !adaptive->anyActiveIn(x0, y0, x0 + tile.x, y0 + tile.y)) {
           if (afterTile) afterTile();
           continue;
         }
-        glScissor(tx * tile, ty * tile, std::min(tile, w - tx * tile),
-                  std::min(tile, h - ty * tile));
+        glScissor(x0, y0, std::min(tile.x, w - x0), std::min(tile.y, h - y0));
         glDrawArrays(GL_TRIANGLES, 0, 3);
         if (afterTile) afterTile();
       }
@@ -437,7 +442,7 @@ struct Renderer::Impl {
   // sample and of a later one move that out of the frames that are timed or seen. Both
   // are one state (see drawSample), so the second draw compiles nothing.
   void warmUpDraws(const Scene& scene, const CameraBasis& cam) {
-    for (int s = 0; s < 2; ++s) drawSample(scene, cam, 1, 1, s, 1, {});
+    for (int s = 0; s < 2; ++s) drawSample(scene, cam, 1, 1, s, {1, 1}, {});
     glFinish();
   }
 
@@ -457,10 +462,21 @@ struct Renderer::Impl {
 
   void ensureTargets(int w, int h) {
     if (w == targetW && h == targetH) return;
+    const bool spareFits = w == spareW && h == spareH;
+    // The spare keeps the larger of the two sets: the still image's, while the moving
+    // frames' size follows the frame rate.
+    const bool keepCurrent = spareFits || double(targetW) * targetH >= double(spareW) * spareH;
     for (int i = 0; i < 4; ++i) {
-      targets[i] = gl::Texture::create(GL_TEXTURE_2D);
-      glTextureStorage2D(targets[i].get(), 1, GL_RGBA32F, w, h);
+      if (keepCurrent) std::swap(targets[i], spareTargets[i]);
+      if (!spareFits) {
+        targets[i] = gl::Texture::create(GL_TEXTURE_2D);
+        glTextureStorage2D(targets[i].get(), 1, GL_RGBA32F, w, h);
+      }
       glNamedFramebufferTexture(fbo.get(), GLenum(GL_COLOR_ATTACHMENT0 + i), targets[i].get(), 0);
+    }
+    if (keepCurrent) {
+      std::swap(spareW, targetW);
+      std::swap(spareH, targetH);
     }
     setDrawBuffers(false);
     if (glCheckNamedFramebufferStatus(fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
@@ -684,7 +700,8 @@ static const Scene& methodResolved(const Scene& scene, const TerrainAsset* terra
 }
 
 void Renderer::renderSample(const Scene& scene, int width, int height, int sampleIndex) {
-  renderSampleTiles(scene, width, height, sampleIndex, 0, 1, std::max(width, height));
+  const int whole = std::max(width, height);
+  renderSampleTiles(scene, width, height, sampleIndex, 0, 1, whole, whole);
 }
 
 void Renderer::warmUp(const Scene& authored, int width, int height) {
@@ -696,20 +713,20 @@ void Renderer::warmUp(const Scene& authored, int width, int height) {
   m.endPass();
 }
 
-int Renderer::tileCount(int width, int height, int tile) {
-  return ((width + tile - 1) / tile) * ((height + tile - 1) / tile);
+int Renderer::tileCount(int width, int height, int tileWidth, int tileHeight) {
+  return ((width + tileWidth - 1) / tileWidth) * ((height + tileHeight - 1) / tileHeight);
 }
 
 void Renderer::renderSampleTiles(const Scene& authored, int width, int height, int sampleIndex,
-                                 int tileBegin, int tileEnd, int tile) {
+                                 int tileBegin, int tileEnd, int tileWidth, int tileHeight) {
   Impl& m = *impl_;
   std::optional<Scene> storage;
   const Scene& scene = methodResolved(authored, m.terrain, storage);
-  TM_CHECK(tile > 0 && tileBegin >= 0 && tileBegin < tileEnd);
+  TM_CHECK(tileWidth > 0 && tileHeight > 0 && tileBegin >= 0 && tileBegin < tileEnd);
   m.beginPass(m.interactiveProgram(scene), scene, width, height,
               sampleIndex == 0 && tileBegin == 0);
-  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, tile, {}, nullptr,
-               tileBegin, tileEnd);
+  m.drawSample(scene, makeCamera(scene.camera), width, height, sampleIndex, {tileWidth, tileHeight},
+               {}, nullptr, tileBegin, tileEnd);
   m.endPass();
 }
 
@@ -721,7 +738,7 @@ void Renderer::renderInterleaved(const Scene& authored, int width, int height, g
   const Scene& scene = methodResolved(authored, m.terrain, storage);
   const int w = width / 2, h = height / 2;
   m.beginPass(m.interactiveProgram(scene), scene, w, h, true);
-  m.drawSample(scene, makeCamera(scene.camera), w, h, 0, std::max(w, h), {}, nullptr, 0,
+  m.drawSample(scene, makeCamera(scene.camera), w, h, 0, glm::ivec2(std::max(w, h)), {}, nullptr, 0,
                std::numeric_limits<int>::max(), PixelGrid{2, offset});
   m.endPass();
 }
@@ -813,7 +830,7 @@ RenderOutput Renderer::render(const Scene& authored,
     st.uploadMs = m.uploadMs;  // now with the levels that waited for the warm-up
   }
   const int tile = scene.render.tileSize;
-  const int totalDraws = tileCount(W, H, tile) * spp;
+  const int totalDraws = tileCount(W, H, tile, tile) * spp;
   int draws = 0;
 
   const int minSamples = sampler ? AdaptiveSampler::minimumSamples(spp) : spp;
@@ -830,7 +847,7 @@ RenderOutput Renderer::render(const Scene& authored,
                           depths.data());
     }
     m.drawSample(
-        scene, cam, W, H, s, tile,
+        scene, cam, W, H, s, glm::ivec2(tile),
         [&] {
           // Finishing each tile keeps the progress bar honest and bounds the work queued.
           glFinish();

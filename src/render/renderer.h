@@ -38,13 +38,13 @@ class Renderer {
   // size to the accumulation target, cleared when sampleIndex is 0; no readback. The
   // target's RGB is the sum of the samples so far.
   void renderSample(const Scene& scene, int width, int height, int sampleIndex);
-  // The same for tiles [tileBegin, tileEnd) of the sample only (tile x tile pixels,
-  // row-major from the bottom left): the viewer refines a few at a time, so that it reads
-  // input between them. The target is cleared by the first tile of sample 0. Its alpha
-  // counts each pixel's samples.
+  // The same for tiles [tileBegin, tileEnd) of the sample only (tileWidth x tileHeight
+  // pixels, row-major from the bottom left): the viewer refines a few at a time, so that
+  // it reads input between them. The target is cleared by the first tile of sample 0. Its
+  // alpha counts each pixel's samples.
   void renderSampleTiles(const Scene& scene, int width, int height, int sampleIndex, int tileBegin,
-                         int tileEnd, int tile);
-  static int tileCount(int width, int height, int tile);
+                         int tileEnd, int tileWidth, int tileHeight);
+  static int tileCount(int width, int height, int tileWidth, int tileHeight);
   // llvmpipe compiles a program's machine code at its first draw in each state, and the
   // first sample (which writes the per-pixel record) and the later ones differ: one
   // pixel of each, so that neither compile lands in an interactive frame. Leaves the

@@ -494,9 +494,11 @@ void Viewer::panel() {
   ImGui::End();
 }
 
-// Still refinement: tiles of this many pixels square (several of llvmpipe's 64-pixel
-// bins, so both threads work), as many a frame as fit in the budget.
-constexpr int kRefineTilePixels = 96;
+// Still refinement: tiles of 128 x 32 pixels, as many a frame as fit in the budget. Two
+// of llvmpipe's 64-pixel bins side by side, so that both of its threads work on every
+// tile (a tile within one bin leaves one idle), and a third of a 96-pixel square's area,
+// so that a costly tile (glass, metal) stays well inside the budget.
+constexpr int kRefineTileWidth = 128, kRefineTileHeight = 32;
 constexpr double kRefineBudgetMs = 35.0;
 
 // Renders one frame: more tiles of the current view's samples while still, or a fresh
@@ -558,19 +560,23 @@ void Viewer::renderFrame() {
     ++samples_;
   } else {
     // Still: refinement a tile at a time, as many as fit the frame's budget, so that
-    // input is read between them however slow a full sample is.
-    const int tiles = Renderer::tileCount(renderW_, renderH_, kRefineTilePixels);
+    // input is read between them however slow a full sample is. A tile is started only
+    // where one as slow as the slowest this frame would still end within the budget.
+    const int tiles = Renderer::tileCount(renderW_, renderH_, kRefineTileWidth, kRefineTileHeight);
     const auto t0 = std::chrono::steady_clock::now();
+    double slowestTileMs = 0.0;
     do {
+      const auto tileStart = std::chrono::steady_clock::now();
       renderer.renderSampleTiles(scene, renderW_, renderH_, samples_, tileCursor_, tileCursor_ + 1,
-                                 kRefineTilePixels);
+                                 kRefineTileWidth, kRefineTileHeight);
       glFinish();
+      slowestTileMs = std::max(slowestTileMs, msSince(tileStart));
       if (++tileCursor_ == tiles) {
         tileCursor_ = 0;
         ++samples_;
         previewInvSamples_ = 0.0f;  // every pixel has a sample of its own now
       }
-    } while (samples_ < maxSamples_ && msSince(t0) < kRefineBudgetMs);
+    } while (samples_ < maxSamples_ && msSince(t0) + slowestTileMs < kRefineBudgetMs);
   }
   if (renderer.lastCompileMs() > 0.0 && frame_ > 0) ++compilesAfterStart_;
 }
