@@ -86,20 +86,23 @@ GLenum floatFormat(int channels) {
   return formats[channels - 1];
 }
 
-// Uploads a CPU mip chain (core/mip_chain.h) as levels 0.. of a 2D texture, or of cube
-// face `face` (0-5, GL's order) of a cube map.
-void uploadMipChain(GLuint tex, const std::vector<Image>& chain, int face = -1) {
+// Uploads a width x height image of channels floats a texel, and the levels below it
+// (core/mip_chain.h mipLevelsBelow), as a full chain of a 2D texture, or of cube face
+// `face` (0-5, GL's order) of a cube map. Level 0 goes up from pixels, not a copy.
+void uploadWithMips(GLuint tex, const float* pixels, int width, int height, int channels,
+                    int face = -1) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  for (size_t level = 0; level < chain.size(); ++level) {
-    const Image& img = chain[level];
-    const GLenum format = floatFormat(img.channels);
+  const GLenum format = floatFormat(channels);
+  auto upload = [&](int level, int w, int h, const float* data) {
     if (face < 0)
-      glTextureSubImage2D(tex, GLint(level), 0, 0, img.width, img.height, format, GL_FLOAT,
-                          img.pixels.data());
+      glTextureSubImage2D(tex, level, 0, 0, w, h, format, GL_FLOAT, data);
     else
-      glTextureSubImage3D(tex, GLint(level), 0, 0, face, img.width, img.height, 1, format, GL_FLOAT,
-                          img.pixels.data());
-  }
+      glTextureSubImage3D(tex, level, 0, 0, face, w, h, 1, format, GL_FLOAT, data);
+  };
+  upload(0, width, height, pixels);
+  const std::vector<Image> below = mipLevelsBelow(pixels, width, height, channels);
+  for (size_t l = 0; l < below.size(); ++l)
+    upload(int(l + 1), below[l].width, below[l].height, below[l].pixels.data());
 }
 
 // An sRGB-encoded image as an sRGB texture with a full mip chain (core/mip_chain.h
@@ -318,9 +321,9 @@ struct Renderer::Impl {
     // layer's mean, stands for the ground beyond the square.
     cloudShadow = gl::Texture::create(GL_TEXTURE_2D);
     const GLuint tex = cloudShadow.get();
-    const std::vector<Image> chain = mipChain(Image{map.size, map.size, 1, map.transmittance});
-    glTextureStorage2D(tex, GLsizei(chain.size()), GL_R32F, map.size, map.size);
-    uploadMipChain(tex, chain);
+    TM_CHECK(map.transmittance.size() == size_t(map.size) * map.size);
+    glTextureStorage2D(tex, mipLevelCount(map.size), GL_R32F, map.size, map.size);
+    uploadWithMips(tex, map.transmittance.data(), map.size, map.size, 1);
     glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -438,11 +441,11 @@ struct Renderer::Impl {
   }
 
   // llvmpipe compiles a program's machine code at its first draw in each state, which
-  // takes about 0.5 s here for the default scene's program: one-pixel draws of the first
-  // sample and of a later one move that out of the frames that are timed or seen. Both
-  // are one state (see drawSample), so the second draw compiles nothing.
+  // takes about 0.5 s here for the default scene's program: a one-pixel draw moves that
+  // out of the frames that are timed or seen. Every sample draws in the same state (the
+  // record is kept by the blend constant, beginPass), so one draw compiles for all.
   void warmUpDraws(const Scene& scene, const CameraBasis& cam) {
-    for (int s = 0; s < 2; ++s) drawSample(scene, cam, 1, 1, s, {1, 1}, {});
+    drawSample(scene, cam, 1, 1, 0, {1, 1}, {});
     glFinish();
   }
 
@@ -660,8 +663,11 @@ void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   const GLuint cube = m.skyCube.get();
   glTextureStorage2D(cube, mipLevelCount(size), GL_RGBA16F, size, size);
   // Each face's chain alone, as GL's own generation for a cube (alpha is 1: RGB uploads).
-  for (int face = 0; face < 6; ++face)
-    uploadMipChain(cube, mipChain(sky.cube.faces[size_t(face)]), face);
+  for (int face = 0; face < 6; ++face) {
+    const Image& f = sky.cube.faces[size_t(face)];
+    TM_CHECK(f.width == size && f.height == size && f.channels == 3);
+    uploadWithMips(cube, f.pixels.data(), size, size, 3, face);
+  }
   glTextureParameteri(cube, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(cube, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   clampToEdge(cube);

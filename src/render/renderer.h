@@ -45,10 +45,10 @@ class Renderer {
   void renderSampleTiles(const Scene& scene, int width, int height, int sampleIndex, int tileBegin,
                          int tileEnd, int tileWidth, int tileHeight);
   static int tileCount(int width, int height, int tileWidth, int tileHeight);
-  // llvmpipe compiles a program's machine code at its first draw in each state, and the
-  // first sample (which writes the per-pixel record) and the later ones differ: one
-  // pixel of each, so that neither compile lands in an interactive frame. Leaves the
-  // accumulation to be cleared by the next sample 0.
+  // llvmpipe compiles a program's machine code at its first draw: one pixel now, so that
+  // the compile does not land in an interactive frame (every sample draws in the same
+  // state: see Impl::beginPass). Leaves the accumulation to be cleared by the next
+  // sample 0.
   void warmUp(const Scene& scene, int width, int height);
   // The viewer's moving frames (render/reprojection.h): sample 0 of image pixels
   // (2i + offset.x, 2j + offset.y) of a width x height image (both even; offset in

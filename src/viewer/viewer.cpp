@@ -18,8 +18,8 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/memory.h"
-#include "gl/objects.h"
 #include "core/tonemap.h"
+#include "gl/objects.h"
 #include "render/camera.h"
 #include "render/frame_setup.h"
 #include "scene/enums.h"
@@ -542,8 +542,8 @@ void Viewer::renderFrame() {
   renderW_ = renderW;
   renderH_ = renderH;
   Renderer& renderer = session_->renderer();
-  // Both of the program's states compiled up front: the refinement's first sample after
-  // a stop would otherwise wait for the driver's JIT (about a second on llvmpipe).
+  // The program compiled up front (a one-pixel draw): the first frame that uses it would
+  // otherwise wait for the driver's JIT (about half a second on llvmpipe).
   if (const FeatureMask features = programFeatures(scene); warmedProgram_ != features) {
     renderer.warmUp(scene, renderW_, renderH_);
     warmedProgram_ = features;
