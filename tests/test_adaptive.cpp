@@ -1,6 +1,7 @@
 // Adaptive sampling's verdicts (render/adaptive.h) on made-up sums with known answers:
 // a constant pixel stops at once, a noisy one when its standard error has fallen below
-// the threshold, its neighbours (by whole 4x4 blocks) go on with it, and nothing restarts.
+// the threshold, its neighbours (by whole 4x4 blocks) go on with it, and nothing restarts;
+// edge-adaptive antialiasing keeps the blocks about a step in the first sample only.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,5 +100,49 @@ TEST(Adaptive, NonFiniteSumsNeverConvergeAndStoppedPixelsStayStopped) {
   // Noise appearing later in a stopped pixel's sums cannot restart it.
   setPixel(sums, w, 1, 1, 0.5, 0.5, 4);
   EXPECT_EQ(sampler.update(sums), 0);
+  EXPECT_FALSE(sampler.anyActiveIn(0, 0, w, h));
+}
+
+namespace {
+
+// A display image of w x h grey pixels (RGB), lo left of column edgeX and hi from it on.
+std::vector<float> steppedImage(int w, int h, int edgeX, float lo, float hi) {
+  std::vector<float> display(size_t(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) display[(size_t(y) * w + x) * 3 + c] = x < edgeX ? lo : hi;
+  return display;
+}
+
+}  // namespace
+
+TEST(EdgeAntialiasing, AnEdgeKeepsItsBlocksAndFlatBlocksStop) {
+  const int w = 16, h = 12;
+  // A step of 0.05 between columns 5 and 6: the pixels whose 3x3 neighbourhood spans it
+  // are columns 5 and 6, in the 4x4 blocks of columns 4..7; the blocks either side see
+  // flat neighbourhoods even in their one-pixel ring (columns 4 and 7 are flat), and stop.
+  const std::vector<float> display = steppedImage(w, h, 6, 0.2f, 0.25f);
+  AdaptiveSampler sampler(w, h, 0.0, 1.0);
+  sampler.countPass();
+  EXPECT_EQ(sampler.stopSmooth(display, 3, 0.02), 4 * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      EXPECT_EQ(sampler.active()[size_t(y) * w + x], x >= 4 && x <= 7) << x << "," << y;
+  // A step within the contrast is no edge.
+  AdaptiveSampler lenient(w, h, 0.0, 1.0);
+  EXPECT_EQ(lenient.stopSmooth(display, 3, 0.06), 0);
+}
+
+TEST(EdgeAntialiasing, AnyChannelsStepCountsAndStoppedPixelsStayStopped) {
+  const int w = 8, h = 4;
+  std::vector<float> display = steppedImage(w, h, 0, 0.5f, 0.5f);
+  // Blue alone steps at pixel (3, 1): its neighbours in columns 2..4 span the step, so
+  // both 4x4 blocks go on.
+  display[(size_t(1) * w + 3) * 3 + 2] = 0.6f;
+  AdaptiveSampler sampler(w, h, 0.0, 1.0);
+  EXPECT_EQ(sampler.stopSmooth(display, 3, 0.05), 32);
+  // Flat now: everything stops, and an edge later cannot restart a stopped block.
+  EXPECT_EQ(sampler.stopSmooth(steppedImage(w, h, 0, 0.5f, 0.5f), 3, 0.05), 0);
+  EXPECT_EQ(sampler.stopSmooth(steppedImage(w, h, 4, 0.0f, 1.0f), 3, 0.05), 0);
   EXPECT_FALSE(sampler.anyActiveIn(0, 0, w, h));
 }

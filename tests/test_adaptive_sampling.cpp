@@ -36,11 +36,24 @@ LoadedScene defaultSceneAt(int width, int height) {
   return loadSceneAssets(authored);
 }
 
-RenderOutput renderAt(const LoadedScene& loaded, int spp, double threshold) {
+RenderOutput renderAt(const LoadedScene& loaded, int spp, double threshold,
+                      double aaContrast = 0.0) {
   Scene s = loaded.scene;
   s.render.spp = spp;
   s.render.noiseThreshold = threshold;
+  s.render.aaContrast = aaContrast;
   return test::renderWithSky(s, loaded.terrain, loaded.sky);
+}
+
+// Flat grey ground from straight above, no shadows, AO, fog or textures: every sample of
+// a pixel sees the same colour.
+LoadedScene flatGreyScene() {
+  return loadSceneAssets(parseScene(
+      R"({"camera": {"position": [0, 100, 0], "look_at": [0, 0, -0.001], "fov": 40},
+          "terrain": {"albedo": [0.5, 0.5, 0.5]}, "sun": {"shadows": false},
+          "sky": {"type": "gradient"},
+          "render": {"width": 64, "height": 40, "ao": false}})",
+      "flat.json", test::sourcePath("scenes")));
 }
 
 }  // namespace
@@ -59,14 +72,7 @@ TEST(AdaptiveSampling, AThresholdNoPixelMeetsIsTheFixedImageBitForBit) {
 }
 
 TEST(AdaptiveSampling, ASceneWithoutNoiseStopsEveryPixelAtTheMinimum) {
-  // Flat grey ground from straight above, no shadows, AO, fog or textures: every sample of
-  // a pixel sees the same colour.
-  const LoadedScene loaded = loadSceneAssets(parseScene(
-      R"({"camera": {"position": [0, 100, 0], "look_at": [0, 0, -0.001], "fov": 40},
-          "terrain": {"albedo": [0.5, 0.5, 0.5]}, "sun": {"shadows": false},
-          "sky": {"type": "gradient"},
-          "render": {"width": 64, "height": 40, "ao": false}})",
-      "flat.json", test::sourcePath("scenes")));
+  const LoadedScene loaded = flatGreyScene();
   const int minimum = AdaptiveSampler::minimumSamples(64);
   const RenderOutput adaptive = renderAt(loaded, 64, 0.01);
   EXPECT_EQ(adaptive.stats.samplesPerPixelMax, minimum);
@@ -93,12 +99,48 @@ TEST(AdaptiveSampling, OnTheDefaultSceneItBeatsFixedSamplingForTheSamplesItTakes
   EXPECT_LT(adaptiveMse, fixedMse);
 }
 
+// Edge-adaptive antialiasing (render.aa_contrast): where the first sample shows no edge,
+// a pixel stops at one sample, which is then its image; on the course scene's fractals
+// and silhouettes it matches fixed sampling's error against a converged reference with
+// fewer samples.
+TEST(EdgeAntialiasing, AFlatSceneTakesOneSampleAPixelAndIsThatImage) {
+  const LoadedScene loaded = flatGreyScene();
+  const RenderOutput adaptive = renderAt(loaded, 8, 0.0, 0.01);
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMax, 1);
+  EXPECT_EQ(adaptive.stats.samplesTaken, 64L * 40);
+  EXPECT_EQ(adaptive.radiance.pixels, renderAt(loaded, 1, 0.0).radiance.pixels);
+}
+
+TEST(EdgeAntialiasing, OnTheCourseSceneItMatchesFixedSamplingWithFewerSamples) {
+  Scene authored = loadScene(test::sourcePath("scenes/showcase/classic.json"));
+  authored.render.width = 192;
+  authored.render.height = 108;
+  const LoadedScene loaded = loadSceneAssets(authored);
+  Scene s = loaded.scene;
+  s.render.spp = 32;
+  s.render.aaContrast = 0.0;
+  s.render.firstSample = 1000;  // samples the images under test never take
+  const RenderOutput reference = test::renderWithSky(s, loaded.terrain, loaded.sky);
+  const RenderOutput fixed = renderAt(loaded, 4, 0.0, 0.0);
+  const RenderOutput adaptive = renderAt(loaded, 4, 0.0, 0.01);
+  const double fixedMse = displayedMse(loaded.scene, fixed.radiance, reference.radiance);
+  const double adaptiveMse = displayedMse(loaded.scene, adaptive.radiance, reference.radiance);
+  std::printf("edge AA: %.2f samples per pixel, MSE %.3f; fixed 4 spp: MSE %.3f (8-bit steps^2)\n",
+              adaptive.stats.samplesPerPixelMean, adaptiveMse, fixedMse);
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMin, 1);
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMax, 4);
+  EXPECT_LT(adaptive.stats.samplesPerPixelMean, 3.0);
+  EXPECT_LT(adaptiveMse, 1.05 * fixedMse);
+  EXPECT_EQ(adaptive.stats.nanPixels, 0);
+}
+
 // render.first_sample: a render split into disjoint sample ranges (over machines, say)
 // averages to the render of them all, and the ranges are different samples.
 TEST(SampleRanges, TheMeanOfDisjointRangesIsTheWholeRender) {
   const LoadedScene loaded = defaultSceneAt(64, 36);
   Scene s = loaded.scene;
   s.render.spp = 8;
+  s.render.aaContrast = 0.0;  // each range would judge edges on its own first sample
   const RenderOutput whole = test::renderWithSky(s, loaded.terrain, loaded.sky);
   s.render.spp = 4;
   const RenderOutput first = test::renderWithSky(s, loaded.terrain, loaded.sky);

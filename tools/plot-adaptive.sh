@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Run time against image error, fixed sample counts against adaptive sampling
-# (render.noise_threshold): for each scene, a reference at REF_SPP samples, then renders
-# at fixed spp and at noise thresholds (capped at CAP_SPP), each one's PSNR against the
+# (render.noise_threshold) and edge-adaptive antialiasing (render.aa_contrast 0.01): for
+# each scene, a reference at REF_SPP samples, then renders at fixed spp, at noise
+# thresholds (capped at CAP_SPP) and by edges at each spp, each one's PSNR against the
 # reference (displayed 8-bit images, oiiotool --diff) beside its frame time and the
 # samples it took. Writes OUT.txt (the table) and OUT.png (the plot, gnuplot).
 #   tools/plot-adaptive.sh [BUILD_DIR] [OUT_PREFIX]     (default: build, docs/adaptive)
@@ -37,7 +38,7 @@ measure() {
 
 {
   echo "# terramarch: frame time against PSNR (dB, displayed 8-bit image) against a"
-  echo "# $refSpp-spp reference, ${width}x${height}; fixed spp, and noise thresholds capped at $cap spp."
+  echo "# $refSpp-spp reference, ${width}x${height}; fixed spp, edges (aa_contrast 0.01) at each spp, and noise thresholds capped at $cap spp."
   echo "# $(date -u +%Y-%m-%d), $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?'), $(nproc) cores"
   echo "# scene mode setting frame_ms samples_per_pixel psnr_db"
 } >"$out.txt"
@@ -45,14 +46,15 @@ for scene in $scenes; do
   name=$(basename "$scene" .json)
   echo "plot-adaptive: $name: the $refSpp-spp reference" >&2
   "$bin" render "$root/$scene" -o "$work/ref.png" --width "$width" --height "$height" \
-    --spp "$refSpp" -q
+    --spp "$refSpp" --set render.aa_contrast=0 --set render.first_sample=100000 -q
   for spp in 1 2 4 8 16 32 64; do
     [[ $spp -le $cap ]] || continue
-    echo "$name fixed $spp $(measure "$scene" "fixed$spp" --spp "$spp")" >>"$out.txt"
+    echo "$name fixed $spp $(measure "$scene" "fixed$spp" --spp "$spp" --set render.aa_contrast=0)" >>"$out.txt"
+    echo "$name edges $spp $(measure "$scene" "edges$spp" --spp "$spp" --set render.aa_contrast=0.01)" >>"$out.txt"
   done
   for t in 0.2 0.1 0.05 0.03 0.02 0.01; do
     echo "$name adaptive $t $(measure "$scene" "adaptive$t" --spp "$cap" \
-      --set render.noise_threshold="$t")" >>"$out.txt"
+      --set render.noise_threshold="$t" --set render.aa_contrast=0)" >>"$out.txt"
   done
 done
 
@@ -69,6 +71,8 @@ scenes = "$(for s in $scenes; do basename "$s" .json; done | tr '\n' ' ')"
 plot for [s in scenes] "$out.txt" using (strcol(1) eq s && strcol(2) eq "fixed" ? \$4 / 1000 : NaN):6 \
        with linespoints lw 2 pt 7 title s." fixed spp", \
      for [s in scenes] "$out.txt" using (strcol(1) eq s && strcol(2) eq "adaptive" ? \$4 / 1000 : NaN):6 \
-       with linespoints lw 2 pt 5 dt 2 title s." adaptive"
+       with linespoints lw 2 pt 5 dt 2 title s." adaptive", \
+     for [s in scenes] "$out.txt" using (strcol(1) eq s && strcol(2) eq "edges" ? \$4 / 1000 : NaN):6 \
+       with linespoints lw 2 pt 9 dt 3 title s." edges (aa_contrast 0.01)"
 GNUPLOT
 echo "plot-adaptive: wrote $out.txt and $out.png" >&2

@@ -232,6 +232,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"terrain_pixels", s.terrainPixels},
               {"nan_pixels", s.nanPixels},
               {"noise_threshold", scene.render.noiseThreshold},
+              {"aa_contrast", scene.render.aaContrast},
               {"samples_taken", s.samplesTaken},
               {"samples_per_pixel_mean", s.samplesPerPixelMean},
               {"samples_per_pixel_min", s.samplesPerPixelMin},
@@ -389,7 +390,7 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
   if (!a.quiet) {
     // Adaptive sampling says how many samples it took of the budget.
     char taken[64] = "";
-    if (scene.render.noiseThreshold > 0.0)
+    if (scene.render.noiseThreshold > 0.0 || scene.render.aaContrast > 0.0)
       std::snprintf(taken, sizeof taken, " (adaptive: %.1f taken)",
                     result.stats.samplesPerPixelMean);
     std::printf("terramarch: wrote %s (%dx%d, %d spp%s, %s, frame %.0f ms, wall %.0f ms)\n",

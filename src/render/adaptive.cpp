@@ -16,7 +16,7 @@ AdaptiveSampler::AdaptiveSampler(int width, int height, double threshold, double
       unconverged_(size_t(width) * size_t(height), 1),
       samples_(size_t(width) * size_t(height), 0.0f),
       activeCount_(long(width) * long(height)) {
-  TM_CHECK(width > 0 && height > 0 && threshold > 0.0 && exposureScale > 0.0);
+  TM_CHECK(width > 0 && height > 0 && threshold >= 0.0 && exposureScale > 0.0);
 }
 
 int AdaptiveSampler::minimumSamples(int spp) {
@@ -47,7 +47,31 @@ long AdaptiveSampler::update(const std::vector<float>& sums) {
     // A non-finite sum never converges (it is counted as a NaN pixel at the end anyway).
     unconverged_[p] = !(error <= allowed);
   }
-  // A block goes on while any pixel in it or beside it has not converged.
+  return settleBlocks();
+}
+
+long AdaptiveSampler::stopSmooth(const std::vector<float>& display, int channels, double contrast) {
+  TM_CHECK(channels > 0 && display.size() == active_.size() * size_t(channels) && contrast > 0.0);
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const size_t p = size_t(y) * size_t(width_) + size_t(x);
+      bool edge = false;
+      for (int c = 0; c < channels && !edge; ++c) {
+        float lo = display[p * channels + c], hi = lo;
+        for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, height_ - 1); ++ny)
+          for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, width_ - 1); ++nx) {
+            const float v = display[(size_t(ny) * size_t(width_) + size_t(nx)) * channels + c];
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+          }
+        edge = !(hi - lo <= contrast);
+      }
+      unconverged_[p] = active_[p] && edge;
+    }
+  return settleBlocks();
+}
+
+long AdaptiveSampler::settleBlocks() {
   activeCount_ = 0;
   const int b = kAdaptiveBlock;
   for (int by = 0; by < height_; by += b)

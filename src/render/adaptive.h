@@ -9,6 +9,17 @@
 // pixel going on costs as much as a full one, so all of it may as well improve (and a
 // GPU's 2x2 quads lie within it). No GL here: the renderer reads the sums back, asks
 // which pixels go on, and stops the rest by the depth test.
+//
+// Edge-adaptive antialiasing (render.aa_contrast), after Mitchell, "Generating
+// antialiased images at low sampling densities" (SIGGRAPH 1987), judged once, on the
+// first sample (the pixels' centres): a pixel whose 3x3 neighbourhood of displayed values
+// spans less than the contrast in every channel has no edge there for further samples to
+// resolve, and stops. The textures are filtered by footprint, so one sample already
+// averages them over the pixel; what more samples would change is geometry's and
+// shadows' edges and sparkle, which show as contrast between neighbours. A feature
+// narrower than the pixels' spacing that no centre sees is missed (as by any first
+// sampling), and the image of a stopped pixel lies within about the contrast of its
+// fully sampled value where the light varies smoothly across it.
 #pragma once
 
 #include <cstdint>
@@ -32,7 +43,8 @@ inline constexpr double kAdaptiveDarkFloor = 0.02;
 class AdaptiveSampler {
  public:
   // threshold: the largest relative standard error of a pixel's mean luminance (0.01:
-  // 1%); exposureScale: 2^exposure, so that the error is judged as it will be seen.
+  // 1%), or 0 where only stopSmooth judges; exposureScale: 2^exposure, so that the error
+  // is judged as it will be seen.
   AdaptiveSampler(int width, int height, double threshold, double exposureScale);
 
   // The samples a pixel takes before it may stop, for a budget of spp: a sixteenth of
@@ -44,6 +56,13 @@ class AdaptiveSampler {
   // Pixels stop by whole blocks, and stay stopped. Returns the pixels still active.
   long update(const std::vector<float>& sumsRgba);
 
+  // Edge-adaptive antialiasing, after the first pass: display is that pass's image as it
+  // will be seen (display-encoded, in [0, 1]; any channel count, in GL's row order).
+  // Stops, by whole blocks, the pixels with no neighbour of more than contrast
+  // (display units) in any channel within their 3x3 neighbourhood, or beside one that
+  // has. Returns the pixels still active.
+  long stopSmooth(const std::vector<float>& display, int channels, double contrast);
+
   // Records one pass over the active pixels.
   void countPass();
 
@@ -53,6 +72,10 @@ class AdaptiveSampler {
   bool anyActiveIn(int x0, int y0, int x1, int y1) const;  // pixels [x0, x1) x [y0, y1)
 
  private:
+  // Sets active_ by whole blocks from unconverged_: a block goes on while any pixel in it
+  // or beside it has not converged; a stopped block stays stopped.
+  long settleBlocks();
+
   int width_, height_;
   double threshold_, exposureScale_;
   std::vector<uint8_t> active_, unconverged_;

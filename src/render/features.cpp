@@ -60,7 +60,9 @@ FeatureMask featuresFor(const Scene& s) {
       s.sun.intensity > 0.0)
     m |= kFeatureCloudShadows;
   // Only when some pixel could stop: a budget within the minimum is rendered in full.
-  if (s.render.noiseThreshold > 0.0 && s.render.spp > AdaptiveSampler::minimumSamples(s.render.spp))
+  if ((s.render.noiseThreshold > 0.0 &&
+       s.render.spp > AdaptiveSampler::minimumSamples(s.render.spp)) ||
+      (s.render.aaContrast > 0.0 && s.render.spp > 1))
     m |= kFeatureAdaptive;
   if (s.render.aovs & (aovBit(Aov::N) | aovBit(Aov::Id) | aovBit(Aov::Albedo))) m |= kFeatureAov;
   if (!s.render.objectBounds) m |= kDebugNoObjectBounds;

@@ -36,8 +36,8 @@ enum Feature : FeatureMask {
   kDebugNoObjectBounds = 1u << 16,
   kDebugNan = 1u << 17,
   kFeatureAerialPerspective = 1u << 18,  // the atmosphere between the eye and surfaces
-  // Adaptive sampling (render.noise_threshold): squared luminance summed; stopped pixels
-  // fail an early depth test.
+  // Adaptive sampling (render.noise_threshold, render.aa_contrast): squared luminance
+  // summed; stopped pixels fail an early depth test.
   kFeatureAdaptive = 1u << 19,
   kFeatureDetail = 1u << 20,  // micro-relief in the terrain's shading (terrain.materials.detail)
   // The terrain's shadow of the sun from a height map baked for its direction

@@ -31,7 +31,8 @@ struct RenderStats {
   long nanPixels = 0;
   long budgetExhausted = 0;  // primary rays that ran out of steps
   long terrainPixels = 0;
-  // Samples actually taken (render.noise_threshold stops pixels early; else spp each).
+  // Samples actually taken (render.noise_threshold and render.aa_contrast stop pixels
+  // early; else spp each).
   long samplesTaken = 0;
   double samplesPerPixelMean = 0.0;
   int samplesPerPixelMin = 0, samplesPerPixelMax = 0;

@@ -17,6 +17,7 @@
 #include "core/ids.h"
 #include "core/mip_chain.h"
 #include "core/parallel.h"
+#include "core/tonemap.h"
 #include "gl/context.h"
 #include "gl/gl.h"
 #include "gl/objects.h"
@@ -839,15 +840,29 @@ RenderOutput Renderer::render(const Scene& authored,
   const int totalDraws = tileCount(W, H, tile, tile) * spp;
   int draws = 0;
 
-  const int minSamples = sampler ? AdaptiveSampler::minimumSamples(spp) : spp;
+  // The noise's verdicts from the minimum on; the edges' once, after the first sample.
+  const bool byNoise = sampler && scene.render.noiseThreshold > 0.0;
+  const int minSamples = byNoise ? AdaptiveSampler::minimumSamples(spp) : spp;
+  const bool byEdges = sampler && scene.render.aaContrast > 0.0;
 
   gl::Query query = gl::Query::create(GL_TIME_ELAPSED);
   glFinish();
   auto t0 = Clock::now();
   glBeginQuery(GL_TIME_ELAPSED, query.get());
   for (int s = 0; s < spp; ++s) {
-    if (sampler && s >= minSamples) {
-      if (sampler->update(m.readTargetRaw(0, W, H)) == 0) break;
+    const bool judgeEdges = byEdges && s == 1, judgeNoise = byNoise && s >= minSamples;
+    if (judgeEdges || judgeNoise) {
+      std::vector<float> sums = m.readTargetRaw(0, W, H);
+      if (judgeEdges) {
+        // The first sample as it will be seen (the exposure that auto_exposure would
+        // add judged on it alone).
+        Image first{W, H, 4, sums};
+        const double stops =
+            scene.render.exposure + (scene.render.autoExposure ? autoExposureStops(first) : 0.0);
+        const Image shown = toDisplay(first, float(stops), scene.render.toneMap);
+        sampler->stopSmooth(shown.pixels, 4, scene.render.aaContrast);
+      }
+      if ((judgeNoise ? sampler->update(sums) : sampler->activeCount()) == 0) break;
       for (size_t p = 0; p < depths.size(); ++p) depths[p] = sampler->active()[p] ? 1.0f : 0.0f;
       glTextureSubImage2D(stopped.get(), 0, 0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT,
                           depths.data());

@@ -315,6 +315,10 @@ struct RenderDesc {
   // Adaptive sampling (render/adaptive.h): a pixel stops once the standard error of its
   // mean luminance is below this fraction of it; spp is then the cap. 0 = off.
   double noiseThreshold = 0.0;
+  // Edge-adaptive antialiasing (render/adaptive.h stopSmooth): after the first sample, a
+  // pixel takes the rest of spp only where its neighbourhood's displayed values differ
+  // by more than this (display units, [0, 1] per channel). 0 = off.
+  double aaContrast = 0.01;
   MarchMethod method = MarchMethod::Auto;
   int steps = 0;  // iteration budget; 0 means the method's default (marchBudget, frame_setup.h)
   int binarySteps = 8;    // relaxed_binary: bisections of the last relaxed step

@@ -316,6 +316,7 @@ void readRender(JsonReader& r, RenderDesc& rd) {
   rd.spp = r.integer("render.spp", rd.spp, 1, 4096);
   rd.firstSample = r.integer("render.first_sample", rd.firstSample, 0, 1 << 20);
   rd.noiseThreshold = r.number("render.noise_threshold", rd.noiseThreshold, 0.0, 1.0);
+  rd.aaContrast = r.number("render.aa_contrast", rd.aaContrast, 0.0, 1.0);
   rd.method = readEnum(r, "render.method", rd.method);
   rd.steps = r.integer("render.steps", rd.steps, 0, 1 << 20);
   rd.binarySteps = r.integer("render.binary_steps", rd.binarySteps, 1, 32);

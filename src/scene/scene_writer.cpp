@@ -136,6 +136,7 @@ json renderJson(const RenderDesc& r) {
           {"spp", r.spp},
           {"first_sample", r.firstSample},
           {"noise_threshold", r.noiseThreshold},
+          {"aa_contrast", r.aaContrast},
           {"method", enumName(r.method)},
           {"steps", r.steps},
           {"binary_steps", r.binarySteps},
