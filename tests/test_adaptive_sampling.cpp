@@ -134,6 +134,22 @@ TEST(EdgeAntialiasing, OnTheCourseSceneItMatchesFixedSamplingWithFewerSamples) {
   EXPECT_EQ(adaptive.stats.nanPixels, 0);
 }
 
+// The terrain's textures and micro-relief are filtered by footprint: they are left out of
+// what is judged, so grass seen at a slant is no edge, while the objects on it are.
+TEST(EdgeAntialiasing, FilteredTerrainDetailIsNoEdge) {
+  Scene authored = loadScene(test::sourcePath("scenes/showcase/primitives.json"));
+  authored.render.width = 320;
+  authored.render.height = 180;
+  const LoadedScene loaded = loadSceneAssets(authored);
+  const RenderOutput adaptive = renderAt(loaded, 4, 0.0, 0.01);
+  std::printf("edge AA on textured ground: %.2f samples per pixel\n",
+              adaptive.stats.samplesPerPixelMean);
+  // Measured 3.2 at this size; judged on the image itself (the detail counting as
+  // edges), 4.0.
+  EXPECT_LT(adaptive.stats.samplesPerPixelMean, 3.5);
+  EXPECT_EQ(adaptive.stats.samplesPerPixelMax, 4);
+}
+
 // render.first_sample: a render split into disjoint sample ranges (over machines, say)
 // averages to the render of them all, and the ranges are different samples.
 TEST(SampleRanges, TheMeanOfDisjointRangesIsTheWholeRender) {

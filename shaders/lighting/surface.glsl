@@ -15,14 +15,37 @@ struct Surface {
   bool onTerrain;   // AO: the heightfield's horizons as well as the objects
 };
 
+// Edge-adaptive antialiasing's signal (render/terrain.frag, HAS_ADAPTIVE): where the
+// caller sets gPlainAlbedo (r >= 0), shadeSurface shades the surface a second time with
+// gPlainNormal and gPlainAlbedo, the normal and albedo without the detail that is
+// filtered by footprint (material textures, colour map, micro-relief), under the same
+// shadows and AO, into gPlainRadiance; and resets gPlainAlbedo.
+#if defined(HAS_ADAPTIVE)
+const bool kPlainShading = true;
+#else
+const bool kPlainShading = false;
+#endif
+vec3 gPlainNormal = vec3(0.0, 1.0, 0.0);
+vec3 gPlainAlbedo = vec3(-1.0);
+vec3 gPlainRadiance = vec3(0.0);
+
+// The ambient light of a base of albedo `base` under a specular layer, unoccluded.
+vec3 skyAmbient(vec3 n, vec3 v, vec3 base, vec3 specularAlbedo, float roughness) {
+  return base * skyIrradianceOverPi(n) + specularAlbedo * skySpecular(reflect(-v, n), roughness);
+}
+
 // Reflected radiance towards v (unit, towards the eye).
 vec3 shadeSurface(Surface s, vec3 v) {
   float nv = clamp(dot(s.n, v), 1e-4, 1.0);
   vec2 dfg = skyDfg(nv, s.roughness);
   vec3 specularAlbedo = s.f0 * dfg.x + dfg.y;
-  vec3 base = s.albedo * (1.0 - max(specularAlbedo.r, max(specularAlbedo.g, specularAlbedo.b)));
-  vec3 ambient = (base * skyIrradianceOverPi(s.n) + specularAlbedo * skySpecular(reflect(-v, s.n), s.roughness)) *
-                 ambientOcclusion(s.p, s.n, s.onTerrain);
+  float layer = 1.0 - max(specularAlbedo.r, max(specularAlbedo.g, specularAlbedo.b));
+  vec3 base = s.albedo * layer;
+  float ao = ambientOcclusion(s.p, s.n, s.onTerrain);
+  vec3 ambient = skyAmbient(s.n, v, base, specularAlbedo, s.roughness) * ao;
+  bool plain = kPlainShading && gPlainAlbedo.r >= 0.0;
+  vec3 plainBase = gPlainAlbedo * layer, plainN = gPlainNormal;
+  vec3 plainDirect = vec3(0.0);
   // The sun (i = -1) and every light in one loop, so that the shadow rays are compiled
   // once: the terrain's hard shadow and the objects' soft one.
   vec3 direct = vec3(0.0);
@@ -58,6 +81,13 @@ vec3 shadeSurface(Surface s, vec3 v) {
     float vis = lightVisibility(s.p, s.n, l, reach, k, s.onTerrain ? 0.02 : 0.01, terrainShadows, i < 0);
     if (vis <= 0.0) continue;
     direct += (base * (nl / kPi) + ggxSpecular(s.n, v, l, s.f0, s.roughness)) * radiance * vis;
+    if (plain)
+      plainDirect += (plainBase * (max(dot(plainN, l), 0.0) / kPi) + ggxSpecular(plainN, v, l, s.f0, s.roughness)) *
+                     radiance * vis;
+  }
+  if (plain) {
+    gPlainRadiance = plainDirect + skyAmbient(plainN, v, plainBase, specularAlbedo, s.roughness) * ao;
+    gPlainAlbedo = vec3(-1.0);
   }
   return direct + ambient;
 }

@@ -10,6 +10,9 @@
 struct TerrainMaterial {
   vec3 albedo;
   float roughness;  // perceptual, [0, 1]
+  // The albedo without the detail of the material textures and the colour map, which
+  // are filtered by footprint: what edge-adaptive antialiasing judges (terrain.frag).
+  vec3 plainAlbedo;
 };
 
 // The screen-space footprint of a hit, for texture filtering in non-uniform control flow
@@ -155,6 +158,7 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   if (terrainAlbedo.w > 0.5) {  // the scene fixed a constant albedo
     m.albedo = terrainAlbedo.rgb;
     m.roughness = 1.0;
+    m.plainAlbedo = m.albedo;
     return m;
   }
   // Height within the map's own range (its box), whatever the units of its samples: a
@@ -217,7 +221,9 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   }
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);
-  m.albedo = forestTint(p, sqrt(max(1.0 - n.y * n.y, 0.0)) / max(n.y, 1e-3), m.albedo);
+  float slope = sqrt(max(1.0 - n.y * n.y, 0.0)) / max(n.y, 1e-3);
+  m.albedo = forestTint(p, slope, m.albedo);
+  m.plainAlbedo = forestTint(p, slope, plain);
 #if defined(HAS_COLOUR_MAP)
   if (ON_COLOUR_MAP) {
     // The image sets the colour; the material textures keep their detail on it, as the
@@ -233,9 +239,11 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
 }
 
 // The terrain as a Surface (lighting/surface.glsl): a rough dielectric. p: camera-relative
-// hit point; n: shading normal; f: the pixel's footprint on the surface.
-Surface terrainSurface(vec3 p, vec3 n, Footprint f) {
+// hit point; n: shading normal; f: the pixel's footprint on the surface. plainAlbedo:
+// the albedo without the filtered textures' detail (TerrainMaterial).
+Surface terrainSurface(vec3 p, vec3 n, Footprint f, out vec3 plainAlbedo) {
   // The materials follow the smooth surface; the light sees its micro-relief.
   TerrainMaterial m = terrainMaterial(p, n, f);
+  plainAlbedo = m.plainAlbedo;
   return Surface(p, terrainDetailNormal(p, n, f), m.albedo, vec3(0.04), m.roughness, true);
 }

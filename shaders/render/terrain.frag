@@ -54,6 +54,12 @@ layout(location = 3) out vec4 outAovAlbedo;
 // luminance that judges them.
 layout(early_fragment_tests) in;
 const bool kSumSquaredLuminance = true;
+// The radiance without the terrain's detail that is filtered by footprint (its textures,
+// colour map and micro-relief: lighting/surface.glsl gPlainRadiance), which
+// edge-adaptive antialiasing judges on the first sample (render.aa_contrast): one sample
+// already filters that detail over the pixel, so its contrast is no edge. w: the first
+// surface's id (as the AOVs'), so that a silhouette is an edge whatever the colours.
+layout(location = 4) out vec4 outEdgeSignal;
 #else
 const bool kSumSquaredLuminance = false;
 #endif
@@ -80,6 +86,7 @@ void main() {
   int insideMaterial = 0;
   int bounce = 0;
   vec3 pendingGlint = vec3(0.0);  // the sun's glint on water, if the reflection reaches the sky
+  vec3 edgeDelta = vec3(0.0);  // the edge signal less the radiance
   for (int iteration = 0; iteration <= 2 * march.w + 1 && bounce <= march.w; ++iteration) {
     vec3 segment = vec3(0.0);
     vec3 glint = pendingGlint;
@@ -128,7 +135,12 @@ void main() {
       // Secondary rays have no screen footprint here: their textures are read at the
       // finest level.
       Footprint f = iteration == 0 ? terrainFootprint(hit, rd, rdDx, rdDy) : Footprint(vec3(0.0), vec3(0.0));
-      surface = terrainSurface(p, terrainShadingNormal(hit, f), f);
+      vec3 n = terrainShadingNormal(hit, f), plainAlbedo;
+      surface = terrainSurface(p, n, f, plainAlbedo);
+      if (kPlainShading && iteration == 0) {
+        gPlainNormal = n;
+        gPlainAlbedo = plainAlbedo;
+      }
       opaque = true;
       tSegment = hit.t;
     } else {
@@ -137,10 +149,13 @@ void main() {
       sky = true;
     }
     // One call site: the shading (its shadow rays, AO and lights) is compiled once.
+    bool plain = kPlainShading && opaque && iteration == 0 && gPlainAlbedo.r >= 0.0;
     if (opaque) segment = shadeSurface(surface, -rd);
-    segment = throughWater(segment, underwaterLength(ro, rd, tSegment));
+    float underwater = underwaterLength(ro, rd, tSegment);
+    segment = throughWater(segment, underwater);
     Media media = mediaAlong(ro, rd, tSegment, !sky);
     radiance += throughput * (segment * media.transmittance + media.inscattered);
+    if (plain) edgeDelta = throughput * (throughWater(gPlainRadiance, underwater) - segment) * media.transmittance;
     break;
   }
 #if defined(DEBUG_NAN)
@@ -149,6 +164,13 @@ void main() {
   // As src/render/adaptive.h weighs it.
   const float luminance = luminance709(radiance);
   outRadiance = vec4(radiance, kSumSquaredLuminance ? luminance * luminance : 1.0);
+#if defined(HAS_ADAPTIVE)
+  float firstSurface = primaryTree.hit     ? float(kAovIdTree)
+                       : primaryObject.hit ? float(primaryObject.group)
+                       : primary.hit       ? float(kAovIdTerrain)
+                                           : float(kAovIdSky);
+  outEdgeSignal = vec4(radiance + edgeDelta, firstSurface);
+#endif
 #if defined(HAS_AOV)
   vec4 aovNormal = vec4(0.0, 0.0, 0.0, float(kAovIdSky)), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
   // A crown is traced up to the nearest object or ground, so one that was hit is nearest.

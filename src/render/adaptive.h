@@ -12,14 +12,16 @@
 //
 // Edge-adaptive antialiasing (render.aa_contrast), after Mitchell, "Generating
 // antialiased images at low sampling densities" (SIGGRAPH 1987), judged once, on the
-// first sample (the pixels' centres): a pixel whose 3x3 neighbourhood of displayed values
-// spans less than the contrast in every channel has no edge there for further samples to
-// resolve, and stops. The textures are filtered by footprint, so one sample already
-// averages them over the pixel; what more samples would change is geometry's and
-// shadows' edges and sparkle, which show as contrast between neighbours. A feature
-// narrower than the pixels' spacing that no centre sees is missed (as by any first
-// sampling), and the image of a stopped pixel lies within about the contrast of its
-// fully sampled value where the light varies smoothly across it.
+// first sample (the pixels' centres): a pixel whose 3x3 neighbourhood spans less than
+// the contrast in every channel has no edge there for further samples to resolve, and
+// stops. What is judged is the edge signal of shaders/render/terrain.frag, displayed: the
+// image without the detail that is filtered by footprint (the terrain's textures, colour
+// map and micro-relief, which one sample already averages over the pixel), beside the
+// first surface's id, so that geometry's and shadows' edges and sparkle count and
+// filtered texture does not, and every silhouette counts. A feature narrower than the
+// pixels' spacing that no centre sees is missed (as by any first sampling), and a stopped
+// pixel lies within about the contrast of its fully sampled value where the light varies
+// smoothly across it.
 #pragma once
 
 #include <cstdint>
@@ -56,8 +58,9 @@ class AdaptiveSampler {
   // Pixels stop by whole blocks, and stay stopped. Returns the pixels still active.
   long update(const std::vector<float>& sumsRgba);
 
-  // Edge-adaptive antialiasing, after the first pass: display is that pass's image as it
-  // will be seen (display-encoded, in [0, 1]; any channel count, in GL's row order).
+  // Edge-adaptive antialiasing, after the first pass: display is that pass's edge signal
+  // as it will be seen (display-encoded, in [0, 1], and ids; any channel count, in GL's
+  // row order).
   // Stops, by whole blocks, the pixels with no neighbour of more than contrast
   // (display units) in any channel within their 3x3 neighbourhood, or beside one that
   // has. Returns the pixels still active.

@@ -193,6 +193,7 @@ void uploadSampleLevels(GLuint tex, const SampleLevels& s) {
 // The terrain pass's program for one feature mask, with its defines (computed once).
 struct TerrainProgram {
   GLuint program = 0;
+  FeatureMask mask = 0;  // what it was compiled with (featureDefines)
   std::vector<std::string> defines;
 };
 
@@ -238,14 +239,16 @@ struct Renderer::Impl {
   double prefilterMs = 0.0;
   bool prefilterFromCache = false;
   bool haveSky = false;
-  gl::Texture targets[4];  // radiance sum; the centre ray's record (render_stats.h kAux*);
-                           // the AOVs' normal and albedo (RenderOutput)
+  // The radiance sum; the centre ray's record (render_stats.h kAux*); the AOVs' normal
+  // and albedo (RenderOutput); the edge signal of adaptive sampling (terrain.frag).
+  static constexpr int kTargetCount = 5, kTargetEdgeSignal = 4;
+  gl::Texture targets[kTargetCount];
   int targetW = 0, targetH = 0;
   // The set of targets of the size before (the viewer alternates between its moving
   // frames' quarter size and its still refinement's full size): kept, so that a switch
   // reattaches rather than allocates and faults in 4 new RGBA32F images (a 64 ms first
   // tile at 960x540 after every stop).
-  gl::Texture spareTargets[4];
+  gl::Texture spareTargets[kTargetCount];
   int spareW = 0, spareH = 0;
   const TerrainAsset* terrain = nullptr;
   double uploadMs = 0.0;
@@ -269,6 +272,7 @@ struct Renderer::Impl {
     auto it = terrainPrograms.find(mask);
     if (it == terrainPrograms.end()) {
       TerrainProgram p;
+      p.mask = mask;
       p.defines = featureDefines(mask);
       p.program = programs.get("render/fullscreen.vert", "render/terrain.frag", p.defines);
       checkUniformBlock(p.program, "Frame", sizeof(FrameUniforms));
@@ -335,9 +339,9 @@ struct Renderer::Impl {
 
   // The viewer's program: its progressive samples take every pixel (adaptive sampling
   // is render()'s alone).
-  GLuint interactiveProgram(const Scene& scene) {
+  const TerrainProgram& interactiveProgram(const Scene& scene) {
     TM_CHECK_MSG(terrain != nullptr && haveSky, "setTerrain and setSky before renderSample");
-    return terrainProgram(programFeatures(scene) & ~FeatureMask(kFeatureAdaptive)).program;
+    return terrainProgram(programFeatures(scene) & ~FeatureMask(kFeatureAdaptive));
   }
 
   // Waits for the pending levels and uploads them; their time counts as upload time.
@@ -353,23 +357,24 @@ struct Renderer::Impl {
   // Binds the terrain program, its inputs and the accumulation targets; clears them
   // when starting a new accumulation. warmUp: the pass only compiles (warmUpDraws), so
   // the pending levels may wait.
-  void beginPass(GLuint prog, const Scene& scene, int w, int h, bool clear, bool warmUp = false) {
+  void beginPass(const TerrainProgram& prog, const Scene& scene, int w, int h, bool clear,
+                 bool warmUp = false) {
     if (!warmUp) finishPendingUploads();
     const MarchMethod method = scene.render.method;
     const FeatureMask features = featuresFor(scene);
-    const bool aovs = (features & kFeatureAov) != 0;
     if (features & kFeatureShadowMap) ensureSunShadow(scene);
     if (features & kFeatureCloudShadows) ensureCloudShadow(scene);
     ensureTargets(w, h);
-    setDrawBuffers(aovs);
+    const int drawBuffers = setDrawBuffers(prog.mask);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
     glViewport(0, 0, w, h);
     if (clear) {
+      // A buffer that is GL_NONE ignores its clear.
       const float zero[4] = {0, 0, 0, 0};
-      for (int buffer = 0; buffer < (aovs ? 4 : 2); ++buffer)
+      for (int buffer = 0; buffer < drawBuffers; ++buffer)
         glClearNamedFramebufferfv(fbo.get(), GL_COLOR, buffer, zero);
     }
-    glUseProgram(prog);
+    glUseProgram(prog.program);
     glBindVertexArray(vao.get());
     glBindBufferBase(GL_UNIFORM_BUFFER, ids::kBindingFrame, frameUbo.get());
     glBindBufferBase(GL_UNIFORM_BUFFER, ids::kBindingSky, skyUbo.get());
@@ -395,7 +400,7 @@ struct Renderer::Impl {
     // program state, and a second state would be a second JIT (0.5 s) at every start.
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE);
-    for (GLuint target = 1; target < 4; ++target) {
+    for (GLuint target = 1; target < GLuint(kTargetCount); ++target) {
       glEnablei(GL_BLEND, target);
       glBlendFunci(target, GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
     }
@@ -452,16 +457,21 @@ struct Renderer::Impl {
 
   void endPass() {
     glDisable(GL_SCISSOR_TEST);
-    for (GLuint target = 0; target < 4; ++target) glDisablei(GL_BLEND, target);
+    for (GLuint target = 0; target < GLuint(kTargetCount); ++target) glDisablei(GL_BLEND, target);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
-  // The radiance and the record always; the AOV targets only when the program writes
-  // them (HAS_AOV).
-  void setDrawBuffers(bool aovs) {
-    const GLenum bufs[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                            GL_COLOR_ATTACHMENT3};
-    glNamedFramebufferDrawBuffers(fbo.get(), aovs ? 4 : 2, bufs);
+  // The radiance and the record always; the AOV targets and the edge signal only where
+  // the program writes them (HAS_AOV, HAS_ADAPTIVE). Returns the count of draw buffers.
+  int setDrawBuffers(FeatureMask programMask) {
+    const bool aovs = (programMask & kFeatureAov) != 0,
+               edges = (programMask & kFeatureAdaptive) != 0;
+    const GLenum bufs[kTargetCount] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
+                                       aovs ? GL_COLOR_ATTACHMENT2 : GL_NONE,
+                                       aovs ? GL_COLOR_ATTACHMENT3 : GL_NONE, GL_COLOR_ATTACHMENT4};
+    const int count = edges ? 5 : aovs ? 4 : 2;
+    glNamedFramebufferDrawBuffers(fbo.get(), count, bufs);
+    return count;
   }
 
   void ensureTargets(int w, int h) {
@@ -470,7 +480,7 @@ struct Renderer::Impl {
     // The spare keeps the larger of the two sets: the still image's, while the moving
     // frames' size follows the frame rate.
     const bool keepCurrent = spareFits || double(targetW) * targetH >= double(spareW) * spareH;
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < kTargetCount; ++i) {
       if (keepCurrent) std::swap(targets[i], spareTargets[i]);
       if (!spareFits) {
         targets[i] = gl::Texture::create(GL_TEXTURE_2D);
@@ -482,7 +492,7 @@ struct Renderer::Impl {
       std::swap(spareW, targetW);
       std::swap(spareH, targetH);
     }
-    setDrawBuffers(false);
+    setDrawBuffers(0);
     if (glCheckNamedFramebufferStatus(fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw InternalError("render target framebuffer is incomplete");
     targetW = w;
@@ -825,7 +835,7 @@ RenderOutput Renderer::render(const Scene& authored,
   }
   m.sunShadowMs = 0.0;
   m.cloudShadowMs = 0.0;
-  m.beginPass(prog.program, scene, W, H, true, true);  // bakes the shadow maps if it must
+  m.beginPass(prog, scene, W, H, true, true);  // bakes the shadow maps if it must
   st.sunShadowMs = m.sunShadowMs;
   st.cloudShadowMs = m.cloudShadowMs;
   const CameraBasis cam = makeCamera(scene.camera);
@@ -833,7 +843,7 @@ RenderOutput Renderer::render(const Scene& authored,
     auto tw = Clock::now();
     m.warmUpDraws(scene, cam);  // out of frameMs
     st.warmupMs = msSince(tw);
-    m.beginPass(prog.program, scene, W, H, true);
+    m.beginPass(prog, scene, W, H, true);
     st.uploadMs = m.uploadMs;  // now with the levels that waited for the warm-up
   }
   const int tile = scene.render.tileSize;
@@ -852,17 +862,19 @@ RenderOutput Renderer::render(const Scene& authored,
   for (int s = 0; s < spp; ++s) {
     const bool judgeEdges = byEdges && s == 1, judgeNoise = byNoise && s >= minSamples;
     if (judgeEdges || judgeNoise) {
-      std::vector<float> sums = m.readTargetRaw(0, W, H);
       if (judgeEdges) {
-        // The first sample as it will be seen (the exposure that auto_exposure would
-        // add judged on it alone).
-        Image first{W, H, 4, sums};
+        // The first sample as it will be seen, less the detail filtered by footprint (the
+        // edge signal, terrain.frag), with the exposure that auto_exposure would add
+        // judged on it alone; its alpha, the first surface's id, as it is.
+        Image first{W, H, 4, m.readTargetRaw(Impl::kTargetEdgeSignal, W, H)};
         const double stops =
             scene.render.exposure + (scene.render.autoExposure ? autoExposureStops(first) : 0.0);
-        const Image shown = toDisplay(first, float(stops), scene.render.toneMap);
+        Image shown = toDisplay(first, float(stops), scene.render.toneMap);
+        for (size_t p = 3; p < shown.pixels.size(); p += 4) shown.pixels[p] = first.pixels[p];
         sampler->stopSmooth(shown.pixels, 4, scene.render.aaContrast);
       }
-      if ((judgeNoise ? sampler->update(sums) : sampler->activeCount()) == 0) break;
+      if ((judgeNoise ? sampler->update(m.readTargetRaw(0, W, H)) : sampler->activeCount()) == 0)
+        break;
       for (size_t p = 0; p < depths.size(); ++p) depths[p] = sampler->active()[p] ? 1.0f : 0.0f;
       glTextureSubImage2D(stopped.get(), 0, 0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT,
                           depths.data());
