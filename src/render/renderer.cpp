@@ -246,7 +246,7 @@ struct Renderer::Impl {
   int targetW = 0, targetH = 0;
   // The set of targets of the size before (the viewer alternates between its moving
   // frames' quarter size and its still refinement's full size): kept, so that a switch
-  // reattaches rather than allocates and faults in 4 new RGBA32F images (a 64 ms first
+  // reattaches rather than allocates and faults in new RGBA32F images (a 64 ms first
   // tile at 960x540 after every stop).
   gl::Texture spareTargets[kTargetCount];
   int spareW = 0, spareH = 0;
