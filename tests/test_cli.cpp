@@ -211,6 +211,29 @@ TEST_F(Cli, TheCommittedRealDemRendersExactlyWithItsNoDataCounted) {
   EXPECT_LT(std::stod(acc.str().substr(at + depthKey.size())), 0.05);  // the suite's tolerance
 }
 
+// An EXR's pixels as floats, and the value of a named channel at a pixel.
+struct ExrChannels {
+  OIIO::ImageSpec spec;
+  std::vector<float> px;
+  float at(int x, int y, const std::string& name) const {
+    const auto it = std::find(spec.channelnames.begin(), spec.channelnames.end(), name);
+    EXPECT_NE(it, spec.channelnames.end()) << name;
+    const int c = int(it - spec.channelnames.begin());
+    return px[(size_t(y) * spec.width + x) * spec.nchannels + c];
+  }
+};
+
+ExrChannels readExrChannels(const std::string& path) {
+  ExrChannels e;
+  auto in = OIIO::ImageInput::open(path);
+  EXPECT_TRUE(in) << path;
+  if (!in) return e;
+  e.spec = in->spec();
+  e.px.resize(size_t(e.spec.width) * e.spec.height * e.spec.nchannels);
+  EXPECT_TRUE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, e.px.data()));
+  return e;
+}
+
 // AOVs read back by name, against what a flat plane 100 m below a camera looking
 // straight down must give at the centre pixel (odd sizes: its ray is the view axis),
 // and a sphere's ids; every channel OpenImageIO lists is one the docs name.
@@ -225,18 +248,9 @@ TEST_F(Cli, AovsAreNamedChannelsWithKnownAnswers) {
   const std::string out = dir_.file("aov.exr");
   CliRun r = runCli("render " + scene + " -o " + out + " -q --aov z,n,p,steps,id,albedo");
   ASSERT_EQ(r.status, 0) << r.err;
-  auto in = OIIO::ImageInput::open(out);
-  ASSERT_TRUE(in);
-  const OIIO::ImageSpec spec = in->spec();
-  std::vector<float> px(size_t(spec.width) * spec.height * spec.nchannels);
-  ASSERT_TRUE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data()));
-  auto at = [&](int x, int y, const std::string& name) {
-    const auto it = std::find(spec.channelnames.begin(), spec.channelnames.end(), name);
-    EXPECT_NE(it, spec.channelnames.end()) << name;
-    const int c = int(it - spec.channelnames.begin());
-    return px[(size_t(y) * spec.width + x) * spec.nchannels + c];
-  };
-  EXPECT_EQ(spec.nchannels, 16);
+  const ExrChannels exr = readExrChannels(out);
+  auto at = [&](int x, int y, const std::string& name) { return exr.at(x, y, name); };
+  EXPECT_EQ(exr.spec.nchannels, 16);
   const int cx = 16, cy = 9;
   EXPECT_NEAR(at(cx, cy, "Z"), 100.0f, 1e-3f);
   EXPECT_NEAR(at(cx, cy, "N.y"), 1.0f, 1e-4f);
@@ -259,6 +273,38 @@ TEST_F(Cli, AovsAreNamedChannelsWithKnownAnswers) {
                    "must end in .exr");
   expectInputError("render " + scene + " -o " + out + " --aov z,q",
                    "--aov z,q: render.aovs: unknown AOV 'q'");
+}
+
+// The samples AOV: under edge-adaptive antialiasing, flat ground keeps its one sample,
+// the sphere's silhouette takes all four, and the channel's mean is the stats' mean.
+TEST_F(Cli, TheSamplesAovShowsWhereEachPixelWasSampled) {
+  const std::string scene = dir_.file("samples.json");
+  std::ofstream(scene) << R"({
+    "camera": {"position": [0, 100, 0], "yaw": 0, "pitch": -90, "fov": 40},
+    "terrain": {"albedo": [0.3, 0.4, 0.5], "size": [4000, 4000]},
+    "sun": {"shadows": false}, "sky": {"type": "gradient"},
+    "objects": [{"type": "sphere", "radius": 12, "position": [0, 6, 0]}],
+    "render": {"width": 64, "height": 36, "spp": 4, "ao": false}})";
+  const std::string out = dir_.file("samples.exr"), stats = dir_.file("samples.stats.json");
+  CliRun r = runCli("render " + scene + " -o " + out + " -q --aov samples --stats " + stats);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const ExrChannels exr = readExrChannels(out);
+  ASSERT_EQ(exr.spec.nchannels, 4);
+  double sum = 0.0;
+  float least = 1e9f, most = 0.0f;
+  for (int y = 0; y < exr.spec.height; ++y)
+    for (int x = 0; x < exr.spec.width; ++x) {
+      const float n = exr.at(x, y, "samples");
+      sum += n;
+      least = std::min(least, n);
+      most = std::max(most, n);
+    }
+  EXPECT_EQ(exr.at(1, 1, "samples"), 1.0f);  // plain ground in a corner
+  EXPECT_EQ(least, 1.0f);
+  EXPECT_EQ(most, 4.0f);
+  const nlohmann::json js = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_NEAR(sum / (exr.spec.width * exr.spec.height),
+              js.at("samples_per_pixel_mean").get<double>(), 1e-9);
 }
 
 TEST_F(Cli, AStatsPathThatCannotBeWrittenLeavesTheImageAlone) {

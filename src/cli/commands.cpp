@@ -83,7 +83,8 @@ render options:
   --aov LIST             EXR channels beside the colour, comma-separated: z (Z, metres
                          along the ray), n (N.x N.y N.z), p (P.x P.y P.z, metres from the
                          camera), steps (and OUT.steps.png, a heat map), id (objectId,
-                         materialId; -1 terrain, -2 sky, -3 tree), albedo (albedo.R .G .B)
+                         materialId; -1 terrain, -2 sky, -3 tree), albedo (albedo.R .G .B),
+                         samples (the samples each pixel took)
   --quiet                no progress bar, no summary line
   --shots FILE.json      a shot list: scenes, overrides and an output pattern
                          ({shot}, {index}, {index:04d}, {frame:04d})
@@ -293,6 +294,7 @@ void writeAovExr(const std::string& out, const RenderOutput& r, const Scene& sce
   if (m & aovBit(Aov::Steps)) names.push_back("steps");
   if (m & aovBit(Aov::Id)) names.insert(names.end(), {"objectId", "materialId"});
   if (m & aovBit(Aov::Albedo)) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+  if (m & aovBit(Aov::Samples)) names.push_back("samples");
   const int W = r.radiance.width, H = r.radiance.height;
   Image img = makeImage(W, H, int(names.size()));
   const CameraBasis cam = makeCamera(scene.camera);
@@ -316,6 +318,7 @@ void writeAovExr(const std::string& out, const RenderOutput& r, const Scene& sce
         px.insert(px.end(), {r.aovNormal.at(x, y, 3), r.aovAlbedo.at(x, y, 3)});
       if (m & aovBit(Aov::Albedo))
         for (int c = 0; c < 3; ++c) px.push_back(r.aovAlbedo.at(x, y, c));
+      if (m & aovBit(Aov::Samples)) px.push_back(r.samples.at(x, y, 0));
       for (size_t c = 0; c < px.size(); ++c) img.at(x, y, int(c)) = px[c];
     }
   ImageMetadata meta = exrMetadata(scene);

@@ -16,9 +16,11 @@ void finishRenderOutput(RenderOutput& out, int spp, const std::vector<float>* sa
   st.samplesTaken = 0;
   st.samplesPerPixelMin = spp;
   st.samplesPerPixelMax = 0;
+  out.samples = makeImage(out.radiance.width, out.radiance.height, 1);
   for (size_t p = 0; p < pixels; ++p) {
     const int n = samplesPerPixel ? int((*samplesPerPixel)[p]) : spp;
     TM_CHECK(n >= 1);
+    out.samples.pixels[p] = float(n);
     st.samplesTaken += n;
     st.samplesPerPixelMin = std::min(st.samplesPerPixelMin, n);
     st.samplesPerPixelMax = std::max(st.samplesPerPixelMax, n);

@@ -51,13 +51,16 @@ struct RenderOutput {
   // With kFeatureAov, the centre ray's first surface: xyz = world normal, w = object
   // group or -1 (terrain), -2 (sky); and rgb = albedo, w = material or -1. Else empty.
   Image aovNormal, aovAlbedo;
+  // The samples each pixel took (one channel; render.noise_threshold and
+  // render.aa_contrast stop pixels early), row 0 at the top.
+  Image samples;
   RenderStats stats;
 };
 
 // Divides the summed radiance by each pixel's sample count (spp, or samplesPerPixel in the
-// images' row order when adaptive sampling stopped pixels early) and fills the pixel
-// statistics (NaN pixels, steps, exhausted budgets, terrain pixels, samples taken) of
-// stats from the radiance and aux images.
+// images' row order when adaptive sampling stopped pixels early), keeps the counts in
+// out.samples, and fills the pixel statistics (NaN pixels, steps, exhausted budgets,
+// terrain pixels, samples taken) of stats from the radiance and aux images.
 void finishRenderOutput(RenderOutput& out, int spp,
                         const std::vector<float>* samplesPerPixel = nullptr);
 

@@ -30,8 +30,8 @@ struct EnumNames<SkyType> {
 };
 template <>
 struct EnumNames<Aov> {
-  static constexpr std::array<const char*, kAovCount> names = {"z",     "n",  "p",
-                                                               "steps", "id", "albedo"};
+  static constexpr std::array<const char*, kAovCount> names = {"z",  "n",      "p",      "steps",
+                                                               "id", "albedo", "samples"};
 };
 template <>
 struct EnumNames<ByteOrder> {

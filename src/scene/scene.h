@@ -296,8 +296,8 @@ struct MaterialDesc {
 // --aov): depth along the ray, normal, camera-relative position, march steps, object and
 // material ids, albedo. Z, P and steps come from the record every render keeps; N, ids
 // and albedo need the shader's AOV outputs (HAS_AOV), compiled in only when asked for.
-enum class Aov { Z, N, P, Steps, Id, Albedo };
-inline constexpr int kAovCount = 6;
+enum class Aov { Z, N, P, Steps, Id, Albedo, Samples };
+inline constexpr int kAovCount = 7;
 using AovMask = unsigned;
 inline constexpr AovMask aovBit(Aov a) {
   return 1u << unsigned(a);

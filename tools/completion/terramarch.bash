@@ -27,7 +27,7 @@ _terramarch() {
     --format) mapfile -t COMPREPLY < <(compgen -W "exr png" -- "$cur"); return ;;
     --layout) mapfile -t COMPREPLY < <(compgen -W "faces cross strip equirect" -- "$cur"); return ;;
     --crop | --resize | --heights) return ;;  # comma-separated numbers
-    --aov) mapfile -t COMPREPLY < <(compgen -W "z n p steps id albedo" -- "$cur"); return ;;
+    --aov) mapfile -t COMPREPLY < <(compgen -W "z n p steps id albedo samples" -- "$cur"); return ;;
     --width | --height | --spp | --steps | --shard) return ;;
     --set) return ;;  # key.path=value: free text
     -o | --output | --stats | --json | --image | --shots)
