@@ -240,7 +240,8 @@ struct Renderer::Impl {
   bool prefilterFromCache = false;
   bool haveSky = false;
   // The radiance sum; the centre ray's record (render_stats.h kAux*); the AOVs' normal
-  // and albedo (RenderOutput); the edge signal of adaptive sampling (terrain.frag).
+  // and albedo (RenderOutput); the edge signal of adaptive sampling (terrain.frag). A
+  // target that no program draws to is never cleared, so its pages are never touched.
   static constexpr int kTargetCount = 5, kTargetEdgeSignal = 4;
   gl::Texture targets[kTargetCount];
   int targetW = 0, targetH = 0;
@@ -484,7 +485,10 @@ struct Renderer::Impl {
       if (keepCurrent) std::swap(targets[i], spareTargets[i]);
       if (!spareFits) {
         targets[i] = gl::Texture::create(GL_TEXTURE_2D);
-        glTextureStorage2D(targets[i].get(), 1, GL_RGBA32F, w, h);
+        // The edge signal is judged at display precision (and its ids are small
+        // integers): half floats, half the memory of the others.
+        glTextureStorage2D(targets[i].get(), 1, i == kTargetEdgeSignal ? GL_RGBA16F : GL_RGBA32F, w,
+                           h);
       }
       glNamedFramebufferTexture(fbo.get(), GLenum(GL_COLOR_ATTACHMENT0 + i), targets[i].get(), 0);
     }
