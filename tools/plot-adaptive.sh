@@ -61,7 +61,7 @@ done
 gnuplot <<GNUPLOT
 set terminal pngcairo size 1000,480 font ",10" noenhanced
 set output "$out.png"
-set title "Frame time against PSNR (${width}x${height}, ${refSpp}-spp reference): fixed spp and adaptive sampling"
+set title "Frame time against PSNR (${width}x${height}, ${refSpp}-spp reference): fixed spp, edges and adaptive sampling"
 set logscale x
 set grid
 set key bottom right
