@@ -277,7 +277,9 @@ TEST(MipChain, LevelsAreSizedAsGlSizesThemAndEachKeepsTheMean) {
       for (size_t p = 0; p < size_t(i.width) * i.height; ++p) sum += i.pixels[p * 2 + c];
       return sum / (double(i.width) * i.height);
     };
-    const std::vector<Image> chain = mipChain(img);
+    std::vector<Image> chain = {img};
+    for (Image& level : mipLevelsBelow(img.pixels.data(), w, h, 2))
+      chain.push_back(std::move(level));
     ASSERT_EQ(int(chain.size()), mipLevelCount(std::max(w, h))) << w << "x" << h;
     for (size_t l = 1; l < chain.size(); ++l) {
       EXPECT_EQ(chain[l].width, std::max(1, chain[l - 1].width / 2))
@@ -306,7 +308,8 @@ TEST(MipChain, AnOddAxisWeighsItsTexelsByTheirOverlap) {
   three.pixels = {0.0f, 3.0f, 6.0f};
   EXPECT_NEAR(halveImage(three).pixels[0], 3.0f, 1e-6);
   // A constant stays the constant.
-  for (const Image& level : mipChain(makeImage(37, 11, 3, 0.7f)))
+  const Image constant = makeImage(37, 11, 3, 0.7f);
+  for (const Image& level : mipLevelsBelow(constant.pixels.data(), 37, 11, 3))
     for (float v : level.pixels) EXPECT_NEAR(v, 0.7f, 1e-6);
 }
 

@@ -164,30 +164,31 @@ void main() {
   // As src/render/adaptive.h weighs it.
   const float luminance = luminance709(radiance);
   outRadiance = vec4(radiance, kSumSquaredLuminance ? luminance * luminance : 1.0);
-#if defined(HAS_ADAPTIVE)
+  // The centre ray's first surface, as the AOVs and the edge signal name it. A crown is
+  // traced up to the nearest object or ground, so one that was hit is nearest.
   float firstSurface = primaryTree.hit     ? float(kAovIdTree)
                        : primaryObject.hit ? float(primaryObject.group)
                        : primary.hit       ? float(kAovIdTerrain)
                                            : float(kAovIdSky);
+#if defined(HAS_ADAPTIVE)
   outEdgeSignal = vec4(radiance + edgeDelta, firstSurface);
 #endif
 #if defined(HAS_AOV)
-  vec4 aovNormal = vec4(0.0, 0.0, 0.0, float(kAovIdSky)), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
-  // A crown is traced up to the nearest object or ground, so one that was hit is nearest.
+  vec4 aovNormal = vec4(0.0, 0.0, 0.0, firstSurface), aovAlbedo = vec4(0.0, 0.0, 0.0, -1.0);
   if (primaryTree.hit) {
     Surface crown = treeSurface(primaryTree, vec3(0.0), primaryRd);
-    aovNormal = vec4(crown.n, float(kAovIdTree));
+    aovNormal = vec4(crown.n, firstSurface);
     aovAlbedo = vec4(crown.albedo, float(primaryTree.layer));
   } else if (primaryObject.hit) {
     vec3 n, albedo;
     objectAov(primaryObject, vec3(0.0), primaryRd, n, albedo);
-    aovNormal = vec4(n, float(primaryObject.group));
+    aovNormal = vec4(n, firstSurface);
     aovAlbedo = vec4(albedo, float(primaryObject.material));
   } else if (primary.hit) {
     vec3 p = primaryRd * primary.t;
     Footprint f = terrainFootprint(primary, primaryRd, rdDx, rdDy);
     vec3 n = terrainShadingNormal(primary, f);
-    aovNormal = vec4(n, float(kAovIdTerrain));
+    aovNormal = vec4(n, firstSurface);
     aovAlbedo = vec4(terrainMaterial(p, n, f).albedo, -1.0);
   }
   outAovNormal = aovNormal;

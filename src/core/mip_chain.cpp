@@ -79,16 +79,6 @@ std::vector<Image> mipLevelsBelow(const float* pixels, int width, int height, in
   return below;
 }
 
-std::vector<Image> mipChain(Image level0) {
-  std::vector<Image> below =
-      mipLevelsBelow(level0.pixels.data(), level0.width, level0.height, level0.channels);
-  std::vector<Image> chain;
-  chain.reserve(below.size() + 1);
-  chain.push_back(std::move(level0));
-  for (Image& l : below) chain.push_back(std::move(l));
-  return chain;
-}
-
 std::vector<Srgb8Level> srgb8MipChain(const Image& encoded) {
   TM_CHECK(encoded.channels >= 1);
   const size_t texels = size_t(encoded.width) * encoded.height;
@@ -113,8 +103,8 @@ std::vector<Srgb8Level> srgb8MipChain(const Image& encoded) {
   std::vector<Srgb8Level> chain;
   chain.push_back(pack(linear, false));
   for (float& v : linear.pixels) v = srgbDecode(v);
-  std::vector<Image> levels = mipChain(std::move(linear));
-  for (size_t l = 1; l < levels.size(); ++l) chain.push_back(pack(levels[l], true));
+  for (const Image& level : mipLevelsBelow(linear.pixels.data(), linear.width, linear.height, 3))
+    chain.push_back(pack(level, true));
   return chain;
 }
 

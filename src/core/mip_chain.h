@@ -23,9 +23,6 @@ Image halveImage(const Image& img);
 // The same of a width x height image of channels floats a texel at pixels.
 Image halveImage(const float* pixels, int width, int height, int channels);
 
-// level0 and every level below it down to 1x1: mipLevelCount(max(width, height)) images.
-std::vector<Image> mipChain(Image level0);
-
 // The levels below a width x height image of channels floats a texel at pixels, which
 // is not copied: levels 1, 2, ... down to 1x1 (none for a 1x1 image).
 std::vector<Image> mipLevelsBelow(const float* pixels, int width, int height, int channels);

@@ -869,12 +869,11 @@ RenderOutput Renderer::render(const Scene& authored,
       if (judgeEdges) {
         // The first sample as it will be seen, less the detail filtered by footprint (the
         // edge signal, terrain.frag), with the exposure that auto_exposure would add
-        // judged on it alone; its alpha, the first surface's id, as it is.
-        Image first{W, H, 4, m.readTargetRaw(Impl::kTargetEdgeSignal, W, H)};
+        // judged on it alone; toDisplay passes its alpha, the first surface's id, through.
+        const Image first{W, H, 4, m.readTargetRaw(Impl::kTargetEdgeSignal, W, H)};
         const double stops =
             scene.render.exposure + (scene.render.autoExposure ? autoExposureStops(first) : 0.0);
-        Image shown = toDisplay(first, float(stops), scene.render.toneMap);
-        for (size_t p = 3; p < shown.pixels.size(); p += 4) shown.pixels[p] = first.pixels[p];
+        const Image shown = toDisplay(first, float(stops), scene.render.toneMap);
         sampler->stopSmooth(shown.pixels, 4, scene.render.aaContrast);
       }
       if ((judgeNoise ? sampler->update(m.readTargetRaw(0, W, H)) : sampler->activeCount()) == 0)
