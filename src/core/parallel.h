@@ -1,5 +1,6 @@
 // Row-parallel loops over the machine's hardware threads, for the CPU-side passes
-// (sky conversion and prefiltering on the CPU, accuracy references).
+// (sky conversion and prefiltering, mip chains, masks, the display transform, adaptive
+// sampling's verdicts, accuracy references).
 #pragma once
 
 #include <functional>

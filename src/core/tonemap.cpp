@@ -4,6 +4,8 @@
 #include <cmath>
 #include <glm/glm.hpp>
 
+#include "core/parallel.h"
+
 namespace terra {
 
 // The shared display transforms, as C++ (glm stands in for GLSL's vector types).
@@ -37,15 +39,18 @@ Image toDisplay(const Image& linear, float exposureStops, ToneMap op) {
   Image out = linear;
   const float scale = std::exp2(exposureStops);
   const int channels = linear.channels;
-  for (size_t p = 0; p < size_t(linear.width) * linear.height; ++p) {
-    const float* in = &linear.pixels[p * channels];
-    glm::vec3 c(0.0f);
-    for (int k = 0; k < std::min(channels, 3); ++k)
-      c[k] = std::isfinite(in[k]) ? in[k] * scale : 0.0f;
-    if (channels < 3) c = glm::vec3(c.x);  // grey
-    const glm::vec3 d = display::displayTransform(c, int(op));
-    for (int k = 0; k < std::min(channels, 3); ++k) out.pixels[p * channels + k] = d[k];
-  }
+  // Row by row on every core: a 1920x1080 image is about 0.1 s of tone curve on one.
+  parallelRows(linear.height, [&](int y) {
+    for (size_t p = size_t(y) * linear.width; p < size_t(y + 1) * linear.width; ++p) {
+      const float* in = &linear.pixels[p * channels];
+      glm::vec3 c(0.0f);
+      for (int k = 0; k < std::min(channels, 3); ++k)
+        c[k] = std::isfinite(in[k]) ? in[k] * scale : 0.0f;
+      if (channels < 3) c = glm::vec3(c.x);  // grey
+      const glm::vec3 d = display::displayTransform(c, int(op));
+      for (int k = 0; k < std::min(channels, 3); ++k) out.pixels[p * channels + k] = d[k];
+    }
+  });
   return out;
 }
 

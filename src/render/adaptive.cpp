@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/parallel.h"
 
 namespace terra {
 
@@ -52,7 +53,8 @@ long AdaptiveSampler::update(const std::vector<float>& sums) {
 
 long AdaptiveSampler::stopSmooth(const std::vector<float>& display, int channels, double contrast) {
   TM_CHECK(channels > 0 && display.size() == active_.size() * size_t(channels) && contrast > 0.0);
-  for (int y = 0; y < height_; ++y)
+  // Each pixel's verdict is its own: row by row on every core.
+  parallelRows(height_, [&](int y) {
     for (int x = 0; x < width_; ++x) {
       const size_t p = size_t(y) * size_t(width_) + size_t(x);
       bool edge = false;
@@ -68,6 +70,7 @@ long AdaptiveSampler::stopSmooth(const std::vector<float>& display, int channels
       }
       unconverged_[p] = active_[p] && edge;
     }
+  });
   return settleBlocks();
 }
 
