@@ -111,21 +111,29 @@ TEST_F(Cli, FailedRenderDoesNotClobberOldOutput) {
 }
 
 TEST_F(Cli, ShaderCompileErrorExitsOneWithFileAndLine) {
-  // A copy of the shaders with a syntax error in a known line of an included file.
-  test::TempDir shaders;
-  fs::copy(test::sourcePath("shaders"), shaders.path(), fs::copy_options::recursive);
-  {
-    std::ofstream f(shaders.file("lighting/fog.glsl"), std::ios::app);
-    f << "\nthis is not glsl;\n";
+  // Copies of the shaders with an error in a known line of an included file: a syntax
+  // error, and an undeclared name, which Mesa reports against source string 0 whatever
+  // the #line said (gl/shader_source.h).
+  const std::pair<std::string, std::string> errors[] = {
+      {"lighting/fog.glsl", "this is not glsl;"},
+      {"terrain/heightfield.glsl", "float notDeclaredHere() { return undeclaredName; }"}};
+  for (const auto& [file, text] : errors) {
+    SCOPED_TRACE(file);
+    test::TempDir shaders;
+    fs::copy(test::sourcePath("shaders"), shaders.path(), fs::copy_options::recursive);
+    {
+      std::ofstream f(shaders.file(file), std::ios::app);
+      f << "\n" << text << "\n";
+    }
+    std::ifstream in(shaders.file(file));
+    const int badLine = lines(std::string(std::istreambuf_iterator<char>(in), {}));
+    CliRun r = runCli("render " + scene_ + " -o " + dir_.file("x.png") + " --set fog.density=0.001",
+                      "TERRAMARCH_SHADER_DIR=" + shaders.path().string());
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find(file + ":" + std::to_string(badLine) + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("HAS_FOG 1"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_.file("x.png")));
   }
-  std::ifstream in(shaders.file("lighting/fog.glsl"));
-  const int badLine = lines(std::string(std::istreambuf_iterator<char>(in), {}));
-  CliRun r = runCli("render " + scene_ + " -o " + dir_.file("x.png") + " --set fog.density=0.001",
-                    "TERRAMARCH_SHADER_DIR=" + shaders.path().string());
-  EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("lighting/fog.glsl:" + std::to_string(badLine)), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("HAS_FOG 1"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir_.file("x.png")));
 }
 
 TEST_F(Cli, NoGLContextExitsOne) {

@@ -21,12 +21,17 @@ TEST(ShaderSource, IncludesDefinesAndLineMapping) {
   ASSERT_EQ(s.files.size(), 2u);
   EXPECT_EQ(s.files[1], "common/a.glsl");
   EXPECT_EQ(s.text,
-            "#version 450 core\n#define HAS_FOG 1\n#line 2 0\n#line 1 1\n// a\nfloat a() { return "
-            "1.0; }\n"
+            "#version 450 core\n#define HAS_FOG 1\n#line 2 0\n#line 100001 1\n// a\nfloat a() { "
+            "return 1.0; }\n"
             "#line 3 0\n#line 4 0\nvoid main() {}\n");
-  EXPECT_EQ(mapShaderLog("1:2(7): error: `b' undeclared\n", s),
+  // Mesa reports the #line's line number against source string 0; a driver that keeps
+  // the source string reports the same line number with it.
+  EXPECT_EQ(mapShaderLog("0:100002(7): error: `b' undeclared\n", s),
+            "common/a.glsl:2:7: error: `b' undeclared\n");
+  EXPECT_EQ(mapShaderLog("1:100002(7): error: `b' undeclared\n", s),
             "common/a.glsl:2:7: error: `b' undeclared\n");
   EXPECT_EQ(mapShaderLog("0(4) : error C1008: bad\n", s), "main.frag:4: error C1008: bad\n");
+  EXPECT_EQ(mapShaderLog("0:500003(1): error: past the files\n", s).substr(0, 10), "<source 5>");
 }
 
 TEST(ShaderSource, MissingIncludeIsAnInternalError) {

@@ -24,6 +24,14 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
+// "#line N S" for line N of file S. The line number carries the file too
+// (S * kShaderFileLineStride + N): Mesa's compiler keeps a #line's line number but
+// reports every message against source string 0.
+std::string lineDirective(int line, int fileIndex) {
+  return "#line " + std::to_string(fileIndex * kShaderFileLineStride + line) + " " +
+         std::to_string(fileIndex) + "\n";
+}
+
 struct Resolver {
   fs::path root;
   ShaderSource out;
@@ -41,8 +49,7 @@ struct Resolver {
     std::istringstream in(readText(root / rel));
     std::string line;
     int lineNo = 0;
-    bool needLine = !isMain;
-    if (needLine) out.text += "#line 1 " + std::to_string(fileIndex) + "\n";
+    if (!isMain) out.text += lineDirective(1, fileIndex);
     while (std::getline(in, line)) {
       ++lineNo;
       static const std::regex kInclude(R"(^\s*#\s*include\s+"([^"]+)\"\s*$)");
@@ -50,11 +57,11 @@ struct Resolver {
       std::smatch m;
       if (std::regex_match(line, m, kInclude)) {
         emit(m[1].str(), false);
-        out.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(fileIndex) + "\n";
+        out.text += lineDirective(lineNo + 1, fileIndex);
       } else if (isMain && std::regex_match(line, kVersion)) {
         out.text += line + "\n";
         for (const auto& d : out.defines) out.text += "#define " + d + "\n";
-        out.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(fileIndex) + "\n";
+        out.text += lineDirective(lineNo + 1, fileIndex);
       } else {
         out.text += line + "\n";
       }
@@ -79,16 +86,24 @@ std::string mapShaderLog(const std::string& log, const ShaderSource& src) {
   static const std::regex kNvidia(R"((\d+)\((\d+)\) ?:)");
   std::istringstream in(log);
   std::string line, result;
-  auto fileName = [&](const std::string& idx) {
-    size_t i = size_t(std::stoul(idx));
-    return i < src.files.size() ? src.files[i] : "<source " + idx + ">";
+  // A line number of kShaderFileLineStride or more names its file (lineDirective); below
+  // it, the source string does.
+  auto place = [&](const std::string& sourceText, const std::string& lineText) {
+    unsigned long source = std::stoul(sourceText), lineNo = std::stoul(lineText);
+    if (lineNo >= static_cast<unsigned long>(kShaderFileLineStride)) {
+      source = lineNo / kShaderFileLineStride;
+      lineNo %= kShaderFileLineStride;
+    }
+    const std::string file =
+        source < src.files.size() ? src.files[source] : "<source " + std::to_string(source) + ">";
+    return file + ":" + std::to_string(lineNo);
   };
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, kMesa) && m.position(0) == 0) {
-      line = fileName(m[1]) + ":" + m[2].str() + ":" + m[3].str() + m.suffix().str();
+      line = place(m[1], m[2]) + ":" + m[3].str() + m.suffix().str();
     } else if (std::regex_search(line, m, kNvidia) && m.position(0) == 0) {
-      line = fileName(m[1]) + ":" + m[2].str() + ":" + m.suffix().str();
+      line = place(m[1], m[2]) + ":" + m.suffix().str();
     }
     result += line + "\n";
   }
