@@ -117,6 +117,14 @@ TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, in
 }
 #endif
 
+// How a walk of the cells ended, for the one place after its loop that builds the
+// result: llvmpipe runs every statement of a loop's body for all its SIMD lanes, masked,
+// so a result built at each return inside the loop costs every step.
+const int kWalkOutOfSteps = 0;
+const int kWalkCellHit = 1;     // in cell c, s metres past t
+const int kWalkSpanEnd = 2;     // reached tEnd
+const int kWalkTerrainHit = 3;  // at t, found by the binary finish
+
 #if defined(METHOD_MAXMIP) || defined(METHOD_CONE)
 // Max-mip traversal of [tStart, tEnd] in at most budget steps. A node is skipped when
 // the ray passes above its highest point over the node's whole xz square (the ray is
@@ -133,6 +141,8 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, b
   int level = top;
   float t = tStart;
   ivec2 node = cellAt(ro.xz + rd.xz * t) >> level;
+  int outcome = kWalkOutOfSteps, steps = budget;
+  float sHit = 0.0;
   for (int i = 0; i < budget; ++i) {
     vec2 nodeSize = terrainGrid.zw * float(1 << level);
     vec2 nodeMin = terrainGrid.xy + vec2(node) * nodeSize;
@@ -147,13 +157,20 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, b
         continue;
       }
       float s = cellFirstHit(node, nodeMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tNodeExit);
-      if (s >= 0.0) return cellHit(node, nodeMin, ro, rd, t, s, i + 1);
+      if (s >= 0.0) {
+        sHit = s;
+        outcome = kWalkCellHit;
+        steps = i + 1;
+        break;
+      }
     }
-    if (tNodeExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
-    t = tNodeExit;
     ivec2 next = node + (tSide.x <= tSide.y ? ivec2(stepDir.x, 0) : ivec2(0, stepDir.y));
-    if (any(lessThan(next, ivec2(0))) || any(greaterThanEqual(next << level, terrainSize.zw)))
-      return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
+    if (tNodeExit >= tEnd || any(lessThan(next, ivec2(0))) || any(greaterThanEqual(next << level, terrainSize.zw))) {
+      outcome = kWalkSpanEnd;
+      steps = i + 1;
+      break;
+    }
+    t = tNodeExit;
     // Climb only into a parent whose top the ray is above where it enters: below it, the
     // parent could not be skipped, and climbing would cost a step to come down again
     // (white noise under its own maxima thrashed so). Staying low is never wrong.
@@ -166,6 +183,9 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, b
     }
     node = next;
   }
+  // A hit is in a leaf: node is its cell.
+  if (outcome == kWalkCellHit) return cellHit(node, terrainGrid.xy + vec2(node) * terrainGrid.zw, ro, rd, t, sHit, steps);
+  if (outcome == kWalkSpanEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, steps);
   return terrainOutOfSteps(budget);
 }
 #endif
@@ -190,12 +210,13 @@ TerrainHit coneStepRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget,
   ivec2 stepDir = ivec2(rd.x > 0.0 ? 1 : -1, rd.z > 0.0 ? 1 : -1);
   vec2 exitSide = vec2(rd.x > 0.0 ? 1.0 : 0.0, rd.z > 0.0 ? 1.0 : 0.0);
   float horiz = length(rd.xz);
-  tResume = tStart;
   float t = tStart;
   ivec2 c = cellAt(ro.xz + rd.xz * t);
   // Relaxed: >= 0 while the cells up to tBelow, where the last relaxed step ended below
   // the surface, are being solved one by one for the crossing.
   float tBelow = -1.0;
+  int outcome = kWalkOutOfSteps, steps = budget;
+  float sHit = 0.0;
   for (int i = 0; i < budget; ++i) {
     vec2 cellMin = terrainGrid.xy + vec2(c) * terrainGrid.zw;
     vec2 tSide = (cellMin + exitSide * terrainGrid.zw - ro.xz) * invRd;
@@ -216,7 +237,11 @@ TerrainHit coneStepRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget,
         // A conservative cone holds no surface; after a relaxed step, a ray still above
         // the surface has crossed nothing, by the cone's relaxed property.
         if (!kRelaxedCones || rayClearance(ro, rd, min(tNext, tEnd)) > 0.0) {
-          if (tNext >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
+          if (tNext >= tEnd) {
+            outcome = kWalkSpanEnd;
+            steps = i + 1;
+            break;
+          }
           t = tNext;
           c = cellAt(ro.xz + rd.xz * t);
           continue;
@@ -230,7 +255,10 @@ TerrainHit coneStepRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget,
             if (rayClearance(ro, rd, m) > 0.0) a = m;
             else b = m;
           }
-          return terrainHitAt(0.5 * (a + b), ro, rd, i + 1 + halvings);
+          t = 0.5 * (a + b);
+          outcome = kWalkTerrainHit;
+          steps = i + 1 + halvings;
+          break;
         }
         tBelow = tNext;
       }
@@ -239,21 +267,32 @@ TerrainHit coneStepRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget,
     float yExit = ro.y + rd.y * tCellExit;
     if (min(p.y, yExit) <= maxOf(cellCorners(c))) {
       float s = cellFirstHit(c, cellMin, ro, rd, exitSide, terrainGrid.zw * invRd, t, tCellExit);
-      if (s >= 0.0) return cellHit(c, cellMin, ro, rd, t, s, i + 1);
+      if (s >= 0.0) {
+        sHit = s;
+        outcome = kWalkCellHit;
+        steps = i + 1;
+        break;
+      }
     }
-    if (tCellExit >= tEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
     // The cells of the last relaxed step held no crossing after all (its end was below
     // the surface by less than float can tell): cone steps again.
     if (tCellExit >= tBelow) tBelow = -1.0;
+    ivec2 next = c + (tSide.x <= tSide.y ? ivec2(stepDir.x, 0) : ivec2(0, stepDir.y));
+    if (tCellExit >= tEnd || any(lessThan(next, ivec2(0))) || any(greaterThanEqual(next, terrainSize.zw))) {
+      outcome = kWalkSpanEnd;
+      steps = i + 1;
+      break;
+    }
     t = tCellExit;
-    if (tSide.x <= tSide.y) c.x += stepDir.x;
-    else c.y += stepDir.y;
-    if (any(lessThan(c, ivec2(0))) || any(greaterThanEqual(c, terrainSize.zw)))
-      return terrainSpanEnd(throughFloor, tEnd, ro, rd, i + 1);
+    c = next;
   }
   // Only cone hands an unfinished ray on: a relaxed walk's t need not be clear of the
   // surface behind it.
-  tResume = t;
+  tResume = outcome == kWalkOutOfSteps ? t : tStart;
+  if (outcome == kWalkCellHit)
+    return cellHit(c, terrainGrid.xy + vec2(c) * terrainGrid.zw, ro, rd, t, sHit, steps);
+  if (outcome == kWalkTerrainHit) return terrainHitAt(t, ro, rd, steps);
+  if (outcome == kWalkSpanEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, steps);
   return terrainOutOfSteps(budget);
 }
 #endif
