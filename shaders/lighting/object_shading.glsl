@@ -1,6 +1,6 @@
 // SDF objects' materials as Surfaces (lighting/surface.glsl): diffuse is a dielectric
 // (F0 = 0.04) of the material's albedo and roughness, optionally textured with one of the
-// terrain's material textures, triplanar in the object's own frame (so the texture stays
+// terrain's material textures, biplanar in the object's own frame (so the texture stays
 // on the object as it turns) and filtered by the ray's footprint; metal reflects only,
 // with its albedo as F0. Emissive, mirror and glass materials are handled by the path
 // itself (render/terrain.frag).
@@ -17,12 +17,12 @@ Surface objectSurface(vec3 p, vec3 n, int material, int group, Footprint f) {
     SdfObject o = objects[groupRange[group].x];
     mat3 localFromWorld = transpose(mat3(o.rot0.xyz, o.rot1.xyz, o.rot2.xyz));
     float perMetre = materialTexture[material].x;
-    vec3 q = localFromWorld * (p - o.positionScale.xyz) * perMetre;
-    vec3 w = triplanarWeights(localFromWorld * n);
     Footprint local = Footprint(localFromWorld * f.dPdx, localFromWorld * f.dPdy);
-    vec3 t = texture == kTextureRock    ? triplanarScaled(uRockTexture, q, w, local, perMetre) / kRockMean
-             : texture == kTextureGrass ? triplanarScaled(uGrassTexture, q, w, local, perMetre) / kGrassMean
-                            : triplanarScaled(uSnowTexture, q, w, local, perMetre) / kSnowMean;
+    Biplanar b = biplanarMapping(localFromWorld * (p - o.positionScale.xyz) * perMetre, localFromWorld * n, local,
+                                 perMetre);
+    vec3 t = texture == kTextureRock    ? biplanar(uRockTexture, b) / kRockMean
+             : texture == kTextureGrass ? biplanar(uGrassTexture, b) / kGrassMean
+                                        : biplanar(uSnowTexture, b) / kSnowMean;
     albedo *= t;
   }
 #endif

@@ -3,7 +3,7 @@
 // scree, snow), and the baked masks of terrain/masks.h (curvature: scree at the feet of
 // cliffs, snow in hollows; D8 flow: wet valleys and gullies), rock strata on cliffs, and
 // snow on ground shaded from the sun, above a wavering snow line; the strengths are the
-// scene's (terrain.materials). Textured triplanar (HAS_MATERIAL_TEXTURES), optionally
+// scene's (terrain.materials). Textured biplanar (HAS_MATERIAL_TEXTURES), optionally
 // under a colour map, with micro-relief in its normal (HAS_DETAIL); lit by
 // lighting/surface.glsl like every other surface.
 
@@ -121,28 +121,57 @@ const vec3 kRockMean = vec3(0.24, 0.20, 0.17);
 const vec3 kGrassMean = vec3(0.11, 0.17, 0.04);
 const vec3 kSnowMean = vec3(0.84, 0.88, 0.92);
 
-// Triplanar mapping (weights |n|^4): no stretching on cliffs. Each projection is filtered
-// with its own analytic gradients. q is in tiles; s converts the footprint's metres to
-// tiles.
-// A projection of weight 0 (triplanarWeights) is not read.
-vec3 triplanarScaled(sampler2D tex, vec3 q, vec3 w, Footprint f, float s) {
-  vec3 c = vec3(0.0);
-  if (w.x > 0.0) c += w.x * textureGrad(tex, q.zy, f.dPdx.zy * s, f.dPdy.zy * s).rgb;
-  if (w.y > 0.0) c += w.y * textureGrad(tex, q.xz, f.dPdx.xz * s, f.dPdy.xz * s).rgb;
-  if (w.z > 0.0) c += w.z * textureGrad(tex, q.xy, f.dPdx.xy * s, f.dPdy.xy * s).rgb;
+// Biplanar mapping (Quilez, "Biplanar mapping", 2020): of the three axis projections of
+// triplanar mapping, only the two along the normal's largest and middle components, each
+// weighted by how far its component exceeds 1/sqrt(3). A projection's weight is 0 where
+// its axis is about to stop being one of the two (the middle component equals the
+// smallest there, and both are at most 1/sqrt(3)), so the blend has no seam; the
+// largest component is at least 1/sqrt(3), so one projection is always read. Ground
+// sloping less than about 35 degrees (middle component below 1/sqrt(3)) reads one
+// texel footprint a texture, steeper ground two, where triplanar read three: each read
+// is a trilinear lookup with its own analytic gradients, the dearest part of the
+// material on llvmpipe. Axis x projects to (z, y), y to (x, z), z to (x, y).
+struct Biplanar {
+  vec2 uv0, dx0, dy0;  // the major projection: texture coordinates and footprint, in tiles
+  vec2 uv1, dx1, dy1;  // the middle one
+  float w1;            // the middle one's weight, of 1 (the major's is 1 - w1)
+};
+
+vec2 projectAxis(vec3 v, int axis) { return axis == 0 ? v.zy : (axis == 1 ? v.xz : v.xy); }
+
+// q: the point in tiles; n: the unit normal in the same frame; f: the footprint in
+// metres, which s converts to tiles.
+Biplanar biplanarMapping(vec3 q, vec3 n, Footprint f, float s) {
+  vec3 a = abs(n);
+  int major = a.x > a.y && a.x > a.z ? 0 : (a.y > a.z ? 1 : 2);
+  int minor = a.x < a.y && a.x <= a.z ? 0 : (a.y <= a.z ? 1 : 2);
+  int middle = 3 - major - minor;
+  float aMajor = major == 0 ? a.x : (major == 1 ? a.y : a.z);
+  float aMiddle = middle == 0 ? a.x : (middle == 1 ? a.y : a.z);
+  // (|n_i| - 1/sqrt(3)) / (1 - 1/sqrt(3)), to the 4th power: about as sharp a blend as
+  // triplanar's |n|^4. The major's is kept above 0 for the normal along (1, 1, 1), where
+  // all three are 1/sqrt(3).
+  vec2 w = clamp((vec2(aMajor, aMiddle) - 0.57735027) * 2.3660254, 0.0, 1.0);
+  w *= w;
+  w *= w;
+  w.x = max(w.x, 1e-6);
+  Biplanar b;
+  b.uv0 = projectAxis(q, major);
+  b.dx0 = projectAxis(f.dPdx, major) * s;
+  b.dy0 = projectAxis(f.dPdy, major) * s;
+  b.uv1 = projectAxis(q, middle);
+  b.dx1 = projectAxis(f.dPdx, middle) * s;
+  b.dy1 = projectAxis(f.dPdy, middle) * s;
+  b.w1 = w.y / (w.x + w.y);
+  return b;
+}
+
+// The middle projection is not read where its weight is 0.
+vec3 biplanar(sampler2D tex, Biplanar b) {
+  vec3 c = textureGrad(tex, b.uv0, b.dx0, b.dy0).rgb;
+  if (b.w1 > 0.0) c = mix(c, textureGrad(tex, b.uv1, b.dx1, b.dy1).rgb, b.w1);
   return c;
 }
-
-// The weights |n|^4, normalised, with those under 1/256 of the largest dropped (and the
-// rest normalised again): they change a texel by less than a quantisation step of an
-// 8-bit texture, and cost a filtered read each.
-vec3 triplanarWeights(vec3 n) {
-  vec3 w = pow(abs(n), vec3(4.0));
-  w *= step(max(w.x, max(w.y, w.z)) * (1.0 / 256.0), w);
-  return w / (w.x + w.y + w.z);
-}
-
-vec3 triplanar(sampler2D tex, vec3 q, vec3 w, Footprint f) { return triplanarScaled(tex, q, w, f, materialFrame.x); }
 #endif
 
 // The spatial frequency (radians per metre) nearest radPerMetre that repeats a whole
@@ -211,13 +240,12 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   vec3 plain = mix(mix(stone, ground, grassAmount), snow, snowAmount);
 #if defined(HAS_MATERIAL_TEXTURES)
   if (ON_MATERIAL_TEXTURES) {
-    vec3 q = (p + materialFrame.yzw) * materialFrame.x;
-    vec3 w = triplanarWeights(n);
+    Biplanar b = biplanarMapping((p + materialFrame.yzw) * materialFrame.x, n, f, materialFrame.x);
     // The palette sets the large-scale colour, the textures the detail around it. A layer
     // that the mix below weighs 0 is not read.
-    if ((1.0 - grassAmount) * (1.0 - snowAmount) > 0.0) stone *= triplanar(uRockTexture, q, w, f) / kRockMean;
-    if (grassAmount * (1.0 - snowAmount) > 0.0) ground *= triplanar(uGrassTexture, q, w, f) / kGrassMean;
-    if (snowAmount > 0.0) snow *= triplanar(uSnowTexture, q, w, f) / kSnowMean;
+    if ((1.0 - grassAmount) * (1.0 - snowAmount) > 0.0) stone *= biplanar(uRockTexture, b) / kRockMean;
+    if (grassAmount * (1.0 - snowAmount) > 0.0) ground *= biplanar(uGrassTexture, b) / kGrassMean;
+    if (snowAmount > 0.0) snow *= biplanar(uSnowTexture, b) / kSnowMean;
   }
 #endif
   m.albedo = mix(mix(stone, ground, grassAmount), snow, snowAmount);

@@ -17,7 +17,7 @@ enum Feature : FeatureMask {
   kFeatureShadows = 1u << 0,    // sun shadow rays through the terrain intersector
   kFeatureFog = 1u << 1,        // analytic height-exponential fog
   kFeatureColourMap = 1u << 2,  // an image draped over the terrain (terrain.colour_map)
-  // Triplanar rock/grass/snow textures: the terrain palette (off with terrain.albedo) or a
+  // Biplanar rock/grass/snow textures: the terrain palette (off with terrain.albedo) or a
   // textured material.
   kFeatureMaterialTextures = 1u << 3,
   kFeatureSdf = 1u << 4,     // SDF objects: sphere tracing, object shading, their soft shadows

@@ -286,7 +286,7 @@ struct MaterialDesc {
   double roughness = 0.5;    // perceptual, 0-1 (metal)
   glm::dvec3 emission{0.0};  // radiance (emissive)
   double ior = 1.5;          // glass: index of refraction
-  // Diffuse: one of the terrain's material textures, mapped triplanar in the object's
+  // Diffuse: one of the terrain's material textures, mapped biplanar in the object's
   // own frame, textureTileMetres per repeat.
   MaterialTexture texture = MaterialTexture::None;
   double textureTileMetres = 2.0;
