@@ -170,9 +170,13 @@ TEST(Specialization, TheUberProgramDrawsWhatTheSpecializedOneDraws) {
   // Every feature compiled in and each switched by the Frame block's mask
   // (render/features.h kDebugUberShader): the same image within 1/255, on scenes that
   // use the terrain's features (the default), objects (the classic showcase) and water,
-  // clouds, fog and the atmosphere (the alpine gallery scene).
-  for (const char* path :
-       {"scenes/default.json", "scenes/showcase/classic.json", "scenes/gallery/alpine.json"}) {
+  // clouds, fog and the atmosphere (the alpine gallery scene). The uber program holds
+  // every SDF shape and repetition, a specialized one only the scene's (HAS_SDF_*): the
+  // primitives and fractals showcases use all eleven shapes between them, the repetition
+  // showcase repeats.
+  for (const char* path : {"scenes/default.json", "scenes/showcase/classic.json",
+                           "scenes/gallery/alpine.json", "scenes/showcase/primitives.json",
+                           "scenes/showcase/fractals.json", "scenes/showcase/repetition.json"}) {
     Scene authored = loadScene(test::sourcePath(path), {"render.width=96", "render.height=54",
                                                         "render.spp=1", "sky.resolution=64"});
     const LoadedScene loaded = loadSceneAssets(authored);

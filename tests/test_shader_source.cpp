@@ -2,6 +2,7 @@
 // map a driver's log back to file:line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "core/error.h"
@@ -47,6 +48,41 @@ TEST(ShaderSource, ProjectShadersResolve) {
   EXPECT_NE(s.text.find("#define HAS_FOG 1"), std::string::npos);
   EXPECT_EQ(s.text.find("HAS_SHADOWS 1"), std::string::npos);
   EXPECT_GE(s.files.size(), 6u);
+}
+
+TEST(Features, ObjectsCompileOnlyTheirShapes) {
+  Scene s;
+  for (SdfType t : {SdfType::Sphere, SdfType::Menger, SdfType::Sphere}) {
+    SdfObjectDesc o;
+    o.type = t;
+    s.objects.push_back(o);
+  }
+  auto shapeDefines = [](FeatureMask m) {
+    std::vector<std::string> out;
+    for (const std::string& d : featureDefines(m))
+      if (d.rfind("HAS_SDF_", 0) == 0) out.push_back(d);
+    return out;
+  };
+  EXPECT_EQ(shapeDefines(featuresFor(s)),
+            (std::vector<std::string>{"HAS_SDF_SPHERE 1", "HAS_SDF_MENGER 1"}));
+  EXPECT_EQ(featuresFor(s) & kShapeFeatures,
+            shapeFeature(SdfType::Sphere) | shapeFeature(SdfType::Menger));
+  EXPECT_FALSE(featuresFor(s) & kFeatureRepetition);
+  s.objects[1].repeatCount = {1, 1, 3};
+  EXPECT_TRUE(featuresFor(s) & kFeatureRepetition);
+  // The uber program holds every shape and repetition; with the objects compiled out,
+  // none of them.
+  s.render.uberShader = true;
+  EXPECT_EQ(programFeatures(s) & kShapeFeatures, kShapeFeatures);
+  const std::vector<std::string> uber = shapeDefines(programFeatures(s));
+  EXPECT_EQ(uber.size(), size_t(ids::kSdfTypeCount));
+  EXPECT_NE(std::find(uber.begin(), uber.end(), "HAS_SDF_HEX_PRISM 1"), uber.end());
+  EXPECT_TRUE(programFeatures(s) & kFeatureRepetition);
+  s.render.disabledFeatures = kFeatureSdf;
+  EXPECT_EQ(programFeatures(s) & (kShapeFeatures | kFeatureRepetition), 0u);
+  s.render.uberShader = false;
+  EXPECT_EQ(featuresFor(s) & (kShapeFeatures | kFeatureRepetition), 0u);
+  EXPECT_TRUE(shapeDefines(featuresFor(s)).empty());
 }
 
 TEST(Features, SceneSelectsOnlyWhatItUses) {

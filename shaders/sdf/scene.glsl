@@ -16,6 +16,12 @@ const bool kObjectBounds = false;
 #else
 const bool kObjectBounds = true;
 #endif
+// Some object is repeated (objects[].repeat; src/render/features.h kFeatureRepetition).
+#if defined(HAS_REPETITION)
+const bool kRepetition = true;
+#else
+const bool kRepetition = false;
+#endif
 
 // Fields documented in structs SdfObjectUniform and ObjectUniforms
 // (src/render/frame_uniforms.h).
@@ -55,18 +61,42 @@ float copyDistance(SdfObject o, vec3 d, float limit) {
   if (kObjectBounds && boxBound >= limit) return boxBound;
   float a = o.shape.x, b = o.shape.y, c = o.shape.z;
   int iterations = int(o.shape.w);
-  float r;
+  // Only the shapes the scene uses are compiled in (HAS_SDF_*, src/render/features.h):
+  // llvmpipe would evaluate every one of them here, masked, whatever the type.
+  float r = 0.0;
+#if defined(HAS_SDF_SPHERE)
   if (type == kSdfSphere) r = sdSphere(q, a);
-  else if (type == kSdfBox) r = sdBox(q, o.halfSize.xyz);
-  else if (type == kSdfRoundBox) r = sdRoundBox(q, o.halfSize.xyz, a);
-  else if (type == kSdfTorus) r = sdTorus(q, vec2(a, b));
-  else if (type == kSdfCapsule) r = sdCapsule(q, 0.5 * b, a);
-  else if (type == kSdfCylinder) r = sdCylinder(q, 0.5 * b, a);
-  else if (type == kSdfCone) r = sdCappedCone(q, 0.5 * b, a, c);
-  else if (type == kSdfHexPrism) r = sdHexPrism(q, vec2(a, 0.5 * b));
-  else if (type == kSdfMenger) r = sdMenger(q, iterations);
-  else if (type == kSdfMandelbulb) r = sdMandelbulb(q, iterations);
-  else r = sdMandelbox(q, iterations);
+#endif
+#if defined(HAS_SDF_BOX)
+  if (type == kSdfBox) r = sdBox(q, o.halfSize.xyz);
+#endif
+#if defined(HAS_SDF_ROUND_BOX)
+  if (type == kSdfRoundBox) r = sdRoundBox(q, o.halfSize.xyz, a);
+#endif
+#if defined(HAS_SDF_TORUS)
+  if (type == kSdfTorus) r = sdTorus(q, vec2(a, b));
+#endif
+#if defined(HAS_SDF_CAPSULE)
+  if (type == kSdfCapsule) r = sdCapsule(q, 0.5 * b, a);
+#endif
+#if defined(HAS_SDF_CYLINDER)
+  if (type == kSdfCylinder) r = sdCylinder(q, 0.5 * b, a);
+#endif
+#if defined(HAS_SDF_CONE)
+  if (type == kSdfCone) r = sdCappedCone(q, 0.5 * b, a, c);
+#endif
+#if defined(HAS_SDF_HEX_PRISM)
+  if (type == kSdfHexPrism) r = sdHexPrism(q, vec2(a, 0.5 * b));
+#endif
+#if defined(HAS_SDF_MENGER)
+  if (type == kSdfMenger) r = sdMenger(q, iterations);
+#endif
+#if defined(HAS_SDF_MANDELBULB)
+  if (type == kSdfMandelbulb) r = sdMandelbulb(q, iterations);
+#endif
+#if defined(HAS_SDF_MANDELBOX)
+  if (type == kSdfMandelbox) r = sdMandelbox(q, iterations);
+#endif
   // Both are lower bounds of the distance, and the box's the tighter one outside the
   // box for the fractals' estimates (which AO and the penumbra read as clearance).
   return max(r * o.positionScale.w, boxBound);
@@ -78,7 +108,7 @@ float copyDistance(SdfObject o, vec3 d, float limit) {
 float objectDistance(int i, vec3 p, float limit) {
   SdfObject o = objects[i];
   vec3 rel = p - o.positionScale.xyz;
-  bool repeated = o.repeatCount.w > 0.5;
+  bool repeated = kRepetition && o.repeatCount.w > 0.5;
   vec3 id = vec3(0.0), nb = vec3(0.0);
   float d = kBig;
   if (repeated) {

@@ -1,6 +1,9 @@
 #include "render/features.h"
 
+#include <cctype>
+
 #include "render/adaptive.h"
+#include "scene/enums.h"
 
 namespace terra {
 
@@ -36,6 +39,7 @@ constexpr FeatureName kNames[] = {
     {kFeatureScatter, "HAS_SCATTER"},
     {kFeatureCloudShadows, "HAS_CLOUD_SHADOWS"},
     {kDebugUberShader, "UBER_SHADER"},
+    {kFeatureRepetition, "HAS_REPETITION"},
 };
 }  // namespace
 
@@ -53,6 +57,10 @@ FeatureMask featuresFor(const Scene& s) {
     if (l.density > 0.0 && s.terrain.scatterDistanceMetres > 0.0) m |= kFeatureScatter;
   if (s.atmosphere.aerialPerspective && s.atmosphere.density > 0.0) m |= kFeatureAerialPerspective;
   if (!s.objects.empty()) m |= kFeatureSdf;
+  for (const SdfObjectDesc& o : s.objects) {
+    m |= shapeFeature(o.type);
+    if (o.repeated()) m |= kFeatureRepetition;
+  }
   if (s.render.ao) m |= kFeatureAo;
   if (!s.lights.empty()) m |= kFeatureLights;
   if (s.terrain.materials.detail > 0.0 && !s.terrain.albedo) m |= kFeatureDetail;
@@ -72,6 +80,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.sun.shadowMethod == ShadowMethod::Map && (m & ~s.render.disabledFeatures & kFeatureShadows))
     m |= kFeatureShadowMap;
   m &= ~s.render.disabledFeatures;
+  if (!(m & kFeatureSdf)) m &= ~(kShapeFeatures | kFeatureRepetition);
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;
@@ -100,7 +109,10 @@ FeatureMask featuresFor(const Scene& s) {
 FeatureMask programFeatures(const Scene& s) {
   const FeatureMask m = featuresFor(s);
   if (!s.render.uberShader) return m;
-  return (m & ~kUberFeatures) | (kUberFeatures & ~s.render.disabledFeatures) | kDebugUberShader;
+  FeatureMask uber = (m & ~kUberFeatures & ~kShapeFeatures & ~FeatureMask(kFeatureRepetition)) |
+                     (kUberFeatures & ~s.render.disabledFeatures) | kDebugUberShader;
+  if (uber & kFeatureSdf) uber |= kShapeFeatures | kFeatureRepetition;
+  return uber;
 }
 
 std::vector<std::string> featureDefines(FeatureMask mask) {
@@ -108,6 +120,12 @@ std::vector<std::string> featureDefines(FeatureMask mask) {
   std::vector<std::string> out;
   for (const auto& f : kNames)
     if (mask & f.bit) out.push_back(std::string(f.define) + " 1");
+  for (int t = 0; t < ids::kSdfTypeCount; ++t) {
+    if (!(mask & shapeFeature(SdfType(t)))) continue;
+    std::string define = std::string("HAS_SDF_") + enumName(SdfType(t));
+    for (char& c : define) c = char(std::toupper(static_cast<unsigned char>(c)));
+    out.push_back(define + " 1");
+  }
   for (const auto& f : kNames) {
     if (!(f.bit & kUberFeatures)) continue;
     const std::string on = "ON_" + std::string(f.define).substr(4);  // HAS_X -> ON_X

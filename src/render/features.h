@@ -11,7 +11,7 @@
 
 namespace terra {
 
-using FeatureMask = uint32_t;
+using FeatureMask = uint64_t;
 
 enum Feature : FeatureMask {
   kFeatureShadows = 1u << 0,    // sun shadow rays through the terrain intersector
@@ -52,7 +52,23 @@ enum Feature : FeatureMask {
   // the Frame block's features (RenderDesc::uberShader, not a scene key): the program
   // that specialization is measured against (terramarch-bench --uber).
   kDebugUberShader = 1u << 25,
+  // Some object is repeated (objects[].repeat): the copies' cells and the bound of the
+  // copies not evaluated, which every object evaluation would otherwise compute, masked.
+  kFeatureRepetition = 1u << 26,
 };
+
+// Bits 32 and up: the SDF shapes that the scene's objects use, one per SdfType
+// (HAS_SDF_SPHERE, ...). The objects' distance (shaders/sdf/scene.glsl copyDistance)
+// holds only those: llvmpipe runs every branch of an if for all its lanes, masked, so a
+// distance that tested the type among all eleven evaluated every shape, the fractals'
+// loops included, at every step of every object ray.
+inline constexpr int kShapeFeatureShift = 32;
+static_assert(ids::kSdfTypeCount <= 32, "the shapes must fit the mask's upper half");
+constexpr FeatureMask shapeFeature(SdfType type) {
+  return FeatureMask(1) << (kShapeFeatureShift + int(type));
+}
+inline constexpr FeatureMask kShapeFeatures = ((FeatureMask(1) << ids::kSdfTypeCount) - 1)
+                                              << kShapeFeatureShift;
 
 // What a scene may or may not use, which the uber program switches by uniform: each
 // feature's code stands in `if (ON_X)` (X its define without HAS_), where ON_X is a
@@ -65,9 +81,12 @@ inline constexpr FeatureMask kUberFeatures =
 // The features the scene uses, less render.disabledFeatures.
 FeatureMask featuresFor(const Scene& scene);
 // The program's mask: featuresFor; with render.uberShader, every one of kUberFeatures
-// not in render.disabledFeatures, and kDebugUberShader.
+// not in render.disabledFeatures (with every shape, and repetition, where the objects
+// are in), and
+// kDebugUberShader.
 FeatureMask programFeatures(const Scene& scene);
-// "HAS_SHADOWS 1", ... in a fixed order; the bits not set are not defined at all. Then
+// "HAS_SHADOWS 1", ... in a fixed order, then "HAS_SDF_SPHERE 1", ... for the shapes
+// (the SdfType name table's names, upper case); the bits not set are not defined at all. Then
 // "ON_SHADOWS true" (or false) for each of kUberFeatures; with kDebugUberShader, every
 // one of them is defined and its ON_ tests the uniform mask.
 std::vector<std::string> featureDefines(FeatureMask mask);

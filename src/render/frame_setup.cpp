@@ -138,7 +138,8 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   }
   u.scatterView =
       glm::vec4(float(s.terrain.scatterDistanceMetres), float(highestCrown), 0.0f, 0.0f);
-  u.frameFeatures = glm::uvec4(featuresFor(s), 0u, 0u, 0u);
+  // The uber program's switches are all in the lower half (kUberFeatures).
+  u.frameFeatures = glm::uvec4(uint32_t(featuresFor(s) & kUberFeatures), 0u, 0u, 0u);
   {
     const CloudShadowSquare sq = cloudShadowSquare(s, f);
     const CloudsDesc& c = s.sky.clouds;

@@ -467,9 +467,9 @@ struct Renderer::Impl {
   int setDrawBuffers(FeatureMask programMask) {
     const bool aovs = (programMask & kFeatureAov) != 0,
                edges = (programMask & kFeatureAdaptive) != 0;
-    const GLenum bufs[kTargetCount] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
-                                       aovs ? GL_COLOR_ATTACHMENT2 : GL_NONE,
-                                       aovs ? GL_COLOR_ATTACHMENT3 : GL_NONE, GL_COLOR_ATTACHMENT4};
+    const GLenum bufs[kTargetCount] = {
+        GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GLenum(aovs ? GL_COLOR_ATTACHMENT2 : GL_NONE),
+        GLenum(aovs ? GL_COLOR_ATTACHMENT3 : GL_NONE), GL_COLOR_ATTACHMENT4};
     const int count = edges ? 5 : aovs ? 4 : 2;
     glNamedFramebufferDrawBuffers(fbo.get(), count, bufs);
     return count;

@@ -340,7 +340,7 @@ struct RenderDesc {
   AovMask aovs = 0;  // render.aovs
   // Features to compile out although the scene uses them (render/features.h bits; not a
   // scene key): the bench's profile measures each one's cost this way.
-  uint32_t disabledFeatures = 0;
+  uint64_t disabledFeatures = 0;
   // Every feature compiled in and switched at run time (render/features.h
   // kDebugUberShader; not a scene key): the bench's --uber measures specialization so.
   bool uberShader = false;
