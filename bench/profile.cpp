@@ -6,7 +6,7 @@
 #include <bit>
 #include <cstdio>
 #include <filesystem>
-#include <map>
+#include <utility>
 
 #include "core/tonemap.h"
 #include "render/features.h"
@@ -73,7 +73,8 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
         "|---|---|---|---|---|---|---|---|\n");
   // For each feature, what compiling it out of the uber program saved, as a share of the
   // uber frame, over the scenes that do not use it.
-  std::map<FeatureMask, std::vector<double>> uberSavings;
+  // Each feature's savings over the scenes not using it, in the order first seen.
+  std::vector<std::pair<std::string, std::vector<double>>> uberSavings;
   for (size_t sceneIndex = 0; sceneIndex < scenes.size(); ++sceneIndex) {
     const std::string& path = scenePaths[sceneIndex];
     Scene& authored = scenes[sceneIndex];
@@ -93,11 +94,24 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       // The specialized program with only the features that gained nothing alone from
       // compile-time removal (docs/benchmarks.md) compiled in and switched by uniform:
       // what making them uniform switches would cost.
-      variants.push_back({"uber", kUberFeatures & ~kSwitchable & ~used, false, true});
+      // (With the scene's own SDF shapes.)
+      const FeatureMask unusedShapes = (kShapeFeatures | kFeatureRepetition) & ~used;
+      variants.push_back(
+          {"uber", (kUberFeatures & ~kSwitchable & ~used) | unusedShapes, false, true});
       // The uber program less one feature that the scene does not use: what compiling
       // that feature out saves.
-      for (FeatureMask f = kUberFeatures & ~used; f; f &= f - 1)
-        variants.push_back({"uber", f & ~(f - 1), false, true});
+      for (FeatureMask f = kUberFeatures & ~used; f; f &= f - 1) {
+        const FeatureMask bit = f & ~(f - 1);
+        std::string name = bit == kFeatureShadowMap   ? "the sun's shadow map"
+                           : bit == kFeatureClampEdge ? "the clamped edge"
+                                                      : std::to_string(bit);
+        for (const Variant& v : candidates)
+          if (v.disabled == bit) name = v.name;
+        variants.push_back({name, bit, false, true});
+      }
+      if (used & kFeatureSdf)
+        variants.push_back({"the SDF shapes (and repetition) that the scene's objects do not use",
+                            unusedShapes, false, true});
     } else {
       FeatureMask allProfiled = 0;
       for (const Variant& v : candidates)
@@ -137,8 +151,13 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
                   b / std::max(a, 1e-9), displayedDifference(warm[0], warm[1], base), c,
                   c / std::max(a, 1e-9));
       std::fflush(stdout);
-      for (size_t i = 3; i < variants.size(); ++i)
-        uberSavings[variants[i].disabled].push_back((b - median(times[i])) / std::max(b, 1e-9));
+      for (size_t i = 3; i < variants.size(); ++i) {
+        auto it = std::find_if(uberSavings.begin(), uberSavings.end(),
+                               [&](const auto& e) { return e.first == variants[i].name; });
+        if (it == uberSavings.end())
+          it = uberSavings.insert(uberSavings.end(), {variants[i].name, {}});
+        it->second.push_back((b - median(times[i])) / std::max(b, 1e-9));
+      }
       continue;
     }
     const double full = median(times[0]);
@@ -157,12 +176,7 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
     std::printf(
         "\n| compiled out of the uber program | scenes not using it | median saving | range "
         "|\n|---|---|---|---|\n");
-    for (auto& [bit, savings] : uberSavings) {
-      std::string name = bit == kFeatureShadowMap   ? "the sun's shadow map"
-                         : bit == kFeatureClampEdge ? "the clamped edge"
-                                                    : std::to_string(bit);
-      for (const Variant& v : candidates)
-        if (v.disabled == bit) name = v.name;
+    for (auto& [name, savings] : uberSavings) {
       std::sort(savings.begin(), savings.end());
       std::printf("| %s | %zu | %.0f%% | %.0f%% to %.0f%% |\n", name.c_str(), savings.size(),
                   100.0 * median(savings), 100.0 * savings.front(), 100.0 * savings.back());

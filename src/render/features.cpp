@@ -111,7 +111,8 @@ FeatureMask programFeatures(const Scene& s) {
   if (!s.render.uberShader) return m;
   FeatureMask uber = (m & ~kUberFeatures & ~kShapeFeatures & ~FeatureMask(kFeatureRepetition)) |
                      (kUberFeatures & ~s.render.disabledFeatures) | kDebugUberShader;
-  if (uber & kFeatureSdf) uber |= kShapeFeatures | kFeatureRepetition;
+  if (uber & kFeatureSdf)
+    uber |= (kShapeFeatures | kFeatureRepetition) & ~s.render.disabledFeatures;
   return uber;
 }
 

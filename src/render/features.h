@@ -81,8 +81,8 @@ inline constexpr FeatureMask kUberFeatures =
 // The features the scene uses, less render.disabledFeatures.
 FeatureMask featuresFor(const Scene& scene);
 // The program's mask: featuresFor; with render.uberShader, every one of kUberFeatures
-// not in render.disabledFeatures (with every shape, and repetition, where the objects
-// are in), and
+// not in render.disabledFeatures (with every SDF shape and repetition that it does not
+// name, where the objects are in), and
 // kDebugUberShader.
 FeatureMask programFeatures(const Scene& scene);
 // "HAS_SHADOWS 1", ... in a fixed order, then "HAS_SDF_SPHERE 1", ... for the shapes
