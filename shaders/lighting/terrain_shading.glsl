@@ -126,11 +126,11 @@ const vec3 kSnowMean = vec3(0.84, 0.88, 0.92);
 // weighted by how far its component exceeds 1/sqrt(3). A projection's weight is 0 where
 // its axis is about to stop being one of the two (the middle component equals the
 // smallest there, and both are at most 1/sqrt(3)), so the blend has no seam; the
-// largest component is at least 1/sqrt(3), so one projection is always read. Ground
-// sloping less than about 35 degrees (middle component below 1/sqrt(3)) reads one
-// texel footprint a texture, steeper ground two, where triplanar read three: each read
-// is a trilinear lookup with its own analytic gradients, the dearest part of the
-// material on llvmpipe. Axis x projects to (z, y), y to (x, z), z to (x, y).
+// largest component is at least 1/sqrt(3), so one projection is always read. Two reads
+// a texture where triplanar took three, each a trilinear lookup with its own analytic
+// gradients, the dearest part of the material on llvmpipe; where a GPU branches, ground
+// sloping less than about 35 degrees (middle component below 1/sqrt(3)) takes one.
+// Axis x projects to (z, y), y to (x, z), z to (x, y).
 struct Biplanar {
   vec2 uv0, dx0, dy0;  // the major projection: texture coordinates and footprint, in tiles
   vec2 uv1, dx1, dy1;  // the middle one
