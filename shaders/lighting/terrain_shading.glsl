@@ -128,8 +128,9 @@ const vec3 kSnowMean = vec3(0.84, 0.88, 0.92);
 // smallest there, and both are at most 1/sqrt(3)), so the blend has no seam; the
 // largest component is at least 1/sqrt(3), so one projection is always read. Two reads
 // a texture where triplanar took three, each a trilinear lookup with its own analytic
-// gradients, the dearest part of the material on llvmpipe; where a GPU branches, ground
-// sloping less than about 35 degrees (middle component below 1/sqrt(3)) takes one.
+// gradients, the dearest part of the material on llvmpipe. Ground sloping less than about
+// 35 degrees (middle component below 1/sqrt(3)) takes one where the hardware branches
+// on it; llvmpipe, whose eight lanes seldom agree on it, reads both.
 // Axis x projects to (z, y), y to (x, z), z to (x, y).
 struct Biplanar {
   vec2 uv0, dx0, dy0;  // the major projection: texture coordinates and footprint, in tiles
@@ -166,7 +167,8 @@ Biplanar biplanarMapping(vec3 q, vec3 n, Footprint f, float s) {
   return b;
 }
 
-// The middle projection is not read where its weight is 0.
+// The middle projection is not read where its weight is 0 (for all the lanes at once,
+// on SIMD hardware).
 vec3 biplanar(sampler2D tex, Biplanar b) {
   vec3 c = textureGrad(tex, b.uv0, b.dx0, b.dy0).rgb;
   if (b.w1 > 0.0) c = mix(c, textureGrad(tex, b.uv1, b.dx1, b.dy1).rgb, b.w1);

@@ -118,8 +118,9 @@ TerrainHit cellHit(ivec2 c, vec2 cellMin, vec3 ro, vec3 rd, float t, float s, in
 #endif
 
 // How a walk of the cells ended, for the one place after its loop that builds the
-// result: llvmpipe runs every statement of a loop's body for all its SIMD lanes, masked,
-// so a result built at each return inside the loop costs every step.
+// result: llvmpipe runs a loop's body until none of its SIMD lanes is left in it, with
+// the code under a condition on which the lanes disagree run for all of them, masked;
+// a result built at each return inside the loop cost every step.
 const int kWalkOutOfSteps = 0;
 const int kWalkCellHit = 1;     // in cell c, s metres past t
 const int kWalkSpanEnd = 2;     // reached tEnd

@@ -59,9 +59,10 @@ enum Feature : FeatureMask {
 
 // Bits 32 and up: the SDF shapes that the scene's objects use, one per SdfType
 // (HAS_SDF_SPHERE, ...). The objects' distance (shaders/sdf/scene.glsl copyDistance)
-// holds only those: llvmpipe runs every branch of an if for all its lanes, masked, so a
-// distance that tested the type among all eleven evaluated every shape, the fractals'
-// loops included, at every step of every object ray.
+// holds only those: on llvmpipe, a shape compiled in costs whether or not an object has
+// it (its code runs masked wherever the SIMD lanes may disagree on the type, as they do
+// in the objects' loops; docs/benchmarks.md measures it), so a distance that tested the
+// type among all eleven paid for every shape at every step of every object ray.
 inline constexpr int kShapeFeatureShift = 32;
 static_assert(ids::kSdfTypeCount <= 32, "the shapes must fit the mask's upper half");
 constexpr FeatureMask shapeFeature(SdfType type) {
