@@ -166,7 +166,8 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, b
       }
     }
     ivec2 next = node + (tSide.x <= tSide.y ? ivec2(stepDir.x, 0) : ivec2(0, stepDir.y));
-    if (tNodeExit >= tEnd || any(lessThan(next, ivec2(0))) || any(greaterThanEqual(next << level, terrainSize.zw))) {
+    if (tNodeExit >= tEnd || any(lessThan(next, ivec2(0))) ||
+        any(greaterThanEqual(next << level, terrainSize.zw))) {
       outcome = kWalkSpanEnd;
       steps = i + 1;
       break;
@@ -185,7 +186,8 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, b
     node = next;
   }
   // A hit is in a leaf: node is its cell.
-  if (outcome == kWalkCellHit) return cellHit(node, terrainGrid.xy + vec2(node) * terrainGrid.zw, ro, rd, t, sHit, steps);
+  if (outcome == kWalkCellHit)
+    return cellHit(node, terrainGrid.xy + vec2(node) * terrainGrid.zw, ro, rd, t, sHit, steps);
   if (outcome == kWalkSpanEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, steps);
   return terrainOutOfSteps(budget);
 }
