@@ -53,11 +53,11 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   return true;
 }
 
-// The nearest crown on the ray with t in [tStart, tEnd], walking at most maxCells cells
-// of each layer (the span crosses at most its extent in cells along x and z, plus one).
-TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
-  TreeHit best = treeMiss();
-  best.t = tEnd;
+// The nearest crown of the layers of one kind (a constant at each call, so that each
+// walk solves one kind of crown: llvmpipe would run both solvers in every cell) on the
+// ray with t in [tStart, best.t), walking at most maxCells cells of each layer (the span
+// crosses at most its extent in cells along x and z, plus one).
+TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, int maxCells, TreeHit best) {
   for (int L = 0; L < scatterCount.x; ++L) {
     float spacing = scatterShape[L].x;
     vec2 o = (ro.xz + scatterEyeOffset[L].xy) / spacing;  // in cells from the eye's cell's corner
@@ -67,11 +67,13 @@ TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
     ivec2 stepDir = ivec2(d.x >= 0.0 ? 1 : -1, d.y >= 0.0 ? 1 : -1);
     vec2 next = (vec2(cell) + step(0.0, d) - o) * inv;  // t of the next cell boundary per axis
     vec2 delta = abs(inv);
-    int spanCells = int(min(ceil((best.t - tStart) * (abs(d.x) + abs(d.y))), 4096.0)) + 2;
+    int spanCells = int(scatterGround[L].w) != kind
+                        ? 0
+                        : int(min(ceil((best.t - tStart) * (abs(d.x) + abs(d.y))), 4096.0)) + 2;
     for (int i = 0; i < min(maxCells, spanCells); ++i) {
       vec3 c, r;
       if (treeInCell(L, cell, c, r)) {
-        float te = treeEntry(int(scatterGround[L].w), ro, rd, c, r);
+        float te = treeEntry(kind, ro, rd, c, r);
         if (te >= tStart && te < best.t) best = TreeHit(true, te, c, r, L);
       }
       float tExit = min(next.x, next.y);
@@ -86,6 +88,14 @@ TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
     }
   }
   return best;
+}
+
+// The nearest crown on the ray with t in [tStart, tEnd], conifers' layers first.
+TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
+  TreeHit best = treeMiss();
+  best.t = tEnd;
+  best = walkTreesOfKind(kTreeConifer, ro, rd, tStart, maxCells, best);
+  return walkTreesOfKind(kTreeBroadleaf, ro, rd, tStart, maxCells, best);
 }
 
 // A primary or reflected ray's trees before tEnd (the nearest other surface's t).
