@@ -21,13 +21,6 @@ TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0); }
 #include "terrain/scatter.glsl"
 #undef real
 
-// The most cells a shadow ray walks per layer (a primary ray walks all its span's). It
-// cuts the trees' shadows short under a sun lower than about 12 degrees. Walking up to
-// 160 cells, enough for the whole span down to the 3 degree floor in treeShadowed, cost
-// the forest view 3.5% under its own sun, for the same image, and changed 13 of 230400
-// pixels under a 6 degree sun: not worth it yet.
-const int kMaxShadowTreeCells = 24;
-
 // The crown in cell lc of layer L (cells counted from the eye's), camera-relative; false
 // where the cell has no tree (none beyond the map, under water, or where the ground does
 // not suit the layer).
@@ -55,9 +48,9 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
 
 // The nearest crown of the layers of one kind (a constant at each call, so that each
 // walk solves one kind of crown: llvmpipe would run both solvers in every cell) on the
-// ray with t in [tStart, best.t), walking at most maxCells cells of each layer (the span
-// crosses at most its extent in cells along x and z, plus one).
-TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, int maxCells, TreeHit best) {
+// ray with t in [tStart, best.t), walking every cell of each layer that the span crosses
+// (at most its extent in cells along x and z, plus one; 4096 at most).
+TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, TreeHit best) {
   for (int L = 0; L < scatterCount.x; ++L) {
     float spacing = scatterShape[L].x;
     vec2 o = (ro.xz + scatterEyeOffset[L].xy) / spacing;  // in cells from the eye's cell's corner
@@ -70,7 +63,7 @@ TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, int maxCells, 
     int spanCells = int(scatterGround[L].w) != kind
                         ? 0
                         : int(min(ceil((best.t - tStart) * (abs(d.x) + abs(d.y))), 4096.0)) + 2;
-    for (int i = 0; i < min(maxCells, spanCells); ++i) {
+    for (int i = 0; i < spanCells; ++i) {
       vec3 c, r;
       if (treeInCell(L, cell, c, r)) {
         float te = treeEntry(kind, ro, rd, c, r);
@@ -91,11 +84,11 @@ TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, int maxCells, 
 }
 
 // The nearest crown on the ray with t in [tStart, tEnd], conifers' layers first.
-TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd, int maxCells) {
+TreeHit walkTrees(vec3 ro, vec3 rd, float tStart, float tEnd) {
   TreeHit best = treeMiss();
   best.t = tEnd;
-  best = walkTreesOfKind(kTreeConifer, ro, rd, tStart, maxCells, best);
-  return walkTreesOfKind(kTreeBroadleaf, ro, rd, tStart, maxCells, best);
+  best = walkTreesOfKind(kTreeConifer, ro, rd, tStart, best);
+  return walkTreesOfKind(kTreeBroadleaf, ro, rd, tStart, best);
 }
 
 // A primary or reflected ray's trees before tEnd (the nearest other surface's t).
@@ -106,16 +99,20 @@ TreeHit traceTrees(vec3 ro, vec3 rd, float tEnd, int budget) {
   // that close to the terrain holds none.
   TerrainHit band = marchTerrain(ro - vec3(0.0, scatterView.y, 0.0), rd, tEnd, budget, true);
   if (!band.hit && !band.exhausted) return treeMiss();
-  return walkTrees(ro, rd, band.hit ? band.t : 0.0, tEnd, 4096);
+  return walkTrees(ro, rd, band.hit ? band.t : 0.0, tEnd);
 }
 
 // Whether a crown blocks the light from o (a point near the ground) along l within reach:
-// the cells up to where the ray has climbed the highest crown over o's ground.
+// every cell up to where the ray has climbed the highest crown over o's ground, for a sun
+// down to about 3 degrees (the floor of l.y below). A walk cut at 24 cells a layer left
+// the trees' shadows short under a sun lower than about 12 degrees; walking them all
+// costs nothing measurable under the forest's own sun and 1.4% under a 7.5 degree one,
+// where it darkens 13 of 230400 pixels at 640x360 (docs/benchmarks.md).
 bool treeShadowed(vec3 o, vec3 l, float reach) {
   if (!ON_SCATTER) return false;
   if (o.y - terrainHeightAt(o.xz) > scatterView.y) return false;
   float tEnd = min(reach, 2.0 * scatterView.y / max(l.y, 0.05));
-  return walkTrees(o, l, 0.0, tEnd, kMaxShadowTreeCells).hit;
+  return walkTrees(o, l, 0.0, tEnd).hit;
 }
 
 // The occlusion of the sky at a point on the ground by the crown of its own cell: as
