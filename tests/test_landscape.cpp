@@ -12,6 +12,7 @@
 #include "render/camera.h"
 #include "scene/enums.h"
 #include "sky/atmosphere.h"
+#include "terrain/scatter.h"
 #include "test_util.h"
 
 using namespace terra;
@@ -684,4 +685,86 @@ TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothi
       worst = std::max(worst, double(std::abs(plain.radiance.pixels[i] - out.radiance.pixels[i])));
     EXPECT_LT(worst, 1e-5) << (variant == 0 ? "density 0" : "no ground in the band");
   }
+}
+
+// The trees' shadows under a low sun against the exact CPU reference: flat ground seen
+// from above, tall trees on small cells, a sun 4 degrees up whose shadows reach some 25
+// cells; each ground pixel away from a shadow's edge is lit in the image where the
+// reference's ray towards the sun meets no tree (terrain/scatter.h), and dark where it
+// does. (Their walk was once cut at 24 cells a layer, which shortened such shadows.)
+TEST(Landscape, TreeShadowsUnderALowSunMatchTheReference) {
+  TerrainDesc terrain;
+  terrain.sizeMetres = {640.0, 640.0};
+  terrain.heightRangeMetres = {0.0, 100.0};
+  terrain.albedo = glm::dvec3(0.5);
+  ScatterLayerDesc trees;
+  trees.spacingMetres = 4.0;
+  trees.heightMetres = 20.0;
+  trees.crownWidthMetres = 3.0;
+  trees.density = 0.01;
+  trees.variation = 0.0;
+  trees.maxSlope = 10.0;
+  terrain.scatter = {trees};
+  const Heightfield hf = makeFlatHeightfield(65, 65, 0.5f);
+  const TerrainAsset asset = test::makeAsset(hf, terrain);
+  Scene s;
+  s.terrain = terrain;
+  s.sun.direction = glm::normalize(glm::dvec3(std::cos(0.07), std::tan(0.07), 0.0));
+  s.sun.intensity = 40.0;
+  s.fog.densityPerMetre = 0.0;
+  s.render.ao = false;
+  s.camera.position = {0.0, 700.0, 0.01};
+  s.camera.lookAt = {0.0, 0.0, 0.0};
+  s.camera.hasLookAt = true;
+  s.camera.fovYDeg = 14.0;
+  s.render.width = 160;
+  s.render.height = 90;
+  s.render.spp = 1;
+  s.sky.resolution = 32;
+  s.render.aovs = aovBit(Aov::Id);
+  const RenderOutput out = test::renderWith(s, asset);
+  const CameraBasis cam = makeCamera(s.camera);
+  const glm::dvec3 l = glm::normalize(s.sun.direction);
+  // Per pixel: -1 not bare ground, 0 lit, 1 shadowed, by the reference.
+  std::vector<int> shadowed(size_t(s.render.width) * s.render.height, -1);
+  std::vector<double> luminance(shadowed.size());
+  for (int y = 0; y < s.render.height; ++y)
+    for (int x = 0; x < s.render.width; ++x) {
+      const size_t i = size_t(y) * s.render.width + x;
+      luminance[i] = 0.2126 * out.radiance.at(x, y, 0) + 0.7152 * out.radiance.at(x, y, 1) +
+                     0.0722 * out.radiance.at(x, y, 2);
+      if (out.aovNormal.at(x, y, 3) != float(ids::kAovIdTerrain)) continue;
+      const glm::dvec3 p =
+          cam.position + primaryRayDirection(cam, x, y, s.render.width, s.render.height) *
+                             double(out.aux.at(x, y, kAuxTerrainT));
+      shadowed[i] = intersectTreesReference(terrain, hf, asset.frame, p + l * 0.05, l, 1e9).hit;
+    }
+  // The two populations' levels, and a threshold halfway.
+  double lit = 0.0, dark = 0.0;
+  int litCount = 0, darkCount = 0;
+  for (size_t i = 0; i < shadowed.size(); ++i) {
+    if (shadowed[i] == 0) lit += luminance[i], ++litCount;
+    if (shadowed[i] == 1) dark += luminance[i], ++darkCount;
+  }
+  ASSERT_GT(litCount, 1000);
+  ASSERT_GT(darkCount, 500) << "the reference finds long shadows";
+  lit /= litCount;
+  dark /= darkCount;
+  EXPECT_GT(lit, 2.0 * dark);
+  int judged = 0, wrong = 0;
+  for (int y = 1; y + 1 < s.render.height; ++y)
+    for (int x = 1; x + 1 < s.render.width; ++x) {
+      const int v = shadowed[size_t(y) * s.render.width + x];
+      bool uniform = v >= 0;
+      for (int dy = -1; dy <= 1 && uniform; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          uniform = uniform && shadowed[size_t(y + dy) * s.render.width + x + dx] == v;
+      if (!uniform) continue;
+      ++judged;
+      const bool darkInImage = luminance[size_t(y) * s.render.width + x] < 0.5 * (lit + dark);
+      wrong += darkInImage != (v == 1);
+    }
+  EXPECT_GT(judged, 2000);
+  EXPECT_LE(wrong, judged / 200) << wrong << " of " << judged << " ground pixels";
+  EXPECT_EQ(out.stats.nanPixels, 0);
 }
