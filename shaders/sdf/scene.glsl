@@ -62,7 +62,7 @@ float copyDistance(SdfObject o, vec3 d, float limit) {
   float a = o.shape.x, b = o.shape.y, c = o.shape.z;
   int iterations = int(o.shape.w);
   // Only the shapes the scene uses are compiled in (HAS_SDF_*, src/render/features.h):
-  // On llvmpipe every shape compiled in here costs, whatever the type (docs/benchmarks.md).
+  // on llvmpipe every shape compiled in here costs, whatever the type (docs/benchmarks.md).
   float r = 0.0;
 #if defined(HAS_SDF_SPHERE)
   if (type == kSdfSphere) r = sdSphere(q, a);

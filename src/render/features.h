@@ -82,14 +82,13 @@ inline constexpr FeatureMask kUberFeatures =
 // The features the scene uses, less render.disabledFeatures.
 FeatureMask featuresFor(const Scene& scene);
 // The program's mask: featuresFor; with render.uberShader, every one of kUberFeatures
-// not in render.disabledFeatures (with every SDF shape and repetition that it does not
-// name, where the objects are in), and
-// kDebugUberShader.
+// not in render.disabledFeatures (and, where the objects are in, every SDF shape and
+// repetition that it does not name), and kDebugUberShader.
 FeatureMask programFeatures(const Scene& scene);
 // "HAS_SHADOWS 1", ... in a fixed order, then "HAS_SDF_SPHERE 1", ... for the shapes
-// (the SdfType name table's names, upper case); the bits not set are not defined at all. Then
-// "ON_SHADOWS true" (or false) for each of kUberFeatures; with kDebugUberShader, every
-// one of them is defined and its ON_ tests the uniform mask.
+// (the SdfType name table's names, upper case); the bits not set are not defined at
+// all. Then "ON_SHADOWS true" (or false) for each of kUberFeatures; with
+// kDebugUberShader, every one of them is defined and its ON_ tests the uniform mask.
 std::vector<std::string> featureDefines(FeatureMask mask);
 
 }  // namespace terra
