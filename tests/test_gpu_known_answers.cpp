@@ -345,7 +345,7 @@ TEST(SdfObjects, ObjectsShadowTheTerrain) {
 }
 
 TEST(SdfObjects, NoHolesNoFalseHitsAgainstTheCpuReference) {
-  // Primitives, a CSG group, a repeated object and two fractals on flat ground, against
+  // Primitives, a CSG group, repeated objects and two fractals on flat ground, against
   // the fixed-step double reference of terramarch accuracy.
   Scene s = flatScene(MarchMethod::Cone);
   s.camera.position = {0.0, 19.0, 24.0};
@@ -374,6 +374,10 @@ TEST(SdfObjects, NoHolesNoFalseHitsAgainstTheCpuReference) {
   SdfObjectDesc& columns = add(SdfType::Cylinder, {0.0, 0.0, -14.0});
   columns.radiusMetres = 0.6, columns.heightMetres = 5.0;
   columns.repeatCount = {6, 1, 1}, columns.repeatSpacingMetres = {4.0, 0.0, 0.0};
+  // And one repeated along all three axes.
+  SdfObjectDesc& lattice = add(SdfType::Sphere, {-14.0, 0.0, 8.0});
+  lattice.radiusMetres = 0.7, lattice.repeatCount = {3, 3, 2};
+  lattice.repeatSpacingMetres = {2.5, 2.5, 2.5};
   TerrainAsset asset = test::makeAsset(makeFlatHeightfield(65, 53, 0.3f), s.terrain);
   placeOnGround(s, asset.heightfield, asset.frame);
   RenderOutput out = test::renderWith(s, asset);
