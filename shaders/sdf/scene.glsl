@@ -151,6 +151,19 @@ vec2 groupSdf(int g, vec3 p, float limit) {
   return acc;
 }
 
+// The groups a shadow ray or an AO sample may meet, as a mask of candidates
+// (kMaxSdfObjects <= 32), visited in order by nextGroup: each lane then loops over its
+// own candidates only. A loop over all the groups that skipped the others still ran the
+// march (or distance) of each once, masked, for lanes that all skipped it: llvmpipe
+// runs a loop's body once before it finds no lane left in it. (The primary trace keeps
+// its loop over every group: there, lanes agree on the groups, and indexing them per
+// lane cost more than it saved: docs/benchmarks.md.) Removes and returns the lowest.
+int nextGroup(inout uint candidates) {
+  int g = findLSB(candidates);
+  candidates &= candidates - 1u;
+  return g;
+}
+
 // Distance from p to group g's box (0 inside): a lower bound of the group's distance.
 float groupBoxDistance(int g, vec3 p) {
   vec3 outside = max(max(groupBoxMin[g].xyz - p, p - groupBoxMax[g].xyz), vec3(0.0));
@@ -163,7 +176,11 @@ float groupBoxDistance(int g, vec3 p) {
 // distance is skipped.
 float sceneSdf(vec3 p, float limit) {
   float best = limit;
-  for (int g = 0; g < objectCount.y; ++g) {
+  uint candidates = 0u;
+  for (int g = 0; g < objectCount.y; ++g)
+    if (!kObjectBounds || groupBoxDistance(g, p) < best) candidates |= 1u << uint(g);
+  while (candidates != 0u) {
+    int g = nextGroup(candidates);
     if (kObjectBounds && groupBoxDistance(g, p) >= best) continue;
     best = min(best, groupSdf(g, p, best).x);
   }
@@ -279,6 +296,13 @@ vec3 sdfNormal(vec3 p, float t, int g) {
   return len > 1e-30 ? n / len : vec3(0.0, 1.0, 0.0);
 }
 
+// The farthest t at which a ray from ro can meet group g's box: the distance to its
+// centre plus its half diagonal.
+float groupReach(int g, vec3 ro) {
+  return length(0.5 * (groupBoxMin[g].xyz + groupBoxMax[g].xyz) - ro) +
+         0.5 * length(groupBoxMax[g].xyz - groupBoxMin[g].xyz);
+}
+
 // Soft shadow towards l from the objects (Quilez's improved penumbra estimate):
 // 1 = lit, 0 = umbra (glass: its transmittance); k sets the penumbra's sharpness. The estimate is a minimum over
 // the ray of the scene's clearance, and the scene's is the least of its groups', so
@@ -291,13 +315,16 @@ float sdfSoftShadow(vec3 ro, vec3 l, float k, float tMax) {
   float sceneFar = length(0.5 * (sceneBoxMin.xyz + sceneBoxMax.xyz) - ro) + 0.5 * length(sceneBoxMax.xyz - sceneBoxMin.xyz);
   vec2 sceneSpan = rayBox(ro, invL, sceneBoxMin.xyz - sceneFar / k, sceneBoxMax.xyz + sceneFar / k);
   bool near = !kObjectBounds || (sceneSpan.x <= sceneSpan.y && sceneSpan.y >= 0.0 && sceneSpan.x <= tMax);
-  int groups = near ? objectCount.y : 0;
-  for (int g = 0; g < groups && res > 1e-3; ++g) {
+  uint candidates = 0u;
+  for (int g = 0; near && g < objectCount.y; ++g) {
+    vec2 span = groupSpan(g, ro, invL, groupReach(g, ro) / k);
+    if (max(span.x, tMin) <= min(span.y, tMax)) candidates |= 1u << uint(g);
+  }
+  while (candidates != 0u && res > 1e-3) {
+    int g = nextGroup(candidates);
     // Only clearances below t / k darken: a ray that keeps farther than that from the
     // group's box, up to the farthest t it could meet the box at, is not shadowed by it.
-    float tFar = length(0.5 * (groupBoxMin[g].xyz + groupBoxMax[g].xyz) - ro) +
-                 0.5 * length(groupBoxMax[g].xyz - groupBoxMin[g].xyz);
-    vec2 span = groupSpan(g, ro, invL, tFar / k);
+    vec2 span = groupSpan(g, ro, invL, groupReach(g, ro) / k);
     float t = max(span.x, tMin), tEnd = min(span.y, tMax);
     float prevH = -1.0, stepLength = 0.0;  // the last sample's distance (-1: none yet)
     float groupRes = 1.0;
