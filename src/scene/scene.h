@@ -198,6 +198,8 @@ struct FogDesc {
 //   local z); menger (the cube [-1, 1]^3), mandelbulb (radius about 1.2), mandelbox
 //   (about [-6, 6]^3): sized by scale alone; iterations = levels or iterations.
 inline constexpr size_t kMaxSdfObjects = size_t(ids::kMaxSdfObjects);  // uniform array size
+// shaders/sdf/scene.glsl keeps the groups a shadow ray or AO sample may meet in a uint.
+static_assert(kMaxSdfObjects <= 32, "the candidate groups must fit a 32-bit mask");
 
 enum class SdfType {
   Sphere = ids::kSdfSphere,
