@@ -95,7 +95,7 @@ void runProfile(GLContext& context, const std::vector<std::string>& scenePaths, 
       // compile-time removal (docs/benchmarks.md) compiled in and switched by uniform:
       // what making them uniform switches would cost.
       // (With the scene's own SDF shapes.)
-      const FeatureMask unusedShapes = (kShapeFeatures | kFeatureRepetition) & ~used;
+      const FeatureMask unusedShapes = kObjectCodeFeatures & ~used;
       variants.push_back(
           {"uber", (kUberFeatures & ~kSwitchable & ~used) | unusedShapes, false, true});
       // The uber program less one feature that the scene does not use: what compiling

@@ -79,9 +79,9 @@ TEST(Features, ObjectsCompileOnlyTheirShapes) {
   EXPECT_NE(std::find(uber.begin(), uber.end(), "HAS_SDF_HEX_PRISM 1"), uber.end());
   EXPECT_TRUE(programFeatures(s) & kFeatureRepetition);
   s.render.disabledFeatures = kFeatureSdf;
-  EXPECT_EQ(programFeatures(s) & (kShapeFeatures | kFeatureRepetition), 0u);
+  EXPECT_EQ(programFeatures(s) & kObjectCodeFeatures, 0u);
   s.render.uberShader = false;
-  EXPECT_EQ(featuresFor(s) & (kShapeFeatures | kFeatureRepetition), 0u);
+  EXPECT_EQ(featuresFor(s) & kObjectCodeFeatures, 0u);
   EXPECT_TRUE(shapeDefines(featuresFor(s)).empty());
 }
 

@@ -126,6 +126,19 @@ const int kWalkCellHit = 1;     // in cell c, s metres past t
 const int kWalkSpanEnd = 2;     // reached tEnd
 const int kWalkTerrainHit = 3;  // at t, found by the binary finish
 
+#if defined(METHOD_CONE) || defined(METHOD_MAXMIP) || defined(METHOD_RELAXED) || defined(METHOD_RELAXED_BINARY)
+// The result of a walk that ended so (kWalk*), in cell c at t, s metres further on,
+// after steps steps.
+TerrainHit walkResult(int outcome, ivec2 c, vec3 ro, vec3 rd, float t, float s, int steps, float tEnd,
+                      bool throughFloor) {
+  if (outcome == kWalkCellHit)
+    return cellHit(c, terrainGrid.xy + vec2(c) * terrainGrid.zw, ro, rd, t, s, steps);
+  if (outcome == kWalkTerrainHit) return terrainHitAt(t, ro, rd, steps);
+  if (outcome == kWalkSpanEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, steps);
+  return terrainOutOfSteps(steps);
+}
+#endif
+
 #if defined(METHOD_MAXMIP) || defined(METHOD_CONE)
 // Max-mip traversal of [tStart, tEnd] in at most budget steps. A node is skipped when
 // the ray passes above its highest point over the node's whole xz square (the ray is
@@ -186,10 +199,7 @@ TerrainHit maxMipRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget, b
     node = next;
   }
   // A hit is in a leaf: node is its cell.
-  if (outcome == kWalkCellHit)
-    return cellHit(node, terrainGrid.xy + vec2(node) * terrainGrid.zw, ro, rd, t, sHit, steps);
-  if (outcome == kWalkSpanEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, steps);
-  return terrainOutOfSteps(budget);
+  return walkResult(outcome, node, ro, rd, t, sHit, steps, tEnd, throughFloor);
 }
 #endif
 
@@ -292,11 +302,7 @@ TerrainHit coneStepRange(vec3 ro, vec3 rd, float tStart, float tEnd, int budget,
   // Only cone hands an unfinished ray on: a relaxed walk's t need not be clear of the
   // surface behind it.
   tResume = outcome == kWalkOutOfSteps ? t : tStart;
-  if (outcome == kWalkCellHit)
-    return cellHit(c, terrainGrid.xy + vec2(c) * terrainGrid.zw, ro, rd, t, sHit, steps);
-  if (outcome == kWalkTerrainHit) return terrainHitAt(t, ro, rd, steps);
-  if (outcome == kWalkSpanEnd) return terrainSpanEnd(throughFloor, tEnd, ro, rd, steps);
-  return terrainOutOfSteps(budget);
+  return walkResult(outcome, c, ro, rd, t, sHit, steps, tEnd, throughFloor);
 }
 #endif
 

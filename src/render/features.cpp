@@ -80,7 +80,7 @@ FeatureMask featuresFor(const Scene& s) {
   if (s.sun.shadowMethod == ShadowMethod::Map && (m & ~s.render.disabledFeatures & kFeatureShadows))
     m |= kFeatureShadowMap;
   m &= ~s.render.disabledFeatures;
-  if (!(m & kFeatureSdf)) m &= ~(kShapeFeatures | kFeatureRepetition);
+  if (!(m & kFeatureSdf)) m &= ~kObjectCodeFeatures;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;
@@ -109,10 +109,9 @@ FeatureMask featuresFor(const Scene& s) {
 FeatureMask programFeatures(const Scene& s) {
   const FeatureMask m = featuresFor(s);
   if (!s.render.uberShader) return m;
-  FeatureMask uber = (m & ~kUberFeatures & ~kShapeFeatures & ~FeatureMask(kFeatureRepetition)) |
+  FeatureMask uber = (m & ~kUberFeatures & ~kObjectCodeFeatures) |
                      (kUberFeatures & ~s.render.disabledFeatures) | kDebugUberShader;
-  if (uber & kFeatureSdf)
-    uber |= (kShapeFeatures | kFeatureRepetition) & ~s.render.disabledFeatures;
+  if (uber & kFeatureSdf) uber |= kObjectCodeFeatures & ~s.render.disabledFeatures;
   return uber;
 }
 

@@ -70,6 +70,8 @@ constexpr FeatureMask shapeFeature(SdfType type) {
 }
 inline constexpr FeatureMask kShapeFeatures = ((FeatureMask(1) << ids::kSdfTypeCount) - 1)
                                               << kShapeFeatureShift;
+// What of the objects' code the objects themselves select: their shapes and repetition.
+inline constexpr FeatureMask kObjectCodeFeatures = kShapeFeatures | kFeatureRepetition;
 
 // What a scene may or may not use, which the uber program switches by uniform: each
 // feature's code stands in `if (ON_X)` (X its define without HAS_), where ON_X is a
