@@ -153,9 +153,10 @@ find_package(glfw3 REQUIRED)
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # libimgui.a leaves stb_truetype/stb_rect_pack to libstb
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
-# The viewer's window-free parts (camera controller, script interpreter), unit-tested
+# The viewer's window-free parts (camera controller, script interpreter, frame pacing), unit-tested
 # in test_core; GLFW's header only, for its key codes.
-add_library(terramarch_viewer_core STATIC src/viewer/camera_controller.cpp src/viewer/script.cpp)
+add_library(terramarch_viewer_core STATIC src/viewer/camera_controller.cpp src/viewer/script.cpp
+  src/viewer/pacing.cpp)
 target_compile_options(terramarch_viewer_core PRIVATE ${TERRAMARCH_WARNINGS})
 target_link_libraries(terramarch_viewer_core PUBLIC terramarch_core)
 

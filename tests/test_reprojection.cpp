@@ -1,9 +1,11 @@
 // The viewer's temporal reprojection (render/reprojection.h) on the default scene: with
-// the camera still, four interleaved quarter frames rebuild the full frame; moving, the
-// reprojected frame is much nearer the full frame than the quarter frame interpolated
-// alone, and a camera that jumps somewhere new does not drag the old view along.
+// the camera still, block^2 interleaved frames rebuild the full frame, in each block
+// size; moving, the reprojected frame is much nearer the full frame than the interleaved
+// frame interpolated alone, sparser blocks beat a lower resolution that traces as many
+// pixels, and a camera that jumps somewhere new does not drag the old view along.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -16,7 +18,7 @@ using namespace terra;
 
 namespace {
 
-constexpr int kWidth = 320, kHeight = 180;
+constexpr int kWidth = 288, kHeight = 180;  // a whole number of blocks of every side
 
 std::vector<float> readRgba(unsigned texture, int w, int h) {
   std::vector<float> rgba(size_t(w) * h * 4);
@@ -40,6 +42,35 @@ double meanRelativeError(const std::vector<float>& a, const std::vector<float>& 
   return sum / (double(a.size()) * 0.75);
 }
 
+// Flying at 2 m a frame (60 m/s at 30 frames a second) while turning 0.3 degrees a
+// frame (a pixel and a bit at this size).
+void flyAndTurn(Scene& scene) {
+  scene.camera.position += glm::dvec3(2.0, 0.0, -2.0) * (1.0 / std::sqrt(2.0));
+  scene.camera.yawDeg += 0.3;
+}
+
+// An RGBA image of w x h resampled bilinearly to outW x outH (pixel centres aligned), as
+// the display pass scales a frame of a lower resolution up to the window.
+std::vector<float> upscaleBilinear(const std::vector<float>& rgba, int w, int h, int outW,
+                                   int outH) {
+  std::vector<float> out(size_t(outW) * outH * 4);
+  for (int y = 0; y < outH; ++y)
+    for (int x = 0; x < outW; ++x) {
+      const double sx = std::clamp((x + 0.5) * w / outW - 0.5, 0.0, w - 1.0);
+      const double sy = std::clamp((y + 0.5) * h / outH - 0.5, 0.0, h - 1.0);
+      const int x0 = int(sx), y0 = int(sy), x1 = std::min(x0 + 1, w - 1),
+                y1 = std::min(y0 + 1, h - 1);
+      const double fx = sx - x0, fy = sy - y0;
+      for (int c = 0; c < 4; ++c) {
+        auto at = [&](int xx, int yy) { return double(rgba[(size_t(yy) * w + xx) * 4 + c]); };
+        out[(size_t(y) * outW + x) * 4 + c] =
+            float((1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) +
+                  fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1)));
+      }
+    }
+  return out;
+}
+
 struct Fixture {
   LoadedScene loaded = loadSceneAssets(test::sourcePath("scenes/default.json"));
   Renderer& renderer = test::sharedRenderer();
@@ -59,29 +90,33 @@ struct Fixture {
 
 }  // namespace
 
-TEST(Reprojection, FourStillFramesRebuildTheFullFrame) {
+class ReprojectionBlock : public ::testing::TestWithParam<int> {};
+
+TEST_P(ReprojectionBlock, StillFramesRebuildTheFullFrame) {
+  const int block = GetParam();
   Fixture f;
   const Scene& scene = f.loaded.scene;
   const std::vector<float> full = fullFrame(f.renderer, scene);
   Reprojection reprojection;
   double afterOne = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    reprojection.frame(f.renderer, scene, kWidth, kHeight);
+  for (int k = 0; k < block * block; ++k) {
+    reprojection.frame(f.renderer, scene, kWidth, kHeight, block);
     if (k == 0)
       afterOne = meanRelativeError(readRgba(reprojection.texture(), kWidth, kHeight), full);
   }
   const std::vector<float> rebuilt = readRgba(reprojection.texture(), kWidth, kHeight);
-  // The quarter frames filter textures by derivatives across two pixels, halved: not the
-  // full frame's to the bit, but within a small fraction of a per cent.
+  // The interleaved frames filter textures by derivatives across `block` pixels, divided
+  // by it: not the full frame's to the bit, but nearly all within half a per cent.
   int off = 0;
   for (size_t i = 0; i < full.size(); ++i)
     if (i % 4 != 3 && std::abs(rebuilt[i] - full[i]) > 0.005f * full[i] + 1e-4f) ++off;
   const double error = meanRelativeError(rebuilt, full);
-  std::printf("still: mean relative error after one frame %.5f, after four %.6f; %d values off\n",
-              afterOne, error, off);
+  std::printf(
+      "still, %dx%d: mean relative error after one frame %.5f, after %d %.6f; %d values off\n",
+      block, block, afterOne, block * block, error, off);
   EXPECT_LT(error, 1e-3);
-  EXPECT_LT(off, int(full.size() / 1000));
-  EXPECT_GT(afterOne, 10.0 * error) << "one quarter frame alone should be far less exact";
+  EXPECT_LT(off, int(full.size() / 500));
+  EXPECT_GT(afterOne, 10.0 * error) << "one interleaved frame alone should be far less exact";
 }
 
 TEST(Reprojection, MovingItStaysNearTheFullFrameWhereInterpolationAloneDoesNot) {
@@ -90,22 +125,18 @@ TEST(Reprojection, MovingItStaysNearTheFullFrameWhereInterpolationAloneDoesNot) 
   Reprojection reprojection, interpolationOnly;
   double reprojected = 0.0, interpolated = 0.0;
   int measured = 0;
-  // Flying at 2 m a frame (60 m/s at 30 frames a second) while turning 0.3 degrees a
-  // frame (a pixel and a bit at this size): 12 frames.
   for (int k = 0; k < 12; ++k) {
-    scene.camera.position += glm::dvec3(2.0, 0.0, -2.0) * (1.0 / std::sqrt(2.0));
-    scene.camera.yawDeg += 0.3;
-    reprojection.frame(f.renderer, scene, kWidth, kHeight);
+    flyAndTurn(scene);
+    reprojection.frame(f.renderer, scene, kWidth, kHeight, 2);
+    if (k < 4) continue;  // until the history holds every pixel of the block
     const std::vector<float> mine = readRgba(reprojection.texture(), kWidth, kHeight);
     interpolationOnly.reset();
-    interpolationOnly.frame(f.renderer, scene, kWidth, kHeight);
+    interpolationOnly.frame(f.renderer, scene, kWidth, kHeight, 2);
     const std::vector<float> spatial = readRgba(interpolationOnly.texture(), kWidth, kHeight);
     const std::vector<float> full = fullFrame(f.renderer, scene);
-    if (k >= 4) {  // once the history holds every pixel of the block
-      reprojected += meanRelativeError(mine, full);
-      interpolated += meanRelativeError(spatial, full);
-      ++measured;
-    }
+    reprojected += meanRelativeError(mine, full);
+    interpolated += meanRelativeError(spatial, full);
+    ++measured;
   }
   reprojected /= measured;
   interpolated /= measured;
@@ -114,18 +145,72 @@ TEST(Reprojection, MovingItStaysNearTheFullFrameWhereInterpolationAloneDoesNot) 
   EXPECT_LT(reprojected, 0.5 * interpolated);
 }
 
+// What the viewer does with a view too costly for half resolution in 2x2 blocks: at the
+// same count of pixels traced, sparser blocks at a higher resolution stay nearer the full
+// frame than 2x2 blocks at a lower one, upscaled (the history keeps detail that the
+// lower resolution never had).
+TEST(Reprojection, SparseBlocksBeatALowerResolutionAtTheSameCost) {
+  for (int block : {3, 4}) {
+    Fixture f;
+    Scene scene = f.loaded.scene;
+    Reprojection sparse, lower;
+    // The lower resolution that traces as many pixels in 2x2 blocks.
+    const int lowW = kWidth * 2 / block, lowH = kHeight * 2 / block;
+    double sparseError = 0.0, lowerError = 0.0;
+    int measured = 0;
+    for (int k = 0; k < block * block + 8; ++k) {
+      flyAndTurn(scene);
+      sparse.frame(f.renderer, scene, kWidth, kHeight, block);
+      lower.frame(f.renderer, scene, lowW, lowH, 2);
+      if (k < block * block) continue;
+      const std::vector<float> full = fullFrame(f.renderer, scene);
+      sparseError += meanRelativeError(readRgba(sparse.texture(), kWidth, kHeight), full);
+      lowerError += meanRelativeError(
+          upscaleBilinear(readRgba(lower.texture(), lowW, lowH), lowW, lowH, kWidth, kHeight),
+          full);
+      ++measured;
+    }
+    sparseError /= measured;
+    lowerError /= measured;
+    std::printf(
+        "moving, %dx%d blocks at %dx%d: mean relative error %.5f; 2x2 at %dx%d, upscaled: %.5f\n",
+        block, block, kWidth, kHeight, sparseError, lowW, lowH, lowerError);
+    EXPECT_LT(sparseError, 0.9 * lowerError) << block << "x" << block;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Blocks, ReprojectionBlock,
+                         ::testing::Range(Reprojection::kMinBlock, Reprojection::kMaxBlock + 1));
+
+// The viewer changes the block's side with the frame rate: the history of one side
+// carries into frames of another.
+TEST(Reprojection, ItCarriesTheHistoryAcrossAChangeOfBlock) {
+  Fixture f;
+  const Scene& scene = f.loaded.scene;
+  const std::vector<float> full = fullFrame(f.renderer, scene);
+  Reprojection reprojection, fresh;
+  for (int k = 0; k < 4; ++k) reprojection.frame(f.renderer, scene, kWidth, kHeight, 2);
+  reprojection.frame(f.renderer, scene, kWidth, kHeight, 4);
+  fresh.frame(f.renderer, scene, kWidth, kHeight, 4);
+  const double carried = meanRelativeError(readRgba(reprojection.texture(), kWidth, kHeight), full);
+  const double alone = meanRelativeError(readRgba(fresh.texture(), kWidth, kHeight), full);
+  std::printf("2x2 then 4x4: mean relative error %.6f, 4x4 alone %.5f\n", carried, alone);
+  EXPECT_LT(carried, 1e-3);
+  EXPECT_GT(alone, 10.0 * carried);
+}
+
 TEST(Reprojection, AJumpToANewViewDropsTheOldOne) {
   Fixture f;
   Scene scene = f.loaded.scene;
   Reprojection reprojection;
-  for (int k = 0; k < 4; ++k) reprojection.frame(f.renderer, scene, kWidth, kHeight);
+  for (int k = 0; k < 4; ++k) reprojection.frame(f.renderer, scene, kWidth, kHeight, 2);
   // Turned round: nothing of the old view lies on the new rays (bar the sky), so the
-  // frame is what the quarter frame interpolates to, not the old image.
+  // frame is what the interleaved frame interpolates to, not the old image.
   scene.camera.yawDeg += 180.0;
-  reprojection.frame(f.renderer, scene, kWidth, kHeight);
+  reprojection.frame(f.renderer, scene, kWidth, kHeight, 2);
   const std::vector<float> mine = readRgba(reprojection.texture(), kWidth, kHeight);
   Reprojection fresh;
-  fresh.frame(f.renderer, scene, kWidth, kHeight);
+  fresh.frame(f.renderer, scene, kWidth, kHeight, 2);
   const std::vector<float> spatial = readRgba(fresh.texture(), kWidth, kHeight);
   const std::vector<float> full = fullFrame(f.renderer, scene);
   const double mineError = meanRelativeError(mine, full),

@@ -1,7 +1,7 @@
 #version 450 core
 // The viewer's temporal reprojection (render/reprojection.h): a moving frame traces one
-// pixel of each 2x2 block (the interleaved quarter frame, at uOffset in the block, a
-// different one each frame) and takes the other three from the previous resolved frame,
+// pixel of each uBlock x uBlock block (the interleaved frame, at uOffset in the block, a
+// different one each frame) and takes the others from the previous resolved frame,
 // reprojected through the camera's motion with the depth of the fresh neighbours, as
 // checkerboard and temporally interleaved renderers do (for example Quilez's
 // "Rainforest" reprojection, and Yang, Nehab, Sander, Sitthi-amorn, Lawrence & Hoppe,
@@ -17,18 +17,18 @@
 // sharply (Catmull-Rom) inside a surface and bilinearly over the texels of the chosen
 // surface at an edge, so that the edge does not bleed into what lies behind it.
 //
-// The pass must cost little beside the quarter trace (llvmpipe runs a loop until its
+// The pass must cost little beside the interleaved trace (llvmpipe runs a loop until its
 // slowest lane ends): two candidates, two refinements, about 30 texel reads a pixel.
 #include "common/ids.glsl"
 #include "common/math.glsl"
 
-layout(binding = kUnitReprojectFresh) uniform sampler2D uFresh;        // rgb: the quarter frame's sample; a: 1
+layout(binding = kUnitReprojectFresh) uniform sampler2D uFresh;        // rgb: the interleaved frame's sample; a: 1
 layout(binding = kUnitReprojectFreshAux) uniform sampler2D uFreshAux;  // the renderer's record (kAux*)
 // The previous resolved frame: rgb, and in a the distance of its surface, metres from its
 // eye along the pixel's ray, kSky, or kUntraced (one texture: every read gets both).
 layout(binding = kUnitReprojectHistory) uniform sampler2D uHistory;
 
-layout(location = 0) uniform ivec2 uOffset;  // the fresh pixel of each 2x2 block
+layout(location = 0) uniform ivec2 uOffset;  // the fresh pixel of each block
 layout(location = 1) uniform int uHaveHistory;
 layout(location = 2) uniform vec4 uNowRight;  // the camera now: unit axes; w = tan of the half field of view
 layout(location = 3) uniform vec4 uNowUp;
@@ -38,6 +38,7 @@ layout(location = 6) uniform vec4 uThenUp;
 layout(location = 7) uniform vec3 uThenForward;
 layout(location = 8) uniform vec3 uThenEye;  // the history's eye, metres from the eye now
 layout(location = 9) uniform vec2 uSize;     // the image now, pixels (the history's may differ)
+layout(location = 10) uniform int uBlock;    // the block's side, pixels (2 to 4)
 
 layout(location = 0) out vec4 outColourDistance;  // as uHistory
 
@@ -98,15 +99,25 @@ HistoryFootprint historyFootprint(vec2 at) {
   fp.c11 = texelFetch(uHistory, clamp(fp.lo + ivec2(1, 1), ivec2(0), last), 0);
   fp.d = vec4(fp.c00.a, fp.c10.a, fp.c01.a, fp.c11.a);
   fp.w = vec4((1.0 - f.x) * (1.0 - f.y), f.x * (1.0 - f.y), (1.0 - f.x) * f.y, f.x * f.y);
-  // (Selects and vector compares, not indices: llvmpipe spills dynamically indexed
-  // vectors and arrays to memory.)
-  vec2 nearX = f.x < 0.5 ? fp.d.xz : fp.d.yw;
-  fp.surface = f.y < 0.5 ? nearX.x : nearX.y;
+  // The surface: the nearest traced texel's. (Not simply the nearest texel's: where
+  // blocks are sparse, an interpolated texel under `at` would break the chain that
+  // carries a surface from frame to frame as it moves across the image, and a turning
+  // camera left whole regions interpolated. The candidate's check on the pixel's ray
+  // still rejects a surface that does not belong.) Selects and vector compares, not
+  // indices: llvmpipe spills dynamically indexed vectors and arrays to memory.
+  vec4 traced = fp.w * vec4(greaterThan(fp.d, vec4(kUntraced * 0.75)));
+  float most = max(max(traced.x, traced.y), max(traced.z, traced.w));
+  fp.surface = most <= 0.0        ? kUntraced
+               : traced.x == most ? fp.d.x
+               : traced.y == most ? fp.d.y
+               : traced.z == most ? fp.d.z
+                                  : fp.d.w;
   vec4 same = fp.surface < 0.0 ? vec4(lessThan(fp.d, vec4(0.0))) * vec4(greaterThan(fp.d, vec4(kUntraced * 0.75)))
                                : vec4(greaterThanEqual(fp.d, vec4(0.0))) *
                                      vec4(lessThanEqual(abs(fp.d - fp.surface), vec4(0.1 * fp.surface)));
   fp.w *= same;
-  fp.w /= fp.w.x + fp.w.y + fp.w.z + fp.w.w;  // the texel under `at` always counts
+  float sum = fp.w.x + fp.w.y + fp.w.z + fp.w.w;
+  fp.w = sum > 0.0 ? fp.w / sum : vec4(1.0, 0.0, 0.0, 0.0);  // the surface's texel counts
   return fp;
 }
 
@@ -142,14 +153,14 @@ vec3 historyColour(vec2 at, HistoryFootprint fp) {
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   ivec2 freshSize = textureSize(uFresh, 0);
-  if ((p & 1) == uOffset) {
-    outColourDistance = vec4(texelFetch(uFresh, p >> 1, 0).rgb, freshDistance(p >> 1));
+  if (p % uBlock == uOffset) {
+    outColourDistance = vec4(texelFetch(uFresh, p / uBlock, 0).rgb, freshDistance(p / uBlock));
     return;
   }
   vec2 centre = vec2(p) + 0.5;
-  // The four fresh samples around p (at image pixels 2b + uOffset): the spatial fallback
-  // and the depths to reproject by.
-  ivec2 base = ivec2(floor(vec2(p - uOffset) * 0.5));
+  // The four fresh samples around p (at image pixels uBlock b + uOffset): the spatial
+  // fallback and the depths to reproject by.
+  ivec2 base = ivec2(floor(vec2(p - uOffset) / float(uBlock)));
   float nearest = kBig, farthest = 0.0;
   bool anySky = false;
   for (int k = 0; k < 4; ++k) {
@@ -221,8 +232,9 @@ void main() {
     float spatialWeights = 0.0;
     for (int k = 0; k < 4; ++k) {
       ivec2 b = clamp(base + ivec2(k & 1, k >> 1), ivec2(0), freshSize - 1);
-      vec2 at = vec2(2 * b + uOffset) + 0.5;
-      float w = max(1.0 - abs(at.x - centre.x) * 0.5, 0.0) * max(1.0 - abs(at.y - centre.y) * 0.5, 0.0);
+      vec2 at = vec2(uBlock * b + uOffset) + 0.5;
+      vec2 w2 = max(1.0 - abs(at - centre) / float(uBlock), 0.0);
+      float w = w2.x * w2.y;
       spatial += w * texelFetch(uFresh, b, 0).rgb;
       spatialWeights += w;
     }

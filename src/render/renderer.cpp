@@ -751,16 +751,17 @@ void Renderer::renderSampleTiles(const Scene& authored, int width, int height, i
   m.endPass();
 }
 
-void Renderer::renderInterleaved(const Scene& authored, int width, int height, glm::ivec2 offset) {
+void Renderer::renderInterleaved(const Scene& authored, int width, int height, int block,
+                                 glm::ivec2 offset) {
   Impl& m = *impl_;
-  TM_CHECK(width % 2 == 0 && height % 2 == 0 && offset.x >= 0 && offset.x < 2 && offset.y >= 0 &&
-           offset.y < 2);
+  TM_CHECK(block >= 1 && width % block == 0 && height % block == 0 && offset.x >= 0 &&
+           offset.x < block && offset.y >= 0 && offset.y < block);
   std::optional<Scene> storage;
   const Scene& scene = methodResolved(authored, m.terrain, storage);
-  const int w = width / 2, h = height / 2;
+  const int w = width / block, h = height / block;
   m.beginPass(m.interactiveProgram(scene), scene, w, h, true);
   m.drawSample(scene, makeCamera(scene.camera), w, h, 0, glm::ivec2(std::max(w, h)), {}, nullptr, 0,
-               std::numeric_limits<int>::max(), PixelGrid{2, offset});
+               std::numeric_limits<int>::max(), PixelGrid{block, offset});
   m.endPass();
 }
 

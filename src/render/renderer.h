@@ -51,9 +51,10 @@ class Renderer {
   // sample 0.
   void warmUp(const Scene& scene, int width, int height);
   // The viewer's moving frames (render/reprojection.h): sample 0 of image pixels
-  // (2i + offset.x, 2j + offset.y) of a width x height image (both even; offset in
-  // {0, 1}^2), into a (width / 2) x (height / 2) target, cleared first, with its record.
-  void renderInterleaved(const Scene& scene, int width, int height, glm::ivec2 offset);
+  // (block i + offset.x, block j + offset.y) of a width x height image (both multiples
+  // of block; offset in {0 .. block - 1}^2), into a (width / block) x (height / block)
+  // target, cleared first, with its record.
+  void renderInterleaved(const Scene& scene, int width, int height, int block, glm::ivec2 offset);
   unsigned radianceTexture() const;
   unsigned auxTexture() const;  // sample 0's per-pixel record (render_stats.h kAux*)
   // All of scene.render.spp samples, read back; progress(done, total) after each tile.

@@ -1,6 +1,7 @@
 #include "render/reprojection.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "core/error.h"
 #include "core/ids.h"
@@ -15,9 +16,26 @@ namespace terra {
 
 namespace {
 
-// The order the four pixels of a block are traced in: each frame's pixels lie diagonally
-// from the last frame's, so that two frames already cover every row and column.
-constexpr glm::ivec2 kOffsets[4] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+// The order the pixels of a block are traced in, for each block side. In 2x2 and 3x3 the
+// first `side` frames cover every row and column of the block; 4x4 takes the Bayer
+// matrix's order, in which each frame's pixel fills the widest gap the ones before left.
+constexpr glm::ivec2 kOffsets2[4] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+constexpr glm::ivec2 kOffsets3[9] = {{0, 0}, {1, 2}, {2, 1}, {1, 1}, {2, 0},
+                                     {0, 2}, {2, 2}, {0, 1}, {1, 0}};
+constexpr glm::ivec2 kOffsets4[16] = {{0, 0}, {2, 2}, {2, 0}, {0, 2}, {1, 1}, {3, 3},
+                                      {3, 1}, {1, 3}, {1, 0}, {3, 2}, {3, 0}, {1, 2},
+                                      {0, 1}, {2, 3}, {2, 1}, {0, 3}};
+
+glm::ivec2 blockOffset(int block, int index) {
+  switch (block) {
+    case 2:
+      return kOffsets2[index % 4];
+    case 3:
+      return kOffsets3[index % 9];
+    default:
+      return kOffsets4[index % 16];
+  }
+}
 
 // The textures the constructor draws with: sides that are not powers of two, like a
 // frame's.
@@ -47,6 +65,8 @@ struct Reprojection::Impl {
   bool haveHistory = false;
   CameraBasis then{};
   int frameIndex = 0;
+  int block = 0;  // the last frame's
+  double lastTraceMs = 0.0;
 
   void ensureTarget(int i, glm::ivec2 want) {
     if (size[i] == want) return;
@@ -78,6 +98,7 @@ Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
   for (GLuint unit : kInputUnits) glBindTextureUnit(unit, m.history[1].get());
   m.bindSampler(m.sampler.get());
   glProgramUniform2f(m.program, 9, float(kWarmUpSize.x), float(kWarmUpSize.y));
+  glProgramUniform1i(m.program, 10, kMinBlock);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   m.bindSampler(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -85,19 +106,33 @@ Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
 
 Reprojection::~Reprojection() = default;
 
-glm::ivec2 Reprojection::imageSize(int width, int height) {
-  return {std::max(2, (width + 1) & ~1), std::max(2, (height + 1) & ~1)};
+glm::ivec2 Reprojection::imageSize(int width, int height, int block) {
+  auto powerOfTwo = [](int n) { return (n & (n - 1)) == 0; };
+  auto roundUp = [&](int side) {
+    int n = std::max(block, (side + block - 1) / block * block);
+    while (powerOfTwo(n) || powerOfTwo(n / block)) n += block;
+    return n;
+  };
+  return {roundUp(width), roundUp(height)};
 }
 
 void Reprojection::reset() {
   impl_->haveHistory = false;
 }
 
-void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int height) {
+void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int height, int block) {
   Impl& m = *impl_;
-  TM_CHECK(width % 2 == 0 && height % 2 == 0);
-  const glm::ivec2 offset = kOffsets[m.frameIndex++ % 4];
-  renderer.renderInterleaved(scene, width, height, offset);
+  TM_CHECK(block >= kMinBlock && block <= kMaxBlock && width % block == 0 && height % block == 0);
+  // A new block side starts its own order, so that its first frames cover its rows.
+  if (block != m.block) m.frameIndex = 0;
+  m.block = block;
+  const glm::ivec2 offset = blockOffset(block, m.frameIndex++);
+  const auto traceStart = std::chrono::steady_clock::now();
+  renderer.renderInterleaved(scene, width, height, block, offset);
+  glFinish();  // so that the trace's time is its own (the caller finishes each frame)
+  m.lastTraceMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - traceStart)
+          .count();
   const CameraBasis now = makeCamera(scene.camera);  // the camera the quarter was traced by
 
   const int write = m.current, read = 1 - m.current;
@@ -134,6 +169,7 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   axes(5, then, m.haveHistory ? double(thenSize.x) / double(thenSize.y) : aspect);
   glProgramUniform3f(m.program, 8, thenEye.x, thenEye.y, thenEye.z);
   glProgramUniform2f(m.program, 9, float(width), float(height));
+  glProgramUniform1i(m.program, 10, block);
   // Unbound after: other passes read these units through their textures' own sampling.
   m.bindSampler(m.sampler.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -143,6 +179,10 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   m.current = read;
   m.then = now;
   m.haveHistory = true;
+}
+
+double Reprojection::lastTraceMs() const {
+  return impl_->lastTraceMs;
 }
 
 unsigned Reprojection::texture() const {

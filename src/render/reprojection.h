@@ -1,11 +1,15 @@
 // Temporal reprojection for the viewer's moving frames (shaders/render/reproject.frag):
-// each frame traces one pixel of every 2x2 block of the image (Renderer::
-// renderInterleaved, a quarter of the work), a different one of the four in turn, and
-// takes the other three from the previous resolved frame, reprojected through the
-// camera's motion and kept only where the surface they show still lies on the pixel's
-// ray; the rest (disocclusions, the image's edges, the first frame) are interpolated
-// from the fresh samples. With the camera still, four frames hold every pixel traced
-// exactly as a full frame traces it.
+// each frame traces one pixel of every block x block square of the image (Renderer::
+// renderInterleaved: a quarter of the work in 2x2 blocks, a ninth in 3x3, a sixteenth in
+// 4x4), a different one in turn, and takes the others from the previous resolved frame,
+// reprojected through the camera's motion and kept only where the surface they show
+// still lies on the pixel's ray; the rest (disocclusions, the image's edges, the first
+// frame) are interpolated from the fresh samples. With the camera still, block^2 frames
+// hold every pixel traced exactly as a full frame traces it.
+//
+// The viewer trades the block's size against the resolution: a view too costly for its
+// frame rate at half resolution in 2x2 blocks keeps that resolution and traces sparser
+// blocks, so that what stays still in the view stays sharp (src/viewer/viewer.cpp).
 #pragma once
 
 #include <memory>
@@ -26,15 +30,27 @@ class Reprojection {
   Reprojection(const Reprojection&) = delete;
   Reprojection& operator=(const Reprojection&) = delete;
 
-  // The size to trace at for a wanted image size: each side rounded up to even.
-  static glm::ivec2 imageSize(int width, int height);
+  // The block sides frame() takes: 2 (the least that reprojects) to 4 (a sixteenth of
+  // the pixels; sparser leaves too few fresh samples to reproject a moving view by).
+  static constexpr int kMinBlock = 2, kMaxBlock = 4;
 
-  // One moving frame of a width x height image (both even) of the scene from its camera:
-  // traces this frame's quarter with the renderer and resolves it against the history (of
-  // any size), which it then replaces.
-  void frame(Renderer& renderer, const Scene& scene, int width, int height);
+  // The size to trace at for a wanted image size: each side rounded up to a multiple of
+  // block, and on to the next where the side, or the side over block, would be a power
+  // of two. (llvmpipe compiles a shader anew for each combination of its textures' sides
+  // being powers of two or not, about 200 ms each: a moving frame of such a size, of the
+  // trace, the resolve or the display, would wait for it.)
+  static glm::ivec2 imageSize(int width, int height, int block);
+
+  // One moving frame of a width x height image (both multiples of block, in kMinBlock ..
+  // kMaxBlock) of the scene from its camera: traces this frame's pixel of each block with
+  // the renderer and resolves it against the history (of any size and block), which it
+  // then replaces.
+  void frame(Renderer& renderer, const Scene& scene, int width, int height, int block);
   // Forget the history (a jump of the camera, a new scene): the next frame interpolates.
   void reset();
+  // The last frame's trace, ms: what scales with the pixels traced, where the resolve
+  // (and the display) scale with the image's.
+  double lastTraceMs() const;
 
   // The last resolved frame: RGB linear radiance; alpha the distance of each pixel's
   // surface, metres (-1 for the sky, -2 where interpolated), not a sample count.

@@ -417,8 +417,12 @@ void Viewer::hud() {
                    ImGuiWindowFlags_NoNav);
   const glm::dvec3 p = camera_.position();
   const Scene& scene = session_->scene();
-  ImGui::Text("%.1f fps (%.0f ms)  scale %.2f  %dx%d  %d spp", fps_, lastFrameMs_, scale_, renderW_,
-              renderH_, samples_);
+  ImGui::Text("%.1f fps (%.0f ms)  scale %.2f  %dx%d  %d spp  %s", fps_, lastFrameMs_, scale_,
+              renderW_, renderH_, samples_,
+              !showingReprojection_ ? ""
+              : block_ == 2         ? "1/4 traced"
+              : block_ == 3         ? "1/9 traced"
+                                    : "1/16 traced");
   ImGui::Text("camera %.1f %.1f %.1f  yaw %.1f  pitch %.1f  %s", p.x, p.y, p.z, camera_.yawDeg(),
               camera_.pitchDeg(), camera_.mode() == CameraController::Mode::Walk ? "walk" : "fly");
   if (recording_)
@@ -514,9 +518,9 @@ void Viewer::renderFrame() {
   int renderW = std::max(16, int(w * useScale)), renderH = std::max(9, int(h * useScale));
   const bool reprojecting = moved_ && options_.reproject;
   if (reprojecting) {
-    const glm::ivec2 even = Reprojection::imageSize(renderW, renderH);
-    renderW = even.x;
-    renderH = even.y;
+    const glm::ivec2 whole = Reprojection::imageSize(renderW, renderH, block_);
+    renderW = whole.x;
+    renderH = whole.y;
   }
   // A new view, or a new size (the first still frame after a reduced moving one), starts
   // a new accumulation: samples of another size must not be summed with these (they
@@ -553,7 +557,7 @@ void Viewer::renderFrame() {
   }
   showingReprojection_ = reprojecting;
   if (reprojecting) {
-    reprojection_->frame(renderer, scene, renderW_, renderH_);
+    reprojection_->frame(renderer, scene, renderW_, renderH_, block_);
     ++samples_;
   } else if (moved_) {
     renderer.renderSample(scene, renderW_, renderH_, samples_);
@@ -591,9 +595,9 @@ void Viewer::adaptExposure(double dt) {
   sinceAutoExposure_ += dt;
   if (!scene.render.autoExposure || samples_ == 0 || renderW_ <= 0 || renderH_ <= 0) return;
   if (haveAutoStops_ && sinceAutoExposure_ < kAutoExposureSeconds) return;
-  // A reprojected frame is measured by its quarter frame, the renderer's own target.
-  const int w = showingReprojection_ ? renderW_ / 2 : renderW_;
-  const int h = showingReprojection_ ? renderH_ / 2 : renderH_;
+  // A reprojected frame is measured by its interleaved trace, the renderer's own target.
+  const int w = showingReprojection_ ? renderW_ / block_ : renderW_;
+  const int h = showingReprojection_ ? renderH_ / block_ : renderH_;
   std::vector<float> rgba(size_t(w) * h * 4);
   glGetTextureSubImage(session_->renderer().radianceTexture(), 0, 0, 0, 0, w, h, 1, GL_RGBA,
                        GL_FLOAT, GLsizei(rgba.size() * sizeof(float)), rgba.data());
@@ -678,6 +682,7 @@ void Viewer::writeStats(const std::string& path) const {
       {"resolution_scale", scale_},
       {"resolution_scale_min", minScale_},
       {"resolution_scale_moving", perFrameSummary(movingScales_)},
+      {"interleave_block_moving", perFrameSummary(movingBlocks_)},
       {"reproject", options_.reproject},
       {"moving_frame_ms", perFrameSummary(movingFrameMs_)},
       {"still_frame_ms", perFrameSummary(stillFrameMs_)},
@@ -716,6 +721,7 @@ int Viewer::run() {
     auto r0 = std::chrono::steady_clock::now();
     const bool wasMoving = moved_;
     const double usedScale = scale_;
+    const int usedBlock = moved_ && options_.reproject ? block_ : 1;
     warmedUpThisFrame_ = false;
     renderFrame();
     adaptExposure(dt);
@@ -730,25 +736,19 @@ int Viewer::run() {
     const bool counted = sessionMs_ > 1000.0 && !warmedUpThisFrame_;
     if (warmedUpThisFrame_) warmUpFrameMs_.push_back(lastFrameMs_);
     if (counted) (wasMoving ? movingFrameMs_ : stillFrameMs_).push_back(lastFrameMs_);
-    if (counted && wasMoving) movingScales_.push_back(usedScale);
+    if (counted && wasMoving) {
+      movingScales_.push_back(usedScale);
+      movingBlocks_.push_back(usedBlock);
+    }
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     // A warm-up's time is the JIT's, not the pixels': the scale does not learn from it.
     if (wasMoving && !warmedUpThisFrame_) {
-      // Hold the target rate: pixel count scales with scale^2. Aim 15% above the
-      // target so that the median frame, not just the mean, makes it. A full-resolution
-      // frame's cost is judged by the median of the last three moving frames' (each one's
-      // time over its scale squared), so that the scale does not chase every frame's
-      // noise, and the scale moves by at most 30% a frame: one slow frame (a load, the
-      // driver's JIT) must not send it to the floor, from where it takes a second to
-      // climb back.
-      const double want = 1000.0 / (double(targetFps_) * 1.15);
-      const double latest = std::max(lastFrameMs_, 1.0) / (usedScale * usedScale);
-      recentFullFrameMs_[movingFrames_++ % 3] = latest;
-      std::array<double, 3> sorted = recentFullFrameMs_;
-      std::sort(sorted.begin(), sorted.end());
-      const double fullMs = movingFrames_ < 3 ? latest : sorted[1];
-      scale_ = std::clamp(std::clamp(std::sqrt(want / fullMs), 0.7 * usedScale, 1.3 * usedScale),
-                          0.15, 1.0);
+      // Hold the target rate (viewer/pacing.h).
+      const MovingResolution next =
+          pacer_.update(targetFps_, options_.reproject, {usedScale, usedBlock}, lastFrameMs_,
+                        usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_);
+      scale_ = next.scale;
+      block_ = next.block;
       minScale_ = std::min(minScale_, scale_);
     }
     moved_ = false;

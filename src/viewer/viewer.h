@@ -17,6 +17,7 @@
 #include "gl/program.h"
 #include "render/features.h"
 #include "render/reprojection.h"
+#include "viewer/pacing.h"
 #include "render/session.h"
 #include "viewer/camera_controller.h"
 #include "viewer/script.h"
@@ -112,9 +113,10 @@ class Viewer final : public ScriptTarget {
   unsigned preview_ = 0;            // a GL texture
   float previewInvSamples_ = 0.0f;  // 0: no preview
   int maxSamples_ = 64;
-  double scale_ = 1.0;                         // render resolution / window resolution
-  std::array<double, 3> recentFullFrameMs_{};  // the last moving frames' ms over scale^2
-  int movingFrames_ = 0;                       // moving frames so far (recentFullFrameMs_'s ring)
+  double scale_ = 1.0;  // render resolution / window resolution, while moving
+  // The side of the blocks a reprojected moving frame traces one pixel of (Reprojection).
+  int block_ = Reprojection::kMinBlock;
+  FramePacer pacer_{Reprojection::kMinBlock, Reprojection::kMaxBlock};
   float targetFps_ = 20.0f;
   double lastFrameMs_ = 0.0, fps_ = 0.0;
   // render.auto_exposure in the viewer: the stops added to render.exposure, adapting to
@@ -134,6 +136,7 @@ class Viewer final : public ScriptTarget {
   FeatureMask warmedProgram_ = ~FeatureMask(0);  // the program warmUp last compiled
   double minScale_ = 1.0;                        // the least resolution scale used while moving
   std::vector<double> movingScales_;  // the scale of each moving frame after the first second
+  std::vector<double> movingBlocks_;  // and its block side (1 without reprojection)
   std::vector<std::pair<int, double>> residentCurve_;  // (frame, MiB), for soak runs
   std::vector<std::string> heightmaps_, skies_;
   // Path recording (R): keys every kRecordIntervalSeconds of the session's time while
