@@ -65,14 +65,6 @@ bool imagePosition(vec3 q, vec2 size, vec4 right, vec4 up, vec3 forward, out vec
   return true;
 }
 
-// The nearest surface the fresh sample saw, metres along its ray, or kSky.
-float freshDistance(ivec2 b) {
-  vec4 aux = texelFetch(uFreshAux, b, 0);
-  float t = aux.x;
-  if (aux.w >= 0.0 && (t < 0.0 || aux.w < t)) t = aux.w;
-  return t < 0.0 ? kSky : t;
-}
-
 bool sameSurface(float d, float reference) {
   return reference < 0.0 ? d < 0.0 : (d >= 0.0 && abs(d - reference) <= 0.1 * reference);
 }
@@ -82,22 +74,19 @@ bool sameSurface(float d, float reference) {
 // (distance within 10%, or sky alike) to count.
 struct HistoryFootprint {
   ivec2 lo;
-  vec4 c00, c10, c01, c11;  // texels lo, lo + x, lo + y, lo + xy: rgb and distance
-  vec4 d, w;                // their distances, and weights
+  vec4 d, w;  // texels lo, lo + x, lo + y, lo + xy: their distances, and weights
   float surface;
 };
 
 HistoryFootprint historyFootprint(vec2 at) {
   HistoryFootprint fp;
-  ivec2 last = textureSize(uHistory, 0) - 1;
   vec2 texel = at - 0.5;
   fp.lo = ivec2(floor(texel));
   vec2 f = texel - vec2(fp.lo);
-  fp.c00 = texelFetch(uHistory, clamp(fp.lo, ivec2(0), last), 0);
-  fp.c10 = texelFetch(uHistory, clamp(fp.lo + ivec2(1, 0), ivec2(0), last), 0);
-  fp.c01 = texelFetch(uHistory, clamp(fp.lo + ivec2(0, 1), ivec2(0), last), 0);
-  fp.c11 = texelFetch(uHistory, clamp(fp.lo + ivec2(1, 1), ivec2(0), last), 0);
-  fp.d = vec4(fp.c00.a, fp.c10.a, fp.c01.a, fp.c11.a);
+  // The four distances in one read (gather orders them lo + y, lo + xy, lo + x, lo); the
+  // colours only for the footprint taken, in historyColour.
+  vec4 g = textureGather(uHistory, (vec2(fp.lo) + 1.0) / vec2(textureSize(uHistory, 0)), 3);
+  fp.d = g.wzxy;
   fp.w = vec4((1.0 - f.x) * (1.0 - f.y), f.x * (1.0 - f.y), (1.0 - f.x) * f.y, f.x * f.y);
   // The surface: the nearest traced texel's. (Not simply the nearest texel's: where
   // blocks are sparse, an interpolated texel under `at` would break the chain that
@@ -130,7 +119,11 @@ float footprintDistance(HistoryFootprint fp) { return fp.surface < 0.0 ? kSky : 
 // an edge, bilinear over the texels of the footprint's surface.
 vec3 historyColour(vec2 at, HistoryFootprint fp) {
   ivec2 last = textureSize(uHistory, 0) - 1;
-  vec3 c00 = fp.c00.rgb, c10 = fp.c10.rgb, c01 = fp.c01.rgb, c11 = fp.c11.rgb;
+  // The footprint's four colours in three reads, one a channel (gather's order: lo + y,
+  // lo + xy, lo + x, lo).
+  vec2 quad = (vec2(fp.lo) + 1.0) / vec2(last + 1);
+  vec4 r = textureGather(uHistory, quad, 0), g = textureGather(uHistory, quad, 1), b = textureGather(uHistory, quad, 2);
+  vec3 c00 = vec3(r.w, g.w, b.w), c10 = vec3(r.z, g.z, b.z), c01 = vec3(r.x, g.x, b.x), c11 = vec3(r.y, g.y, b.y);
   vec3 bilinear = fp.w.x * c00 + fp.w.y * c10 + fp.w.z * c01 + fp.w.w * c11;
   if (min(min(fp.w.x, fp.w.y), min(fp.w.z, fp.w.w)) <= 0.0 && fp.w != vec4(1.0, 0.0, 0.0, 0.0)) return bilinear;
   vec2 size = vec2(last + 1);
@@ -150,39 +143,43 @@ vec3 historyColour(vec2 at, HistoryFootprint fp) {
   return clamp(sum / weights, min(min(c00, c10), min(c01, c11)), max(max(c00, c10), max(c01, c11)));
 }
 
+// llvmpipe runs every branch of the pass for every pixel of a group whatever the pixels
+// take (and a loop once, at least): the paths share their reads where they can, and the
+// result is picked at the end, instead of each path reading and returning its own.
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   ivec2 freshSize = textureSize(uFresh, 0);
-  if (p % uBlock == uOffset) {
-    outColourDistance = vec4(texelFetch(uFresh, p / uBlock, 0).rgb, freshDistance(p / uBlock));
-    return;
-  }
+  bool fresh = p % uBlock == uOffset;
   vec2 centre = vec2(p) + 0.5;
-  // The four fresh samples around p (at image pixels uBlock b + uOffset): the spatial
-  // fallback and the depths to reproject by.
+  // The four fresh samples around p (at image pixels uBlock b + uOffset; base is p's own
+  // where p is fresh): the spatial fallback and the depths to reproject by.
   ivec2 base = ivec2(floor(vec2(p - uOffset) / float(uBlock)));
-  float nearest = kBig, farthest = 0.0;
-  bool anySky = false;
-  for (int k = 0; k < 4; ++k) {
-    float d = freshDistance(clamp(base + ivec2(k & 1, k >> 1), ivec2(0), freshSize - 1));
-    anySky = anySky || d < 0.0;
-    if (d >= 0.0) {
-      nearest = min(nearest, d);
-      farthest = max(farthest, d);
-    }
-  }
+  // Their records in two reads (the terrain's distance and the objects', each -1 for
+  // none), clamped at the image's edges as the sampler clamps: the nearest surface each
+  // fresh sample saw, metres along its ray, or the sky (negative).
+  vec2 quad = (vec2(base) + 1.0) / vec2(freshSize);
+  vec4 terrainT = textureGather(uFreshAux, quad, 0), objectT = textureGather(uFreshAux, quad, 3);
+  vec4 objectFirst = vec4(greaterThanEqual(objectT, vec4(0.0))) *
+                     max(vec4(lessThan(terrainT, vec4(0.0))), vec4(lessThan(objectT, terrainT)));
+  vec4 d = mix(terrainT, objectT, greaterThan(objectFirst, vec4(0.5)));
+  bvec4 surface = greaterThanEqual(d, vec4(0.0));
+  bool anySky = !all(surface);
+  vec4 ds = mix(vec4(kBig), d, surface);
+  float nearest = min(min(ds.x, ds.y), min(ds.z, ds.w));
+  vec4 df = mix(vec4(0.0), d, surface);
+  float farthest = max(max(df.x, df.y), max(df.z, df.w));
   // The candidates: the nearest fresh surface, and the farthest or the sky where the
   // neighbours differ (an edge); one where they agree.
   float first = nearest < kBig ? nearest : kSky, second = anySky ? kSky : farthest;
   int count = (nearest >= kBig || (!anySky && sameSurface(farthest, nearest))) ? 1 : 2;
-  if (uHaveHistory == 0) count = 0;
+  if (uHaveHistory == 0 || fresh) count = 0;
 
   vec3 rd = rayThrough(centre, uSize, uNowRight, uNowUp, uNowForward);
   vec2 thenSize = vec2(textureSize(uHistory, 0));
   float chosen = kBig;  // the distance, metres now, of the surface taken (kBig: none)
   bool chosenSky = false;
   vec2 chosenAt = vec2(0.0);
-  HistoryFootprint chosenFootprint;
+  HistoryFootprint chosenFootprint = HistoryFootprint(ivec2(0), vec4(kSky), vec4(1.0, 0.0, 0.0, 0.0), kSky);
   for (int c = 0; c < count; ++c) {
     float d = c == 0 ? first : second;
     bool sky = d < 0.0;
@@ -225,19 +222,11 @@ void main() {
       chosenFootprint = fp;
     }
   }
-  if (chosen < kBig) {
-    outColourDistance = vec4(historyColour(chosenAt, chosenFootprint), chosenSky ? kSky : chosen);
-  } else {
-    vec3 spatial = vec3(0.0);
-    float spatialWeights = 0.0;
-    for (int k = 0; k < 4; ++k) {
-      ivec2 b = clamp(base + ivec2(k & 1, k >> 1), ivec2(0), freshSize - 1);
-      vec2 at = vec2(uBlock * b + uOffset) + 0.5;
-      vec2 w2 = max(1.0 - abs(at - centre) / float(uBlock), 0.0);
-      float w = w2.x * w2.y;
-      spatial += w * texelFetch(uFresh, b, 0).rgb;
-      spatialWeights += w;
-    }
-    outColourDistance = vec4(spatial / spatialWeights, kUntraced);
-  }
+  // Bilinear between the four fresh samples, by the sampler: fresh sample b lies at
+  // image position uBlock b + uOffset + 0.5.
+  vec2 at = (centre - vec2(uOffset) - 0.5) / float(uBlock) + 0.5;
+  vec4 spatial = vec4(textureLod(uFresh, at / vec2(freshSize), 0.0).rgb, kUntraced);
+  vec4 history = vec4(historyColour(chosenAt, chosenFootprint), chosenSky ? kSky : chosen);
+  vec4 traced = vec4(texelFetch(uFresh, base, 0).rgb, d.w < 0.0 ? kSky : d.w);
+  outColourDistance = fresh ? traced : chosen < kBig ? history : spatial;
 }
