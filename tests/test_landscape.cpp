@@ -10,6 +10,7 @@
 #include "gl_fixture.h"
 #include "render/accuracy.h"
 #include "render/camera.h"
+#include "render/features.h"
 #include "scene/enums.h"
 #include "sky/atmosphere.h"
 #include "terrain/scatter.h"
@@ -576,7 +577,7 @@ TEST(Landscape, TheClampedEdgeContinuesTheBorderAndMatchesTheReference) {
 
 // Vegetation (terrain.scatter): the GPU's crowns against the exact CPU reference
 // (terrain/scatter.h) through terramarch accuracy's own check, from above, grazing and
-// from among their trunks;
+// from among their trunks, read from the baked table and drawn in the shader alike;
 // and a layer that finds no ground to stand on (its altitude band above the map) or has
 // density 0 changes nothing.
 TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothing) {
@@ -623,6 +624,19 @@ TEST(Landscape, ScatteredTreesMatchTheReferenceAndALayerWithNoGroundChangesNothi
     EXPECT_EQ(r.falseHits, 0) << v.name;
     EXPECT_LT(r.depthErrorMaxTexels, 0.05) << v.name;
     EXPECT_EQ(out.stats.nanPixels, 0) << v.name;
+    // The same trees drawn in the shader, as a map too large for their table has them.
+    Scene drawn = s;
+    drawn.render.disabledFeatures = kFeatureScatterTable;
+    const RenderOutput drawnOut = test::renderWith(drawn, asset);
+    const AccuracyReport drawnReport = measureAccuracy(drawn, hf, asset.frame, drawnOut.aux);
+    EXPECT_EQ(drawnReport.holes, 0) << v.name << ", drawn";
+    EXPECT_EQ(drawnReport.falseHits, 0) << v.name << ", drawn";
+    EXPECT_LT(drawnReport.depthErrorMaxTexels, 0.05) << v.name << ", drawn";
+    int apart = 0;
+    for (size_t i = 0; i < out.radiance.pixels.size(); ++i)
+      apart += std::abs(out.radiance.pixels[i] - drawnOut.radiance.pixels[i]) >
+               1e-3f * (1.0f + out.radiance.pixels[i]);
+    EXPECT_LE(apart, 3) << v.name << ": the table's trees and the drawn ones";
     // The trees are there: without them the view's hits are farther.
     Scene bare = s;
     bare.terrain.scatter.clear();

@@ -154,3 +154,67 @@ TEST(Scatter, TheReferenceWalkFindsTheNearestCrownOfAllCells) {
   }
   EXPECT_GT(hits, 100);
 }
+
+// The table the shader reads the trees from (ScatterTable): each cell's texel is its
+// tree (its foot within the cell, its ground over the map's lowest height, its size), 0
+// where it has none, over every cell that can hold one; a map of too many cells goes
+// without (the shader then draws the trees itself).
+TEST(Scatter, TheTableHoldsEveryCellsTreeAndOnlyThose) {
+  const Heightfield hf = test::randomHeightfield(65, 65, 6);
+  TerrainDesc d = flatDesc();
+  ScatterLayerDesc a, b;
+  a.density = 0.8;
+  a.maxSlope = 1.2;
+  b.kind = TreeKind::Broadleaf;
+  b.spacingMetres = 17.0;
+  b.heightMetres = 11.0;
+  b.altitudeMetres = {0.0, 160.0};
+  b.seed = 3;
+  d.scatter = {a, b};
+  d.waterLevelMetres = 120.0;
+  const TerrainFrame f = TerrainFrame::from(d, hf);
+  ASSERT_TRUE(scatterTableFits(d));
+  const ScatterTable table = bakeScatterTable(d, hf, f);
+  ASSERT_EQ(table.cells.size(), 2u);
+  int trees = 0, empty = 0;
+  for (size_t L = 0; L < 2; ++L) {
+    const ScatterLayerDesc& l = d.scatter[L];
+    // The map, 640 m from -320 m, in cells of 12 and 17 m.
+    const glm::ivec2 origin = table.originCell[L];
+    EXPECT_EQ(origin, glm::ivec2(int(std::floor(-320.0 / l.spacingMetres))));
+    EXPECT_EQ(table.cells[L], glm::ivec2(int(std::floor(320.0 / l.spacingMetres))) - origin + 1);
+    // Cells a ring beyond the table hold no tree: it misses none.
+    for (int i = origin.x - 2; i < origin.x + table.cells[L].x + 2; ++i)
+      for (int j = origin.y - 2; j < origin.y + table.cells[L].y + 2; ++j) {
+        const auto foot = treeFootInCell(l, hf, f, d.waterLevelMetres, i, j);
+        const glm::ivec2 t = glm::ivec2(i, j) - origin;
+        const bool inTable =
+            t.x >= 0 && t.y >= 0 && t.x < table.cells[L].x && t.y < table.cells[L].y;
+        if (!inTable) {
+          EXPECT_FALSE(foot) << L << ": " << i << "," << j;
+          continue;
+        }
+        const float* texel =
+            table.texels.data() + ((L * table.size.y + t.y) * table.size.x + t.x) * 4;
+        if (!foot) {
+          ++empty;
+          EXPECT_EQ(texel[3], 0.0f);
+          continue;
+        }
+        ++trees;
+        EXPECT_FLOAT_EQ(texel[0], float(foot->x));
+        EXPECT_FLOAT_EQ(texel[1], float(foot->y));
+        EXPECT_NEAR(texel[2], foot->z - f.lo, 1e-4);
+        EXPECT_FLOAT_EQ(texel[3], float(foot->w));
+        EXPECT_GT(texel[3], 0.0f);
+      }
+  }
+  EXPECT_GT(trees, 1000);
+  EXPECT_GT(empty, 500);  // the slope, the altitude band and the water each leave some bare
+  TerrainDesc huge = d;
+  huge.sizeMetres = {1e6, 1e6};
+  EXPECT_FALSE(scatterTableFits(huge));
+  TerrainDesc strip = d;
+  strip.sizeMetres = {1e6, 10.0};
+  EXPECT_FALSE(scatterTableFits(strip)) << "a side beyond GL's least texture size";
+}

@@ -38,6 +38,7 @@ layout(std140, binding = kBindingFrame) uniform Frame {
   vec4 cloudShadowLayer;
   uvec4 frameFeatures;
   vec4 pixelGrid;
+  ivec4 scatterTable[kMaxScatterLayers];
 };
 
 // The centre of the image pixel this fragment traces: the viewer's interleaved frames

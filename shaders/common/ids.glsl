@@ -101,6 +101,7 @@ TM_ID kUnitColourMap = 10;
 TM_ID kUnitMasks = 11;
 TM_ID kUnitSunShadow = 12;
 TM_ID kUnitCloudShadow = 13;
+TM_ID kUnitScatterTable = 14;  // terrain/scatter.h ScatterTable, a layer each
 TM_ID kUnitDisplayInput = 0;    // display.frag's accumulation
 TM_ID kUnitDisplayPreview = 1;  // display.frag's stand-in: the last moving frame
 TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input

@@ -24,6 +24,25 @@ TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0); }
 // The crown in cell lc of layer L (cells counted from the eye's), camera-relative; false
 // where the cell has no tree (none beyond the map, under water, or where the ground does
 // not suit the layer).
+#if defined(HAS_SCATTER_TABLE)
+// Read from the table baked for the terrain (src/terrain/scatter.h ScatterTable: the
+// tree's foot within the cell, its ground over the map's lowest height, and its size, 0
+// for none), where drawing it here cost four hashes and the ground's patch.
+layout(binding = kUnitScatterTable) uniform sampler2DArray uScatterTable;
+
+bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
+  vec4 shape = scatterShape[L];  // spacing, density, height, crown width
+  ivec2 texel = scatterTable[L].xy + lc;
+  if (any(lessThan(texel, ivec2(0))) || any(greaterThanEqual(texel, scatterTable[L].zw))) return false;
+  vec4 tree = texelFetch(uScatterTable, ivec3(texel, L), 0);
+  if (tree.w <= 0.0) return false;
+  vec2 xz = (vec2(lc) + tree.xy) * shape.x - scatterEyeOffset[L].xy;
+  vec3 crown = scatterCrown(int(scatterGround[L].w), shape.z * tree.w, shape.w * tree.w);
+  centre = vec3(xz.x, tree.z + terrainMin.w + crown.x, xz.y);
+  radii = crown.yzy;
+  return true;
+}
+#else
 bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   vec4 shape = scatterShape[L];  // spacing, density, height, crown width
   float variation = scatterLook[L].w;
@@ -45,6 +64,7 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   radii = crown.yzy;
   return true;
 }
+#endif
 
 // The nearest crown of the layers of one kind (a constant at each call, so that each
 // walk solves one kind of crown: llvmpipe would run both solvers in every cell) on the

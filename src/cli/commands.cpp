@@ -220,6 +220,7 @@ json statsJson(const RenderStats& s, const TerrainAsset& t, double wallMs, const
               {"upload_ms", s.uploadMs},
               {"sun_shadow_map_ms", s.sunShadowMs},
               {"cloud_shadow_map_ms", s.cloudShadowMs},
+              {"scatter_table_ms", s.scatterTableMs},
               {"cone_bake_ms", t.coneBakeMs},
               {"cone_from_cache", t.coneFromCache},
               {"shader_dir", shaderRoot()},

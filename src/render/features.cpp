@@ -4,6 +4,7 @@
 
 #include "render/adaptive.h"
 #include "scene/enums.h"
+#include "terrain/scatter.h"
 
 namespace terra {
 
@@ -40,6 +41,7 @@ constexpr FeatureName kNames[] = {
     {kFeatureCloudShadows, "HAS_CLOUD_SHADOWS"},
     {kDebugUberShader, "UBER_SHADER"},
     {kFeatureRepetition, "HAS_REPETITION"},
+    {kFeatureScatterTable, "HAS_SCATTER_TABLE"},
 };
 }  // namespace
 
@@ -79,8 +81,10 @@ FeatureMask featuresFor(const Scene& s) {
   // removes it too.
   if (s.sun.shadowMethod == ShadowMethod::Map && (m & ~s.render.disabledFeatures & kFeatureShadows))
     m |= kFeatureShadowMap;
+  if ((m & kFeatureScatter) && scatterTableFits(s.terrain)) m |= kFeatureScatterTable;
   m &= ~s.render.disabledFeatures;
   if (!(m & kFeatureSdf)) m &= ~kObjectCodeFeatures;
+  if (!(m & kFeatureScatter)) m &= ~kFeatureScatterTable;
   switch (s.render.method) {
     case MarchMethod::Cone:
       m |= kMethodCone;

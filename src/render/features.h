@@ -55,6 +55,10 @@ enum Feature : FeatureMask {
   // Some object is repeated (objects[].repeat): the copies' cells and the bound of the
   // copies not evaluated, which every object evaluation would otherwise compute, masked.
   kFeatureRepetition = 1u << 26,
+  // With kFeatureScatter: each cell's tree read from the table baked for the terrain
+  // (terrain/scatter.h ScatterTable), not drawn and set on the ground at every step of
+  // every walk; where the table would be too large (scatterTableFits), it is drawn.
+  kFeatureScatterTable = 1u << 27,
 };
 
 // Bits 32 and up: the SDF shapes that the scene's objects use, one per SdfType

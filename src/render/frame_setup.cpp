@@ -12,6 +12,7 @@
 #include "sky/atmosphere.h"
 #include "sky/clouds.h"
 #include "terrain/max_mip.h"
+#include "terrain/scatter.h"
 
 namespace terra {
 
@@ -135,6 +136,9 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
     u.scatterEyeCell[i] = glm::ivec4(int(cell.x), int(cell.y), l.seed, 0);
     u.scatterEyeOffset[i] =
         glm::vec4(glm::vec2(glm::dvec2(eye.x, eye.z) - cell * l.spacingMetres), 0.0f, 0.0f);
+    glm::ivec2 origin;
+    const glm::ivec2 cells = scatterTableCells(l, f, hf, &origin);
+    u.scatterTable[i] = glm::ivec4(glm::ivec2(cell) - origin, cells);
   }
   u.scatterView =
       glm::vec4(float(s.terrain.scatterDistanceMetres), float(highestCrown), 0.0f, 0.0f);

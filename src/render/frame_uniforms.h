@@ -77,6 +77,9 @@ struct alignas(16) FrameUniforms {
   // per drawn pixel along each axis (1, or 2 for the viewer's interleaved quarter frames);
   // yz = the traced pixel's place in each x by x block; w padding.
   glm::vec4 pixelGrid;
+  // The trees' table (HAS_SCATTER_TABLE; terrain/scatter.h ScatterTable), per layer: xy =
+  // the texel of the eye's cell (which may lie off the table); zw = the layer's cells.
+  glm::ivec4 scatterTable[ids::kMaxScatterLayers];
 };
 
 static_assert(sizeof(glm::vec4) == 16 && sizeof(glm::ivec4) == 16);
@@ -100,7 +103,8 @@ static_assert(offsetof(FrameUniforms, scatterEyeCell) == 32 * 16);
 static_assert(offsetof(FrameUniforms, cloudShadowFrame) == 36 * 16);
 static_assert(offsetof(FrameUniforms, frameFeatures) == 38 * 16);
 static_assert(offsetof(FrameUniforms, pixelGrid) == 39 * 16);
-static_assert(sizeof(FrameUniforms) == 40 * 16);
+static_assert(offsetof(FrameUniforms, scatterTable) == 40 * 16);
+static_assert(sizeof(FrameUniforms) == (40 + ids::kMaxScatterLayers) * 16);
 
 struct alignas(16) SkyUniforms {
   glm::vec4 sh[9];     // rgb: irradiance/pi SH9 coefficients in the sky's frame; w padding

@@ -20,9 +20,11 @@ struct RenderStats {
   // The terrain's textures: their upload, and the wait for the slopes and masks computed
   // beside the warm-up.
   double uploadMs = 0.0;
-  // The clouds' and the sun's shadow maps, baked and uploaded (0 when reused or unused).
+  // The clouds' and the sun's shadow maps and the trees' table, baked and uploaded (0 when
+  // reused or unused).
   double cloudShadowMs = 0.0;
   double sunShadowMs = 0.0;
+  double scatterTableMs = 0.0;
   double skyPrefilterMs = 0.0;
   bool skyPrefilterFromCache = false;
   double stepsMean = 0.0;       // march iterations per primary ray, all pixels

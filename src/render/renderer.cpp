@@ -31,6 +31,7 @@
 #include "sky/dfg.h"
 #include "sky/specular_cache.h"
 #include "terrain/masks.h"
+#include "terrain/scatter.h"
 #include "terrain/sun_shadow.h"
 
 namespace terra {
@@ -227,6 +228,11 @@ struct Renderer::Impl {
       std::array<double, 8 + std::tuple_size_v<decltype(CloudsDesc{}.shapeKey())>>;
   CloudShadowKey cloudShadowFor{};
   double cloudShadowMs = 0.0;  // its last bake and upload
+  // The trees of every cell (terrain/scatter.h ScatterTable), baked again whenever the
+  // terrain or what its layers put on it is not what it was baked for.
+  gl::Texture scatterTable;
+  std::vector<double> scatterTableFor;
+  double scatterTableMs = 0.0;  // its last bake and upload
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
   gl::Buffer objectUbo = gl::createUniformBuffer(sizeof(ObjectUniforms));
   gl::Buffer lightUbo = gl::createUniformBuffer(sizeof(LightUniforms));
@@ -312,6 +318,32 @@ struct Renderer::Impl {
     sunShadowMs = msSince(t0);
   }
 
+  void ensureScatterTable(const Scene& scene) {
+    std::vector<double> key;
+    const TerrainDesc& t = scene.terrain;
+    for (const ScatterLayerDesc& l : t.scatter)
+      key.insert(key.end(),
+                 {double(int(l.kind)), l.spacingMetres, l.density, l.heightMetres, l.crownWidth(),
+                  l.variation, double(l.seed), l.maxSlope, l.altitudeMetres.x, l.altitudeMetres.y});
+    key.insert(key.end(), {t.waterLevelMetres ? 1.0 : 0.0, t.waterLevelMetres.value_or(0.0)});
+    if (scatterTable && key == scatterTableFor) return;
+    const auto t0 = Clock::now();
+    const ScatterTable table = bakeScatterTable(t, terrain->heightfield, terrain->frame);
+    // The array always has kMaxScatterLayers layers, so that the program's sampler never
+    // meets another kind of texture (llvmpipe compiles a variant for each).
+    scatterTable = gl::Texture::create(GL_TEXTURE_2D_ARRAY);
+    const GLuint tex = scatterTable.get();
+    glTextureStorage3D(tex, 1, GL_RGBA32F, table.size.x, table.size.y, ids::kMaxScatterLayers);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    TM_CHECK(table.texels.size() == size_t(table.size.x) * table.size.y * 4 * t.scatter.size());
+    glTextureSubImage3D(tex, 0, 0, 0, 0, table.size.x, table.size.y, GLsizei(t.scatter.size()),
+                        GL_RGBA, GL_FLOAT, table.texels.data());
+    scatterTableFor = key;
+    scatterTableMs = msSince(t0);
+  }
+
   void ensureCloudShadow(const Scene& scene) {
     const CloudShadowSquare sq = cloudShadowSquare(scene, terrain->frame);
     const CloudsDesc& c = scene.sky.clouds;
@@ -365,6 +397,7 @@ struct Renderer::Impl {
     const FeatureMask features = featuresFor(scene);
     if (features & kFeatureShadowMap) ensureSunShadow(scene);
     if (features & kFeatureCloudShadows) ensureCloudShadow(scene);
+    if (features & kFeatureScatterTable) ensureScatterTable(scene);
     ensureTargets(w, h);
     const int drawBuffers = setDrawBuffers(prog.mask);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
@@ -394,6 +427,7 @@ struct Renderer::Impl {
     glBindTextureUnit(ids::kUnitMasks, masks.get());
     glBindTextureUnit(ids::kUnitSunShadow, sunShadow.get());
     glBindTextureUnit(ids::kUnitCloudShadow, cloudShadow.get());
+    glBindTextureUnit(ids::kUnitScatterTable, scatterTable.get());
     // The radiance sums the samples. The per-pixel record and the AOVs are the first
     // sample's: drawSample sets the blend constant to 1 for it and 0 after, so a later
     // sample keeps what is there (src * 0 + dst * 1, exact for the finite values the
@@ -601,6 +635,7 @@ void Renderer::setTerrain(const TerrainAsset& t) {
                              })});
   m.terrain = &t;
   m.sunShadow = gl::Texture();  // another map: baked again on first use
+  m.scatterTable = gl::Texture();
   glFinish();
   m.uploadMs += msSince(t0);
 }
@@ -840,9 +875,11 @@ RenderOutput Renderer::render(const Scene& authored,
   }
   m.sunShadowMs = 0.0;
   m.cloudShadowMs = 0.0;
+  m.scatterTableMs = 0.0;
   m.beginPass(prog, scene, W, H, true, true);  // bakes the shadow maps if it must
   st.sunShadowMs = m.sunShadowMs;
   st.cloudShadowMs = m.cloudShadowMs;
+  st.scatterTableMs = m.scatterTableMs;
   const CameraBasis cam = makeCamera(scene.camera);
   {
     auto tw = Clock::now();

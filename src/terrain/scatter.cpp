@@ -4,13 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
 #include "terrain/surface.h"
 
 namespace terra {
 
-std::optional<TreeCrown> treeInCell(const ScatterLayerDesc& layer, const Heightfield& hf,
-                                    const TerrainFrame& frame, std::optional<double> waterLevel,
-                                    int i, int j) {
+std::optional<glm::dvec4> treeFootInCell(const ScatterLayerDesc& layer, const Heightfield& hf,
+                                         const TerrainFrame& frame,
+                                         std::optional<double> waterLevel, int i, int j) {
   const double spacing = layer.spacingMetres, width = layer.crownWidth();
   const glm::dvec4 tree =
       scatter::scatterCellTree(i, j, uint32_t(layer.seed), spacing, width, layer.variation);
@@ -29,9 +30,75 @@ std::optional<TreeCrown> treeInCell(const ScatterLayerDesc& layer, const Heightf
                                                   layer.altitudeMetres.x, layer.altitudeMetres.y);
   if (tree.w >= layer.density * suit) return std::nullopt;
   if (waterLevel && ground < *waterLevel) return std::nullopt;
+  return glm::dvec4(tree.x, tree.z, ground, tree.y);
+}
+
+std::optional<TreeCrown> treeInCell(const ScatterLayerDesc& layer, const Heightfield& hf,
+                                    const TerrainFrame& frame, std::optional<double> waterLevel,
+                                    int i, int j) {
+  const std::optional<glm::dvec4> foot = treeFootInCell(layer, hf, frame, waterLevel, i, j);
+  if (!foot) return std::nullopt;
+  const double spacing = layer.spacingMetres, size = foot->w;
   const glm::dvec3 crown =
-      scatter::scatterCrown(int(layer.kind), layer.heightMetres * tree.y, width * tree.y);
-  return TreeCrown{{x, ground + crown.x, z}, {crown.y, crown.z, crown.y}};
+      scatter::scatterCrown(int(layer.kind), layer.heightMetres * size, layer.crownWidth() * size);
+  return TreeCrown{{(i + foot->x) * spacing, foot->z + crown.x, (j + foot->y) * spacing},
+                   {crown.y, crown.z, crown.y}};
+}
+
+glm::ivec2 scatterTableCells(const ScatterLayerDesc& layer, const TerrainFrame& frame,
+                             const Heightfield& hf, glm::ivec2* origin) {
+  // A tree's foot lies within its cell, so the cells whose square meets the map.
+  const glm::dvec2 lo = frame.minCorner,
+                   hi = frame.minCorner + glm::dvec2(hf.cellsX(), hf.cellsZ()) * frame.cellMetres;
+  const glm::ivec2 first(glm::floor(lo / layer.spacingMetres)),
+      last(glm::floor(hi / layer.spacingMetres));
+  if (origin) *origin = first;
+  return last - first + 1;
+}
+
+bool scatterTableFits(const TerrainDesc& terrain) {
+  for (const ScatterLayerDesc& l : terrain.scatter) {
+    const glm::dvec2 cells = glm::ceil(terrain.sizeMetres / l.spacingMetres) + 2.0;
+    if (cells.x * cells.y > double(kMaxScatterTableTexels) ||
+        std::max(cells.x, cells.y) > kMaxScatterTableSide)
+      return false;
+  }
+  return true;
+}
+
+ScatterTable bakeScatterTable(const TerrainDesc& terrain, const Heightfield& hf,
+                              const TerrainFrame& frame) {
+  ScatterTable table;
+  for (const ScatterLayerDesc& l : terrain.scatter) {
+    glm::ivec2 origin;
+    const glm::ivec2 cells = scatterTableCells(l, frame, hf, &origin);
+    TM_CHECK_MSG(int64_t(cells.x) * cells.y <= kMaxScatterTableTexels &&
+                     std::max(cells.x, cells.y) <= kMaxScatterTableSide,
+                 "bakeScatterTable where scatterTableFits is false");
+    table.originCell.push_back(origin);
+    table.cells.push_back(cells);
+    table.size = glm::max(table.size, cells);
+  }
+  const size_t layerTexels = size_t(table.size.x) * table.size.y;
+  table.texels.assign(layerTexels * 4 * terrain.scatter.size(), 0.0f);
+  for (size_t L = 0; L < terrain.scatter.size(); ++L) {
+    const ScatterLayerDesc& l = terrain.scatter[L];
+    if (l.density <= 0.0) continue;
+    float* layer = table.texels.data() + layerTexels * 4 * L;
+    for (int b = 0; b < table.cells[L].y; ++b)
+      for (int a = 0; a < table.cells[L].x; ++a) {
+        const glm::ivec2 cell = table.originCell[L] + glm::ivec2(a, b);
+        const std::optional<glm::dvec4> foot =
+            treeFootInCell(l, hf, frame, terrain.waterLevelMetres, cell.x, cell.y);
+        if (!foot) continue;
+        float* texel = layer + (size_t(b) * table.size.x + a) * 4;
+        texel[0] = float(foot->x);
+        texel[1] = float(foot->y);
+        texel[2] = float(foot->z - frame.lo);
+        texel[3] = float(foot->w);
+      }
+  }
+  return table;
 }
 
 TreeRayHit intersectTreesReference(const TerrainDesc& terrain, const Heightfield& hf,

@@ -37,11 +37,42 @@ struct TreeCrown {
   glm::dvec3 centre, radii;  // world metres
 };
 
-// The crown of cell (i, j) of a layer (cells of layer.spacingMetres, world-aligned), or
+// The tree of cell (i, j) of a layer (cells of layer.spacingMetres, world-aligned), or
 // none: no tree drawn there, off the map, under waterLevel or on unsuitable ground.
+// x, y = its foot within the cell, in cells from the cell's low corner (scatterCellTree's
+// x, z); z = the ground's height there, world metres; w = its size factor.
+std::optional<glm::dvec4> treeFootInCell(const ScatterLayerDesc& layer, const Heightfield& hf,
+                                         const TerrainFrame& frame,
+                                         std::optional<double> waterLevel, int i, int j);
+// Its crown, or none.
 std::optional<TreeCrown> treeInCell(const ScatterLayerDesc& layer, const Heightfield& hf,
                                     const TerrainFrame& frame, std::optional<double> waterLevel,
                                     int i, int j);
+
+// Every cell's tree, for each layer, over the cells that can hold one (those under the
+// map), baked once a terrain and its layers: what shaders/terrain/trees.glsl reads for a
+// cell with HAS_SCATTER_TABLE instead of drawing its tree and finding its ground again at
+// every step of every walk. Each texel is treeFootInCell's, the height over the frame's
+// lowest (frame.lo), and a size of 0 where the cell has no tree.
+struct ScatterTable {
+  glm::ivec2 size{0};                  // texels of each layer: the largest layer's cells
+  std::vector<glm::ivec2> originCell;  // per layer: the world cell of its texel (0, 0)
+  std::vector<glm::ivec2> cells;       // per layer: the cells it holds along x and z
+  std::vector<float> texels;           // RGBA, layer after layer, size.x * size.y each
+};
+// At most this many texels a layer (64 MiB of RGBA32F): a map of more cells walks its
+// trees as it draws them (terrain.scatter over a large map at a small spacing).
+inline constexpr int64_t kMaxScatterTableTexels = int64_t(2048) * 2048;
+inline constexpr int kMaxScatterTableSide = 16384;  // GL 4.5's least GL_MAX_TEXTURE_SIZE
+// The cells of layer's grid that hold the map, from its world cell origin (out).
+glm::ivec2 scatterTableCells(const ScatterLayerDesc& layer, const TerrainFrame& frame,
+                             const Heightfield& hf, glm::ivec2* origin = nullptr);
+// Whether every layer's table fits kMaxScatterTableTexels, from the scene alone (terrain.size
+// and the spacings, with a cell to spare at each side), so that the program can be chosen
+// before the terrain loads.
+bool scatterTableFits(const TerrainDesc& terrain);
+ScatterTable bakeScatterTable(const TerrainDesc& terrain, const Heightfield& hf,
+                              const TerrainFrame& frame);
 
 struct TreeRayHit {
   bool hit = false;
