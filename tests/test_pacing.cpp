@@ -19,6 +19,9 @@ struct ModelView {
 };
 
 constexpr double kTargetFps = 20.0;
+// What the pacer aims a frame at: 15% inside the target's 50 ms, so that the median
+// frame makes it.
+constexpr double kWantMs = 1000.0 / (kTargetFps * 1.15);
 
 // Sixty frames from full resolution: where the pacer settles.
 MovingResolution settle(FramePacer& pacer, const ModelView& view, bool reproject = true) {
@@ -45,8 +48,7 @@ TEST(FramePacer, ItSettlesWhereAFrameMakesTheTargetRate) {
   const MovingResolution r = settle(pacer, view);
   EXPECT_EQ(r.block, 2);
   EXPECT_LT(r.scale, 1.0);
-  // 15% inside the target's 50 ms, so that the median frame makes it.
-  EXPECT_NEAR(view.frameMs(r), 1000.0 / (kTargetFps * 1.15), 0.5);
+  EXPECT_NEAR(view.frameMs(r), kWantMs, 0.5);
 }
 
 TEST(FramePacer, ACostlyViewKeepsHalfResolutionBySparserBlocks) {
@@ -56,7 +58,7 @@ TEST(FramePacer, ACostlyViewKeepsHalfResolutionBySparserBlocks) {
   const MovingResolution r = settle(pacer, view);
   EXPECT_GT(r.block, 2);
   EXPECT_GE(r.scale, 0.5);
-  EXPECT_LE(view.frameMs(r), 1000.0 / (kTargetFps * 1.15) + 0.5);
+  EXPECT_LE(view.frameMs(r), kWantMs + 0.5);
 }
 
 TEST(FramePacer, BelowASixteenthTracedAtHalfResolutionTheResolutionFalls) {
@@ -86,5 +88,5 @@ TEST(FramePacer, WithoutReprojectionEveryPixelIsTracedAndOnlyTheResolutionMoves)
   FramePacer pacer(2, 4);
   const ModelView view{300.0, 0.0};
   const MovingResolution r = settle(pacer, view, false);
-  EXPECT_NEAR(300.0 * r.scale * r.scale, 1000.0 / (kTargetFps * 1.15), 0.5);
+  EXPECT_NEAR(300.0 * r.scale * r.scale, kWantMs, 0.5);
 }

@@ -20,6 +20,19 @@ TerrainDesc flatDesc() {
   return d;
 }
 
+// Two layers: dense conifers on the default 12 m cells, broadleaves on 17 m ones.
+TerrainDesc twoLayerDesc() {
+  TerrainDesc d = flatDesc();
+  ScatterLayerDesc a, b;
+  a.density = 0.8;
+  b.kind = TreeKind::Broadleaf;
+  b.spacingMetres = 17.0;
+  b.heightMetres = 11.0;
+  b.seed = 3;
+  d.scatter = {a, b};
+  return d;
+}
+
 }  // namespace
 
 TEST(Scatter, OnFlatGroundEveryCellHoldsItsTreeAtItsKnownHeight) {
@@ -118,16 +131,8 @@ TEST(Scatter, CrownsStayInTheirCellsAndDensityIsTheShareOfCellsWithATree) {
 
 TEST(Scatter, TheReferenceWalkFindsTheNearestCrownOfAllCells) {
   const Heightfield hf = test::randomHeightfield(65, 65, 9);
-  TerrainDesc d = flatDesc();
-  ScatterLayerDesc a, b;
-  a.density = 0.8;
-  a.maxSlope = 100.0;
-  b.kind = TreeKind::Broadleaf;
-  b.spacingMetres = 17.0;
-  b.heightMetres = 11.0;
-  b.maxSlope = 100.0;
-  b.seed = 3;
-  d.scatter = {a, b};
+  TerrainDesc d = twoLayerDesc();
+  for (ScatterLayerDesc& l : d.scatter) l.maxSlope = 100.0;  // every slope suits them
   const TerrainFrame f = TerrainFrame::from(d, hf);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -161,16 +166,9 @@ TEST(Scatter, TheReferenceWalkFindsTheNearestCrownOfAllCells) {
 // without (the shader then draws the trees itself).
 TEST(Scatter, TheTableHoldsEveryCellsTreeAndOnlyThose) {
   const Heightfield hf = test::randomHeightfield(65, 65, 6);
-  TerrainDesc d = flatDesc();
-  ScatterLayerDesc a, b;
-  a.density = 0.8;
-  a.maxSlope = 1.2;
-  b.kind = TreeKind::Broadleaf;
-  b.spacingMetres = 17.0;
-  b.heightMetres = 11.0;
-  b.altitudeMetres = {0.0, 160.0};
-  b.seed = 3;
-  d.scatter = {a, b};
+  TerrainDesc d = twoLayerDesc();
+  d.scatter[0].maxSlope = 1.2;
+  d.scatter[1].altitudeMetres = {0.0, 160.0};
   d.waterLevelMetres = 120.0;
   const TerrainFrame f = TerrainFrame::from(d, hf);
   ASSERT_TRUE(scatterTableFits(d));
