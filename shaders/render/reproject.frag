@@ -143,9 +143,11 @@ vec3 historyColour(vec2 at, HistoryFootprint fp) {
   return clamp(sum / weights, min(min(c00, c10), min(c01, c11)), max(max(c00, c10), max(c01, c11)));
 }
 
-// llvmpipe runs every branch of the pass for every pixel of a group whatever the pixels
-// take (and a loop once, at least): the paths share their reads where they can, and the
-// result is picked at the end, instead of each path reading and returning its own.
+// On llvmpipe the paths of this pass cost every pixel, whichever it takes: with an early
+// return that every pixel took, writing zeros, the pass still took 7.9 ms at 640x360,
+// where writing zeros alone took 0.5 ms (docs/benchmarks.md). So the paths share their
+// reads where they can, and the result is picked at the end, instead of each path
+// reading and returning its own.
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   ivec2 freshSize = textureSize(uFresh, 0);
