@@ -219,3 +219,21 @@ TEST(Reprojection, AJumpToANewViewDropsTheOldOne) {
               spatialError);
   EXPECT_LT(mineError, 1.2 * spatialError);
 }
+
+// The viewer's frame sizes: whole blocks, at least what was asked, and no side (or side
+// over the block) a power of two, where llvmpipe would compile another variant of the
+// resolve in the middle of a walk.
+TEST(Reprojection, ImageSizesAreWholeBlocksAndNoPowersOfTwo) {
+  auto powerOfTwo = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+  for (int block = Reprojection::kMinBlock; block <= Reprojection::kMaxBlock; ++block)
+    for (int side = 1; side <= 2100; ++side) {
+      const glm::ivec2 size = Reprojection::imageSize(side, side, block);
+      ASSERT_GE(size.x, side);
+      ASSERT_EQ(size.x % block, 0) << side << " in " << block;
+      ASSERT_FALSE(powerOfTwo(size.x) || powerOfTwo(size.x / block)) << side << " in " << block;
+      ASSERT_LE(size.x, side + 3 * block) << side << " in " << block;
+    }
+  EXPECT_EQ(Reprojection::imageSize(480, 270, 2), glm::ivec2(480, 270));
+  // 512 is one, and 516 = 4 x 129 is not; 288 = 4 x 72 is neither.
+  EXPECT_EQ(Reprojection::imageSize(512, 288, 4), glm::ivec2(516, 288));
+}
