@@ -3,9 +3,11 @@
 // reference's walk against brute force over every cell near the ray.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "core/ids.h"
 #include "terrain/scatter.h"
 #include "test_util.h"
 
@@ -209,6 +211,27 @@ TEST(Scatter, TheTableHoldsEveryCellsTreeAndOnlyThose) {
   }
   EXPECT_GT(trees, 1000);
   EXPECT_GT(empty, 500);  // the slope, the altitude band and the water each leave some bare
+  // Each block's top is the highest tree top in it (a tree's top: its height over its
+  // foot), or none.
+  const int n = ids::kScatterBlockCells;
+  ASSERT_EQ(table.blockSize, (table.size + n - 1) / n);
+  int blocksWithTrees = 0;
+  for (size_t L = 0; L < 2; ++L)
+    for (int bj = 0; bj < table.blockSize.y; ++bj)
+      for (int bi = 0; bi < table.blockSize.x; ++bi) {
+        float top = kNoTreeTop;
+        for (int j = bj * n; j < std::min((bj + 1) * n, table.size.y); ++j)
+          for (int i = bi * n; i < std::min((bi + 1) * n, table.size.x); ++i) {
+            const float* texel =
+                table.texels.data() + ((L * table.size.y + j) * table.size.x + i) * 4;
+            if (texel[3] > 0.0f)
+              top = std::max(top, texel[2] + float(d.scatter[L].heightMetres) * texel[3]);
+          }
+        EXPECT_EQ(table.blockTops[(L * table.blockSize.y + bj) * table.blockSize.x + bi], top)
+            << L << ": block " << bi << "," << bj;
+        blocksWithTrees += top > kNoTreeTop;
+      }
+  EXPECT_GT(blocksWithTrees, 20);
   TerrainDesc huge = d;
   huge.sizeMetres = {1e6, 1e6};
   EXPECT_FALSE(scatterTableFits(huge));

@@ -58,6 +58,9 @@ TM_ID kTreeConifer = 0;    // a tall, narrow crown
 TM_ID kTreeBroadleaf = 1;  // a round, wide one
 TM_ID kTreeKindCount = 2;
 TM_ID kMaxScatterLayers = 2;
+// The side, in cells, of the blocks whose highest tree tops a walk skips by (terrain/scatter.h
+// ScatterTable::blockTops).
+TM_ID kScatterBlockCells = 8;
 
 // Which part of the terrain a hit is on: the heightmap's surface, a wall of its box
 // (where a ray enters through a side below the border), or the apron beyond it.
@@ -101,7 +104,8 @@ TM_ID kUnitColourMap = 10;
 TM_ID kUnitMasks = 11;
 TM_ID kUnitSunShadow = 12;
 TM_ID kUnitCloudShadow = 13;
-TM_ID kUnitScatterTable = 14;  // terrain/scatter.h ScatterTable, a layer each
+TM_ID kUnitScatterTable = 14;   // terrain/scatter.h ScatterTable, a layer each
+TM_ID kUnitScatterBlocks = 15;  // its blocks' highest tree tops
 TM_ID kUnitDisplayInput = 0;    // display.frag's accumulation
 TM_ID kUnitDisplayPreview = 1;  // display.frag's stand-in: the last moving frame
 TM_ID kUnitPrefilterInput = 0;  // prefilter.frag's one input

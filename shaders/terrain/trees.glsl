@@ -29,6 +29,41 @@ TreeHit treeMiss() { return TreeHit(false, kBig, vec3(0.0), vec3(1.0), 0); }
 // tree's foot within the cell, its ground over the map's lowest height, and its size, 0
 // for none), where drawing it here cost four hashes and the ground's patch.
 layout(binding = kUnitScatterTable) uniform sampler2DArray uScatterTable;
+// Its blocks of kScatterBlockCells x kScatterBlockCells cells: the highest tree top in
+// each, metres over the map's lowest height (a huge negative number for none).
+layout(binding = kUnitScatterBlocks) uniform sampler2DArray uScatterBlocks;
+
+// Whether the ray passes over every tree of cell's block of layer L on its way through
+// the block, from tIn (where it entered the cell); if so, tOut is where it leaves the
+// block, and cell and next the cell it enters there and its boundaries' t, as the walk
+// keeps them. o, d, inv: the walk's ray in cells (walkTreesOfKind).
+bool overTreeBlock(int L, vec3 ro, vec3 rd, vec2 o, vec2 d, vec2 inv, float tIn, inout ivec2 cell,
+                   inout vec2 next, out float tOut) {
+  ivec2 texel = scatterTable[L].xy + cell;
+  ivec2 block = ivec2(floor(vec2(texel) / float(kScatterBlockCells)));
+  ivec2 blocks = textureSize(uScatterBlocks, 0).xy;
+  bool onTable = all(greaterThanEqual(block, ivec2(0))) && all(lessThan(block, blocks));
+  float top = onTable ? texelFetch(uScatterBlocks, ivec3(block, L), 0).r : -1e30;
+  // The block's square in the walk's cells, and where the ray leaves it.
+  vec2 lo = vec2(block * kScatterBlockCells - scatterTable[L].xy), hi = lo + float(kScatterBlockCells);
+  vec2 exits = (mix(lo, hi, step(0.0, d)) - o) * inv;
+  tOut = min(exits.x, exits.y);
+  // The ray's lowest point over the block is at one end; the margin covers the
+  // heights' float rounding.
+  float yLow = min(ro.y + rd.y * tIn, ro.y + rd.y * tOut);
+  float topCam = top + terrainMin.w;
+  if (yLow <= topCam + 1e-3 + 1e-6 * abs(topCam)) return false;
+  // The cell beyond the face the ray leaves by.
+  ivec2 l = ivec2(lo), h = ivec2(hi) - 1;
+  vec2 at = o + d * tOut;
+  if (exits.x <= exits.y) {
+    cell = ivec2(d.x > 0.0 ? h.x + 1 : l.x - 1, clamp(int(floor(at.y)), l.y, h.y));
+  } else {
+    cell = ivec2(clamp(int(floor(at.x)), l.x, h.x), d.y > 0.0 ? h.y + 1 : l.y - 1);
+  }
+  next = (vec2(cell) + step(0.0, d) - o) * inv;
+  return true;
+}
 
 bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   vec4 shape = scatterShape[L];  // spacing, density, height, crown width
@@ -43,6 +78,13 @@ bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   return true;
 }
 #else
+// The trees are drawn here: no table of their blocks to skip by.
+bool overTreeBlock(int L, vec3 ro, vec3 rd, vec2 o, vec2 d, vec2 inv, float tIn, inout ivec2 cell,
+                   inout vec2 next, out float tOut) {
+  tOut = 0.0;
+  return false;
+}
+
 bool treeInCell(int L, ivec2 lc, out vec3 centre, out vec3 radii) {
   vec4 shape = scatterShape[L];  // spacing, density, height, crown width
   float variation = scatterLook[L].w;
@@ -83,7 +125,15 @@ TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, TreeHit best) 
     int spanCells = int(scatterGround[L].w) != kind
                         ? 0
                         : int(min(ceil((best.t - tStart) * (abs(d.x) + abs(d.y))), 4096.0)) + 2;
+    float tIn = tStart;  // where the ray enters the cell
     for (int i = 0; i < spanCells; ++i) {
+      // Over a whole block of trees at once, where the ray passes above its highest.
+      float tOut;
+      if (overTreeBlock(L, ro, rd, o, d, inv, tIn, cell, next, tOut)) {
+        if (tOut >= best.t) break;
+        tIn = tOut;
+        continue;
+      }
       vec3 c, r;
       if (treeInCell(L, cell, c, r)) {
         float te = treeEntry(kind, ro, rd, c, r);
@@ -91,6 +141,7 @@ TreeHit walkTreesOfKind(int kind, vec3 ro, vec3 rd, float tStart, TreeHit best) 
       }
       float tExit = min(next.x, next.y);
       if (tExit >= best.t) break;  // the crown met here, or the end of the span
+      tIn = tExit;
       if (next.x < next.y) {
         next.x += delta.x;
         cell.x += stepDir.x;

@@ -230,7 +230,7 @@ struct Renderer::Impl {
   double cloudShadowMs = 0.0;  // its last bake and upload
   // The trees of every cell (terrain/scatter.h ScatterTable), baked again whenever the
   // terrain or what its layers put on it is not what it was baked for.
-  gl::Texture scatterTable;
+  gl::Texture scatterTable, scatterBlocks;
   std::vector<double> scatterTableFor;
   double scatterTableMs = 0.0;  // its last bake and upload
   gl::Buffer frameUbo = gl::createUniformBuffer(sizeof(FrameUniforms));
@@ -340,6 +340,14 @@ struct Renderer::Impl {
     TM_CHECK(table.texels.size() == size_t(table.size.x) * table.size.y * 4 * t.scatter.size());
     glTextureSubImage3D(tex, 0, 0, 0, 0, table.size.x, table.size.y, GLsizei(t.scatter.size()),
                         GL_RGBA, GL_FLOAT, table.texels.data());
+    scatterBlocks = gl::Texture::create(GL_TEXTURE_2D_ARRAY);
+    const GLuint blocks = scatterBlocks.get();
+    glTextureStorage3D(blocks, 1, GL_R32F, table.blockSize.x, table.blockSize.y,
+                       ids::kMaxScatterLayers);
+    glTextureParameteri(blocks, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(blocks, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureSubImage3D(blocks, 0, 0, 0, 0, table.blockSize.x, table.blockSize.y,
+                        GLsizei(t.scatter.size()), GL_RED, GL_FLOAT, table.blockTops.data());
     scatterTableFor = key;
     scatterTableMs = msSince(t0);
   }
@@ -428,6 +436,7 @@ struct Renderer::Impl {
     glBindTextureUnit(ids::kUnitSunShadow, sunShadow.get());
     glBindTextureUnit(ids::kUnitCloudShadow, cloudShadow.get());
     glBindTextureUnit(ids::kUnitScatterTable, scatterTable.get());
+    glBindTextureUnit(ids::kUnitScatterBlocks, scatterBlocks.get());
     // The radiance sums the samples. The per-pixel record and the AOVs are the first
     // sample's: drawSample sets the blend constant to 1 for it and 0 after, so a later
     // sample keeps what is there (src * 0 + dst * 1, exact for the finite values the
@@ -636,6 +645,7 @@ void Renderer::setTerrain(const TerrainAsset& t) {
   m.terrain = &t;
   m.sunShadow = gl::Texture();  // another map: baked again on first use
   m.scatterTable = gl::Texture();
+  m.scatterBlocks = gl::Texture();
   glFinish();
   m.uploadMs += msSince(t0);
 }

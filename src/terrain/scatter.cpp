@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/ids.h"
 #include "terrain/surface.h"
 
 namespace terra {
@@ -96,6 +97,23 @@ ScatterTable bakeScatterTable(const TerrainDesc& terrain, const Heightfield& hf,
         texel[1] = float(foot->y);
         texel[2] = float(foot->z - frame.lo);
         texel[3] = float(foot->w);
+      }
+  }
+  // A crown reaches its tree's height over its foot (a cone's apex, an ellipsoid's top
+  // just under it), and a trunk stands inside it.
+  const int n = ids::kScatterBlockCells;
+  table.blockSize = (table.size + n - 1) / n;
+  const size_t layerBlocks = size_t(table.blockSize.x) * table.blockSize.y;
+  table.blockTops.assign(layerBlocks * terrain.scatter.size(), kNoTreeTop);
+  for (size_t L = 0; L < terrain.scatter.size(); ++L) {
+    const float* layer = table.texels.data() + layerTexels * 4 * L;
+    float* tops = table.blockTops.data() + layerBlocks * L;
+    for (int b = 0; b < table.size.y; ++b)
+      for (int a = 0; a < table.size.x; ++a) {
+        const float* texel = layer + (size_t(b) * table.size.x + a) * 4;
+        if (texel[3] <= 0.0f) continue;
+        float& top = tops[size_t(b / n) * table.blockSize.x + a / n];
+        top = std::max(top, texel[2] + float(terrain.scatter[L].heightMetres) * texel[3]);
       }
   }
   return table;

@@ -59,7 +59,13 @@ struct ScatterTable {
   std::vector<glm::ivec2> originCell;  // per layer: the world cell of its texel (0, 0)
   std::vector<glm::ivec2> cells;       // per layer: the cells it holds along x and z
   std::vector<float> texels;           // RGBA, layer after layer, size.x * size.y each
+  // Per kScatterBlockCells-square block of texels, layer after layer (blockSize each):
+  // the highest tree top in it, metres over frame.lo, or kNoTreeTop. A walk skips a
+  // block that the ray passes over.
+  glm::ivec2 blockSize{0};
+  std::vector<float> blockTops;
 };
+inline constexpr float kNoTreeTop = -1e30f;
 // At most this many texels a layer (64 MiB of RGBA32F): a map of more cells walks its
 // trees as it draws them (terrain.scatter over a large map at a small spacing).
 inline constexpr int64_t kMaxScatterTableTexels = int64_t(2048) * 2048;
