@@ -88,6 +88,26 @@ GLenum floatFormat(int channels) {
   return formats[channels - 1];
 }
 
+// A 2D array of kMaxScatterLayers layers of width x height float texels (channels a
+// texel), fetched exactly, its first `layers` layers from texels (layer after layer).
+// Always that many layers, so that the program's sampler never meets another kind of
+// texture (llvmpipe compiles a variant for each).
+gl::Texture fetchedLayerArray(int width, int height, int channels, int layers,
+                              const std::vector<float>& texels) {
+  TM_CHECK(texels.size() == size_t(width) * height * channels * layers &&
+           layers <= ids::kMaxScatterLayers);
+  const GLenum formats[4] = {GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F};
+  gl::Texture tex = gl::Texture::create(GL_TEXTURE_2D_ARRAY);
+  const GLuint name = tex.get();
+  glTextureStorage3D(name, 1, formats[channels - 1], width, height, ids::kMaxScatterLayers);
+  glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage3D(name, 0, 0, 0, 0, width, height, layers, floatFormat(channels), GL_FLOAT,
+                      texels.data());
+  return tex;
+}
+
 // Uploads a width x height image of channels floats a texel, and the levels below it
 // (core/mip_chain.h mipLevelsBelow), as a full chain of a 2D texture, or of cube face
 // `face` (0-5, GL's order) of a cube map. Level 0 goes up from pixels, not a copy.
@@ -329,25 +349,10 @@ struct Renderer::Impl {
     if (scatterTable && key == scatterTableFor) return;
     const auto t0 = Clock::now();
     const ScatterTable table = bakeScatterTable(t, terrain->heightfield, terrain->frame);
-    // The array always has kMaxScatterLayers layers, so that the program's sampler never
-    // meets another kind of texture (llvmpipe compiles a variant for each).
-    scatterTable = gl::Texture::create(GL_TEXTURE_2D_ARRAY);
-    const GLuint tex = scatterTable.get();
-    glTextureStorage3D(tex, 1, GL_RGBA32F, table.size.x, table.size.y, ids::kMaxScatterLayers);
-    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    TM_CHECK(table.texels.size() == size_t(table.size.x) * table.size.y * 4 * t.scatter.size());
-    glTextureSubImage3D(tex, 0, 0, 0, 0, table.size.x, table.size.y, GLsizei(t.scatter.size()),
-                        GL_RGBA, GL_FLOAT, table.texels.data());
-    scatterBlocks = gl::Texture::create(GL_TEXTURE_2D_ARRAY);
-    const GLuint blocks = scatterBlocks.get();
-    glTextureStorage3D(blocks, 1, GL_R32F, table.blockSize.x, table.blockSize.y,
-                       ids::kMaxScatterLayers);
-    glTextureParameteri(blocks, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(blocks, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTextureSubImage3D(blocks, 0, 0, 0, 0, table.blockSize.x, table.blockSize.y,
-                        GLsizei(t.scatter.size()), GL_RED, GL_FLOAT, table.blockTops.data());
+    const int layers = int(t.scatter.size());
+    scatterTable = fetchedLayerArray(table.size.x, table.size.y, 4, layers, table.texels);
+    scatterBlocks =
+        fetchedLayerArray(table.blockSize.x, table.blockSize.y, 1, layers, table.blockTops);
     scatterTableFor = key;
     scatterTableMs = msSince(t0);
   }

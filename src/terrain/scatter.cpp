@@ -80,12 +80,17 @@ ScatterTable bakeScatterTable(const TerrainDesc& terrain, const Heightfield& hf,
     table.cells.push_back(cells);
     table.size = glm::max(table.size, cells);
   }
+  const int n = ids::kScatterBlockCells;
+  table.blockSize = (table.size + n - 1) / n;
   const size_t layerTexels = size_t(table.size.x) * table.size.y;
+  const size_t layerBlocks = size_t(table.blockSize.x) * table.blockSize.y;
   table.texels.assign(layerTexels * 4 * terrain.scatter.size(), 0.0f);
+  table.blockTops.assign(layerBlocks * terrain.scatter.size(), kNoTreeTop);
   for (size_t L = 0; L < terrain.scatter.size(); ++L) {
     const ScatterLayerDesc& l = terrain.scatter[L];
     if (l.density <= 0.0) continue;
     float* layer = table.texels.data() + layerTexels * 4 * L;
+    float* tops = table.blockTops.data() + layerBlocks * L;
     for (int b = 0; b < table.cells[L].y; ++b)
       for (int a = 0; a < table.cells[L].x; ++a) {
         const glm::ivec2 cell = table.originCell[L] + glm::ivec2(a, b);
@@ -97,23 +102,10 @@ ScatterTable bakeScatterTable(const TerrainDesc& terrain, const Heightfield& hf,
         texel[1] = float(foot->y);
         texel[2] = float(foot->z - frame.lo);
         texel[3] = float(foot->w);
-      }
-  }
-  // A crown reaches its tree's height over its foot (a cone's apex, an ellipsoid's top
-  // just under it), and a trunk stands inside it.
-  const int n = ids::kScatterBlockCells;
-  table.blockSize = (table.size + n - 1) / n;
-  const size_t layerBlocks = size_t(table.blockSize.x) * table.blockSize.y;
-  table.blockTops.assign(layerBlocks * terrain.scatter.size(), kNoTreeTop);
-  for (size_t L = 0; L < terrain.scatter.size(); ++L) {
-    const float* layer = table.texels.data() + layerTexels * 4 * L;
-    float* tops = table.blockTops.data() + layerBlocks * L;
-    for (int b = 0; b < table.size.y; ++b)
-      for (int a = 0; a < table.size.x; ++a) {
-        const float* texel = layer + (size_t(b) * table.size.x + a) * 4;
-        if (texel[3] <= 0.0f) continue;
+        // A crown reaches its tree's height over its foot (a cone's apex, an ellipsoid's
+        // top just under it), and a trunk stands inside it.
         float& top = tops[size_t(b / n) * table.blockSize.x + a / n];
-        top = std::max(top, texel[2] + float(terrain.scatter[L].heightMetres) * texel[3]);
+        top = std::max(top, texel[2] + float(l.heightMetres) * texel[3]);
       }
   }
   return table;
