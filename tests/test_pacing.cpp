@@ -4,6 +4,8 @@
 // as they pay for it, and one slow frame does not throw it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "viewer/pacing.h"
 
 using namespace terra;
@@ -89,4 +91,54 @@ TEST(FramePacer, WithoutReprojectionEveryPixelIsTracedAndOnlyTheResolutionMoves)
   const ModelView view{300.0, 0.0};
   const MovingResolution r = settle(pacer, view, false);
   EXPECT_NEAR(300.0 * r.scale * r.scale, kWantMs, 0.5);
+}
+
+// A frame cut short (Reprojection::frame stopping at its budget) tells the pacer what the
+// whole trace would have cost: tracing half the rows in 30 ms leads where tracing all of
+// them in 60 ms would.
+TEST(FramePacer, AFrameCutShortCountsAsTheWholeTraceItWouldHaveTaken) {
+  FramePacer cut(2, 4), whole(2, 4);
+  MovingResolution a{0.8, 2}, b{0.8, 2};
+  for (int i = 0; i < 5; ++i) {
+    a = cut.update(kTargetFps, true, a, 30.0 + 10.0, 30.0, 0.5);
+    b = whole.update(kTargetFps, true, b, 60.0 + 10.0, 60.0);
+    EXPECT_DOUBLE_EQ(a.scale, b.scale) << i;
+    EXPECT_EQ(a.block, b.block) << i;
+  }
+}
+
+// The trace's budget is the target period less what the rest of a frame costs at the
+// next frame's resolution (it scales with the image) and a margin for the display; none
+// before a frame has been measured.
+TEST(FramePacer, TheTraceBudgetIsThePeriodLessTheRestOfTheFrame) {
+  FramePacer pacer(2, 4);
+  EXPECT_TRUE(std::isinf(pacer.traceBudgetMs(kTargetFps, {1.0, 2})));
+  const ModelView view{400.0, 20.0};  // the rest: 20 ms at full resolution
+  settle(pacer, view);
+  for (const MovingResolution next : {MovingResolution{1.0, 2}, MovingResolution{0.5, 4}})
+    EXPECT_NEAR(pacer.traceBudgetMs(kTargetFps, next),
+                1000.0 / kTargetFps - 20.0 * next.scale * next.scale - FramePacer::kDisplayMarginMs,
+                1e-9);
+}
+
+// One frame cut short does not take the resolution below half, however dear its bands
+// were, where the same frame uncut would; a second in a row does.
+TEST(FramePacer, OneFrameCutShortKeepsHalfResolutionASecondDoesNot) {
+  FramePacer cut(2, 4), uncut(2, 4);
+  const ModelView view{1200.0, 40.0};
+  const MovingResolution r = settle(cut, view);
+  settle(uncut, view);
+  ASSERT_GE(r.scale, 0.5);
+  // Then frames twice and four times as dear to trace (the second cut short at a quarter
+  // of its rows, or traced whole).
+  const double trace = view.traceMs(r), rest = view.frameMs(r) - trace;
+  const MovingResolution a = cut.update(kTargetFps, true, r, 2 * trace + rest, 2 * trace);
+  ASSERT_EQ(a.scale, uncut.update(kTargetFps, true, r, 2 * trace + rest, 2 * trace).scale);
+  const MovingResolution whole = uncut.update(kTargetFps, true, a, 4 * trace + rest, 4 * trace);
+  const MovingResolution first = cut.update(kTargetFps, true, a, trace + rest, trace, 0.25);
+  EXPECT_LT(whole.scale, 0.5);
+  EXPECT_DOUBLE_EQ(first.scale, 0.5);
+  EXPECT_EQ(first.block, 4);
+  const MovingResolution second = cut.update(kTargetFps, true, first, trace + rest, trace, 0.25);
+  EXPECT_LT(second.scale, 0.5);
 }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "gl/gl.h"
@@ -218,6 +219,84 @@ TEST(Reprojection, AJumpToANewViewDropsTheOldOne) {
   std::printf("turned: mean relative error %.5f, interpolated alone %.5f\n", mineError,
               spatialError);
   EXPECT_LT(mineError, 1.2 * spatialError);
+}
+
+// A frame out of time (a budget of 0) traces its first band of rows alone and takes the
+// rest from the history; the next one traces the next band. With the camera still and the
+// sun made twice as bright, a pixel can change only where its band was traced: after
+// frame j exactly the first j bands have changed (where the sun lights them), and the
+// others hold the history (within 0.1%: its depths carried through float rounding).
+TEST(Reprojection, AFrameOutOfTimeTracesBandsInTurnAndKeepsTheRestFromTheHistory) {
+  Fixture f;
+  Scene scene = f.loaded.scene;
+  scene.camera.pitchDeg -= 25.0;  // sunlit ground in every band
+  Reprojection reprojection;
+  for (int k = 0; k < 4; ++k) reprojection.frame(f.renderer, scene, kWidth, kHeight, 2);
+  EXPECT_EQ(reprojection.lastTracedFraction(), 1.0);
+  const std::vector<float> before = readRgba(reprojection.texture(), kWidth, kHeight);
+  scene.sun.intensity *= 2.0;
+  const int rows = kHeight / 2, bandRows = (rows + Reprojection::kBands - 1) / Reprojection::kBands;
+  for (int j = 1; j <= Reprojection::kBands; ++j) {
+    reprojection.frame(f.renderer, scene, kWidth, kHeight, 2, 0.0);
+    const int bandRowsNow = std::min(rows, j * bandRows) - (j - 1) * bandRows;
+    EXPECT_NEAR(reprojection.lastTracedFraction(), double(bandRowsNow) / rows, 1e-12) << j;
+    const std::vector<float> now = readRgba(reprojection.texture(), kWidth, kHeight);
+    // Per band, the pixels that changed and those that show a surface (the sky stays).
+    std::vector<int> changed(Reprojection::kBands, 0), surfaces(Reprojection::kBands, 0);
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x) {
+        const size_t i = (size_t(y) * kWidth + x) * 4;
+        bool same = true;
+        for (int c = 0; c < 3; ++c)
+          same = same && std::abs(now[i + c] - before[i + c]) <= 1e-3f * before[i + c];
+        if (!same) ++changed[(y / 2) / bandRows];
+        if (before[i + 3] >= 0.0f) ++surfaces[(y / 2) / bandRows];
+      }
+    std::printf("after frame %d out of time: pixels changed per band %d %d %d %d\n", j, changed[0],
+                changed[1], changed[2], changed[3]);
+    for (int band = 0; band < Reprojection::kBands; ++band) {
+      if (band < j)
+        EXPECT_GT(changed[band], surfaces[band] / 16) << "band " << band << " after frame " << j;
+      else
+        EXPECT_EQ(changed[band], 0) << "band " << band << " after frame " << j;
+    }
+  }
+}
+
+// Flying and turning with one frame in four out of time (a quarter of its rows traced):
+// the bands left come from the history, reprojected by its own depths, and stay much
+// nearer the full frame than the frame interpolated alone, and near the frames that
+// traced every band.
+TEST(Reprojection, MovingFramesOutOfTimeStayNearTheFullFrame) {
+  Fixture f;
+  Scene scene = f.loaded.scene;
+  Reprojection cut, whole, interpolationOnly;
+  double cutError = 0.0, wholeError = 0.0, interpolated = 0.0;
+  int measured = 0;
+  for (int k = 0; k < 16; ++k) {
+    flyAndTurn(scene);
+    cut.frame(f.renderer, scene, kWidth, kHeight, 2,
+              k % 4 == 1 ? 0.0 : std::numeric_limits<double>::infinity());
+    whole.frame(f.renderer, scene, kWidth, kHeight, 2);
+    if (k < 4 || k % 4 != 1) continue;
+    ASSERT_LT(cut.lastTracedFraction(), 0.5);
+    const std::vector<float> full = fullFrame(f.renderer, scene);
+    cutError += meanRelativeError(readRgba(cut.texture(), kWidth, kHeight), full);
+    wholeError += meanRelativeError(readRgba(whole.texture(), kWidth, kHeight), full);
+    interpolationOnly.reset();
+    interpolationOnly.frame(f.renderer, scene, kWidth, kHeight, 2);
+    interpolated += meanRelativeError(readRgba(interpolationOnly.texture(), kWidth, kHeight), full);
+    ++measured;
+  }
+  cutError /= measured;
+  wholeError /= measured;
+  interpolated /= measured;
+  std::printf(
+      "moving, one frame in four out of time: mean relative error %.5f; every band traced "
+      "%.5f; interpolated alone %.5f\n",
+      cutError, wholeError, interpolated);
+  EXPECT_LT(cutError, 0.6 * interpolated);
+  EXPECT_LT(cutError, 1.6 * wholeError);
 }
 
 // The viewer's frame sizes: whole blocks, at least what was asked, and no side (or side

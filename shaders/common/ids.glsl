@@ -117,6 +117,9 @@ TM_ID kUnitReprojectHistory = 2;   // the previous resolved frame, with its dist
 TM_ID kMaxSdfObjects = 32;
 TM_ID kMaxSdfMaterials = 16;
 TM_ID kMaxLights = 8;
+// The bands of rows a moving frame traces in turn, each with its own pixel of the block
+// (render/reprojection.h; reproject.frag's uOffsets).
+TM_ID kReprojectBands = 4;
 
 // The camera's world position reaches the shaders reduced modulo this many material-
 // texture tiles (render/frame_setup.cpp, in double), so that float keeps its precision

@@ -1,6 +1,6 @@
 #version 450 core
 // The viewer's temporal reprojection (render/reprojection.h): a moving frame traces one
-// pixel of each uBlock x uBlock block (the interleaved frame, at uOffset in the block, a
+// pixel of each uBlock x uBlock block (the interleaved frame, at uOffsets in the block, a
 // different one each frame) and takes the others from the previous resolved frame,
 // reprojected through the camera's motion with the depth of the fresh neighbours, as
 // checkerboard and temporally interleaved renderers do (for example Quilez's
@@ -28,7 +28,6 @@ layout(binding = kUnitReprojectFreshAux) uniform sampler2D uFreshAux;  // the re
 // eye along the pixel's ray, kSky, or kUntraced (one texture: every read gets both).
 layout(binding = kUnitReprojectHistory) uniform sampler2D uHistory;
 
-layout(location = 0) uniform ivec2 uOffset;  // the fresh pixel of each block
 layout(location = 1) uniform int uHaveHistory;
 layout(location = 2) uniform vec4 uNowRight;  // the camera now: unit axes; w = tan of the half field of view
 layout(location = 3) uniform vec4 uNowUp;
@@ -39,6 +38,14 @@ layout(location = 7) uniform vec3 uThenForward;
 layout(location = 8) uniform vec3 uThenEye;  // the history's eye, metres from the eye now
 layout(location = 9) uniform vec2 uSize;     // the image now, pixels (the history's may differ)
 layout(location = 10) uniform int uBlock;    // the block's side, pixels (2 to 4)
+// The rows of uFresh this frame traced: uTracedRows.y of them from row uTracedRows.x up,
+// wrapping past the top (all of them unless the frame ran out of time). The others hold
+// no samples: their pixels are taken from the history alone, by the history's own depth.
+layout(location = 11) uniform ivec2 uTracedRows;
+// The fresh pixel of each block, per band of uBandRows rows of uFresh from the bottom (each
+// band keeps its own turn in the block's order).
+layout(location = 12) uniform ivec2 uOffsets[kReprojectBands];
+layout(location = 16) uniform int uBandRows;
 
 layout(location = 0) out vec4 outColourDistance;  // as uHistory
 
@@ -143,6 +150,25 @@ vec3 historyColour(vec2 at, HistoryFootprint fp) {
   return clamp(sum / weights, min(min(c00, c10), min(c01, c11)), max(max(c00, c10), max(c01, c11)));
 }
 
+// No integer division or modulo in this pass: llvmpipe does them lane by lane, and a few
+// a pixel cost the pass about a tenth.
+bool rowTraced(int row, int rows) {
+  int k = row - uTracedRows.x;  // row and uTracedRows.x are in 0 .. rows - 1
+  return (k < 0 ? k + rows : k) < uTracedRows.y;
+}
+
+// The traced row of uFresh nearest `row` (in 0 .. rows - 1): itself where it is traced.
+// The rows left are contiguous (wrapping past the top), so one of the traced rows next
+// to them lies above or below row without wrapping.
+int nearestTracedRow(int row, int rows) {
+  int k = row - uTracedRows.x;  // rows from the first traced one, up
+  k = k < 0 ? k + rows : k;
+  if (k < uTracedRows.y) return row;
+  int up = row + (rows - k), down = row - (k - uTracedRows.y + 1);
+  bool upOk = up < rows, downOk = down >= 0;
+  return upOk && (!downOk || up - row < row - down) ? up : down;
+}
+
 // On llvmpipe the paths of this pass cost every pixel, whichever it takes: with an early
 // return that every pixel took, writing zeros, the pass still took 7.9 ms at 640x360,
 // where writing zeros alone took 0.5 ms (docs/benchmarks.md). So the paths share their
@@ -151,11 +177,18 @@ vec3 historyColour(vec2 at, HistoryFootprint fp) {
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   ivec2 freshSize = textureSize(uFresh, 0);
-  bool fresh = p % uBlock == uOffset;
+  int rows = freshSize.y;
+  // Exact in float: a quotient of small integers is never within rounding of the next one.
+  int row = int(floor(float(p.y) / float(uBlock)));
+  int band = min(int(floor(float(row) / float(uBandRows))), kReprojectBands - 1);
+  // Selects, not an index: llvmpipe spills dynamically indexed arrays to memory.
+  ivec2 offset = band == 0 ? uOffsets[0] : band == 1 ? uOffsets[1] : band == 2 ? uOffsets[2] : uOffsets[3];
+  bool ownRowTraced = rowTraced(row, rows);
+  bool fresh = ownRowTraced && p - ivec2(floor(vec2(p) / float(uBlock))) * uBlock == offset;
   vec2 centre = vec2(p) + 0.5;
-  // The four fresh samples around p (at image pixels uBlock b + uOffset; base is p's own
+  // The four fresh samples around p (at image pixels uBlock b + offset; base is p's own
   // where p is fresh): the spatial fallback and the depths to reproject by.
-  ivec2 base = ivec2(floor(vec2(p - uOffset) / float(uBlock)));
+  ivec2 base = ivec2(floor(vec2(p - offset) / float(uBlock)));
   // Their records in two reads (the terrain's distance and the objects', each -1 for
   // none), clamped at the image's edges as the sampler clamps: the nearest surface each
   // fresh sample saw, metres along its ray, or the sky (negative).
@@ -164,20 +197,36 @@ void main() {
   vec4 objectFirst = vec4(greaterThanEqual(objectT, vec4(0.0))) *
                      max(vec4(lessThan(terrainT, vec4(0.0))), vec4(lessThan(objectT, terrainT)));
   vec4 d = mix(terrainT, objectT, greaterThan(objectFirst, vec4(0.5)));
-  bvec4 surface = greaterThanEqual(d, vec4(0.0));
-  bool anySky = !all(surface);
+  // Only the samples of traced rows count (gather's order: two of row base.y + 1, then two
+  // of base.y, each clamped as the sampler clamps).
+  float lowKnown = float(rowTraced(clamp(base.y, 0, rows - 1), rows));
+  float highKnown = float(rowTraced(clamp(base.y + 1, 0, rows - 1), rows));
+  vec4 known = vec4(highKnown, highKnown, lowKnown, lowKnown);
+  vec3 rd = rayThrough(centre, uSize, uNowRight, uNowUp, uNowForward);
+  vec2 thenSize = vec2(textureSize(uHistory, 0));
+  // A pixel of a row left untraced takes its depths from the history's texels where its
+  // direction was (exact for a turn; the refinement below carries them through a step),
+  // and failing them it keeps the history's colour there, unchecked: the spatial fallback
+  // would reach across the rows left to the nearest traced one.
+  vec2 ownThen = vec2(-1.0);
+  bool ownInside = imagePosition(rd, thenSize, uThenRight, uThenUp, uThenForward, ownThen) &&
+                   all(greaterThanEqual(ownThen, vec2(0.0))) && all(lessThan(ownThen, thenSize));
+  HistoryFootprint own = historyFootprint(clamp(ownThen, vec2(0.5), thenSize - 0.5));
+  if (!ownRowTraced) {
+    d = own.d;
+    known = vec4(greaterThan(own.d, vec4(kUntraced * 0.75))) * float(ownInside);
+  }
+  bvec4 surface = bvec4(vec4(greaterThanEqual(d, vec4(0.0))) * known);
+  bool anySky = any(bvec4(vec4(lessThan(d, vec4(0.0))) * known));
   vec4 ds = mix(vec4(kBig), d, surface);
   float nearest = min(min(ds.x, ds.y), min(ds.z, ds.w));
   vec4 df = mix(vec4(0.0), d, surface);
   float farthest = max(max(df.x, df.y), max(df.z, df.w));
-  // The candidates: the nearest fresh surface, and the farthest or the sky where the
-  // neighbours differ (an edge); one where they agree.
+  // The candidates: the nearest surface, and the farthest or the sky where the samples
+  // differ (an edge); one where they agree.
   float first = nearest < kBig ? nearest : kSky, second = anySky ? kSky : farthest;
   int count = (nearest >= kBig || (!anySky && sameSurface(farthest, nearest))) ? 1 : 2;
-  if (uHaveHistory == 0 || fresh) count = 0;
-
-  vec3 rd = rayThrough(centre, uSize, uNowRight, uNowUp, uNowForward);
-  vec2 thenSize = vec2(textureSize(uHistory, 0));
+  if (uHaveHistory == 0 || fresh || known == vec4(0.0)) count = 0;
   float chosen = kBig;  // the distance, metres now, of the surface taken (kBig: none)
   bool chosenSky = false;
   vec2 chosenAt = vec2(0.0);
@@ -225,10 +274,23 @@ void main() {
     }
   }
   // Bilinear between the four fresh samples, by the sampler: fresh sample b lies at
-  // image position uBlock b + uOffset + 0.5.
-  vec2 at = (centre - vec2(uOffset) - 0.5) / float(uBlock) + 0.5;
+  // image position uBlock b + offset + 0.5.
+  // A bilinear read that would reach a row left untraced reads the nearest traced row
+  // alone.
+  vec2 at = (centre - vec2(offset) - 0.5) / float(uBlock) + 0.5;
+  int atRow = clamp(int(floor(at.y)), 0, rows - 1);
+  int lowRow = clamp(int(floor(at.y - 0.5)), 0, rows - 1), highRow = clamp(int(floor(at.y + 0.5)), 0, rows - 1);
+  if (!rowTraced(lowRow, rows) || !rowTraced(highRow, rows)) at.y = float(nearestTracedRow(atRow, rows)) + 0.5;
   vec4 spatial = vec4(textureLod(uFresh, at / vec2(freshSize), 0.0).rgb, kUntraced);
-  vec4 history = vec4(historyColour(chosenAt, chosenFootprint), chosenSky ? kSky : chosen);
+  // A pixel of a row left untraced that found no history takes it, unchecked, where its
+  // direction was (beyond the history's edge, its nearest texels: a turn's new strip,
+  // stretched), by the same reads.
+  bool unchecked = chosen >= kBig && !ownRowTraced;
+  if (unchecked) {
+    chosenAt = clamp(ownThen, vec2(0.5), thenSize - 0.5);
+    chosenFootprint = own;
+  }
+  vec4 history = vec4(historyColour(chosenAt, chosenFootprint), unchecked ? kUntraced : chosenSky ? kSky : chosen);
   vec4 traced = vec4(texelFetch(uFresh, base, 0).rgb, d.w < 0.0 ? kSky : d.w);
-  outColourDistance = fresh ? traced : chosen < kBig ? history : spatial;
+  outColourDistance = fresh ? traced : chosen < kBig || unchecked ? history : spatial;
 }

@@ -463,7 +463,8 @@ struct Renderer::Impl {
   void drawSample(const Scene& scene, const CameraBasis& cam, int w, int h, int sampleIndex,
                   glm::ivec2 tile, const std::function<void()>& afterTile,
                   const AdaptiveSampler* adaptive = nullptr, int tileBegin = 0,
-                  int tileEnd = std::numeric_limits<int>::max(), const PixelGrid& grid = {}) {
+                  int tileEnd = std::numeric_limits<int>::max(), const PixelGrid& grid = {},
+                  int firstRow = 0) {
     FrameUniforms u =
         makeFrameUniforms(scene, cam, terrain->heightfield, terrain->frame, w * grid.stride,
                           h * grid.stride, scene.render.firstSample + sampleIndex, grid);
@@ -479,12 +480,12 @@ struct Renderer::Impl {
     // Only the pass's first sample writes the per-pixel record (see beginPass): the pixel's
     // centre, unless render.first_sample moved the range off sample 0.
     glBlendColor(0.0f, 0.0f, 0.0f, sampleIndex == 0 ? 1.0f : 0.0f);
-    const int tilesX = (w + tile.x - 1) / tile.x, tilesY = (h + tile.y - 1) / tile.y;
+    const int tilesX = (w + tile.x - 1) / tile.x, tilesY = (h - firstRow + tile.y - 1) / tile.y;
     for (int ty = 0; ty < tilesY; ++ty)
       for (int tx = 0; tx < tilesX; ++tx) {
         const int index = ty * tilesX + tx;
         if (index < tileBegin || index >= tileEnd) continue;
-        const int x0 = tx * tile.x, y0 = ty * tile.y;
+        const int x0 = tx * tile.x, y0 = firstRow + ty * tile.y;
         if (adaptive && !adaptive->anyActiveIn(x0, y0, x0 + tile.x, y0 + tile.y)) {
           if (afterTile) afterTile();
           continue;
@@ -802,16 +803,23 @@ void Renderer::renderSampleTiles(const Scene& authored, int width, int height, i
 }
 
 void Renderer::renderInterleaved(const Scene& authored, int width, int height, int block,
-                                 glm::ivec2 offset) {
+                                 glm::ivec2 offset, int bandRows, int bandBegin, int bandEnd,
+                                 bool clear) {
   Impl& m = *impl_;
   TM_CHECK(block >= 1 && width % block == 0 && height % block == 0 && offset.x >= 0 &&
            offset.x < block && offset.y >= 0 && offset.y < block);
+  TM_CHECK(bandRows > 0 && bandBegin >= 0 && bandBegin < bandEnd);
   std::optional<Scene> storage;
   const Scene& scene = methodResolved(authored, m.terrain, storage);
   const int w = width / block, h = height / block;
-  m.beginPass(m.interactiveProgram(scene), scene, w, h, true);
-  m.drawSample(scene, makeCamera(scene.camera), w, h, 0, glm::ivec2(std::max(w, h)), {}, nullptr, 0,
-               std::numeric_limits<int>::max(), PixelGrid{block, offset});
+  const int rowBegin = int(std::min<long long>(h, 1LL * bandBegin * bandRows));
+  const int rowEnd = int(std::min<long long>(h, 1LL * bandEnd * bandRows));
+  TM_CHECK(rowBegin < rowEnd);
+  m.beginPass(m.interactiveProgram(scene), scene, w, h, clear);
+  // The bands in one draw (one scissor): llvmpipe bins a draw's pixels in 64x64 tiles, and
+  // a draw a band would bin the tiles that straddle two bands twice.
+  m.drawSample(scene, makeCamera(scene.camera), w, h, 0, {w, rowEnd - rowBegin}, {}, nullptr, 0, 1,
+               PixelGrid{block, offset}, rowBegin);
   m.endPass();
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include <glm/glm.hpp>
@@ -53,8 +54,13 @@ class Renderer {
   // The viewer's moving frames (render/reprojection.h): sample 0 of image pixels
   // (block i + offset.x, block j + offset.y) of a width x height image (both multiples
   // of block; offset in {0 .. block - 1}^2), into a (width / block) x (height / block)
-  // target, cleared first, with its record.
-  void renderInterleaved(const Scene& scene, int width, int height, int block, glm::ivec2 offset);
+  // target, with its record. Only bands [bandBegin, bandEnd) of the target, bandRows of
+  // its rows each from the bottom, are traced (all of it by default): the reprojection
+  // stops a frame early that way when it runs out of time. clear: clear all of the
+  // target first (a frame's first call; the samples add up).
+  void renderInterleaved(const Scene& scene, int width, int height, int block, glm::ivec2 offset,
+                         int bandRows = std::numeric_limits<int>::max(), int bandBegin = 0,
+                         int bandEnd = 1, bool clear = true);
   unsigned radianceTexture() const;
   unsigned auxTexture() const;  // sample 0's per-pixel record (render_stats.h kAux*)
   // All of scene.render.spp samples, read back; progress(done, total) after each tile.

@@ -1,7 +1,9 @@
 #include "render/reprojection.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 
 #include "core/error.h"
 #include "core/ids.h"
@@ -25,6 +27,9 @@ constexpr glm::ivec2 kOffsets3[9] = {{0, 0}, {1, 2}, {2, 1}, {1, 1}, {2, 0},
 constexpr glm::ivec2 kOffsets4[16] = {{0, 0}, {2, 2}, {2, 0}, {0, 2}, {1, 1}, {3, 3},
                                       {3, 1}, {1, 3}, {1, 0}, {3, 2}, {3, 0}, {1, 2},
                                       {0, 1}, {2, 3}, {2, 1}, {0, 3}};
+
+// reproject.frag picks a band's offset by four selects.
+static_assert(Reprojection::kBands == 4);
 
 glm::ivec2 blockOffset(int block, int index) {
   switch (block) {
@@ -64,9 +69,13 @@ struct Reprojection::Impl {
   int current = 0;
   bool haveHistory = false;
   CameraBasis then{};
-  int frameIndex = 0;
+  // Each band's next turn in its block's order (blockOffset's index), modulo 144, a
+  // multiple of every order's length.
+  std::array<int, kBands> bandTurn{};
   int block = 0;  // the last frame's
   double lastTraceMs = 0.0;
+  double lastTracedFraction = 1.0;
+  int nextBand = 0;  // the band a frame that may stop early starts with
 
   void ensureTarget(int i, glm::ivec2 want) {
     if (size[i] == want) return;
@@ -99,6 +108,8 @@ Reprojection::Reprojection() : impl_(std::make_unique<Impl>()) {
   m.bindSampler(m.sampler.get());
   glProgramUniform2f(m.program, 9, float(kWarmUpSize.x), float(kWarmUpSize.y));
   glProgramUniform1i(m.program, 10, kMinBlock);
+  glProgramUniform2i(m.program, 11, 0, kWarmUpSize.y / kMinBlock);
+  glProgramUniform1i(m.program, 16, kWarmUpSize.y / kMinBlock);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   m.bindSampler(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -120,22 +131,72 @@ void Reprojection::reset() {
   impl_->haveHistory = false;
 }
 
-void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int height, int block) {
+void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int height, int block,
+                         double traceBudgetMs) {
   Impl& m = *impl_;
   TM_CHECK(block >= kMinBlock && block <= kMaxBlock && width % block == 0 && height % block == 0);
+  const int write = m.current, read = 1 - m.current;
+  // The bands a frame leaves are taken from the history alone: it needs one.
+  const bool mayStop = std::isfinite(traceBudgetMs) && m.haveHistory;
   // A new block side starts its own order, so that its first frames cover its rows.
-  if (block != m.block) m.frameIndex = 0;
+  if (block != m.block) m.bandTurn.fill(0);
   m.block = block;
-  const glm::ivec2 offset = blockOffset(block, m.frameIndex++);
+
+  const int rows = height / block;
+  const int bandRows = (rows + kBands - 1) / kBands;
+  const int bands = (rows + bandRows - 1) / bandRows;  // fewer than kBands on a tiny image
+  const int firstBand = m.nextBand % bands;
+  std::array<glm::ivec2, kBands> offsets{};  // each band's pixel of the block, this frame
+  int bandsTraced = 0;
+  // The next count bands in turn from firstBand: one draw for each run of them whose turn
+  // is the same (all of them, unless an earlier frame stopped early), split where they
+  // wrap past the top.
+  auto traceBands = [&](int count) {
+    while (count > 0) {
+      const int band = (firstBand + bandsTraced) % bands;
+      int run = 1;
+      while (run < count && band + run < bands && m.bandTurn[band + run] == m.bandTurn[band]) ++run;
+      const glm::ivec2 offset = blockOffset(block, m.bandTurn[band]);
+      renderer.renderInterleaved(scene, width, height, block, offset, bandRows, band, band + run,
+                                 bandsTraced == 0);
+      for (int b = band; b < band + run; ++b) {
+        offsets[b] = offset;
+        m.bandTurn[b] = (m.bandTurn[b] + 1) % 144;
+      }
+      bandsTraced += run;
+      count -= run;
+    }
+  };
   const auto traceStart = std::chrono::steady_clock::now();
-  renderer.renderInterleaved(scene, width, height, block, offset);
+  auto elapsedMs = [&] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - traceStart)
+        .count();
+  };
+  traceBands(mayStop ? 1 : bands);
   glFinish();  // so that the trace's time is its own (the caller finishes each frame)
-  m.lastTraceMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - traceStart)
-          .count();
+  while (bandsTraced < bands) {
+    const double elapsed = elapsedMs(), perBand = elapsed / bandsTraced;
+    const int left = bands - bandsTraced;
+    if (elapsed + perBand * left <= traceBudgetMs) {
+      traceBands(left);
+    } else if (elapsed + perBand <= traceBudgetMs) {
+      traceBands(1);
+    } else {
+      break;
+    }
+    glFinish();
+  }
+  m.lastTraceMs = elapsedMs();
+  const int rowBegin = firstBand * bandRows;
+  int rowsTraced = 0;  // from rowBegin on, wrapping past the top (the last band may be short)
+  for (int i = 0; i < bandsTraced; ++i) {
+    const int band = (firstBand + i) % bands;
+    rowsTraced += std::min(rows, (band + 1) * bandRows) - band * bandRows;
+  }
+  m.lastTracedFraction = double(rowsTraced) / rows;
+  m.nextBand = (firstBand + bandsTraced) % bands;
   const CameraBasis now = makeCamera(scene.camera);  // the camera the quarter was traced by
 
-  const int write = m.current, read = 1 - m.current;
   m.ensureTarget(write, {width, height});
   // The history's texture must exist even when there is none (the shader ignores it).
   if (!m.history[read]) m.ensureTarget(read, kWarmUpSize);
@@ -163,13 +224,15 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   };
   const CameraBasis& then = m.haveHistory ? m.then : now;
   const glm::vec3 thenEye(then.position - now.position);
-  glProgramUniform2i(m.program, 0, offset.x, offset.y);
+  glProgramUniform2iv(m.program, 12, kBands, &offsets[0].x);
+  glProgramUniform1i(m.program, 16, bandRows);
   glProgramUniform1i(m.program, 1, m.haveHistory ? 1 : 0);
   axes(2, now, aspect);
   axes(5, then, m.haveHistory ? double(thenSize.x) / double(thenSize.y) : aspect);
   glProgramUniform3f(m.program, 8, thenEye.x, thenEye.y, thenEye.z);
   glProgramUniform2f(m.program, 9, float(width), float(height));
   glProgramUniform1i(m.program, 10, block);
+  glProgramUniform2i(m.program, 11, rowBegin, rowsTraced);
   // Unbound after: other passes read these units through their textures' own sampling.
   m.bindSampler(m.sampler.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -183,6 +246,10 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
 
 double Reprojection::lastTraceMs() const {
   return impl_->lastTraceMs;
+}
+
+double Reprojection::lastTracedFraction() const {
+  return impl_->lastTracedFraction;
 }
 
 unsigned Reprojection::texture() const {

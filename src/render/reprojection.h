@@ -12,10 +12,12 @@
 // blocks, so that what stays still in the view stays sharp (src/viewer/viewer.cpp).
 #pragma once
 
+#include <limits>
 #include <memory>
 
 #include <glm/glm.hpp>
 
+#include "core/ids.h"
 #include "scene/scene.h"
 
 namespace terra {
@@ -45,12 +47,24 @@ class Reprojection {
   // kMaxBlock) of the scene from its camera: traces this frame's pixel of each block with
   // the renderer and resolves it against the history (of any size and block), which it
   // then replaces.
-  void frame(Renderer& renderer, const Scene& scene, int width, int height, int block);
+  //
+  // traceBudgetMs bounds the trace: a frame with a history traces its kBands bands of
+  // rows one at a time, each started only where one as slow as those before would still
+  // end within the budget (the rest at once when it all fits), and takes the pixels of
+  // the bands it leaves from the history alone, reprojected by the history's own depths.
+  // The next frame starts with the first band left, and each band keeps its own turn in
+  // the block's order, so that a band left behind misses none of its pixels. The first
+  // band is always traced; a frame without a history traces all of them.
+  void frame(Renderer& renderer, const Scene& scene, int width, int height, int block,
+             double traceBudgetMs = std::numeric_limits<double>::infinity());
+  static constexpr int kBands = ids::kReprojectBands;
   // Forget the history (a jump of the camera, a new scene): the next frame interpolates.
   void reset();
   // The last frame's trace, ms: what scales with the pixels traced, where the resolve
   // (and the display) scale with the image's.
   double lastTraceMs() const;
+  // The share of the rows the last frame traced: 1, or less where it ran out of budget.
+  double lastTracedFraction() const;
 
   // The last resolved frame: RGB linear radiance; alpha the distance of each pixel's
   // surface, metres (-1 for the sky, -2 where interpolated), not a sample count.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace terra {
 
@@ -15,12 +16,13 @@ double median3(std::array<double, 3> v) {
 }  // namespace
 
 MovingResolution FramePacer::update(double targetFps, bool reproject, MovingResolution used,
-                                    double frameMs, double traceMs) {
+                                    double frameMs, double traceMs, double tracedFraction) {
   // Aim 15% above the target so that the median frame, not just the mean, makes it.
   const double wantMs = 1000.0 / (targetFps * 1.15);
   const int usedBlock = reproject ? used.block : 1;
   const double usedSide = used.scale / usedBlock;  // the square root of the fraction traced
-  const double traceAll = std::max(traceMs, 0.5) / (usedSide * usedSide);
+  const double traceAll =
+      std::max(traceMs, 0.5) / (usedSide * usedSide * std::clamp(tracedFraction, 0.01, 1.0));
   const double image =
       reproject ? std::max(frameMs - traceMs, 0.0) / (used.scale * used.scale) : 0.0;
   const int slot = frames_++ % 3;
@@ -28,6 +30,7 @@ MovingResolution FramePacer::update(double targetFps, bool reproject, MovingReso
   imageMs_[slot] = image;
   const double traceAllMs = frames_ < 3 ? traceAll : median3(traceAllMs_);
   const double imageMs = frames_ < 3 ? image : median3(imageMs_);
+  imageMsEstimate_ = imageMs;
 
   // The resolution at which a frame in blocks of side b takes wantMs.
   auto scaleFor = [&](int b) { return std::sqrt(wantMs / (traceAllMs / (b * b) + imageMs)); };
@@ -48,7 +51,18 @@ MovingResolution FramePacer::update(double targetFps, bool reproject, MovingReso
   if (reproject)
     next.block = std::max(next.block, std::min(maxBlock_, int(std::ceil(0.5 / side - 1e-9))));
   next.scale = std::clamp(side * (reproject ? next.block : 1), kMinScale, 1.0);
+  // A frame cut short has kept its time already, by the history: on its own it does not
+  // take the resolution below half (its whole trace is extrapolated from the bands it
+  // traced, which may hold all of what is dear). A second in a row does.
+  cutStreak_ = tracedFraction < 1.0 ? cutStreak_ + 1 : 0;
+  if (reproject && cutStreak_ == 1 && next.scale < 0.5 && used.scale >= 0.5)
+    next = {0.5, maxBlock_};
   return next;
+}
+
+double FramePacer::traceBudgetMs(double targetFps, MovingResolution next) const {
+  if (frames_ == 0) return std::numeric_limits<double>::infinity();
+  return 1000.0 / targetFps - imageMsEstimate_ * next.scale * next.scale - kDisplayMarginMs;
 }
 
 }  // namespace terra

@@ -24,11 +24,17 @@ class FramePacer {
   FramePacer(int minBlock, int maxBlock) : minBlock_(minBlock), maxBlock_(maxBlock) {}
 
   // One moving frame's cost at the resolution it used: frameMs in all, traceMs of it
-  // spent tracing (the whole frame without reprojection). Returns the next frame's, to
-  // hold targetFps frames a second. reproject: whether moving frames reproject
-  // (otherwise each traces every pixel of its image).
+  // spent tracing (the whole frame without reprojection), which traced tracedFraction of
+  // its rows (less than 1 where it ran out of budget). Returns the next frame's, to hold
+  // targetFps frames a second. reproject: whether moving frames reproject (otherwise each
+  // traces every pixel of its image).
   MovingResolution update(double targetFps, bool reproject, MovingResolution used, double frameMs,
-                          double traceMs);
+                          double traceMs, double tracedFraction = 1.0);
+  // What the trace of a frame at `next` may take so that the whole frame ends within a
+  // period of targetFps: the period less the rest of the frame, as the last frames
+  // measured it, and kDisplayMarginMs. Infinite before any frame has been measured.
+  double traceBudgetMs(double targetFps, MovingResolution next) const;
+  static constexpr double kDisplayMarginMs = 3.0;
 
   static constexpr double kMinScale = 0.15;
 
@@ -39,6 +45,8 @@ class FramePacer {
   // the rate does not chase every frame's noise).
   std::array<double, 3> traceAllMs_{}, imageMs_{};
   int frames_ = 0;
+  double imageMsEstimate_ = 0.0;  // the median of imageMs_ (the last frame's, before three)
+  int cutStreak_ = 0;             // frames cut short in a row, to the last
 };
 
 }  // namespace terra

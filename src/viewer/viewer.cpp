@@ -557,7 +557,11 @@ void Viewer::renderFrame() {
   }
   showingReprojection_ = reprojecting;
   if (reprojecting) {
-    reprojection_->frame(renderer, scene, renderW_, renderH_, block_);
+    // A frame that turns out dearer than the last ones stops tracing in time (a glass
+    // orb that fills the view, at once): what it leaves comes from the history.
+    reprojection_->frame(renderer, scene, renderW_, renderH_, block_,
+                         pacer_.traceBudgetMs(targetFps_, {scale_, block_}));
+    if (reprojection_->lastTracedFraction() < 1.0) ++movingFramesCut_;
     ++samples_;
   } else if (moved_) {
     renderer.renderSample(scene, renderW_, renderH_, samples_);
@@ -683,6 +687,8 @@ void Viewer::writeStats(const std::string& path) const {
       {"resolution_scale_min", minScale_},
       {"resolution_scale_moving", perFrameSummary(movingScales_)},
       {"interleave_block_moving", perFrameSummary(movingBlocks_)},
+      {"moving_trace_ms", perFrameSummary(movingTraceMs_)},
+      {"moving_frames_cut", movingFramesCut_},
       {"reproject", options_.reproject},
       {"moving_frame_ms", perFrameSummary(movingFrameMs_)},
       {"still_frame_ms", perFrameSummary(stillFrameMs_)},
@@ -739,6 +745,7 @@ int Viewer::run() {
     if (counted && wasMoving) {
       movingScales_.push_back(usedScale);
       movingBlocks_.push_back(usedBlock);
+      movingTraceMs_.push_back(usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_);
     }
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     // A warm-up's time is the JIT's, not the pixels': the scale does not learn from it.
@@ -746,7 +753,8 @@ int Viewer::run() {
       // Hold the target rate (viewer/pacing.h).
       const MovingResolution next =
           pacer_.update(targetFps_, options_.reproject, {usedScale, usedBlock}, lastFrameMs_,
-                        usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_);
+                        usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_,
+                        usedBlock > 1 ? reprojection_->lastTracedFraction() : 1.0);
       scale_ = next.scale;
       block_ = next.block;
       minScale_ = std::min(minScale_, scale_);

@@ -135,8 +135,10 @@ class Viewer final : public ScriptTarget {
   double sessionMs_ = 0.0;
   FeatureMask warmedProgram_ = ~FeatureMask(0);  // the program warmUp last compiled
   double minScale_ = 1.0;                        // the least resolution scale used while moving
-  std::vector<double> movingScales_;  // the scale of each moving frame after the first second
-  std::vector<double> movingBlocks_;  // and its block side (1 without reprojection)
+  int movingFramesCut_ = 0;  // moving frames whose trace stopped early, out of time (Reprojection)
+  std::vector<double> movingScales_;   // the scale of each moving frame after the first second
+  std::vector<double> movingBlocks_;   // and its block side (1 without reprojection)
+  std::vector<double> movingTraceMs_;  // and its trace, ms (the whole frame without reprojection)
   std::vector<std::pair<int, double>> residentCurve_;  // (frame, MiB), for soak runs
   std::vector<std::string> heightmaps_, skies_;
   // Path recording (R): keys every kRecordIntervalSeconds of the session's time while
