@@ -8,7 +8,9 @@ set -euo pipefail
 bench=$1 src=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-"$bench" --profile "$src/scenes/showcase/csg.json" --width 96 --height 54 --reps 1 >"$dir/out.md"
+# 192x108 and the median of 3: at 96x54 and one round, a loaded machine (CI runs two
+# tests at once) measured the objects at -0.7 ms of a 5 ms frame.
+"$bench" --profile "$src/scenes/showcase/csg.json" --width 192 --height 108 --reps 3 >"$dir/out.md"
 for row in "SDF objects" "ambient occlusion" "material textures" "all of the above"; do
   grep -q "^| $row" "$dir/out.md" || { echo "FAIL: no '$row' row"; cat "$dir/out.md"; exit 1; }
 done

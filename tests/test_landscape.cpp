@@ -465,6 +465,64 @@ TEST(Landscape, MicroReliefFadesWithTheFootprintAndLeavesTheSurfaceAlone) {
   EXPECT_EQ(bumpy.stats.nanPixels, 0);
 }
 
+// The terrain's colour variation (terrain.materials.colour_variation), on a steep face of
+// rock: patches and streaks in the albedo only, so the hits are those of plain rock; seen
+// from afar, where even the 60 m patches span under two pixels, it has faded out to
+// exactly the palette; near, it changes most of the rock's pixels (measured 84% by more
+// than 5%) while keeping their mean within a fifth.
+TEST(Landscape, ColourVariationVariesRockNearAndFadesToThePaletteFarAway) {
+  Scene far = topDownScene(0.0, 0.0, 30000.0, 1400.0, 48);  // about 58 m a pixel
+  far.terrain.sizeMetres = {3000.0, 3000.0};
+  far.terrain.heightRangeMetres = {0.0, 6000.0};
+  // A face rising along z at about 1.6:1, roughened: rock nearly everywhere.
+  Heightfield hf = test::randomHeightfield(65, 65, 11);
+  for (int z = 0; z < hf.height; ++z)
+    for (int x = 0; x < hf.width; ++x)
+      hf.values[size_t(z) * hf.width + x] =
+          0.8f * float(z) / float(hf.height - 1) + 0.1f * hf.values[size_t(z) * hf.width + x];
+  hf.rehash();
+  const TerrainAsset asset = test::makeAsset(hf, far.terrain);
+  auto render = [&](Scene s, double variation) {
+    s.terrain.materials.colourVariation = variation;
+    return test::renderWith(s, asset);
+  };
+  const RenderOutput farPlain = render(far, 0.0), farVaried = render(far, 1.0);
+  double worst = 0.0;
+  for (size_t i = 0; i < farPlain.radiance.pixels.size(); ++i)
+    worst = std::max(worst,
+                     double(std::abs(farPlain.radiance.pixels[i] - farVaried.radiance.pixels[i])));
+  EXPECT_LT(worst, 1e-6) << "the variation should have faded out at this footprint";
+
+  // Near: the face from its foot, about 4 m a pixel.
+  Scene near = far;
+  near.camera.position = {0.0, 3200.0, -900.0};
+  near.camera.lookAt = {0.0, 2600.0, 200.0};
+  near.camera.hasLookAt = true;
+  near.camera.fovYDeg = 40.0;
+  near.render.width = 192;
+  near.render.height = 108;
+  const RenderOutput plain = render(near, 0.0), varied = render(near, 1.0);
+  EXPECT_EQ(plain.aux.pixels, varied.aux.pixels);  // the same hits, steps and distances
+  int changed = 0, terrain = 0;
+  double sumPlain = 0.0, sumVaried = 0.0;
+  for (int y = 0; y < near.render.height; ++y)
+    for (int x = 0; x < near.render.width; ++x) {
+      if (plain.aux.at(x, y, kAuxTerrainT) < 0.0f) continue;
+      ++terrain;
+      double a = 0.0, b = 0.0;
+      for (int c = 0; c < 3; ++c) a += plain.radiance.at(x, y, c), b += varied.radiance.at(x, y, c);
+      sumPlain += a, sumVaried += b;
+      changed += std::abs(a - b) > 0.05 * a;
+    }
+  std::printf(
+      "colour variation: %d of %d terrain pixels changed by more than 5%%, mean ratio %.3f\n",
+      changed, terrain, sumVaried / sumPlain);
+  ASSERT_GT(terrain, 1000);
+  EXPECT_GT(changed, terrain / 2);
+  EXPECT_NEAR(sumVaried / sumPlain, 1.0, 0.2);
+  EXPECT_EQ(varied.stats.nanPixels, 0);
+}
+
 // The sun's shadow from the baked map (sun.shadow_method = map, terrain/sun_shadow.h)
 // against the exact shadow ray per pixel, under a low sun over rough terrain: the same
 // image but where a shadow's edge crosses a pixel. (The map's visibility against the exact

@@ -1,7 +1,8 @@
 // The terrain's material: a rough dielectric (F0 = 0.04) whose albedo and roughness are
 // chosen by the terrain's shape, as terrain tools do: slope and height (grass, rock,
 // scree, snow), and the baked masks of terrain/masks.h (curvature: scree at the feet of
-// cliffs, snow in hollows; D8 flow: wet valleys and gullies), rock strata on cliffs, and
+// cliffs, snow in hollows; D8 flow: wet valleys and gullies), rock strata on cliffs,
+// patches of colour in rock and ground and streaks down steep rock, and
 // snow on ground shaded from the sun, above a wavering snow line; the strengths are the
 // scene's (terrain.materials). Textured biplanar (HAS_MATERIAL_TEXTURES), optionally
 // under a colour map, with micro-relief in its normal (HAS_DETAIL); lit by
@@ -184,6 +185,67 @@ float wrapped(float radPerMetre) {
   return max(1.0, round(radPerMetre * period / (2.0 * kPi))) * 2.0 * kPi / period;
 }
 
+// A hash of a lattice point to [0, 1): two multiplies, where pcgHash takes seven (the
+// variation below reads sixteen a pixel; its patterns need no more).
+float latticeHash(uint x, uint y, uint seed) {
+  uint h = (x * 1597334677u) ^ (y * 3812015801u) ^ seed;
+  h = (h ^ (h >> 16u)) * 2246822519u;
+  h ^= h >> 13u;
+  return float(h >> 8u) * (1.0 / 16777216.0);
+}
+
+// Value noise in [0, 1] at x (lattice units), smooth, repeating every `period` lattice
+// cells (a whole number) so that it wraps with the world frame.
+float valueNoise2(vec2 x, vec2 period, uint seed) {
+  vec2 i = floor(x), t = x - i;
+  vec2 u = t * t * (3.0 - 2.0 * t);
+  uvec2 lo = uvec2(mod(i, period)), hi = uvec2(mod(i + 1.0, period));
+  float a = latticeHash(lo.x, lo.y, seed), b = latticeHash(hi.x, lo.y, seed);
+  float c = latticeHash(lo.x, hi.y, seed), d = latticeHash(hi.x, hi.y, seed);
+  return mix(mix(a, b, u.x), mix(c, d, u.x), u.y);
+}
+
+// Lattice cells per world-frame period for a feature about `metres` across.
+float frameCells(float metres) {
+  return max(1.0, round(float(kMaterialFrameTiles) / materialFrame.x / metres));
+}
+
+// Colour that varies over the terrain (terrain.materials.variation, terrainLayers.z):
+// patches at two sizes (about 60 and 15 m) in the rock (greyer or warmer, darker or
+// brighter) and the ground (lusher or drier), and on steep rock dark streaks down the
+// fall line (about 3 m across and 40 m long, where water runs), each faded out where it
+// spans less than about two pixels (footprint, metres). world: the point in the world
+// frame (x and z wrapped); n: the shading normal. The factors on the rock's and the
+// ground's albedos: 1 with no variation.
+struct TerrainVariation {
+  vec3 rock, ground;
+};
+
+TerrainVariation terrainVariation(vec3 world, vec3 n, float footprint) {
+  float period = float(kMaterialFrameTiles) / materialFrame.x;
+  float bigCells = frameCells(60.0), smallCells = frameCells(15.0), streakCells = frameCells(3.0);
+  float big = valueNoise2(world.xz * (bigCells / period), vec2(bigCells), 0x9e3779b9u);
+  float small = valueNoise2(world.xz * (smallCells / period), vec2(smallCells), 0x7f4a7c15u);
+  float fadeBig = 1.0 - smoothstep(0.25, 0.5, footprint * bigCells / period);
+  float fadeSmall = 1.0 - smoothstep(0.25, 0.5, footprint * smallCells / period);
+  vec3 tint = mix(vec3(0.86, 0.92, 1.0), vec3(1.12, 1.0, 0.86), big);
+  vec3 rock = mix(vec3(1.0), tint * (0.5 + big), fadeBig) * (1.0 + fadeSmall * 0.5 * (small - 0.5));
+  vec3 ground = mix(vec3(1.0), mix(vec3(0.7, 0.85, 0.62), vec3(1.35, 1.2, 0.8), big), fadeBig) *
+                (1.0 + fadeSmall * 0.3 * (small - 0.5));
+  // Streaks: the two vertical projections, weighed by how squarely the face looks along
+  // each axis.
+  float steep = smoothstep(0.35, 0.75, 1.0 - n.y);
+  float fadeStreak = steep * (1.0 - smoothstep(0.25, 0.5, footprint * streakCells / period));
+  float alongY = world.y / 40.0;
+  float sx = valueNoise2(vec2(world.x * (streakCells / period), alongY), vec2(streakCells, 1e6), 0x85ebca6bu);
+  float sz = valueNoise2(vec2(world.z * (streakCells / period), alongY), vec2(streakCells, 1e6), 0xc2b2ae35u);
+  float wz = n.z * n.z, wx = n.x * n.x;
+  float streak = (sx * wz + sz * wx) / max(wx + wz, 1e-6);
+  rock *= 1.0 - 0.65 * fadeStreak * smoothstep(0.55, 0.85, streak);
+  float w = terrainLayers.z;
+  return TerrainVariation(mix(vec3(1.0), rock, w), mix(vec3(1.0), ground, w));
+}
+
 TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   TerrainMaterial m;
   if (terrainAlbedo.w > 0.5) {  // the scene fixed a constant albedo
@@ -198,8 +260,8 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   float flatness = n.y;
   vec3 grass = vec3(0.10, 0.17, 0.04);
   vec3 dryGrass = vec3(0.24, 0.22, 0.09);
-  vec3 rock = vec3(0.20, 0.16, 0.13);
-  vec3 scree = vec3(0.30, 0.27, 0.23);
+  vec3 rock = vec3(0.19, 0.175, 0.16);
+  vec3 scree = vec3(0.29, 0.275, 0.25);
   vec3 snow = vec3(0.85, 0.88, 0.92);
   vec3 ground = mix(grass, dryGrass, smoothstep(0.2, 0.55, heightFrac));
   vec3 stone = mix(rock, scree, smoothstep(0.55, 0.8, flatness));
@@ -231,6 +293,9 @@ TerrainMaterial terrainMaterial(vec3 p, vec3 n, Footprint f) {
   float band = 0.65 * sin(2.0 * kPi * world.y / 9.0 + wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 9.0)) +
                0.35 * sin(2.0 * kPi * world.y / 3.7 + 1.7 * wobble) * (1.0 - smoothstep(0.25, 0.5, footprintY / 3.7));
   stone *= 1.0 + 0.3 * materialRules.y * band * (1.0 - smoothstep(0.5, 0.8, flatness));
+  TerrainVariation variation = terrainVariation(world, n, max(length(f.dPdx), length(f.dPdy)));
+  stone *= variation.rock;
+  ground *= variation.ground;
   // Snow settles on flat, concave and shaded ground, above a snow line that wavers.
   vec2 across = n.xz / max(length(n.xz), 1e-6), toSun = sunDirection.xz / max(length(sunDirection.xz), 1e-6);
   float shade = clamp(-dot(across, toSun), 0.0, 1.0) * smoothstep(0.02, 0.3, 1.0 - flatness);

@@ -114,7 +114,8 @@ FrameUniforms makeFrameUniforms(const Scene& s, const CameraBasis& cam, const He
   const MaterialRules& rules = s.terrain.materials;
   u.materialRules = glm::vec4(float(rules.snowLine), float(rules.strata), float(rules.wetness),
                               float(rules.scree));
-  u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), float(rules.detail), 0.0f, 0.0f);
+  u.terrainLayers = glm::vec4(float(s.terrain.colourMapWeight), float(rules.detail),
+                              float(rules.colourVariation), 0.0f);
   // The trees' cells are numbered in world metres, so they stay put as the eye moves;
   // the eye's cell is split off in double, so float keeps their positions' precision.
   u.scatterCount = glm::ivec4(int(s.terrain.scatter.size()), 0, 0, 0);

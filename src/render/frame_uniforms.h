@@ -41,7 +41,9 @@ struct alignas(16) FrameUniforms {
                              // 1 / tan(angular radius); yzw padding
   glm::ivec4 terrainLevels;  // x = top level of the max-mip pyramid (its 1x1 node); yzw padding
   glm::vec4 terrainLayers;   // x = the colour map's weight over the palette, [0, 1]; y = the
-                             // micro-relief's slope (terrain.materials.detail); zw padding
+                             // micro-relief's slope (terrain.materials.detail); z = the
+                             // strength of the patches and streaks of colour, [0, 1]
+                             // (terrain.materials.colour_variation); w padding
   glm::vec4 waterLevel;      // x = the water plane's height; yzw = the water's absorption per
                              // channel, 1/m
   glm::vec4 waterColour;     // rgb = albedo of the water body's scattering; w = wave slope

@@ -80,6 +80,7 @@ struct MaterialRules {
   double strata = 0.35;    // rock banding on cliffs
   double wetness = 0.5;    // darker, greener ground where flow gathers
   double scree = 0.5;      // scree where slopes turn concave at the feet of cliffs
+  double colourVariation = 0.6;  // patches of colour in rock and ground, streaks down steep rock
   // Micro-relief below the heightmap's resolution, in the shading only: the slope of its
   // bumps (0 = none, compiled out; up to 1).
   double detail = 0.2;

@@ -195,6 +195,8 @@ void readTerrain(ReadContext& ctx, TerrainDesc& t) {
   t.materials.detail = r.number("terrain.materials.detail", t.materials.detail, 0.0, 1.0);
   t.materials.wetness = r.number("terrain.materials.wetness", t.materials.wetness, 0.0, 1.0);
   t.materials.scree = r.number("terrain.materials.scree", t.materials.scree, 0.0, 1.0);
+  t.materials.colourVariation =
+      r.number("terrain.materials.colour_variation", t.materials.colourVariation, 0.0, 1.0);
   static const char* kMaterialKeys[3] = {"terrain.rock_texture", "terrain.grass_texture",
                                          "terrain.snow_texture"};
   static const char* kMaterialFiles[3] = {"rock.png", "grass.png", "snow.png"};

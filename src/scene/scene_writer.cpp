@@ -58,6 +58,7 @@ json terrainJson(const TerrainDesc& t) {
                     {"strata", t.materials.strata},
                     {"wetness", t.materials.wetness},
                     {"scree", t.materials.scree},
+                    {"colour_variation", t.materials.colourVariation},
                     {"detail", t.materials.detail}};
   j["rock_texture"] = absPath(t.materialTextures[0]);
   j["grass_texture"] = absPath(t.materialTextures[1]);
