@@ -419,6 +419,42 @@ TEST(Landscape, AerialPerspectiveIsTheClosedFormTransmittanceAndTheSkysLight) {
     EXPECT_NEAR(nearWet.radiance.at(4, 4, c), nearDry.radiance.at(4, 4, c), 1e-4);
 }
 
+namespace {
+
+// The largest difference between two renders' radiance values.
+double largestRadianceDifference(const RenderOutput& a, const RenderOutput& b) {
+  double worst = 0.0;
+  for (size_t i = 0; i < a.radiance.pixels.size(); ++i)
+    worst = std::max(worst, double(std::abs(a.radiance.pixels[i] - b.radiance.pixels[i])));
+  return worst;
+}
+
+// Over the pixels where base's primary ray met the terrain: how many other changes by
+// more than `relative` of their RGB sum, and the ratio of other's sum to base's.
+struct TerrainChange {
+  int changed = 0, terrain = 0;
+  double ratio = 1.0;
+};
+
+TerrainChange terrainChange(const RenderOutput& base, const RenderOutput& other, double relative) {
+  TerrainChange c;
+  double sumBase = 0.0, sumOther = 0.0;
+  for (int y = 0; y < base.radiance.height; ++y)
+    for (int x = 0; x < base.radiance.width; ++x) {
+      if (base.aux.at(x, y, kAuxTerrainT) < 0.0f) continue;
+      ++c.terrain;
+      double a = 0.0, b = 0.0;
+      for (int ch = 0; ch < 3; ++ch)
+        a += base.radiance.at(x, y, ch), b += other.radiance.at(x, y, ch);
+      sumBase += a, sumOther += b;
+      c.changed += std::abs(a - b) > relative * a;
+    }
+  c.ratio = sumBase > 0.0 ? sumOther / sumBase : 1.0;
+  return c;
+}
+
+}  // namespace
+
 // terrain.materials.detail: micro-relief in the shading only. Seen from far enough that
 // every octave is finer than the pixels, it is gone; close up it changes most pixels
 // but not their mean brightness, and never where the rays hit.
@@ -432,12 +468,8 @@ TEST(Landscape, MicroReliefFadesWithTheFootprintAndLeavesTheSurfaceAlone) {
     s.terrain.materials.detail = detail;
     return test::renderWith(s, asset);
   };
-  const RenderOutput farPlain = render(far, 0.0), farDetail = render(far, 0.5);
-  double worst = 0.0;
-  for (size_t i = 0; i < farPlain.radiance.pixels.size(); ++i)
-    worst = std::max(worst,
-                     double(std::abs(farPlain.radiance.pixels[i] - farDetail.radiance.pixels[i])));
-  EXPECT_LT(worst, 1e-6) << "the relief should have faded out at this footprint";
+  EXPECT_LT(largestRadianceDifference(render(far, 0.0), render(far, 0.5)), 1e-6)
+      << "the relief should have faded out at this footprint";
 
   Scene near = far;
   near.camera.position = {0.0, 600.0, 400.0};
@@ -448,20 +480,10 @@ TEST(Landscape, MicroReliefFadesWithTheFootprintAndLeavesTheSurfaceAlone) {
   near.render.height = 54;
   const RenderOutput plain = render(near, 0.0), bumpy = render(near, 0.5);
   EXPECT_EQ(plain.aux.pixels, bumpy.aux.pixels);  // the same hits, steps and distances
-  int changed = 0, terrain = 0;
-  double sumPlain = 0.0, sumBumpy = 0.0;
-  for (int y = 0; y < near.render.height; ++y)
-    for (int x = 0; x < near.render.width; ++x) {
-      if (plain.aux.at(x, y, kAuxTerrainT) < 0.0f) continue;
-      ++terrain;
-      double a = 0.0, b = 0.0;
-      for (int c = 0; c < 3; ++c) a += plain.radiance.at(x, y, c), b += bumpy.radiance.at(x, y, c);
-      sumPlain += a, sumBumpy += b;
-      changed += std::abs(a - b) > 0.01 * a;
-    }
-  ASSERT_GT(terrain, 1000);
-  EXPECT_GT(changed, terrain / 3);  // measured 42%: the far half has faded
-  EXPECT_NEAR(sumBumpy / sumPlain, 1.0, 0.05);
+  const TerrainChange change = terrainChange(plain, bumpy, 0.01);
+  ASSERT_GT(change.terrain, 1000);
+  EXPECT_GT(change.changed, change.terrain / 3);  // measured 42%: the far half has faded
+  EXPECT_NEAR(change.ratio, 1.0, 0.05);
   EXPECT_EQ(bumpy.stats.nanPixels, 0);
 }
 
@@ -486,12 +508,8 @@ TEST(Landscape, ColourVariationVariesRockNearAndFadesToThePaletteFarAway) {
     s.terrain.materials.colourVariation = variation;
     return test::renderWith(s, asset);
   };
-  const RenderOutput farPlain = render(far, 0.0), farVaried = render(far, 1.0);
-  double worst = 0.0;
-  for (size_t i = 0; i < farPlain.radiance.pixels.size(); ++i)
-    worst = std::max(worst,
-                     double(std::abs(farPlain.radiance.pixels[i] - farVaried.radiance.pixels[i])));
-  EXPECT_LT(worst, 1e-6) << "the variation should have faded out at this footprint";
+  EXPECT_LT(largestRadianceDifference(render(far, 0.0), render(far, 1.0)), 1e-6)
+      << "the variation should have faded out at this footprint";
 
   // Near: the face from its foot, about 4 m a pixel.
   Scene near = far;
@@ -503,23 +521,13 @@ TEST(Landscape, ColourVariationVariesRockNearAndFadesToThePaletteFarAway) {
   near.render.height = 108;
   const RenderOutput plain = render(near, 0.0), varied = render(near, 1.0);
   EXPECT_EQ(plain.aux.pixels, varied.aux.pixels);  // the same hits, steps and distances
-  int changed = 0, terrain = 0;
-  double sumPlain = 0.0, sumVaried = 0.0;
-  for (int y = 0; y < near.render.height; ++y)
-    for (int x = 0; x < near.render.width; ++x) {
-      if (plain.aux.at(x, y, kAuxTerrainT) < 0.0f) continue;
-      ++terrain;
-      double a = 0.0, b = 0.0;
-      for (int c = 0; c < 3; ++c) a += plain.radiance.at(x, y, c), b += varied.radiance.at(x, y, c);
-      sumPlain += a, sumVaried += b;
-      changed += std::abs(a - b) > 0.05 * a;
-    }
+  const TerrainChange change = terrainChange(plain, varied, 0.05);
   std::printf(
       "colour variation: %d of %d terrain pixels changed by more than 5%%, mean ratio %.3f\n",
-      changed, terrain, sumVaried / sumPlain);
-  ASSERT_GT(terrain, 1000);
-  EXPECT_GT(changed, terrain / 2);
-  EXPECT_NEAR(sumVaried / sumPlain, 1.0, 0.2);
+      change.changed, change.terrain, change.ratio);
+  ASSERT_GT(change.terrain, 1000);
+  EXPECT_GT(change.changed, change.terrain / 2);
+  EXPECT_NEAR(change.ratio, 1.0, 0.2);
   EXPECT_EQ(varied.stats.nanPixels, 0);
 }
 
