@@ -28,6 +28,10 @@ constexpr glm::ivec2 kOffsets4[16] = {{0, 0}, {2, 2}, {2, 0}, {0, 2}, {1, 1}, {3
                                       {3, 1}, {1, 3}, {1, 0}, {3, 2}, {3, 0}, {1, 2},
                                       {0, 1}, {2, 3}, {2, 1}, {0, 3}};
 
+// The share of the time left that the rest of a frame's bands must be predicted to take,
+// at most, to be traced in one draw.
+constexpr double kAtOnceShare = 0.6;
+
 // reproject.frag picks a band's offset by four selects.
 static_assert(Reprojection::kBands == 4);
 
@@ -177,7 +181,10 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   while (bandsTraced < bands) {
     const double elapsed = elapsedMs(), perBand = elapsed / bandsTraced;
     const int left = bands - bandsTraced;
-    if (elapsed + perBand * left <= traceBudgetMs) {
+    // The rest at once only where it would take well under the time left: the bands
+    // traced so far may be the cheap ones (the sky, open ground) and the dear ones still
+    // to come, and a band at a time keeps the chance to stop.
+    if (perBand * left <= kAtOnceShare * (traceBudgetMs - elapsed)) {
       traceBands(left);
     } else if (elapsed + perBand <= traceBudgetMs) {
       traceBands(1);

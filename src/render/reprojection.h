@@ -50,8 +50,9 @@ class Reprojection {
   //
   // traceBudgetMs bounds the trace: a frame with a history traces its kBands bands of
   // rows one at a time, each started only where one as slow as those before would still
-  // end within the budget (the rest at once when it all fits), and takes the pixels of
-  // the bands it leaves from the history alone, reprojected by the history's own depths.
+  // end within the budget (the rest at once when it would take well under the time
+  // left), and takes the pixels of the bands it leaves from the history alone,
+  // reprojected by the history's own depths.
   // The next frame starts with the first band left, and each band keeps its own turn in
   // the block's order, so that a band left behind misses none of its pixels. The first
   // band is always traced; a frame without a history traces all of them.
