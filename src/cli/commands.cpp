@@ -12,10 +12,11 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/image_io.h"
-#include "core/memory.h"
 #include "core/input_file.h"
+#include "core/memory.h"
 #include "core/progress.h"
 #include "core/tonemap.h"
 #include "gl/context.h"
@@ -375,8 +376,7 @@ void renderAndWrite(Session& session, const std::string& out, const std::string&
     writeExr(out, result.radiance, exrMetadata(scene),
              a.half ? ExrPixelType::Half : ExrPixelType::Float);
   }
-  const double wallMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+  const double wallMs = msSince(wall0);
   if (!statsPath.empty()) {
     json stats = statsJson(result.stats, terrain, wallMs, scene);
     stats["sky"] = sky.source;

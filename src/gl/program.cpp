@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "gl/gl.h"
 #include "gl/shader_source.h"
@@ -79,8 +80,7 @@ unsigned ProgramCache::get(const std::string& vertexPath, const std::string& fra
     throw InternalError("program link failed (" + fragmentPath + ", defines: " + definesText(fs) +
                         "):\n" + mapShaderLog(log.c_str(), fs));
   }
-  lastCompileMs_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  lastCompileMs_ = msSince(t0);
   programs_[key] = prog;
   return prog;
 }

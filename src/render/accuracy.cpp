@@ -5,6 +5,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/parallel.h"
 #include "sdf/sdf_scene.h"
@@ -252,8 +253,7 @@ ObjectAccuracyReport measureObjectAccuracy(const Scene& scene, const Heightfield
     total.depthErrorMeanMetres = sumM / double(both);
     total.depthErrorMeanPixels = sumPx / double(both);
   }
-  total.referenceMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  total.referenceMs = msSince(start);
   return total;
 }
 

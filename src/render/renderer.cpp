@@ -13,6 +13,7 @@
 
 #include <glm/gtc/packing.hpp>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/ids.h"
 #include "core/mip_chain.h"
@@ -39,9 +40,6 @@ namespace terra {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // Seamless filtering makes wrap modes irrelevant by the spec; clamping anyway keeps a
 // driver without it from wrapping to the opposite side of a face.

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/ids.h"
 #include "gl/gl.h"
@@ -152,6 +153,7 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
   const int firstBand = m.nextBand % bands;
   std::array<glm::ivec2, kBands> offsets{};  // each band's pixel of the block, this frame
   int bandsTraced = 0;
+  int rowsTraced = 0;  // from firstBand's first row up, wrapping past the top
   // The next count bands in turn from firstBand: one draw for each run of them whose turn
   // is the same (all of them, unless an earlier frame stopped early), split where they
   // wrap past the top.
@@ -168,18 +170,15 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
         m.bandTurn[b] = (m.bandTurn[b] + 1) % 144;
       }
       bandsTraced += run;
+      rowsTraced += std::min(rows, (band + run) * bandRows) - band * bandRows;  // the last is short
       count -= run;
     }
   };
   const auto traceStart = std::chrono::steady_clock::now();
-  auto elapsedMs = [&] {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - traceStart)
-        .count();
-  };
   traceBands(mayStop ? 1 : bands);
   glFinish();  // so that the trace's time is its own (the caller finishes each frame)
   while (bandsTraced < bands) {
-    const double elapsed = elapsedMs(), perBand = elapsed / bandsTraced;
+    const double elapsed = msSince(traceStart), perBand = elapsed / bandsTraced;
     const int left = bands - bandsTraced;
     // The rest at once only where it would take well under the time left: the bands
     // traced so far may be the cheap ones (the sky, open ground) and the dear ones still
@@ -193,13 +192,8 @@ void Reprojection::frame(Renderer& renderer, const Scene& scene, int width, int 
     }
     glFinish();
   }
-  m.lastTraceMs = elapsedMs();
+  m.lastTraceMs = msSince(traceStart);
   const int rowBegin = firstBand * bandRows;
-  int rowsTraced = 0;  // from rowBegin on, wrapping past the top (the last band may be short)
-  for (int i = 0; i < bandsTraced; ++i) {
-    const int band = (firstBand + i) % bands;
-    rowsTraced += std::min(rows, (band + 1) * bandRows) - band * bandRows;
-  }
   m.lastTracedFraction = double(rowsTraced) / rows;
   m.nextBand = (firstBand + bandsTraced) % bands;
   const CameraBasis now = makeCamera(scene.camera);  // the camera the quarter was traced by

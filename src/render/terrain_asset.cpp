@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/hash.h"
 #include "core/input_file.h"
@@ -109,8 +110,7 @@ TerrainAsset loadTerrainAsset(const Scene& scene, std::optional<TerrainAccel> wa
   if (accel.maxMip) {
     auto t0 = std::chrono::steady_clock::now();
     a.maxMip = buildMaxMip(a.heightfield);
-    a.maxMipBuildMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    a.maxMipBuildMs = msSince(t0);
   }
   return a;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/hash.h"
 #include "sky/sky_frame.h"
@@ -135,8 +136,7 @@ SkyAsset loadSkyAsset(const Scene& scene, bool preview) {
     }
   }
   a.hash = cubemapHash(a.cube);
-  a.loadMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  a.loadMs = msSince(t0);
   return a;
 }
 

@@ -28,9 +28,7 @@ MovingResolution FramePacer::update(double targetFps, bool reproject, MovingReso
   const int slot = frames_++ % 3;
   traceAllMs_[slot] = traceAll;
   imageMs_[slot] = image;
-  const double traceAllMs = frames_ < 3 ? traceAll : median3(traceAllMs_);
-  const double imageMs = frames_ < 3 ? image : median3(imageMs_);
-  imageMsEstimate_ = imageMs;
+  const double traceAllMs = recent(traceAllMs_), imageMs = recent(imageMs_);
 
   // The resolution at which a frame in blocks of side b takes wantMs.
   auto scaleFor = [&](int b) { return std::sqrt(wantMs / (traceAllMs / (b * b) + imageMs)); };
@@ -60,9 +58,13 @@ MovingResolution FramePacer::update(double targetFps, bool reproject, MovingReso
   return next;
 }
 
+double FramePacer::recent(const std::array<double, 3>& ring) const {
+  return frames_ < 3 ? ring[(frames_ - 1) % 3] : median3(ring);
+}
+
 double FramePacer::traceBudgetMs(double targetFps, MovingResolution next) const {
   if (frames_ == 0) return std::numeric_limits<double>::infinity();
-  return 1000.0 / targetFps - imageMsEstimate_ * next.scale * next.scale - kDisplayMarginMs;
+  return 1000.0 / targetFps - recent(imageMs_) * next.scale * next.scale - kDisplayMarginMs;
 }
 
 }  // namespace terra

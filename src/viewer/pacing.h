@@ -45,8 +45,9 @@ class FramePacer {
   // the rate does not chase every frame's noise).
   std::array<double, 3> traceAllMs_{}, imageMs_{};
   int frames_ = 0;
-  double imageMsEstimate_ = 0.0;  // the median of imageMs_ (the last frame's, before three)
-  int cutStreak_ = 0;             // frames cut short in a row, to the last
+  int cutStreak_ = 0;  // frames cut short in a row, to the last
+  // A ring's estimate: its median, or the last frame's before there are three (frames_ > 0).
+  double recent(const std::array<double, 3>& ring) const;
 };
 
 }  // namespace terra

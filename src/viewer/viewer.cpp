@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/memory.h"
@@ -54,10 +55,6 @@ std::vector<std::string> skySiblings(const std::string& path) {
   std::vector<std::string> out = siblings(path, true);
   for (const auto& f : siblings(path, false)) out.push_back(f);
   return out;
-}
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -742,10 +739,13 @@ int Viewer::run() {
     const bool counted = sessionMs_ > 1000.0 && !warmedUpThisFrame_;
     if (warmedUpThisFrame_) warmUpFrameMs_.push_back(lastFrameMs_);
     if (counted) (wasMoving ? movingFrameMs_ : stillFrameMs_).push_back(lastFrameMs_);
+    // A reprojected frame's trace is its own part of the frame; otherwise all of it traces.
+    const double traceMs = usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_;
+    const double tracedFraction = usedBlock > 1 ? reprojection_->lastTracedFraction() : 1.0;
     if (counted && wasMoving) {
       movingScales_.push_back(usedScale);
       movingBlocks_.push_back(usedBlock);
-      movingTraceMs_.push_back(usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_);
+      movingTraceMs_.push_back(traceMs);
     }
     if (wasMoving) allMovingFrameMs_.push_back(lastFrameMs_);
     // A warm-up's time is the JIT's, not the pixels': the scale does not learn from it.
@@ -753,8 +753,7 @@ int Viewer::run() {
       // Hold the target rate (viewer/pacing.h).
       const MovingResolution next =
           pacer_.update(targetFps_, options_.reproject, {usedScale, usedBlock}, lastFrameMs_,
-                        usedBlock > 1 ? reprojection_->lastTraceMs() : lastFrameMs_,
-                        usedBlock > 1 ? reprojection_->lastTracedFraction() : 1.0);
+                        traceMs, tracedFraction);
       scale_ = next.scale;
       block_ = next.block;
       minScale_ = std::min(minScale_, scale_);
