@@ -81,6 +81,7 @@ add_library(terramarch_core STATIC
   src/terrain/scatter.cpp
   src/terrain/cone_map.cpp
   src/terrain/max_mip.cpp
+  src/terrain/erosion.cpp
   src/terrain/reference.cpp
   src/sky/atmosphere.cpp
   src/sky/clouds.cpp

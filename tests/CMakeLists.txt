@@ -10,7 +10,7 @@ set(TEST_DEFS
 add_executable(test_core
   test_scene.cpp test_image_io.cpp test_dem.cpp test_reference.cpp test_cone_map.cpp test_shader_source.cpp test_sky.cpp
   test_camera_controller.cpp test_sdf.cpp test_structure.cpp test_viewer_script.cpp test_shot_list.cpp test_camera_path.cpp
-  test_adaptive.cpp test_sun_shadow.cpp test_scatter.cpp test_pacing.cpp)
+  test_adaptive.cpp test_sun_shadow.cpp test_scatter.cpp test_pacing.cpp test_erosion.cpp)
 target_link_libraries(test_core PRIVATE terramarch_core terramarch_viewer_core GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE ${TEST_DEFS})
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cpu)

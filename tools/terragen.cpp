@@ -2,7 +2,10 @@
 // Gradient noise (Perlin 2002, "Improving Noise") summed as fBm and as a ridged
 // multifractal (Musgrave, "Texturing & Modeling", ch. 16), domain-warped (Quilez,
 // "Domain warping"), then thermal erosion (Musgrave, Kolb & Mace 1989) to form talus
-// slopes. Writes a 16-bit greyscale PNG (or 32-bit float TIFF/EXR by extension).
+// slopes. The eroded style damps each octave by the slope of those before it (Quilez,
+// "Elevated", 2009) and carves the result with water droplets that erode where they run
+// fast and deposit where they slow (Beyer 2015, "Implementation of a method for
+// hydraulic erosion"; after Mei, Decaudin & Hu 2007). Writes a 16-bit greyscale PNG.
 #include <algorithm>
 #include <random>
 #include <cmath>
@@ -15,6 +18,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/tonemap.h"
+#include "terrain/erosion.h"
 
 using namespace terra;
 
@@ -150,30 +154,6 @@ Image materialTexture(const std::string& kind, int size, uint32_t seed) {
   return img;
 }
 
-void thermalErosion(std::vector<double>& h, int w, int hgt, int iterations, double talus,
-                    double rate) {
-  std::vector<double> delta(h.size());
-  const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  for (int it = 0; it < iterations; ++it) {
-    std::fill(delta.begin(), delta.end(), 0.0);
-    for (int y = 1; y < hgt - 1; ++y)
-      for (int x = 1; x < w - 1; ++x) {
-        size_t i = size_t(y) * w + x;
-        for (int k = 0; k < 8; ++k) {
-          size_t j = size_t(y + dy[k]) * w + size_t(x + dx[k]);
-          double d = h[i] - h[j];
-          double limit = k < 4 ? talus : talus * 1.41421356;
-          if (d > limit) {
-            double move = rate * (d - limit) * 0.125;
-            delta[i] -= move;
-            delta[j] += move;
-          }
-        }
-      }
-    for (size_t i = 0; i < h.size(); ++i) h[i] += delta[i];
-  }
-}
-
 // Maps built to break marchers, with values 0..1 (no erosion, no normalisation):
 // walls: blocks 150 samples wide, each 0 or 1 by the seed (sheer walls of the full
 // range); noise: white noise at the sample rate; needles: one-sample spikes on a 97 x 89
@@ -208,7 +188,8 @@ Image adversarialMap(const std::string& style, int width, int height, uint32_t s
 // The alpine and hills styles: warped fBm ranges, thermally eroded, normalised to 0..1.
 Image landscapeMap(const std::string& style, int width, int height, uint32_t seed) {
   Noise noise(seed), warpNoise(seed + 101);
-  std::vector<double> h(size_t(width) * height);
+  HeightGrid grid{width, height, std::vector<double>(size_t(width) * height)};
+  std::vector<double>& h = grid.values;
   const double scale = 4.0 / double(std::max(width, height));
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
@@ -232,7 +213,7 @@ Image landscapeMap(const std::string& style, int width, int height, uint32_t see
   for (double& v : h) v = (v - lo) / span;
   // Talus angle in normalised units per sample: about 35 degrees for a 600 m range
   // over 1025 samples of 4 m.
-  thermalErosion(h, width, height, style == "alpine" ? 40 : 20, 4.0 / double(width), 0.5);
+  erodeByTalus(grid, style == "alpine" ? 40 : 20, 4.0 / double(width), 0.5);
   auto [mn2, mx2] = std::minmax_element(h.begin(), h.end());
   const double lo2 = *mn2, span2 = std::max(*mx2 - *mn2, 1e-12);
 
@@ -241,15 +222,72 @@ Image landscapeMap(const std::string& style, int width, int height, uint32_t see
   return img;
 }
 
+// fBm whose octaves fade where the octaves before them are steep (Quilez's "Elevated"):
+// slopes stay smooth and detail gathers on flats and crests, as erosion leaves it. The
+// derivative of each octave is taken by central differences (eps in lattice units).
+double dampedFbm(const Noise& n, double x, double y, int octaves) {
+  double sum = 0, amp = 1, norm = 0, dx = 0, dy = 0;
+  const double eps = 1e-3;
+  for (int i = 0; i < octaves; ++i) {
+    const double v = n(x, y);
+    dx += (n(x + eps, y) - n(x - eps, y)) / (2 * eps) * amp;
+    dy += (n(x, y + eps) - n(x, y - eps)) / (2 * eps) * amp;
+    sum += amp * v / (1.0 + dx * dx + dy * dy);
+    norm += amp;
+    amp *= 0.5;
+    // Rotate between octaves (about 37 degrees) so that lattice axes do not line up.
+    const double rx = 1.6 * x - 1.2 * y, ry = 1.2 * x + 1.6 * y;
+    x = rx + 13.7;
+    y = ry - 7.1;
+  }
+  return sum / norm;
+}
+
+// The eroded style: broad ranges (a ridged multifractal) under slope-damped fBm, then
+// one droplet per sample of hydraulic erosion and a little thermal erosion for talus.
+Image erodedMap(int width, int height, uint32_t seed, double reliefSamples) {
+  Noise noise(seed), warpNoise(seed + 101), detailNoise(seed + 57);
+  HeightGrid grid{width, height, std::vector<double>(size_t(width) * height)};
+  std::vector<double>& h = grid.values;
+  const double scale = 4.0 / double(std::max(width, height));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double px = x * scale, py = y * scale;
+      const double wx = px + 0.4 * fbm(warpNoise, px * 0.6, py * 0.6, 4);
+      const double wy = py + 0.4 * fbm(warpNoise, px * 0.6 + 5.2, py * 0.6 + 1.3, 4);
+      const double ranges = ridged(noise, wx * 0.45, wy * 0.45, 5);
+      const double detail = 0.5 + 0.5 * dampedFbm(detailNoise, wx * 1.2, wy * 1.2, 10);
+      h[size_t(y) * width + x] = std::pow(ranges, 1.4) * 0.75 + detail * 0.35 * (0.3 + ranges);
+    }
+  auto normalise = [&] {
+    auto [mn, mx] = std::minmax_element(h.begin(), h.end());
+    const double lo = *mn, span = std::max(*mx - *mn, 1e-12);
+    for (double& v : h) v = (v - lo) / span;
+  };
+  normalise();
+  WaterErosionParams water;
+  water.droplets = width * height;
+  water.seed = seed;
+  water.reliefSamples = reliefSamples;
+  erodeByWater(grid, water);
+  // Talus of 1.2 samples of height per sample (50 degrees): water's sharpest cuts slump.
+  erodeByTalus(grid, 8, 1.2 / reliefSamples, 0.5);
+  normalise();
+  Image img = makeImage(width, height, 1);
+  for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float(h[i]);
+  return img;
+}
+
 int usage(std::FILE* out = stderr, int status = kExitInput) {
   std::fprintf(
       out,
       "Generates heightmaps (16-bit PNG) and tileable material textures for terramarch.\n"
       "usage: terramarch-terragen -o OUT.png [--size N] [--height M] [--seed S] [--style "
-      "alpine|hills|walls|noise|needles|terraces]\n"
+      "alpine|hills|eroded|walls|noise|needles|terraces]\n"
       "  --size N     samples along x (default 1025)\n"
       "  --height M   samples along z (default = size)\n"
       "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys;\n"
+      "               eroded: ranges carved by water (gullies, fans), slower (about 1 min)\n"
       "               walls, noise, needles, terraces: adversarial maps for the march's tests\n"
       "  --material   rock|grass|snow: a tileable sRGB albedo texture instead (--size square)\n"
       "  --help, --version\n");
@@ -310,10 +348,14 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (out.empty() || width < 2 || height < 2 || width > 16384 || height > 16384 ||
-      (style != "alpine" && style != "hills" && !adversarialStyle(style)))
+      (style != "alpine" && style != "hills" && style != "eroded" && !adversarialStyle(style)))
     return usage();
 
+  // The eroded style's relief: its range spans this many samples of height (the alpine
+  // scenes: 800 m over 1025 samples of 4 m, 200), which sets how steep water sees it.
+  const double reliefSamples = 200.0 * double(std::max(width, height)) / 1025.0;
   const Image img = adversarialStyle(style) ? adversarialMap(style, width, height, seed)
+                    : style == "eroded"     ? erodedMap(width, height, seed, reliefSamples)
                                             : landscapeMap(style, width, height, seed);
   try {
     if (imageExtension(out) != "png") throw InputError(out, "terragen writes .png (16-bit)");
