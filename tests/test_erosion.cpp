@@ -1,7 +1,8 @@
 // Erosion for generated maps (terrain/erosion.h): known answers first (a flat map stays
 // as it is, the talus rule conserves material and relaxes every slope towards its
 // angle), then properties of the droplets on a tilted plane: what they take and lay down
-// accounts for the change in the map, nothing is dug below the ground, the same seed
+// accounts for the change in the map, nothing is dug below the ground, the border is the
+// base level water runs off to, the same seed
 // gives the same map, and water running down a slope cuts channels across it.
 #include <gtest/gtest.h>
 
@@ -110,6 +111,29 @@ TEST(Erosion, DropletsAccountForWhatTheyMoveAndDigNothingBelowTheGround) {
   EXPECT_GT(tally.eroded, tally.deposited);
   EXPECT_GE(*std::min_element(g.values.begin(), g.values.end()), std::min(lowest, 0.0));
   for (double v : g.values) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Erosion, TheBorderIsTheBaseLevelAndNothingIsCarvedBelowIt) {
+  // A cone whose flanks run off every edge: water leaves the map at the border, which
+  // must erode no lower (it once sank to -13 range units here, a trench without limit).
+  const int n = 129;
+  HeightGrid g = flatGrid(n, 0.0);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      g.at(x, y) = 1.0 - std::hypot(x - 64.0, y - 64.0) / 100.0 +
+                   0.01 * std::sin(x * 0.7) * std::cos(y * 0.9);
+  const HeightGrid before = g;
+  WaterErosionParams p = dropletsFor(g, 8);
+  p.reliefSamples = 40.0;
+  erodeByWater(g, p);
+  double lowestBorder = 1e9;
+  for (int i = 0; i < n; ++i)
+    for (auto [x, y] : {std::pair{i, 0}, {i, n - 1}, {0, i}, {n - 1, i}}) {
+      EXPECT_GE(g.at(x, y), before.at(x, y));  // deposits only
+      lowestBorder = std::min(lowestBorder, before.at(x, y));
+    }
+  EXPECT_GE(*std::min_element(g.values.begin(), g.values.end()), lowestBorder - 1.0 / 40.0);
+  EXPECT_NE(g.values, before.values);
 }
 
 TEST(Erosion, TheSameSeedGivesTheSameMapAndAnotherSeedAnother) {

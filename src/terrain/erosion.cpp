@@ -49,8 +49,7 @@ ErosionTally erodeByWater(HeightGrid& grid, const WaterErosionParams& p) {
   TM_CHECK(grid.values.size() == size_t(grid.width) * size_t(grid.height));
   TM_CHECK(p.reliefSamples > 0 && p.brushRadius >= 1);
   ErosionTally tally;
-  const int margin = p.brushRadius;
-  if (grid.width <= 2 * margin + 2 || grid.height <= 2 * margin + 2) return tally;
+  if (grid.width < 2 || grid.height < 2) return tally;
   const double toSamples = p.reliefSamples, toRange = 1.0 / p.reliefSamples;
   const std::vector<BrushTap> brush = discBrush(p.brushRadius);
   std::mt19937 rng(p.seed * 7919u + 3u);
@@ -70,8 +69,7 @@ ErosionTally erodeByWater(HeightGrid& grid, const WaterErosionParams& p) {
       if (len < 1e-12) break;  // a flat: the droplet stays and dries up
       px += dirX / len;
       py += dirY / len;
-      if (px < margin || py < margin || px >= grid.width - 1 - margin ||
-          py >= grid.height - 1 - margin)
+      if (px < 0 || py < 0 || px >= grid.width - 1 || py >= grid.height - 1)
         break;  // off the map, with what it carries
       double nextGradX, nextGradY;
       const double rise = heightAndGradient(grid, toSamples, px, py, nextGradX, nextGradY) - here;
@@ -92,8 +90,13 @@ ErosionTally erodeByWater(HeightGrid& grid, const WaterErosionParams& p) {
         // Never more than the drop, so that it digs no pit behind it.
         const double amount = std::min((capacity - sediment) * p.erodeRate, -rise);
         for (const BrushTap& t : brush) {
-          double& h = grid.at(cx + t.dx, cy + t.dy);
-          const double take = std::min(std::max(h, 0.0), amount * t.weight * toRange);
+          const int x = cx + t.dx, y = cy + t.dy;
+          // The border is the base level that water runs off to, and is not eroded: a
+          // droplet that reaches it leaves the map before it could fill the pit its brush
+          // dug there, so a border that eroded was carved deeper without limit.
+          if (x <= 0 || y <= 0 || x >= grid.width - 1 || y >= grid.height - 1) continue;
+          double& h = grid.at(x, y);
+          const double take = amount * t.weight * toRange;
           h -= take;
           sediment += take * toSamples;
           tally.eroded += take * toSamples;
