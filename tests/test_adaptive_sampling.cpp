@@ -1,6 +1,7 @@
 // Adaptive sampling end to end (render.noise_threshold; render/adaptive.h): a threshold
 // no pixel meets is the fixed-spp image bit for bit, a scene without noise stops every
-// pixel at the minimum with the minimum's image, and on the default scene it takes fewer
+// pixel at the minimum with the minimum's image, and on the alpine afternoon
+// (scenes/tests/alpine_afternoon.json, the default scene until 2026-12-22) it takes fewer
 // samples than its cap and, for the samples it takes, lands nearer the converged image
 // than fixed sampling does.
 #include <gtest/gtest.h>
@@ -28,9 +29,11 @@ double displayedMse(const Scene& scene, const Image& a, const Image& b) {
   return sum / double(da.pixels.size());
 }
 
-// The default scene at a small size, with its assets.
-LoadedScene defaultSceneAt(int width, int height) {
-  Scene authored = loadScene(test::sourcePath("scenes/default.json"));
+// The alpine afternoon at a small size, with its assets. (On today's default, the eroded
+// range, at 160x90 nearly every pixel is an edge: the threshold below stops few of them,
+// and adaptive sampling there is no better than fixed.)
+LoadedScene alpineAfternoonAt(int width, int height) {
+  Scene authored = loadScene(test::sourcePath("scenes/tests/alpine_afternoon.json"));
   authored.render.width = width;
   authored.render.height = height;
   return loadSceneAssets(authored);
@@ -59,7 +62,7 @@ LoadedScene flatGreyScene() {
 }  // namespace
 
 TEST(AdaptiveSampling, AThresholdNoPixelMeetsIsTheFixedImageBitForBit) {
-  const LoadedScene loaded = defaultSceneAt(96, 54);
+  const LoadedScene loaded = alpineAfternoonAt(96, 54);
   const RenderOutput fixed = renderAt(loaded, 8, 0.0);
   const RenderOutput adaptive = renderAt(loaded, 8, 1e-9);
   EXPECT_EQ(adaptive.radiance.pixels, fixed.radiance.pixels);
@@ -80,8 +83,8 @@ TEST(AdaptiveSampling, ASceneWithoutNoiseStopsEveryPixelAtTheMinimum) {
   EXPECT_EQ(adaptive.radiance.pixels, renderAt(loaded, minimum, 0.0).radiance.pixels);
 }
 
-TEST(AdaptiveSampling, OnTheDefaultSceneItBeatsFixedSamplingForTheSamplesItTakes) {
-  const LoadedScene loaded = defaultSceneAt(160, 90);
+TEST(AdaptiveSampling, OnTheAlpineAfternoonItBeatsFixedSamplingForTheSamplesItTakes) {
+  const LoadedScene loaded = alpineAfternoonAt(160, 90);
   const RenderOutput reference = renderAt(loaded, 256, 0.0);
   const RenderOutput adaptive = renderAt(loaded, 32, 0.02);
   const double mean = adaptive.stats.samplesPerPixelMean;
@@ -153,7 +156,7 @@ TEST(EdgeAntialiasing, FilteredTerrainDetailIsNoEdge) {
 // render.first_sample: a render split into disjoint sample ranges (over machines, say)
 // averages to the render of them all, and the ranges are different samples.
 TEST(SampleRanges, TheMeanOfDisjointRangesIsTheWholeRender) {
-  const LoadedScene loaded = defaultSceneAt(64, 36);
+  const LoadedScene loaded = alpineAfternoonAt(64, 36);
   Scene s = loaded.scene;
   s.render.spp = 8;
   s.render.aaContrast = 0.0;  // each range would judge edges on its own first sample

@@ -1,4 +1,7 @@
-// The viewer's temporal reprojection (render/reprojection.h) on the default scene: with
+// The viewer's temporal reprojection (render/reprojection.h) on the alpine afternoon
+// (scenes/tests/alpine_afternoon.json, the default scene these tolerances were measured
+// on; on today's default, the eroded range, every figure below is a little weaker, see
+// docs/benchmarks.md "The default scene on the eroded range"): with
 // the camera still, block^2 interleaved frames rebuild the full frame, in each block
 // size; moving, the reprojected frame is much nearer the full frame than the interleaved
 // frame interpolated alone, sparser blocks beat a lower resolution that traces as many
@@ -73,7 +76,7 @@ std::vector<float> upscaleBilinear(const std::vector<float>& rgba, int w, int h,
 }
 
 struct Fixture {
-  LoadedScene loaded = loadSceneAssets(test::sourcePath("scenes/default.json"));
+  LoadedScene loaded = loadSceneAssets(test::sourcePath("scenes/tests/alpine_afternoon.json"));
   Renderer& renderer = test::sharedRenderer();
   Fixture() {
     loaded.scene.render.width = kWidth;
