@@ -274,7 +274,8 @@ TEST(Landscape, TheBedUnderWaterLiesInTheObjectsShadow) {
 TEST(Landscape, CloudsShadeTheSunlitGroundInPatches) {
   // A flat plane seen straight down from 900 m, under a layer of 400 m clouds at
   // 1500 m with the sun high: with sky.clouds.shadows the image is nowhere brighter, and
-  // darker by a third or more in patches.
+  // darker by a third or more in patches. (Coverage 0.3 shades 50-60% of the view by a
+  // third, wherever the camera stands; at 0.5, 87-93%, too near the bound below.)
   Scene s;
   s.camera.position = {0.0, 900.0, 0.0};
   s.camera.lookAt = {0.0, 0.0, 0.01};
@@ -286,7 +287,7 @@ TEST(Landscape, CloudsShadeTheSunlitGroundInPatches) {
   s.render.spp = 1;
   s.render.ao = false;
   s.sky.resolution = 32;
-  s.sky.clouds.coverage = 0.5;
+  s.sky.clouds.coverage = 0.3;
   s.sky.clouds.scaleMetres = 400.0;
   s.sun.direction = glm::normalize(glm::dvec3(0.2, 1.0, 0.1));
   const TerrainAsset asset = test::makeAsset(makeFlatHeightfield(2, 2, 0.0f), s.terrain);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <glm/gtc/noise.hpp>
 #include <numbers>
 #include <random>
 
@@ -38,6 +37,83 @@ constexpr int kOctaves = 5;
 
 constexpr double kFbmNorm = 1.0 - 1.0 / (1 << kOctaves);  // the amplitudes' sum
 
+// 3D simplex noise (Perlin 2001; in the form of Gustavson 2005, "Simplex noise
+// demystified"): the sum over the four corners of the simplex around a point of a
+// gradient from the twelve cube edges, each falling off as (0.6 - r^2)^4. Scalar, with
+// a permutation table, it costs a third of glm::simplex, which the clouds' trace spent
+// half its time in. Its largest value is 0.86; clamped to [-1, 1] all the same, the bound
+// the fBm's early-out relies on.
+class Simplex3 {
+ public:
+  Simplex3() {
+    uint8_t p[256];
+    for (int i = 0; i < 256; ++i) p[i] = uint8_t(i);
+    uint32_t s = 0x9e3779b9u;  // a fixed shuffle: the sky is the same on every machine
+    for (int i = 255; i > 0; --i) {
+      s = s * 1664525u + 1013904223u;
+      std::swap(p[i], p[(s >> 8) % uint32_t(i + 1)]);
+    }
+    for (int i = 0; i < 512; ++i) perm_[i] = p[i & 255];
+    for (int i = 0; i < 512; ++i) gradient_[i] = uint8_t(perm_[i] % 12);
+  }
+
+  float operator()(float x, float y, float z) const {
+    // Gustavson's 32 gives a standard deviation of 0.425; this gives glm::simplex's, 0.373
+    // (2 million points), so that the layer's thresholds keep the coverage they had.
+    constexpr float kScale = 28.1f;
+    constexpr float kSkew = 1.0f / 3.0f, kUnskew = 1.0f / 6.0f;
+    const float s = (x + y + z) * kSkew;
+    const int i = int(std::floor(x + s)), j = int(std::floor(y + s)), k = int(std::floor(z + s));
+    const float t = float(i + j + k) * kUnskew;
+    const float x0 = x - (float(i) - t), y0 = y - (float(j) - t), z0 = z - (float(k) - t);
+    // Which of the six simplices of the skewed cube holds the point: its second and
+    // third corners' offsets.
+    int i1, j1, k1, i2, j2, k2;
+    if (x0 >= y0) {
+      if (y0 >= z0)
+        i1 = 1, j1 = 0, k1 = 0, i2 = 1, j2 = 1, k2 = 0;
+      else if (x0 >= z0)
+        i1 = 1, j1 = 0, k1 = 0, i2 = 1, j2 = 0, k2 = 1;
+      else
+        i1 = 0, j1 = 0, k1 = 1, i2 = 1, j2 = 0, k2 = 1;
+    } else {
+      if (y0 < z0)
+        i1 = 0, j1 = 0, k1 = 1, i2 = 0, j2 = 1, k2 = 1;
+      else if (x0 < z0)
+        i1 = 0, j1 = 1, k1 = 0, i2 = 0, j2 = 1, k2 = 1;
+      else
+        i1 = 0, j1 = 1, k1 = 0, i2 = 1, j2 = 1, k2 = 0;
+    }
+    const int ii = i & 255, jj = j & 255, kk = k & 255;
+    const float n = corner(x0, y0, z0, ii, jj, kk) +
+                    corner(x0 - float(i1) + kUnskew, y0 - float(j1) + kUnskew,
+                           z0 - float(k1) + kUnskew, ii + i1, jj + j1, kk + k1) +
+                    corner(x0 - float(i2) + 2 * kUnskew, y0 - float(j2) + 2 * kUnskew,
+                           z0 - float(k2) + 2 * kUnskew, ii + i2, jj + j2, kk + k2) +
+                    corner(x0 - 1 + 3 * kUnskew, y0 - 1 + 3 * kUnskew, z0 - 1 + 3 * kUnskew, ii + 1,
+                           jj + 1, kk + 1);
+    return std::clamp(kScale * n, -1.0f, 1.0f);
+  }
+
+ private:
+  float corner(float x, float y, float z, int i, int j, int k) const {
+    float t = 0.6f - x * x - y * y - z * z;
+    if (t <= 0.0f) return 0.0f;
+    // The twelve directions to the cube's edges' midpoints.
+    static constexpr int8_t kEdges[12][3] = {{1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0},
+                                             {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
+                                             {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}};
+    const int8_t* g = kEdges[gradient_[i + perm_[j + perm_[k]]]];
+    t *= t;
+    return t * t * (float(g[0]) * x + float(g[1]) * y + float(g[2]) * z);
+  }
+
+  uint8_t perm_[512];
+  uint8_t gradient_[512];
+};
+
+const Simplex3 kSimplex;
+
 // Fractal simplex noise in about [-1, 1], summed an octave at a time up to any of
 // kOctaves (the octaves not summed, too fine for the footprint, count as their mean, 0);
 // octaves rotated against each other so that no axis shows.
@@ -48,7 +124,7 @@ struct Fbm {
   explicit Fbm(const glm::dvec3& at) : p(at) {}
   double to(int n) {
     for (; octaves < n; ++octaves) {
-      sum += amplitude * double(glm::simplex(p));
+      sum += amplitude * double(kSimplex(p.x, p.y, p.z));
       p = glm::vec3(0.80f * p.x - 0.60f * p.z, p.y, 0.60f * p.x + 0.80f * p.z) * 2.03f +
           glm::vec3(17.1f, 3.7f, 9.3f);
       amplitude *= 0.5;

@@ -1,7 +1,7 @@
 // A layer of cumulus clouds in the procedural sky, rendered into the sky cube with it
 // (sky/cubemap.cpp), so that a frame pays nothing for them and the image-based lighting
 // sees them. The layer is a spherical shell over the planet of sky/atmosphere.h, its
-// density a fractal sum of simplex noise (glm/gtc/noise.hpp) thresholded by the coverage
+// density a fractal sum of simplex noise (Perlin 2001) thresholded by the coverage
 // and eroded towards the tops. It is ray marched with the energy-conserving step of
 // Hillaire 2016 ("Physically Based Sky, Atmosphere and Cloud Rendering in Frostbite"):
 // sunlight through the atmosphere's transmittance, scattered with a two-lobe

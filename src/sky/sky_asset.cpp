@@ -25,7 +25,7 @@ glm::dvec3 worldFromSkyFrame(const Scene& s, const glm::dvec3& d) {
 namespace {
 
 // Bump when the procedural sky or its clouds change what they compute.
-constexpr int kProceduralSkyVersion = 1;
+constexpr int kProceduralSkyVersion = 2;  // 2: the clouds' own simplex noise
 
 // Larger procedural skies are not cached: an entry of 1024-pixel faces would take 75 MB.
 constexpr int kMaxCachedSkyFace = 512;
