@@ -307,6 +307,52 @@ TEST(Cubemap, SunFinderRecoversABrightSpot) {
   EXPECT_GT(glm::dot(found, sun), std::cos(glm::radians(1.0)));
 }
 
+TEST(Cubemap, TheSmoothedCubeKeepsAConstantSkyAndASmoothOneAndSoftensSteps) {
+  // A constant sky comes back as it was.
+  const Cubemap grey = makeGradientSky(glm::dvec3(0.3), glm::dvec3(0.3), glm::dvec3(0.3), 16);
+  const Cubemap greyUp = upsampleCubemapSmooth(grey, 2);
+  ASSERT_EQ(greyUp.size, 32);
+  for (const Image& f : greyUp.faces)
+    for (float v : f.pixels) EXPECT_NEAR(v, 0.3f, 1e-6f);
+  // A smooth sky is the same along every direction, the faces' edges and corners
+  // included (an edge joined wrongly would be off by the sky's whole range there).
+  const Cubemap sky = makeGradientSky(glm::dvec3(0.1, 0.2, 0.9), glm::dvec3(0.8, 0.7, 0.5),
+                                      glm::dvec3(0.2, 0.15, 0.1), 64);
+  const Cubemap up = upsampleCubemapSmooth(sky, 2);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  double worst = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const glm::dvec3 d = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    const glm::vec3 a = sampleCubemap(sky, d), b = sampleCubemap(up, d);
+    worst = std::max({worst, double(std::abs(a.x - b.x)), double(std::abs(a.y - b.y)),
+                      double(std::abs(a.z - b.z))});
+  }
+  EXPECT_LT(worst, 0.02);  // of a range of 0.8
+  // A checker of 4-texel squares, 0 and 1: the B-spline is a weighted mean, so nothing
+  // overshoots; the face's mean is kept, and no step between neighbours is left whole.
+  Cubemap checker = makeGradientSky(glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0), 16);
+  for (Image& f : checker.faces)
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x)
+        for (int c = 0; c < 3; ++c) f.at(x, y, c) = float((x / 4 + y / 4) % 2);
+  const Cubemap soft = upsampleCubemapSmooth(checker, 2);
+  for (const Image& f : soft.faces) {
+    double sum = 0.0, steepest = 0.0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        const float v = f.at(x, y, 0);
+        EXPECT_GE(v, -1e-6f);
+        EXPECT_LE(v, 1.0f + 1e-6f);
+        sum += v;
+        if (x + 1 < 32) steepest = std::max(steepest, double(std::abs(f.at(x + 1, y, 0) - v)));
+        if (y + 1 < 32) steepest = std::max(steepest, double(std::abs(f.at(x, y + 1, 0) - v)));
+      }
+    EXPECT_NEAR(sum / (32 * 32), 0.5, 0.02);
+    EXPECT_LT(steepest, 0.5);
+  }
+}
+
 TEST(Dfg, TableIsEnergyBoundedAndSmoothAtTheCorners) {
   const int n = 16;
   auto lut = computeDfgLut(n, 512);

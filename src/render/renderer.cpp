@@ -41,6 +41,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Skies with faces up to this size are uploaded smoothed at twice it (setSky). Larger
+// ones are left: at 256 the smoothing would cost 0.15-0.25 s a render, and a texel
+// spans half the pixels.
+constexpr int kSmoothedSkyMaxFace = 128;
+
 // Seamless filtering makes wrap modes irrelevant by the spec; clamping anyway keeps a
 // driver without it from wrapping to the opposite side of a face.
 void clampToEdge(GLuint tex) {
@@ -259,6 +264,7 @@ struct Renderer::Impl {
   gl::Framebuffer fbo = gl::Framebuffer::create();
   gl::Framebuffer prefilterFbo = gl::Framebuffer::create();
   gl::Texture skyCube, skySpecular, dfgLut;
+  int skyCubeSize = 0;  // the uploaded cube's faces: the sky's, or twice it (setSky)
   int specularLevels = 1;
   double prefilterMs = 0.0;
   bool prefilterFromCache = false;
@@ -685,7 +691,7 @@ void Renderer::Impl::prefilter(const SkyAsset& sky) {
   glDisable(GL_BLEND);
   glDisable(GL_SCISSOR_TEST);
   glBindFramebuffer(GL_FRAMEBUFFER, prefilterFbo.get());
-  glProgramUniform1f(prog, 2, float(sky.cube.size));
+  glProgramUniform1f(prog, 2, float(skyCubeSize));
   for (int l = 0; l < specularLevels; ++l) {
     const int s = size >> l;
     const float roughness = specularLevels > 1 ? float(l) / float(specularLevels - 1) : 0.0f;
@@ -716,19 +722,29 @@ void Renderer::Impl::prefilter(const SkyAsset& sky) {
 
 void Renderer::setSky(const SkyAsset& sky, const Scene& scene) {
   Impl& m = *impl_;
-  const int size = sky.cube.size;
-  TM_CHECK(size > 0);
+  TM_CHECK(sky.cube.size > 0);
+  // A small sky (the procedural one's faces are 128 pixels unless the scene asks more) is
+  // magnified on screen: a 128-pixel face's texel spans 0.7 degrees, seven pixels of a
+  // 960x540 view. Bilinear magnification alone draws every sharp edge in it, a cloud's,
+  // as a staircase of texels; twice the texels a side from its cubic B-spline make the
+  // edges smooth curves, at a fetch a pixel as before (about 45 ms a render for
+  // 128-pixel faces, smoothing and upload).
+  Cubemap smoothed;
+  if (sky.cube.size <= kSmoothedSkyMaxFace) smoothed = upsampleCubemapSmooth(sky.cube, 2);
+  const Cubemap& uploaded = smoothed.size > 0 ? smoothed : sky.cube;
+  const int size = uploaded.size;
   GLint maxCube = 0;
   glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube);
   if (size > maxCube)
     throw InputError(sky.source, "sky faces of " + std::to_string(size) +
                                      " pixels exceed the GL limit of " + std::to_string(maxCube));
   m.skyCube = gl::Texture::create(GL_TEXTURE_CUBE_MAP);
+  m.skyCubeSize = size;
   const GLuint cube = m.skyCube.get();
   glTextureStorage2D(cube, mipLevelCount(size), GL_RGBA16F, size, size);
   // Each face's chain alone, as GL's own generation for a cube (alpha is 1: RGB uploads).
   for (int face = 0; face < 6; ++face) {
-    const Image& f = sky.cube.faces[size_t(face)];
+    const Image& f = uploaded.faces[size_t(face)];
     TM_CHECK(f.width == size && f.height == size && f.channels == 3);
     uploadWithMips(cube, f.pixels.data(), size, size, 3, face);
   }

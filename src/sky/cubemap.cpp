@@ -222,6 +222,43 @@ Cubemap downsampleCubemap(const Cubemap& cube, int maxSize) {
   return small;
 }
 
+Cubemap upsampleCubemapSmooth(const Cubemap& cube, int factor) {
+  TM_CHECK(factor >= 1 && cube.size > 0);
+  Cubemap out;
+  out.size = cube.size * factor;
+  const double n = cube.size, m = out.size;
+  // Bilinear in cube space, any face: sampleCubemap takes world directions.
+  auto bilinear = [&](const glm::dvec3& cubeDir) {
+    return sampleCubemap(cube, worldFromCube(cubeDir));
+  };
+  for (int face = 0; face < 6; ++face) {
+    out.faces[size_t(face)] = makeImage(out.size, out.size, 3);
+    Image& f = out.faces[size_t(face)];
+    parallelRows(out.size, [&](int y) {
+      for (int x = 0; x < out.size; ++x) {
+        // The cubic B-spline as four bilinear taps (Sigg & Hadwiger, GPU Gems 2 ch. 20),
+        // in the source face's texel coordinates; a tap past the face's edge is the
+        // direction through the face's plane there, which meets its neighbour.
+        const glm::dvec2 st((x + 0.5) / m * n - 0.5, (y + 0.5) / m * n - 0.5);
+        const glm::dvec2 i = glm::floor(st), fr = st - i;
+        const glm::dvec2 f2 = fr * fr, f3 = f2 * fr;
+        const glm::dvec2 w0 = (1.0 - 3.0 * fr + 3.0 * f2 - f3) / 6.0;
+        const glm::dvec2 w1 = (4.0 - 6.0 * f2 + 3.0 * f3) / 6.0;
+        const glm::dvec2 w3 = f3 / 6.0;
+        const glm::dvec2 g0 = w0 + w1, g1 = 1.0 - g0;
+        const glm::dvec2 t0 = (i - 1.0 + w1 / g0 + 0.5) / n, t1 = (i + 1.0 + w3 / g1 + 0.5) / n;
+        const glm::vec3 c =
+            float(g0.y) * (float(g0.x) * bilinear(cubeDirection(face, t0.x, t0.y)) +
+                           float(g1.x) * bilinear(cubeDirection(face, t1.x, t0.y))) +
+            float(g1.y) * (float(g0.x) * bilinear(cubeDirection(face, t0.x, t1.y)) +
+                           float(g1.x) * bilinear(cubeDirection(face, t1.x, t1.y)));
+        for (int ch = 0; ch < 3; ++ch) f.at(x, y, ch) = c[ch];
+      }
+    });
+  }
+  return out;
+}
+
 namespace {
 
 double luminanceOf(const glm::dvec3& c) {

@@ -124,6 +124,12 @@ Cubemap makeProceduralSky(const ProceduralSkyParams& p);
 
 // A copy halved (box filter) until its faces are at most maxSize pixels.
 Cubemap downsampleCubemap(const Cubemap& cube, int maxSize);
+// The cube with factor times the texels a side, each the cube's cubic B-spline at its
+// centre (the faces' edges joined through their neighbours): a smooth surface that the
+// GPU's bilinear filter then magnifies, where a coarse cube magnified bilinearly alone
+// draws a texel-sized staircase along every sharp edge (a cloud's). It blurs by about a
+// source texel; constant and linear skies come back as they were.
+Cubemap upsampleCubemapSmooth(const Cubemap& cube, int factor);
 
 // Writes the six faces as FOLDER/{px,nx,py,ny,pz,nz}.EXT (exr: linear half; png: sRGB).
 void writeCubemapFaces(const Cubemap& cube, const std::string& folder, const std::string& ext);

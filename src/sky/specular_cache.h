@@ -10,9 +10,9 @@
 
 namespace terra {
 
-inline constexpr int kSpecularSize = 128;      // face edge of the prefiltered chain, mip 0
-inline constexpr int kPrefilterSamples = 128;  // GGX samples per texel
-inline constexpr uint32_t kPrefilterVersion = 1;
+inline constexpr int kSpecularSize = 128;         // face edge of the prefiltered chain, mip 0
+inline constexpr int kPrefilterSamples = 128;     // GGX samples per texel
+inline constexpr uint32_t kPrefilterVersion = 2;  // 2: from the smoothed cube (setSky)
 
 // Levels of a chain of faces size pixels wide: down to 4x4 faces, below which the GGX
 // lobe of roughness 1 is wider than a texel anyway.
