@@ -177,3 +177,21 @@ TEST(Erosion, WaterRunningDownASlopeCutsChannelsAcrossIt) {
   EXPECT_LT(std::abs(rowCorrelation(tiltedPlane(128, 0.5, 4), 4)), 0.1);
   EXPECT_GT(rowCorrelation(g, 4), 0.35);  // 0.49 at this seed
 }
+
+TEST(Erosion, TheBinomialPassKeepsPlanesAndSpreadsASpikeOverItsNeighbours) {
+  HeightGrid ramp = flatGrid(16, 0.0);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) ramp.at(x, y) = 0.01 * x + 0.02 * y + 0.1;
+  const HeightGrid before = ramp;
+  smoothBinomial(ramp, 3);
+  for (size_t i = 0; i < ramp.values.size(); ++i)
+    EXPECT_NEAR(ramp.values[i], before.values[i], 1e-12);
+  HeightGrid spike = flatGrid(9, 0.0);
+  spike.at(4, 4) = 1.0;
+  smoothBinomial(spike, 1);
+  EXPECT_DOUBLE_EQ(spike.at(4, 4), 0.25);
+  EXPECT_DOUBLE_EQ(spike.at(3, 4), 0.125);
+  EXPECT_DOUBLE_EQ(spike.at(3, 3), 0.0625);
+  EXPECT_NEAR(total(spike), 1.0, 1e-12);
+  EXPECT_EQ(spike.at(0, 0), 0.0);
+}

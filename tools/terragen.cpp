@@ -272,6 +272,7 @@ Image erodedMap(int width, int height, uint32_t seed, double reliefSamples) {
   erodeByWater(grid, water);
   // Talus of 1.2 samples of height per sample (50 degrees): water's sharpest cuts slump.
   erodeByTalus(grid, 8, 1.2 / reliefSamples, 0.5);
+  smoothBinomial(grid, 1);
   normalise();
   Image img = makeImage(width, height, 1);
   for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float(h[i]);

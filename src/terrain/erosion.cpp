@@ -134,4 +134,18 @@ void erodeByTalus(HeightGrid& grid, int iterations, double talus, double rate) {
   }
 }
 
+void smoothBinomial(HeightGrid& grid, int passes) {
+  for (int pass = 0; pass < passes; ++pass) {
+    const HeightGrid before = grid;
+    for (int y = 1; y + 1 < grid.height; ++y)
+      for (int x = 1; x + 1 < grid.width; ++x) {
+        double sum = 0.0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            sum += before.at(x + dx, y + dy) * double((2 - std::abs(dx)) * (2 - std::abs(dy)));
+        grid.at(x, y) = sum / 16.0;
+      }
+  }
+}
+
 }  // namespace terra

@@ -53,4 +53,11 @@ ErosionTally erodeByWater(HeightGrid& grid, const WaterErosionParams& params);
 // grid's total height exactly (up to rounding); the border samples only receive.
 void erodeByTalus(HeightGrid& grid, int iterations, double talus, double rate);
 
+// Smooths the grid by passes of the 3x3 binomial filter (1 2 1 / 4 each way), the border
+// samples held. Droplets leave roughness a few samples across (each lays sediment on the
+// four samples around it, each erodes a disc): hollows a metre or two deep that a low sun
+// fills with pixel-sized hard shadows. One pass removes most of it and keeps the gullies,
+// which are wider than the droplets' brush.
+void smoothBinomial(HeightGrid& grid, int passes);
+
 }  // namespace terra
