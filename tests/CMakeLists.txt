@@ -46,8 +46,9 @@ set_tests_properties(Soak.ViewerAndShotListMemoryStaysFlat PROPERTIES SKIP_RETUR
 # The command line as a user drives it: exit codes, messages, no partial output.
 add_executable(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE terramarch_core GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE ${TEST_DEFS})
-add_dependencies(test_cli terramarch)
+target_compile_definitions(test_cli PRIVATE ${TEST_DEFS}
+  TERRAMARCH_TERRAGEN="$<TARGET_FILE:terramarch-terragen>")
+add_dependencies(test_cli terramarch terramarch-terragen)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli TIMEOUT 300)
 
 # The explorer in a real window under Xvfb (xvfb-run from tools/install-deps.sh).

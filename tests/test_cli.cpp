@@ -411,3 +411,33 @@ TEST_F(Cli, ConvertWritesAHeightmapAndTheKeysThatPlaceIt) {
   refused("convert " + dir_.file("none.asc") + " -o " + dir_.file("x.png"), "none.asc",
           dir_.file("x.png"));
 }
+
+// The shipped heightmaps are what the README's commands make (tools/terragen.cpp, one
+// thread, so any machine gives the same samples): a change to the generator that moves
+// them shows here, and the maps are regenerated with it.
+TEST(Terragen, TheShippedMapsAreWhatTheirCommandsMake) {
+  const test::TempDir dir;
+  struct Shipped {
+    const char *file, *style;
+    int seed;
+  };
+  for (const Shipped m :
+       {Shipped{"alpine_1025.png", "alpine", 7}, Shipped{"hills_1025.png", "hills", 3},
+        Shipped{"range_1025.png", "eroded", 7}}) {
+    const std::string out = dir.file(m.file);
+    const std::string cmd = std::string(TERRAMARCH_TERRAGEN) + " -o " + out +
+                            " --size 1025 --style " + m.style + " --seed " +
+                            std::to_string(m.seed) + " >/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Image made = readImage(out);
+    const Image shipped = readImage(test::sourcePath(std::string("textures/") + m.file));
+    EXPECT_EQ(made.pixels, shipped.pixels) << m.file << " differs from `" << cmd << "`";
+  }
+  // And a bad style is refused with the usage, exit 2, writing nothing.
+  const std::string bad = dir.file("bad.png");
+  const std::string cmd =
+      std::string(TERRAMARCH_TERRAGEN) + " -o " + bad + " --style rivers 2>/dev/null";
+  const int raw = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(raw), 2);
+  EXPECT_FALSE(std::ifstream(bad).good());
+}
