@@ -227,13 +227,25 @@ Cubemap upsampleCubemapSmooth(const Cubemap& cube, int factor) {
   Cubemap out;
   out.size = cube.size * factor;
   const double n = cube.size, m = out.size;
-  // Bilinear in cube space, any face: sampleCubemap takes world directions.
-  auto bilinear = [&](const glm::dvec3& cubeDir) {
-    return sampleCubemap(cube, worldFromCube(cubeDir));
-  };
   for (int face = 0; face < 6; ++face) {
     out.faces[size_t(face)] = makeImage(out.size, out.size, 3);
     Image& f = out.faces[size_t(face)];
+    const Image& src = cube.faces[size_t(face)];
+    // Bilinear at face coordinates (s, t): on the face itself where the four texels are
+    // its own (nearly every tap), else along the direction, through sampleCubemap, which
+    // finds the face it meets.
+    auto bilinear = [&](double s, double t) -> glm::vec3 {
+      const double fx = s * n - 0.5, fy = t * n - 0.5;
+      if (cube.size < 2 || fx < 0.0 || fy < 0.0 || fx > n - 1.0 || fy > n - 1.0)
+        return sampleCubemap(cube, worldFromCube(cubeDirection(face, s, t)));
+      const int x0 = std::min(int(fx), cube.size - 2), y0 = std::min(int(fy), cube.size - 2);
+      const float ax = float(fx - x0), ay = float(fy - y0);
+      glm::vec3 r;
+      for (int c = 0; c < 3; ++c)
+        r[c] = (src.at(x0, y0, c) * (1 - ax) + src.at(x0 + 1, y0, c) * ax) * (1 - ay) +
+               (src.at(x0, y0 + 1, c) * (1 - ax) + src.at(x0 + 1, y0 + 1, c) * ax) * ay;
+      return r;
+    };
     parallelRows(out.size, [&](int y) {
       for (int x = 0; x < out.size; ++x) {
         // The cubic B-spline as four bilinear taps (Sigg & Hadwiger, GPU Gems 2 ch. 20),
@@ -248,10 +260,9 @@ Cubemap upsampleCubemapSmooth(const Cubemap& cube, int factor) {
         const glm::dvec2 g0 = w0 + w1, g1 = 1.0 - g0;
         const glm::dvec2 t0 = (i - 1.0 + w1 / g0 + 0.5) / n, t1 = (i + 1.0 + w3 / g1 + 0.5) / n;
         const glm::vec3 c =
-            float(g0.y) * (float(g0.x) * bilinear(cubeDirection(face, t0.x, t0.y)) +
-                           float(g1.x) * bilinear(cubeDirection(face, t1.x, t0.y))) +
-            float(g1.y) * (float(g0.x) * bilinear(cubeDirection(face, t0.x, t1.y)) +
-                           float(g1.x) * bilinear(cubeDirection(face, t1.x, t1.y)));
+            float(g0.y) *
+                (float(g0.x) * bilinear(t0.x, t0.y) + float(g1.x) * bilinear(t1.x, t0.y)) +
+            float(g1.y) * (float(g0.x) * bilinear(t0.x, t1.y) + float(g1.x) * bilinear(t1.x, t1.y));
         for (int ch = 0; ch < 3; ++ch) f.at(x, y, ch) = c[ch];
       }
     });
