@@ -244,7 +244,8 @@ double dampedFbm(const Noise& n, double x, double y, int octaves) {
 }
 
 // The eroded style: broad ranges (a ridged multifractal) under slope-damped fBm, then
-// one droplet per sample of hydraulic erosion and a little thermal erosion for talus.
+// one droplet per sample of hydraulic erosion, a little thermal erosion for talus, and
+// one binomial pass for the roughness the droplets leave (erosion.h smoothBinomial).
 Image erodedMap(int width, int height, uint32_t seed, double reliefSamples) {
   Noise noise(seed), warpNoise(seed + 101), detailNoise(seed + 57);
   HeightGrid grid{width, height, std::vector<double>(size_t(width) * height)};
@@ -288,7 +289,7 @@ int usage(std::FILE* out = stderr, int status = kExitInput) {
       "  --size N     samples along x (default 1025)\n"
       "  --height M   samples along z (default = size)\n"
       "  --style      alpine: ridged ranges with eroded talus; hills: rolling fBm with valleys;\n"
-      "               eroded: ranges carved by water (gullies, fans), slower (about 1 min)\n"
+      "               eroded: ranges carved by water (gullies, filled valleys), about 6 s at 1025\n"
       "               walls, noise, needles, terraces: adversarial maps for the march's tests\n"
       "  --material   rock|grass|snow: a tileable sRGB albedo texture instead (--size square)\n"
       "  --help, --version\n");
