@@ -1,5 +1,7 @@
 #include "render/session.h"
 
+#include <future>
+
 #include "render/prepare_scene.h"
 #include "sdf/sdf_scene.h"
 
@@ -23,11 +25,23 @@ LoadedScene loadSceneAssets(const std::string& path, const SceneOverrides& sets,
   return loadSceneAssets(loadScene(path, sets), std::nullopt, plannedSamples);
 }
 
-Session::Session(const std::string& scenePath, const SceneOverrides& sets, GLBackend backend)
-    : loaded_(loadSceneAssets(scenePath, sets)) {
-  ownedContext_ = createHeadlessContext(backend);
-  context_ = ownedContext_.get();
-  renderer_ = std::make_unique<Renderer>(*context_);
+Session::Session(const std::string& scenePath, const SceneOverrides& sets, GLBackend backend) {
+  // The assets (the file, the map's decode and pyramid, the sky and its clouds: about
+  // 0.5 s for the default scene on an empty cache) load on a worker while this thread
+  // opens the GL context and builds the renderer's fixed objects (about 0.1 s): neither
+  // needs the other. An error in the scene still wins over one of the context, as when
+  // the scene was read first.
+  std::future<LoadedScene> assets =
+      std::async(std::launch::async, [&] { return loadSceneAssets(scenePath, sets); });
+  try {
+    ownedContext_ = createHeadlessContext(backend);
+    context_ = ownedContext_.get();
+    renderer_ = std::make_unique<Renderer>(*context_);
+  } catch (...) {
+    assets.get();
+    throw;
+  }
+  loaded_ = assets.get();
   renderer_->setTerrain(loaded_.terrain);
   renderer_->setSky(loaded_.sky, loaded_.scene);
 }
