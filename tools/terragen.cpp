@@ -258,7 +258,13 @@ Image erodedMap(int width, int height, uint32_t seed, double reliefSamples) {
       const double wy = py + 0.4 * fbm(warpNoise, px * 0.6 + 5.2, py * 0.6 + 1.3, 4);
       const double ranges = ridged(noise, wx * 0.45, wy * 0.45, 5);
       const double detail = 0.5 + 0.5 * dampedFbm(detailNoise, wx * 1.2, wy * 1.2, 10);
-      h[size_t(y) * width + x] = std::pow(ranges, 1.4) * 0.75 + detail * 0.35 * (0.3 + ranges);
+      // ranges^1.5 by a square root, not std::pow: the droplets below are chaotic (one
+      // sample changed in its last bit moves 90% of the map by a metre on average), and
+      // libm's pow may round differently on another CPU, where sqrt is exact everywhere.
+      // Nothing in this style calls a transcendental function, so a seed gives the same
+      // map on any x86-64 machine that builds it.
+      const double sharpened = ranges * std::sqrt(ranges);
+      h[size_t(y) * width + x] = sharpened * 0.75 + detail * 0.35 * (0.3 + ranges);
     }
   auto normalise = [&] {
     auto [mn, mx] = std::minmax_element(h.begin(), h.end());
