@@ -185,6 +185,19 @@ Image adversarialMap(const std::string& style, int width, int height, uint32_t s
   return img;
 }
 
+// Maps the grid's heights linearly onto 0..1 (a flat grid onto 0).
+void normaliseToUnit(HeightGrid& grid) {
+  auto [mn, mx] = std::minmax_element(grid.values.begin(), grid.values.end());
+  const double lo = *mn, span = std::max(*mx - *mn, 1e-12);
+  for (double& v : grid.values) v = (v - lo) / span;
+}
+
+Image imageOf(const HeightGrid& grid) {
+  Image img = makeImage(grid.width, grid.height, 1);
+  for (size_t i = 0; i < grid.values.size(); ++i) img.pixels[i] = float(grid.values[i]);
+  return img;
+}
+
 // The alpine and hills styles: warped fBm ranges, thermally eroded, normalised to 0..1.
 Image landscapeMap(const std::string& style, int width, int height, uint32_t seed) {
   Noise noise(seed), warpNoise(seed + 101);
@@ -208,18 +221,12 @@ Image landscapeMap(const std::string& style, int width, int height, uint32_t see
       }
       h[size_t(y) * width + x] = v;
     }
-  auto [mn, mx] = std::minmax_element(h.begin(), h.end());
-  const double lo = *mn, span = std::max(*mx - *mn, 1e-12);
-  for (double& v : h) v = (v - lo) / span;
+  normaliseToUnit(grid);
   // Talus angle in normalised units per sample: about 35 degrees for a 600 m range
   // over 1025 samples of 4 m.
   erodeByTalus(grid, style == "alpine" ? 40 : 20, 4.0 / double(width), 0.5);
-  auto [mn2, mx2] = std::minmax_element(h.begin(), h.end());
-  const double lo2 = *mn2, span2 = std::max(*mx2 - *mn2, 1e-12);
-
-  Image img = makeImage(width, height, 1);
-  for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float((h[i] - lo2) / span2);
-  return img;
+  normaliseToUnit(grid);
+  return imageOf(grid);
 }
 
 // fBm whose octaves fade where the octaves before them are steep (Quilez's "Elevated"):
@@ -266,12 +273,7 @@ Image erodedMap(int width, int height, uint32_t seed, double reliefSamples) {
       const double sharpened = ranges * std::sqrt(ranges);
       h[size_t(y) * width + x] = sharpened * 0.75 + detail * 0.35 * (0.3 + ranges);
     }
-  auto normalise = [&] {
-    auto [mn, mx] = std::minmax_element(h.begin(), h.end());
-    const double lo = *mn, span = std::max(*mx - *mn, 1e-12);
-    for (double& v : h) v = (v - lo) / span;
-  };
-  normalise();
+  normaliseToUnit(grid);
   WaterErosionParams water;
   water.droplets = width * height;
   water.seed = seed;
@@ -280,10 +282,8 @@ Image erodedMap(int width, int height, uint32_t seed, double reliefSamples) {
   // Talus of 1.2 samples of height per sample (50 degrees): water's sharpest cuts slump.
   erodeByTalus(grid, 8, 1.2 / reliefSamples, 0.5);
   smoothBinomial(grid, 1);
-  normalise();
-  Image img = makeImage(width, height, 1);
-  for (size_t i = 0; i < h.size(); ++i) img.pixels[i] = float(h[i]);
-  return img;
+  normaliseToUnit(grid);
+  return imageOf(grid);
 }
 
 int usage(std::FILE* out = stderr, int status = kExitInput) {

@@ -5,8 +5,9 @@
 //   gradient with some inertia, takes up sediment where it runs fast and lays it down
 //   where it slows or climbs, which carves branching gullies and fills valley floors;
 // - by gravity, thermal erosion (Musgrave, Kolb & Mace 1989): material slides from a
-//   sample to each neighbour below it that is steeper than the talus angle.
-// Both run on one thread, so that a seed gives the same map on every machine.
+//   sample to each neighbour below it that is steeper than the talus angle;
+// - and a binomial filter, for the roughness the droplets leave.
+// All run on one thread, so that a seed gives the same map on every machine.
 #pragma once
 
 #include <cstddef>
