@@ -154,21 +154,25 @@ double texelSolidAngle(int x, int y, int size) {
   return area(u0, v0) - area(u0, v1) - area(u1, v0) + area(u1, v1);
 }
 
-glm::vec3 sampleCubemap(const Cubemap& cube, const glm::dvec3& worldDir) {
-  int face;
-  double s, t;
-  cubeFaceCoords(cubeFromWorld(worldDir), face, s, t);
-  const Image& f = cube.faces[size_t(face)];
-  const double fx = std::clamp(s * cube.size - 0.5, 0.0, double(cube.size - 1));
-  const double fy = std::clamp(t * cube.size - 0.5, 0.0, double(cube.size - 1));
+// Bilinear on one face at its coordinates (s, t) in [0, 1]^2, clamped to its texels.
+static glm::vec3 sampleFace(const Image& f, int size, double s, double t) {
+  const double fx = std::clamp(s * size - 0.5, 0.0, double(size - 1));
+  const double fy = std::clamp(t * size - 0.5, 0.0, double(size - 1));
   const int x0 = int(fx), y0 = int(fy);
-  const int x1 = std::min(x0 + 1, cube.size - 1), y1 = std::min(y0 + 1, cube.size - 1);
+  const int x1 = std::min(x0 + 1, size - 1), y1 = std::min(y0 + 1, size - 1);
   const float ax = float(fx - x0), ay = float(fy - y0);
   glm::vec3 r;
   for (int c = 0; c < 3; ++c)
     r[c] = (f.at(x0, y0, c) * (1 - ax) + f.at(x1, y0, c) * ax) * (1 - ay) +
            (f.at(x0, y1, c) * (1 - ax) + f.at(x1, y1, c) * ax) * ay;
   return r;
+}
+
+glm::vec3 sampleCubemap(const Cubemap& cube, const glm::dvec3& worldDir) {
+  int face;
+  double s, t;
+  cubeFaceCoords(cubeFromWorld(worldDir), face, s, t);
+  return sampleFace(cube.faces[size_t(face)], cube.size, s, t);
 }
 
 static std::array<double, 9> shBasis(const glm::dvec3& d) {
@@ -236,15 +240,9 @@ Cubemap upsampleCubemapSmooth(const Cubemap& cube, int factor) {
     // finds the face it meets.
     auto bilinear = [&](double s, double t) -> glm::vec3 {
       const double fx = s * n - 0.5, fy = t * n - 0.5;
-      if (cube.size < 2 || fx < 0.0 || fy < 0.0 || fx > n - 1.0 || fy > n - 1.0)
+      if (fx < 0.0 || fy < 0.0 || fx > n - 1.0 || fy > n - 1.0)
         return sampleCubemap(cube, worldFromCube(cubeDirection(face, s, t)));
-      const int x0 = std::min(int(fx), cube.size - 2), y0 = std::min(int(fy), cube.size - 2);
-      const float ax = float(fx - x0), ay = float(fy - y0);
-      glm::vec3 r;
-      for (int c = 0; c < 3; ++c)
-        r[c] = (src.at(x0, y0, c) * (1 - ax) + src.at(x0 + 1, y0, c) * ax) * (1 - ay) +
-               (src.at(x0, y0 + 1, c) * (1 - ax) + src.at(x0 + 1, y0 + 1, c) * ax) * ay;
-      return r;
+      return sampleFace(src, cube.size, s, t);
     };
     parallelRows(out.size, [&](int y) {
       for (int x = 0; x < out.size; ++x) {
